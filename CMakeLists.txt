@@ -1,0 +1,45 @@
+cmake_minimum_required(VERSION 3.22)
+project(monosl VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(MONOSL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(MONOSL_BENCH "Build the benchmarks in bench/" ON)
+option(MONOSL_TESTS "Build the unit tests" ON)
+
+add_compile_options(-Wall -Wextra)
+if(MONOSL_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+find_package(OpenCVModules REQUIRED COMPONENTS core imgproc imgcodecs calib3d video videoio)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Ceres REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(Threads REQUIRED)
+
+include(cmake/monosl.cmake)
+
+if(MONOSL_TESTS)
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  enable_testing()
+endif()
+
+configure_file(src/monosl/core/version.h.in ${CMAKE_BINARY_DIR}/generated/monosl/core/version.h @ONLY)
+
+add_subdirectory(src/monosl)
+add_subdirectory(apps/monosl)
+if(MONOSL_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,30 @@
+# The two commands of the README:
+#   make demo   install what is missing, build, and run a demo measurement
+#   make test   install what is missing, build, and run the whole test suite
+BUILD ?= build
+JOBS  ?= $(shell nproc)
+BUILD_TYPE ?= Release
+
+.PHONY: demo test build deps bench clean
+
+deps:
+	@./scripts/install-deps
+
+$(BUILD)/CMakeCache.txt: CMakeLists.txt | deps
+	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=$(BUILD_TYPE)
+
+build: deps $(BUILD)/CMakeCache.txt
+	cmake --build $(BUILD) -j $(JOBS)
+
+demo: build
+	./scripts/demo $(BUILD)
+
+test: build
+	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
+
+bench: deps
+	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release -DMONOSL_BENCH=ON
+	cmake --build $(BUILD) -j $(JOBS)
+
+clean:
+	rm -rf $(BUILD)

@@ -1,0 +1,16 @@
+file(GLOB command_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cc)
+add_executable(monosl main.cc cli_util.cc ${command_sources})
+target_link_libraries(monosl PRIVATE monosl_core monosl_triangulate CLI11::CLI11 nlohmann_json::nlohmann_json)
+
+if(MONOSL_TESTS)
+  # End-to-end checks of the command line: exit codes and messages.
+  add_test(NAME cli_version COMMAND monosl --version)
+  add_test(NAME cli_help COMMAND monosl --help)
+  add_test(NAME cli_sensor_show_thesis COMMAND monosl sensor show thesis)
+  set_tests_properties(cli_sensor_show_thesis PROPERTIES
+    PASS_REGULAR_EXPRESSION "2590 × 1942 px.*16.000 mm.*7272.73 px.*5 planes.*172.0 – 268.0 mm")
+  add_test(NAME cli_bad_sensor_exit_code COMMAND monosl sensor show /nonexistent/sensor.yaml)
+  set_tests_properties(cli_bad_sensor_exit_code PROPERTIES WILL_FAIL TRUE)
+  add_test(NAME cli_bad_sensor_message COMMAND sh -c "$<TARGET_FILE:monosl> sensor show /nonexistent/sensor.yaml 2>&1 >/dev/null; test $? -eq 2")
+  add_test(NAME cli_unknown_option_exit_code COMMAND sh -c "$<TARGET_FILE:monosl> sensor show --bogus 2>/dev/null; test $? -eq 2")
+endif()

@@ -1,0 +1,46 @@
+#include "cli_util.h"
+
+#include <filesystem>
+#include <iostream>
+#include <sstream>
+
+#include "monosl/core/error.h"
+#include "monosl/core/sensor_design.h"
+#include "monosl/core/sensor_file.h"
+
+namespace monosl::cli {
+
+Sensor LoadSensorArgument(const std::string& path_or_name) {
+  if (!std::filesystem::exists(path_or_name) && IsBuiltinSensor(path_or_name)) return BuiltinSensor(path_or_name);
+  std::vector<std::string> warnings;
+  Sensor sensor = LoadSensor(path_or_name, &warnings);
+  PrintWarnings(warnings);
+  return sensor;
+}
+
+void PrintWarnings(const std::vector<std::string>& warnings) {
+  for (const std::string& w : warnings) std::cerr << "monosl: warning: " << w << "\n";
+}
+
+void PrintJson(const nlohmann::json& value) { std::cout << value.dump() << std::endl; }
+
+std::vector<double> ParseNumberList(const std::string& text, size_t count, const std::string& option) {
+  std::vector<double> values;
+  std::stringstream stream(text);
+  std::string item;
+  while (std::getline(stream, item, ',')) {
+    try {
+      size_t used = 0;
+      values.push_back(std::stod(item, &used));
+      if (used != item.size()) throw std::invalid_argument(item);
+    } catch (const std::exception&) {
+      throw Error(option + ": '" + item + "' is not a number (expected " + std::to_string(count) + " comma-separated numbers)");
+    }
+  }
+  if (values.size() != count) {
+    throw Error(option + ": expected " + std::to_string(count) + " comma-separated numbers, got '" + text + "'");
+  }
+  return values;
+}
+
+}  // namespace monosl::cli

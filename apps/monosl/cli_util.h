@@ -1,0 +1,27 @@
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "monosl/core/sensor.h"
+
+namespace monosl::cli {
+
+// Loads a sensor file, or a built-in sensor by name ("thesis", "slip") when
+// no file of that name exists. Warnings go to stderr.
+Sensor LoadSensorArgument(const std::string& path_or_name);
+
+void PrintWarnings(const std::vector<std::string>& warnings);
+// One JSON object on a line of its own on stdout.
+void PrintJson(const nlohmann::json& value);
+
+// "x,y" or "x,y,z" → numbers; throws monosl::Error naming the option.
+std::vector<double> ParseNumberList(const std::string& text, size_t count, const std::string& option);
+
+// Registers a subcommand: each cmd_*.cc file provides one of these.
+void AddSensorCommand(CLI::App& app);
+void AddTriangulateCommand(CLI::App& app);
+
+}  // namespace monosl::cli

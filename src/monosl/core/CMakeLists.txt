@@ -1,0 +1,4 @@
+monosl_module(core
+  SOURCES camera.cc laser_fan.cc sensor.cc sensor_file.cc sensor_design.cc sensor_report.cc
+  DEPS opencv::core Eigen3::Eigen
+  TEST_DEPS opencv::calib3d)

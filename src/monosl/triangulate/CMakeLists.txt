@@ -1,0 +1,3 @@
+monosl_module(triangulate
+  SOURCES triangulate.cc
+  DEPS monosl_core)

@@ -1,0 +1,57 @@
+#include "monosl/triangulate/triangulate.h"
+
+#include <cmath>
+#include <string>
+
+#include "monosl/core/error.h"
+
+namespace monosl {
+
+Triangulator::Triangulator(const Sensor& sensor) : sensor_(sensor), laser_from_camera_(sensor.laser_from_camera()) {}
+
+TriangulatedPoint Triangulator::TriangulateRay(const Eigen::Vector3d& ray, int plane_index) const {
+  if (plane_index < 0 || plane_index >= sensor_.plane_count()) {
+    throw Error("triangulate: plane index " + std::to_string(plane_index) + " is outside 0…" +
+                std::to_string(sensor_.plane_count() - 1));
+  }
+  TriangulatedPoint out;
+  const Plane& plane = sensor_.laser_planes()[plane_index];
+  const double denominator = plane.normal.dot(ray);
+  const double length = ray.norm();
+  if (!(length > 0.0) || std::abs(denominator) < 1e-15 * length) return out;
+  const double t = -plane.offset / denominator;
+  if (!(t > 0.0)) return out;
+  out.camera = t * ray;
+  if (!(out.camera.z() > 0.0)) return out;
+  out.laser = laser_from_camera_ * out.camera;
+  out.ray_plane_angle_rad = std::asin(std::min(1.0, std::abs(denominator) / length));
+  out.ok = true;
+  return out;
+}
+
+TriangulatedPoint Triangulator::Triangulate(const Eigen::Vector2d& pixel, int plane) const {
+  const auto ray = sensor_.camera().PixelToRay(pixel);
+  // An invalid ray still goes through TriangulateRay so a bad plane index is reported.
+  return TriangulateRay(ray.value_or(Eigen::Vector3d::Zero()), plane);
+}
+
+std::vector<TriangulatedPoint> Triangulator::Triangulate(const std::vector<Eigen::Vector2d>& pixels, int plane) const {
+  std::vector<TriangulatedPoint> points;
+  points.reserve(pixels.size());
+  for (const auto& pixel : pixels) points.push_back(Triangulate(pixel, plane));
+  return points;
+}
+
+std::vector<TriangulatedPoint> Triangulator::Triangulate(const std::vector<Eigen::Vector2d>& pixels,
+                                                         const std::vector<int>& planes) const {
+  if (pixels.size() != planes.size()) {
+    throw Error("triangulate: " + std::to_string(pixels.size()) + " pixels but " + std::to_string(planes.size()) +
+                " plane indices");
+  }
+  std::vector<TriangulatedPoint> points;
+  points.reserve(pixels.size());
+  for (size_t i = 0; i < pixels.size(); ++i) points.push_back(Triangulate(pixels[i], planes[i]));
+  return points;
+}
+
+}  // namespace monosl
