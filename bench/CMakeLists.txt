@@ -1,1 +1,9 @@
-# benchmarks are added by the modules
+# Benchmarks and accuracy studies; not run by ctest. Each prints its figures
+# and the command that made them is recorded in docs/benchmarks.md.
+function(monosl_bench name)
+  add_executable(${name} ${name}.cc)
+  target_link_libraries(${name} PRIVATE ${ARGN})
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+endfunction()
+
+monosl_bench(bench_simulator monosl_sim)

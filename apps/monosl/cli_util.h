@@ -23,5 +23,6 @@ std::vector<double> ParseNumberList(const std::string& text, size_t count, const
 // Registers a subcommand: each cmd_*.cc file provides one of these.
 void AddSensorCommand(CLI::App& app);
 void AddTriangulateCommand(CLI::App& app);
+void AddSimulateCommand(CLI::App& app);
 
 }  // namespace monosl::cli

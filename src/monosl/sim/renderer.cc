@@ -1,0 +1,332 @@
+#include "monosl/sim/renderer.h"
+
+#include <opencv2/core/utility.hpp>
+#include <opencv2/imgproc.hpp>
+#include <algorithm>
+#include <cmath>
+#include <optional>
+
+#include "monosl/core/error.h"
+#include "monosl/sim/random.h"
+#include "monosl/sim/ray_grid.h"
+#include "monosl/sim/tracer.h"
+
+namespace monosl::sim {
+namespace {
+
+constexpr int kTile = 16;
+constexpr double kDeg = M_PI / 180.0;
+// Streams of the per-row random generators, one per use.
+constexpr uint64_t kStreamJitter = 1ull << 40;
+constexpr uint64_t kStreamNoiseOn = 2ull << 40;
+constexpr uint64_t kStreamNoiseOff = 3ull << 40;
+constexpr uint64_t kStreamSpeckle = 4ull << 40;
+
+void Require(bool ok, const std::string& message) {
+  if (!ok) throw Error("simulator: " + message);
+}
+
+// Everything the per-sample shading needs, in the scene's world frame.
+struct LaserInWorld {
+  std::vector<Plane> planes;
+  std::vector<double> power;
+  Eigen::Vector3d emitter;
+  Eigen::Vector3d x_axis;
+  double nominal_range = 200.0;
+  double half_fan = 0.0, edge = 0.0;
+  double sigma_nominal = 0.05, divergence = 0.0;
+  double max_reach = 0.0;  // |distance to plane| beyond which a line adds nothing
+};
+
+LaserInWorld PrepareLaser(const Sensor& sensor, const Eigen::Isometry3d& world_from_camera, const LaserOptions& laser) {
+  LaserInWorld w;
+  for (int i = 0; i < sensor.plane_count(); ++i) {
+    w.planes.push_back(sensor.laser_planes()[i].TransformedBy(world_from_camera));
+    const double factor = i < static_cast<int>(laser.line_power.size()) ? laser.line_power[i] : 1.0;
+    w.power.push_back(laser.power * factor);
+  }
+  const Eigen::Isometry3d world_from_laser = world_from_camera * sensor.camera_from_laser();
+  w.emitter = world_from_laser.translation();
+  w.x_axis = world_from_laser.linear().col(0);
+  w.nominal_range = sensor.nominal_distance_mm();
+  w.half_fan = 0.5 * sensor.fan_angle_deg().value_or(30.0) * kDeg;
+  w.edge = laser.fan_edge_deg * kDeg;
+  w.sigma_nominal = laser.sheet_sigma_mm;
+  w.divergence = laser.divergence_mrad * 1e-3;
+  // The sheet is never thicker than at the far end of a generous range.
+  w.max_reach = 6.0 * (laser.sheet_sigma_mm + w.divergence * 10.0 * w.nominal_range);
+  return w;
+}
+
+struct Radiance {
+  Eigen::Vector3f ambient{0, 0, 0};
+  Eigen::Vector3f laser{0, 0, 0};
+};
+
+class Shader {
+ public:
+  Shader(const Tracer& tracer, const Scene& scene, const LaserInWorld& laser, const LaserOptions& options,
+         const Eigen::Vector3d& camera_centre)
+      : tracer_(tracer), scene_(scene), laser_(laser), options_(options), camera_centre_(camera_centre) {}
+
+  Radiance Shade(const Hit& hit, const Eigen::Vector3d& view_direction) const {
+    Radiance out;
+    const Primitive& primitive = scene_.primitives[hit.primitive];
+    Eigen::Vector3d n = hit.normal;
+    if (n.dot(view_direction) > 0) n = -n;  // two-sided: the side facing the camera
+    const Eigen::Vector3d albedo = AlbedoAt(primitive.material, hit.uv);
+    out.ambient = (scene_.ambient * scene_.ambient_colour.cwiseProduct(albedo)).cast<float>();
+    if (!options_.on) return out;
+
+    const Eigen::Vector3d to_emitter = laser_.emitter - hit.point;
+    const double range = to_emitter.norm();
+    const Eigen::Vector3d l = to_emitter / range;
+    const double cos_incidence = n.dot(l);
+    if (cos_incidence <= 0.0) return out;
+    // Position along the fan and its soft ends.
+    const double along = std::asin(std::clamp(-l.dot(laser_.x_axis), -1.0, 1.0));
+    const double beyond = std::abs(along) - (laser_.half_fan - laser_.edge);
+    double fan_factor = 1.0;
+    if (beyond > 0.0) {
+      if (beyond >= laser_.edge) return out;
+      const double s = 1.0 - beyond / laser_.edge;
+      fan_factor = s * s * (3 - 2 * s);
+    }
+    const double sigma = std::max(0.3 * laser_.sigma_nominal,
+                                  laser_.sigma_nominal + laser_.divergence * (range - laser_.nominal_range));
+    double irradiance = 0.0;  // facing the emitter, before the cosine
+    for (size_t i = 0; i < laser_.planes.size(); ++i) {
+      const double d = laser_.planes[i].SignedDistance(hit.point);
+      if (std::abs(d) > 6.0 * sigma) continue;
+      irradiance += laser_.power[i] * std::exp(-0.5 * d * d / (sigma * sigma)) * (laser_.sigma_nominal / sigma);
+    }
+    if (irradiance < 1e-7) return out;
+    irradiance *= fan_factor * laser_.nominal_range / range;
+    // Shadow: is the emitter hidden from this point?
+    if (tracer_.Occluded(hit.point, l, 1e-6, range - 1e-6)) return out;
+    const Eigen::Vector3d diffuse = (irradiance * cos_incidence) * albedo.cwiseProduct(options_.colour);
+    out.laser = diffuse.cast<float>();
+    const Material& m = primitive.material;
+    if (m.specular > 0.0) {
+      const Eigen::Vector3d reflected = 2.0 * cos_incidence * n - l;
+      const Eigen::Vector3d v = (camera_centre_ - hit.point).normalized();
+      const double c = reflected.dot(v);
+      if (c > 0.0) out.laser += (m.specular * irradiance * std::pow(c, m.shininess) * options_.colour).cast<float>();
+    }
+    return out;
+  }
+
+ private:
+  const Tracer& tracer_;
+  const Scene& scene_;
+  const LaserInWorld& laser_;
+  const LaserOptions& options_;
+  Eigen::Vector3d camera_centre_;
+};
+
+void AddSpot(cv::Mat& buffer, const StraySpot& spot) {
+  const int r = static_cast<int>(std::ceil(3.0 * spot.radius_px));
+  const int x0 = std::max(0, static_cast<int>(spot.pixel.x()) - r), x1 = std::min(buffer.cols - 1, static_cast<int>(spot.pixel.x()) + r);
+  const int y0 = std::max(0, static_cast<int>(spot.pixel.y()) - r), y1 = std::min(buffer.rows - 1, static_cast<int>(spot.pixel.y()) + r);
+  const double s2 = 2.0 * spot.radius_px * spot.radius_px;
+  for (int y = y0; y <= y1; ++y) {
+    float* row = buffer.ptr<float>(y);
+    for (int x = x0; x <= x1; ++x) {
+      const double d2 = (x - spot.pixel.x()) * (x - spot.pixel.x()) + (y - spot.pixel.y()) * (y - spot.pixel.y());
+      const float v = static_cast<float>(spot.intensity * std::exp(-d2 / s2));
+      for (int c = 0; c < buffer.channels(); ++c) row[x * buffer.channels() + c] += v;
+    }
+  }
+}
+
+}  // namespace
+
+void LaserOptions::Check() const {
+  Require(power >= 0.0 && std::isfinite(power), "laser power must be ≥ 0");
+  for (double p : line_power) Require(p >= 0.0 && std::isfinite(p), "laser line_power factors must be ≥ 0");
+  Require(sheet_sigma_mm > 0.0 && sheet_sigma_mm < 10.0, "laser sheet_sigma_mm must be in (0, 10) mm");
+  Require(std::abs(divergence_mrad) < 100.0, "laser divergence_mrad must be within ±100");
+  Require(fan_edge_deg > 0.0 && fan_edge_deg < 10.0, "laser fan_edge_deg must be in (0, 10)°");
+  Require(colour.minCoeff() >= 0.0 && colour.maxCoeff() <= 1.0, "laser colour channels must be 0…1");
+}
+
+void CameraOptions::Check() const {
+  Require(supersampling >= 1 && supersampling <= 16, "supersampling must be 1…16");
+  Require(blur_sigma_px >= 0.0 && blur_sigma_px <= 20.0, "blur_sigma_px must be 0…20");
+  Require(speckle_contrast >= 0.0 && speckle_contrast <= 1.0, "speckle_contrast must be 0…1");
+  Require(speckle_grain_px >= 0.3 && speckle_grain_px <= 20.0, "speckle_grain_px must be 0.3…20");
+  Require(exposure > 0.0 && gain > 0.0, "exposure and gain must be positive");
+  Require(full_well_electrons >= 0.0 && read_noise_electrons >= 0.0, "full_well_electrons and read_noise_electrons must be ≥ 0");
+  Require(read_noise_electrons == 0.0 || full_well_electrons > 0.0, "read noise needs full_well_electrons > 0");
+  Require(bits == 8 || bits == 10 || bits == 12 || bits == 16, "bits must be 8, 10, 12 or 16");
+}
+
+RenderOptions RenderOptions::Ideal() {
+  RenderOptions o;
+  o.camera.blur_sigma_px = 0.0;
+  o.camera.full_well_electrons = 0.0;
+  o.camera.read_noise_electrons = 0.0;
+  o.camera.speckle_contrast = 0.0;
+  o.camera.bits = 16;
+  return o;
+}
+
+Eigen::Isometry3d CameraFromWorld(const Sensor& sensor, const Scene& scene) {
+  return scene.frame == Scene::Frame::kLaser ? sensor.camera_from_laser() : Eigen::Isometry3d::Identity();
+}
+
+Renderer::Renderer(const Sensor& sensor, const Scene& scene, RenderOptions options)
+    : sensor_(sensor), scene_(scene), options_(std::move(options)), camera_from_world_(CameraFromWorld(sensor, scene)) {
+  options_.camera.Check();
+  options_.laser.Check();
+}
+
+void Renderer::RenderRadiance(uint64_t seed, cv::Mat* ambient_out, cv::Mat* laser_out) const {
+  const PinholeCamera& camera = sensor_.camera();
+  const int width = camera.width(), height = camera.height();
+  const int channels = options_.camera.colour ? 3 : 1;
+  cv::Mat ambient(height, width, CV_32FC(channels), cv::Scalar::all(0));
+  cv::Mat laser(height, width, CV_32FC(channels), cv::Scalar::all(0));
+
+  const Tracer tracer(scene_);
+  const RayGrid rays(camera);
+  const Eigen::Isometry3d world_from_camera = camera_from_world_.inverse();
+  const Eigen::Matrix3d world_r = world_from_camera.linear();
+  const Eigen::Vector3d centre = world_from_camera.translation();
+  const LaserInWorld laser_world = PrepareLaser(sensor_, world_from_camera, options_.laser);
+  const Shader shader(tracer, scene_, laser_world, options_.laser, centre);
+  const int n = options_.camera.supersampling;
+  const bool jitter = options_.camera.jitter;
+  const float weight = 1.0f / (n * n);
+
+  const int tiles_x = (width + kTile - 1) / kTile, tiles_y = (height + kTile - 1) / kTile;
+  cv::parallel_for_(cv::Range(0, tiles_x * tiles_y), [&](const cv::Range& range) {
+    for (int tile = range.start; tile < range.end; ++tile) {
+      const int tx = tile % tiles_x, ty = tile / tiles_x;
+      const int x0 = tx * kTile, y0 = ty * kTile;
+      const int x1 = std::min(width, x0 + kTile), y1 = std::min(height, y0 + kTile);
+      Eigen::Vector2d lo, hi;
+      rays.Bounds(x0 - 0.5, y0 - 0.5, x1 - 0.5, y1 - 0.5, &lo, &hi);
+      lo -= Eigen::Vector2d::Constant(1e-4);
+      hi += Eigen::Vector2d::Constant(1e-4);
+      const std::vector<int> candidates = tracer.CandidatesInView(camera_from_world_, lo, hi);
+      if (candidates.empty()) continue;
+      for (int y = y0; y < y1; ++y) {
+        float* ambient_row = ambient.ptr<float>(y);
+        float* laser_row = laser.ptr<float>(y);
+        for (int x = x0; x < x1; ++x) {
+          std::optional<Random> random;
+          if (jitter) random.emplace(seed, kStreamJitter + static_cast<uint64_t>(y) * width + x);
+          Eigen::Vector3f sum_ambient(0, 0, 0), sum_laser(0, 0, 0);
+          for (int j = 0; j < n; ++j) {
+            for (int i = 0; i < n; ++i) {
+              const double ox = jitter ? random->Uniform() : 0.5, oy = jitter ? random->Uniform() : 0.5;
+              const Eigen::Vector2d r = rays.At(x - 0.5 + (i + ox) / n, y - 0.5 + (j + oy) / n);
+              const Eigen::Vector3d direction = (world_r * Eigen::Vector3d(r.x(), r.y(), 1.0)).normalized();
+              Hit hit;
+              if (!tracer.Trace(centre, direction, 1e-6, 1e12, &hit, &candidates)) continue;
+              const Radiance radiance = shader.Shade(hit, direction);
+              sum_ambient += radiance.ambient;
+              sum_laser += radiance.laser;
+            }
+          }
+          if (channels == 1) {
+            ambient_row[x] = sum_ambient.mean() * weight;
+            laser_row[x] = sum_laser.sum() / options_.laser.colour.cast<float>().sum() * weight;
+          } else {
+            // OpenCV's channel order: B, G, R.
+            for (int c = 0; c < 3; ++c) {
+              ambient_row[3 * x + c] = sum_ambient[2 - c] * weight;
+              laser_row[3 * x + c] = sum_laser[2 - c] * weight;
+            }
+          }
+        }
+      }
+    }
+  });
+  *ambient_out = ambient;
+  *laser_out = laser;
+}
+
+cv::Mat Renderer::Speckle(uint64_t seed) const {
+  // Fully developed speckle: |E|² of a complex Gaussian field correlated over
+  // the grain size, normalised to mean 1, then mixed with 1 by the contrast.
+  const int width = sensor_.camera().width(), height = sensor_.camera().height();
+  cv::Mat re(height, width, CV_32F), im(height, width, CV_32F);
+  cv::parallel_for_(cv::Range(0, height), [&](const cv::Range& range) {
+    for (int y = range.start; y < range.end; ++y) {
+      Random random(seed, kStreamSpeckle + y);
+      float* a = re.ptr<float>(y);
+      float* b = im.ptr<float>(y);
+      for (int x = 0; x < width; ++x) {
+        a[x] = static_cast<float>(random.Normal());
+        b[x] = static_cast<float>(random.Normal());
+      }
+    }
+  });
+  const double grain = options_.camera.speckle_grain_px;
+  cv::GaussianBlur(re, re, cv::Size(0, 0), grain, grain, cv::BORDER_REFLECT);
+  cv::GaussianBlur(im, im, cv::Size(0, 0), grain, grain, cv::BORDER_REFLECT);
+  // A normalised Gaussian kernel of σ leaves each component with variance ≈ 1/(4πσ²).
+  const double mean_intensity = 2.0 / (4.0 * M_PI * grain * grain);
+  cv::Mat intensity = (re.mul(re) + im.mul(im)) * (1.0 / mean_intensity);
+  const double c = options_.camera.speckle_contrast;
+  return intensity * c + (1.0 - c);
+}
+
+cv::Mat Renderer::Expose(const cv::Mat& radiance, uint64_t seed, uint64_t stream) const {
+  const CameraOptions& o = options_.camera;
+  const int max_value = (1 << o.bits) - 1;
+  const int depth = o.bits == 8 ? CV_8U : CV_16U;
+  cv::Mat out(radiance.rows, radiance.cols, CV_MAKETYPE(depth, radiance.channels()));
+  const int values_per_row = radiance.cols * radiance.channels();
+  cv::parallel_for_(cv::Range(0, radiance.rows), [&](const cv::Range& range) {
+    for (int y = range.start; y < range.end; ++y) {
+      Random random(seed, stream + y);
+      const float* in = radiance.ptr<float>(y);
+      for (int k = 0; k < values_per_row; ++k) {
+        double signal = std::max(0.0, static_cast<double>(in[k]) * o.exposure);
+        if (o.full_well_electrons > 0.0) {
+          const double electrons = signal * o.full_well_electrons;
+          const double noise = std::sqrt(electrons + o.read_noise_electrons * o.read_noise_electrons) * random.Normal();
+          signal = (electrons + noise) / o.full_well_electrons;
+        }
+        const double value = std::clamp(std::round(o.gain * signal * max_value), 0.0, static_cast<double>(max_value));
+        if (depth == CV_8U) {
+          out.ptr<uint8_t>(y)[k] = static_cast<uint8_t>(value);
+        } else {
+          out.ptr<uint16_t>(y)[k] = static_cast<uint16_t>(value);
+        }
+      }
+    }
+  });
+  return out;
+}
+
+RenderedFrame Renderer::Render(uint64_t seed, bool with_laser_off) const {
+  cv::Mat ambient, laser;
+  RenderRadiance(seed, &ambient, &laser);
+  const double blur = options_.camera.blur_sigma_px;
+  if (blur > 0.0) {
+    cv::GaussianBlur(ambient, ambient, cv::Size(0, 0), blur, blur, cv::BORDER_REFLECT);
+    cv::GaussianBlur(laser, laser, cv::Size(0, 0), blur, blur, cv::BORDER_REFLECT);
+  }
+  if (options_.laser.on && options_.camera.speckle_contrast > 0.0) {
+    cv::Mat speckle = Speckle(seed);
+    if (laser.channels() == 3) cv::cvtColor(speckle, speckle, cv::COLOR_GRAY2BGR);
+    laser = laser.mul(speckle);
+  }
+  for (const StraySpot& spot : scene_.stray_spots) {
+    if (spot.in_laser_off) {
+      AddSpot(ambient, spot);
+    } else if (options_.laser.on) {
+      AddSpot(laser, spot);
+    }
+  }
+  RenderedFrame frame;
+  frame.image = Expose(options_.laser.on ? cv::Mat(ambient + laser) : ambient, seed, kStreamNoiseOn);
+  if (with_laser_off) frame.laser_off = Expose(ambient, seed, kStreamNoiseOff);
+  return frame;
+}
+
+}  // namespace monosl::sim

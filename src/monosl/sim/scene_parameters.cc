@@ -1,0 +1,88 @@
+#include "monosl/sim/scene_parameters.h"
+
+#include <cmath>
+#include <sstream>
+
+#include "monosl/core/error.h"
+
+namespace monosl::sim {
+
+ParameterValues::ParameterValues(const std::string& scene, const std::vector<SceneParameter>& table,
+                                 const std::map<std::string, std::string>& overrides)
+    : scene_(scene) {
+  for (const SceneParameter& p : table) values_[p.name] = p.default_value;
+  for (const auto& [name, value] : overrides) {
+    if (!values_.count(name)) {
+      std::string known;
+      for (const SceneParameter& p : table) known += (known.empty() ? "" : ", ") + p.name;
+      throw Error("scene " + scene + " has no parameter '" + name + "'; its parameters are: " + known);
+    }
+    values_[name] = value;
+  }
+}
+
+const std::string& ParameterValues::Raw(const std::string& name) const {
+  const auto it = values_.find(name);
+  if (it == values_.end()) throw Error("scene " + scene_ + ": internal: no parameter " + name);
+  return it->second;
+}
+
+double ParameterValues::Number(const std::string& name) const {
+  const std::string& text = Raw(name);
+  try {
+    size_t used = 0;
+    const double value = std::stod(text, &used);
+    if (used == text.size() && std::isfinite(value)) return value;
+  } catch (const std::exception&) {
+  }
+  throw Error("scene " + scene_ + ": --" + name + " must be a number, got '" + text + "'");
+}
+
+int ParameterValues::Integer(const std::string& name) const {
+  const double value = Number(name);
+  if (value != std::floor(value)) throw Error("scene " + scene_ + ": --" + name + " must be a whole number, got " + Raw(name));
+  return static_cast<int>(value);
+}
+
+std::string ParameterValues::Text(const std::string& name) const { return Raw(name); }
+
+std::vector<double> ParameterValues::Numbers(const std::string& name) const {
+  std::vector<double> out;
+  std::stringstream stream(Raw(name));
+  std::string item;
+  while (std::getline(stream, item, ',')) {
+    try {
+      size_t used = 0;
+      out.push_back(std::stod(item, &used));
+      if (used != item.size()) throw std::invalid_argument(item);
+    } catch (const std::exception&) {
+      throw Error("scene " + scene_ + ": --" + name + " must be comma-separated numbers, got '" + Raw(name) + "'");
+    }
+  }
+  return out;
+}
+
+std::pair<double, double> ParameterValues::Pair(const std::string& name) const {
+  const std::string& text = Raw(name);
+  const auto x = text.find_first_of("xX×");
+  try {
+    if (x != std::string::npos) {
+      size_t a = 0, b = 0;
+      const std::string first = text.substr(0, x);
+      const std::string second = text.substr(text.find_first_not_of("xX×\xc3\x97", x));
+      const double p = std::stod(first, &a), q = std::stod(second, &b);
+      if (a == first.size() && b == second.size()) return {p, q};
+    }
+  } catch (const std::exception&) {
+  }
+  throw Error("scene " + scene_ + ": --" + name + " must be two numbers as AxB (e.g. 30x20), got '" + text + "'");
+}
+
+bool ParameterValues::Flag(const std::string& name) const {
+  const std::string& v = Raw(name);
+  if (v == "true" || v == "yes" || v == "on" || v == "1") return true;
+  if (v == "false" || v == "no" || v == "off" || v == "0") return false;
+  throw Error("scene " + scene_ + ": --" + name + " must be on or off, got '" + v + "'");
+}
+
+}  // namespace monosl::sim

@@ -1,0 +1,214 @@
+// Built-in calibration scenes: a dark rectangle on a white plane seen in
+// laser-on/laser-off pairs (thesis 2.3), and a chessboard (thesis 2.2).
+#include <cmath>
+
+#include "monosl/core/error.h"
+#include "monosl/sim/builtin_scenes.h"
+#include "monosl/sim/random.h"
+
+namespace monosl::sim {
+namespace {
+
+using nlohmann::json;
+constexpr double kDeg = M_PI / 180.0;
+
+json Pose(const Eigen::Isometry3d& t) {
+  json rows = json::array();
+  for (int r = 0; r < 4; ++r) rows.push_back(json::array({t(r, 0), t(r, 1), t(r, 2), t(r, 3)}));
+  return rows;
+}
+
+json LaserTruth(const Sensor& sensor) {
+  json planes = json::array();
+  for (const Plane& p : sensor.laser_planes()) {
+    planes.push_back({p.normal.x(), p.normal.y(), p.normal.z(), p.offset});
+  }
+  return {{"laser_planes", planes}, {"camera_from_laser", Pose(sensor.camera_from_laser())}};
+}
+
+// A target pose (camera frame, target Z pointing away from the camera, as
+// OpenCV's board frames): fronto-parallel, turned by `tilt` about a random
+// axis in its plane, centred near `centre`.
+Eigen::Isometry3d TiltedPose(Random& random, const Eigen::Vector3d& centre, double tilt_rad) {
+  const double axis_angle = 2.0 * M_PI * random.Uniform();
+  const Eigen::Vector3d axis(std::cos(axis_angle), std::sin(axis_angle), 0.0);
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  t.linear() = Eigen::AngleAxisd(tilt_rad, axis).toRotationMatrix();
+  t.translation() = centre;
+  return t;
+}
+
+bool AllInside(const Sensor& sensor, const Eigen::Isometry3d& camera_from_target, const std::vector<Eigen::Vector3d>& points,
+               double margin_px) {
+  for (const Eigen::Vector3d& p : points) {
+    const Eigen::Vector2d pixel = sensor.camera().Project(camera_from_target * p);
+    if (!pixel.allFinite() || pixel.x() < margin_px || pixel.y() < margin_px ||
+        pixel.x() > sensor.camera().width() - 1 - margin_px || pixel.y() > sensor.camera().height() - 1 - margin_px) {
+      return false;
+    }
+  }
+  return true;
+}
+
+// A flat board in the target frame: [x0, x0 + width] × [y0, y0 + height] at z = 0.
+Primitive Board(const std::string& name, const Eigen::Isometry3d& camera_from_target, double x0, double y0, double width,
+                double height, Material material) {
+  const Eigen::Isometry3d pose = camera_from_target * Eigen::Translation3d(x0 + 0.5 * width, y0 + 0.5 * height, 0.0);
+  return Primitive::Rectangle(name, pose, width, height, material);
+}
+
+SimulationCase BuildRectangle(const Sensor& sensor, const ParameterValues& p) {
+  const auto [width, height] = p.Pair("rectangle");
+  const auto [board_w, board_h] = p.Pair("board");
+  const int poses = p.Integer("poses");
+  const double tilt = p.Number("tilt") * kDeg;
+  if (poses < 1 || poses > 100) throw Error("scene calib_rectangle: --poses must be 1…100");
+  if (width <= 0 || height <= 0 || board_w <= width || board_h <= height) {
+    throw Error("scene calib_rectangle: --rectangle must be positive and smaller than --board");
+  }
+  Random random(static_cast<uint64_t>(p.Integer("pose_seed")), 77);
+  const double distance = p.Number("distance");
+  const int middle = sensor.plane_count() / 2;
+  const Eigen::Vector3d aim = sensor.camera_from_laser() * Eigen::Vector3d(0.0, distance * std::tan(sensor.plane_angles_rad()[middle]), distance);
+  const std::vector<Eigen::Vector3d> vertices{{0, 0, 0}, {width, 0, 0}, {width, height, 0}, {0, height, 0}};
+
+  SimulationCase result;
+  json poses_truth = json::array();
+  for (int k = 0; k < poses; ++k) {
+    Eigen::Isometry3d camera_from_target;
+    bool placed = false;
+    for (int attempt = 0; attempt < 200 && !placed; ++attempt) {
+      const double jitter = p.Number("jitter");
+      const Eigen::Vector3d centre = aim + jitter * Eigen::Vector3d(random.Uniform() - 0.5, random.Uniform() - 0.5, random.Uniform() - 0.5);
+      const Eigen::Isometry3d centred = TiltedPose(random, centre, tilt);
+      camera_from_target = centred * Eigen::Translation3d(-0.5 * width, -0.5 * height, 0.0);
+      placed = AllInside(sensor, camera_from_target, vertices, 0.03 * sensor.camera().width());
+    }
+    if (!placed) throw Error("scene calib_rectangle: cannot place the rectangle in view at this tilt and distance; "
+                             "use a smaller --rectangle, --tilt or a larger --distance");
+    SimView view;
+    char name[32];
+    std::snprintf(name, sizeof name, "pose_%02d", k);
+    view.name = name;
+    view.laser_off_image = true;
+    view.scene.frame = Scene::Frame::kCamera;
+    view.scene.ambient = p.Number("ambient");
+    Material white;
+    white.albedo = Eigen::Vector3d::Constant(p.Number("albedo"));
+    white.texture.kind = Texture::Kind::kRectangle;
+    white.texture.albedo2 = Eigen::Vector3d::Constant(p.Number("rectangle_albedo"));
+    const double x0 = 0.5 * (width - board_w), y0 = 0.5 * (height - board_h);
+    white.texture.origin = Eigen::Vector2d(-x0, -y0);
+    white.texture.size = Eigen::Vector2d(width, height);
+    view.scene.primitives.push_back(Board("target", camera_from_target, x0, y0, board_w, board_h, white));
+    json vertices_px = json::array();
+    for (const Eigen::Vector3d& v : vertices) {
+      const Eigen::Vector2d pixel = sensor.camera().Project(camera_from_target * v);
+      vertices_px.push_back({pixel.x(), pixel.y()});
+    }
+    view.truth["camera_from_target"] = Pose(camera_from_target);
+    view.truth["vertices_px"] = vertices_px;
+    poses_truth.push_back({{"name", view.name}, {"camera_from_target", Pose(camera_from_target)}, {"vertices_px", vertices_px}});
+    result.views.push_back(view);
+  }
+  result.truth = LaserTruth(sensor);
+  result.truth["rectangle_mm"] = {width, height};
+  result.truth["poses"] = poses_truth;
+  result.truth["target_frame"] = "origin at the rectangle's first vertex, X along its width, Y along its height, Z away from the camera";
+  return result;
+}
+
+SimulationCase BuildChessboard(const Sensor& sensor, const ParameterValues& p) {
+  const auto [columns_f, rows_f] = p.Pair("board");
+  const int columns = static_cast<int>(columns_f), rows = static_cast<int>(rows_f);
+  const double square = p.Number("square");
+  const int poses = p.Integer("poses");
+  if (columns < 2 || rows < 2 || columns != columns_f || rows != rows_f) {
+    throw Error("scene calib_chessboard: --board must be the inner corner count as COLSxROWS, e.g. 9x6");
+  }
+  if (poses < 1 || poses > 100) throw Error("scene calib_chessboard: --poses must be 1…100");
+  const double tilt = p.Number("tilt") * kDeg, distance = p.Number("distance");
+  const bool laser = p.Flag("laser");
+  Random random(static_cast<uint64_t>(p.Integer("pose_seed")), 91);
+  // Inner corners at (i·s, j·s); the squares run one square beyond them.
+  std::vector<Eigen::Vector3d> outer{{-square, -square, 0}, {columns * square, -square, 0},
+                                     {columns * square, rows * square, 0}, {-square, rows * square, 0}};
+  const PinholeCamera& camera = sensor.camera();
+
+  SimulationCase result;
+  json poses_truth = json::array();
+  for (int k = 0; k < poses; ++k) {
+    Eigen::Isometry3d camera_from_board;
+    bool placed = false;
+    for (int attempt = 0; attempt < 500 && !placed; ++attempt) {
+      const double z = distance * (0.85 + 0.3 * random.Uniform());
+      const Eigen::Vector3d centre(z * (random.Uniform() - 0.5) * camera.width() / camera.fx() * 0.5,
+                                   z * (random.Uniform() - 0.5) * camera.height() / camera.fy() * 0.5, z);
+      const Eigen::Isometry3d centred = TiltedPose(random, centre, tilt * random.Uniform());
+      camera_from_board = centred * Eigen::Translation3d(-0.5 * (columns - 1) * square, -0.5 * (rows - 1) * square, 0.0);
+      placed = AllInside(sensor, camera_from_board, outer, 4.0);
+    }
+    if (!placed) throw Error("scene calib_chessboard: cannot place the board in view; use a smaller --square or a larger --distance");
+    SimView view;
+    char name[32];
+    std::snprintf(name, sizeof name, "board_%02d", k);
+    view.name = name;
+    view.laser_on = laser;
+    view.laser_off_image = laser && p.Flag("laser_off");
+    view.scene.frame = Scene::Frame::kCamera;
+    view.scene.ambient = p.Number("ambient");
+    Material m;
+    m.albedo = Eigen::Vector3d::Constant(p.Number("albedo"));
+    m.texture.kind = Texture::Kind::kChecker;
+    m.texture.albedo2 = Eigen::Vector3d::Constant(0.04);
+    m.texture.square_mm = square;
+    const double margin = square;  // white border around the squares
+    const double x0 = -square - margin, y0 = -square - margin;
+    const double board_w = (columns + 1) * square + 2 * margin, board_h = (rows + 1) * square + 2 * margin;
+    m.texture.origin = Eigen::Vector2d(margin, margin);
+    m.texture.size = Eigen::Vector2d((columns + 1) * square, (rows + 1) * square);
+    view.scene.primitives.push_back(Board("board", camera_from_board, x0, y0, board_w, board_h, m));
+    view.truth["camera_from_board"] = Pose(camera_from_board);
+    poses_truth.push_back({{"name", view.name}, {"camera_from_board", Pose(camera_from_board)}});
+    result.views.push_back(view);
+  }
+  result.truth = LaserTruth(sensor);
+  result.truth["board_inner_corners"] = {columns, rows};
+  result.truth["square_mm"] = square;
+  result.truth["poses"] = poses_truth;
+  result.truth["board_frame"] = "origin at the first inner corner, X along the columns, Y along the rows, Z away from the camera";
+  return result;
+}
+
+}  // namespace
+
+std::vector<BuiltinScene> CalibrationScenes() {
+  return {
+      {"calib_rectangle", "a dark rectangle of known size on a white plane, in laser-on/laser-off pairs at several poses",
+       {{"rectangle", "30x20", "rectangle size WxH (mm)"},
+        {"board", "110x90", "size of the white plane around it (mm)"},
+        {"poses", "8", "number of poses (pairs of images)"},
+        {"tilt", "40", "tilt of every pose from fronto-parallel, about a random axis (deg)"},
+        {"distance", "220", "distance of the target centre along laser Z (mm)"},
+        {"jitter", "10", "random shift of the target centre (mm)"},
+        {"albedo", "0.85", "reflectance of the white plane"},
+        {"rectangle_albedo", "0.04", "reflectance of the rectangle"},
+        {"ambient", "0.3", "ambient light level"},
+        {"pose_seed", "1", "seed of the random poses"}},
+       BuildRectangle},
+      {"calib_chessboard", "a chessboard at random poses, optionally with the laser stripes on it",
+       {{"board", "9x6", "inner corners COLSxROWS"},
+        {"square", "4", "square size (mm)"},
+        {"poses", "12", "number of views"},
+        {"tilt", "40", "largest tilt from fronto-parallel (deg)"},
+        {"distance", "220", "typical board distance (mm)"},
+        {"albedo", "0.85", "reflectance of the white squares"},
+        {"laser", "off", "show the laser stripes on the board"},
+        {"laser_off", "off", "with --laser on, also render laser-off images"},
+        {"ambient", "0.35", "ambient light level"},
+        {"pose_seed", "1", "seed of the random poses"}},
+       BuildChessboard},
+  };
+}
+
+}  // namespace monosl::sim

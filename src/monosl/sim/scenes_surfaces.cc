@@ -1,0 +1,145 @@
+// Built-in scenes of surfaces: a tilted plane (thesis Table 6-1) and a
+// stepped surface (thesis Fig. 6-2 … 6-4).
+#include <cmath>
+
+#include "monosl/core/error.h"
+#include "monosl/sim/builtin_scenes.h"
+#include "monosl/sim/specimen.h"
+
+namespace monosl::sim {
+namespace {
+
+using nlohmann::json;
+constexpr double kDeg = M_PI / 180.0;
+
+json Vector(const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); }
+
+json Pose(const Eigen::Isometry3d& t) {
+  json rows = json::array();
+  for (int r = 0; r < 4; ++r) rows.push_back(json::array({t(r, 0), t(r, 1), t(r, 2), t(r, 3)}));
+  return rows;
+}
+
+Material SurfaceMaterial(const ParameterValues& p) {
+  Material m = Paint(p.Number("albedo"), p.Number("specular"));
+  if (p.Number("texture") > 0.0) {
+    m.texture.kind = Texture::Kind::kNoise;
+    m.texture.amplitude = p.Number("texture");
+    m.texture.scale_mm = 3.0;
+  }
+  return m;
+}
+
+// A plane through (0, 0, distance) in the laser frame, turned by `angle`
+// about an axis in the laser XY plane at `axis` degrees from X.
+SimulationCase BuildPlane(const Sensor&, const ParameterValues& p) {
+  const double angle = p.Number("angle") * kDeg, axis_angle = p.Number("axis") * kDeg, distance = p.Number("distance");
+  if (std::abs(angle) >= 85.0 * kDeg) throw Error("scene plane: --angle must be within ±85°");
+  if (!(distance > 0.0)) throw Error("scene plane: --distance must be positive");
+  const Eigen::Vector3d axis(std::cos(axis_angle), std::sin(axis_angle), 0.0);
+  const Eigen::Matrix3d turn = Eigen::AngleAxisd(angle, axis).toRotationMatrix();
+  Eigen::Matrix3d facing;  // the plane's own z towards the sensor (−Z)
+  facing << 1, 0, 0, 0, -1, 0, 0, 0, -1;
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.linear() = turn * facing;
+  pose.translation() = Eigen::Vector3d(0, 0, distance);
+
+  SimView view;
+  view.laser_off_image = p.Flag("laser_off");
+  view.scene.ambient = p.Number("ambient");
+  const double size = p.Number("size");
+  view.scene.primitives.push_back(Primitive::Rectangle("plane", pose, size, size, SurfaceMaterial(p)));
+
+  SimulationCase result;
+  result.views.push_back(view);
+  const Eigen::Vector3d normal = pose.linear().col(2);  // towards the sensor
+  result.truth["normal"] = Vector(normal);
+  result.truth["angle_deg"] = std::acos(std::min(1.0, -normal.z())) / kDeg;
+  result.truth["distance_mm"] = std::abs(normal.dot(pose.translation()));
+  result.truth["range_mm"] = distance;
+  result.truth["laser_from_plane"] = Pose(pose);
+  return result;
+}
+
+// Blocks of given heights on a base plane: a grid of `cells` (columns along
+// u, rows along v) of `cell` mm, heights taken in order from `heights`.
+SimulationCase BuildSteps(const Sensor&, const ParameterValues& p) {
+  SpecimenPlacement placement;
+  placement.distance_mm = p.Number("distance");
+  placement.tilt_x_deg = p.Number("tilt_x");
+  placement.tilt_y_deg = p.Number("tilt_y");
+  placement.spin_deg = p.Number("spin");
+  const Eigen::Isometry3d pose = placement.LaserFromSpecimen();
+  const std::vector<double> heights = p.Numbers("heights");
+  const auto [columns, rows] = p.Pair("cells");
+  const double cell = p.Number("cell");
+  if (heights.empty()) throw Error("scene steps: --heights needs at least one height");
+  if (columns < 1 || rows < 1 || columns * rows > 400) throw Error("scene steps: --cells must be between 1x1 and 20x20");
+  const Material material = SurfaceMaterial(p);
+
+  SimView view;
+  view.laser_off_image = p.Flag("laser_off");
+  view.scene.ambient = p.Number("ambient");
+  const double u0 = -0.5 * columns * cell, v0 = -0.5 * rows * cell;
+  const double margin = 60.0;
+  AddSpecimenRectangle(&view.scene, pose, "base", u0 - margin, -u0 + margin, v0 - margin, -v0 + margin, 0.0, material);
+  json cells = json::array();
+  int k = 0;
+  for (int r = 0; r < rows; ++r) {
+    for (int c = 0; c < columns; ++c, ++k) {
+      const double h = heights[k % heights.size()];
+      const double ua = u0 + c * cell, va = v0 + r * cell;
+      if (h > 0.0) {
+        const Eigen::Isometry3d box = pose * Eigen::Translation3d(ua + 0.5 * cell, va + 0.5 * cell, 0.5 * h);
+        view.scene.primitives.push_back(
+            Primitive::Box("step_" + std::to_string(k), box, Eigen::Vector3d(cell, cell, h), material));
+      }
+      cells.push_back({{"u_mm", {ua, ua + cell}}, {"v_mm", {va, va + cell}}, {"height_mm", std::max(0.0, h)}});
+    }
+  }
+  SimulationCase result;
+  result.views.push_back(view);
+  result.truth["cells"] = cells;
+  result.truth["laser_from_specimen"] = Pose(pose);
+  result.truth["base_normal"] = Vector(pose.linear().col(2));
+  return result;
+}
+
+std::vector<SceneParameter> Common() {
+  return {{"albedo", "0.7", "surface reflectance"},
+          {"specular", "0", "strength of the laser glint"},
+          {"texture", "0", "relative albedo variation of a noise texture (0 = plain)"},
+          {"ambient", "0.15", "ambient light level"},
+          {"laser_off", "on", "also render a laser-off image"}};
+}
+
+std::vector<SceneParameter> Join(std::vector<SceneParameter> a, const std::vector<SceneParameter>& b) {
+  a.insert(a.end(), b.begin(), b.end());
+  return a;
+}
+
+}  // namespace
+
+std::vector<BuiltinScene> SurfaceScenes() {
+  return {
+      {"plane", "a flat surface at a given angle to the laser Z axis and distance along it",
+       Join({{"angle", "30", "angle between the surface normal and laser Z (deg); 0 faces the sensor squarely"},
+             {"axis", "0", "direction of the tilt axis in the laser XY plane, from X (deg)"},
+             {"distance", "220", "where the surface crosses laser Z (mm)"},
+             {"size", "400", "side of the square surface (mm)"}},
+            Common()),
+       BuildPlane},
+      {"steps", "a stepped surface: blocks of known heights on a base plane",
+       Join({{"heights", "0,2,5,3,8,1,4,6,2.5", "block heights above the base, row by row (mm)"},
+             {"cells", "3x3", "blocks along u (laser X) × along v"},
+             {"cell", "18", "block size (mm)"},
+             {"distance", "230", "distance of the base plane along laser Z (mm)"},
+             {"tilt_x", "0", "tilt about laser X (deg)"},
+             {"tilt_y", "0", "tilt about laser Y (deg)"},
+             {"spin", "0", "rotation about the base normal (deg)"}},
+            Common()),
+       BuildSteps},
+  };
+}
+
+}  // namespace monosl::sim
