@@ -7,3 +7,4 @@ function(monosl_bench name)
 endfunction()
 
 monosl_bench(bench_simulator monosl_sim)
+monosl_bench(bench_stripes monosl_stripe monosl_sim)

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "monosl/core/error.h"
 #include "monosl/core/sensor.h"
 
 namespace monosl::cli {
@@ -24,5 +25,6 @@ std::vector<double> ParseNumberList(const std::string& text, size_t count, const
 void AddSensorCommand(CLI::App& app);
 void AddTriangulateCommand(CLI::App& app);
 void AddSimulateCommand(CLI::App& app);
+void AddStripesCommand(CLI::App& app);
 
 }  // namespace monosl::cli

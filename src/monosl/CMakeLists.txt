@@ -1,3 +1,5 @@
 add_subdirectory(core)
 add_subdirectory(triangulate)
 add_subdirectory(sim)
+add_subdirectory(stripe)
+add_subdirectory(io)

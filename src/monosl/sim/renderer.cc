@@ -38,12 +38,17 @@ struct LaserInWorld {
   double max_reach = 0.0;  // |distance to plane| beyond which a line adds nothing
 };
 
-LaserInWorld PrepareLaser(const Sensor& sensor, const Eigen::Isometry3d& world_from_camera, const LaserOptions& laser) {
+LaserInWorld PrepareLaser(const Sensor& sensor, const Scene& scene, const Eigen::Isometry3d& world_from_camera,
+                          const LaserOptions& laser) {
   LaserInWorld w;
   for (int i = 0; i < sensor.plane_count(); ++i) {
     w.planes.push_back(sensor.laser_planes()[i].TransformedBy(world_from_camera));
     const double factor = i < static_cast<int>(laser.line_power.size()) ? laser.line_power[i] : 1.0;
     w.power.push_back(laser.power * factor);
+  }
+  for (const GhostSheet& ghost : scene.ghost_sheets) {
+    w.planes.push_back(Plane{ghost.normal.normalized(), ghost.offset / ghost.normal.norm()});
+    w.power.push_back(ghost.power);
   }
   const Eigen::Isometry3d world_from_laser = world_from_camera * sensor.camera_from_laser();
   w.emitter = world_from_laser.translation();
@@ -193,7 +198,7 @@ void Renderer::RenderRadiance(uint64_t seed, cv::Mat* ambient_out, cv::Mat* lase
   const Eigen::Isometry3d world_from_camera = camera_from_world_.inverse();
   const Eigen::Matrix3d world_r = world_from_camera.linear();
   const Eigen::Vector3d centre = world_from_camera.translation();
-  const LaserInWorld laser_world = PrepareLaser(sensor_, world_from_camera, options_.laser);
+  const LaserInWorld laser_world = PrepareLaser(sensor_, scene_, world_from_camera, options_.laser);
   const Shader shader(tracer, scene_, laser_world, options_.laser, centre);
   const int n = options_.camera.supersampling;
   const bool jitter = options_.camera.jitter;

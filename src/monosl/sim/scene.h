@@ -73,6 +73,15 @@ struct StraySpot {
   bool in_laser_off = false;  // also present in the laser-off image
 };
 
+// Faint light in the shape of a laser sheet that is not one of the sensor's
+// planes: a reflection of the fan off a glossy surface, lighting the scene
+// from the laser's emitter. In the world frame; `power` as LaserOptions::power.
+struct GhostSheet {
+  Eigen::Vector3d normal{0, 1, 0};
+  double offset = 0.0;
+  double power = 0.05;
+};
+
 struct Scene {
   // The frame primitives are given in: the sensor's laser frame (as monosl
   // reports 3D results) or the camera frame.
@@ -82,6 +91,7 @@ struct Scene {
   double ambient = 0.15;                       // diffuse light level on a white surface, 0…1
   Eigen::Vector3d ambient_colour{1, 1, 1};
   std::vector<StraySpot> stray_spots;
+  std::vector<GhostSheet> ghost_sheets;
 
   const Primitive* Find(const std::string& name) const;
 };

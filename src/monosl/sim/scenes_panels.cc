@@ -75,6 +75,20 @@ void AddStraySpots(Scene* scene, const Sensor& sensor, int count, uint64_t seed)
   }
 }
 
+// Faint copies of the fan turned a little about the laser X axis: what a
+// glossy panel reflects back into the scene, between the true lines.
+void AddReflections(Scene* scene, const Sensor& sensor, double power) {
+  if (power <= 0.0) return;
+  const double spacing = sensor.plane_count() > 1
+                             ? std::abs(sensor.plane_angles_rad().back() - sensor.plane_angles_rad().front()) / (sensor.plane_count() - 1)
+                             : 0.05;
+  for (int i = 0; i < sensor.plane_count(); ++i) {
+    const double angle = sensor.plane_angles_rad()[i] + 0.45 * spacing;
+    const Eigen::Vector3d normal(0.0, std::cos(angle), -std::sin(angle));  // laser frame, contains X
+    scene->ghost_sheets.push_back({normal, 0.0, power});
+  }
+}
+
 SimulationCase BuildGapFlush(const Sensor& sensor, const ParameterValues& p) {
   const double gap = p.Number("gap"), flush = p.Number("flush");
   const double radius = p.Number("radius");
@@ -102,6 +116,7 @@ SimulationCase BuildGapFlush(const Sensor& sensor, const ParameterValues& p) {
   floor.texture.amplitude = 0.3;
   AddSpecimenRectangle(&scene, pose, "floor", -width, gap + width, -0.5 * length, 0.5 * length, floor_w, floor);
   AddStraySpots(&scene, sensor, p.Integer("stray_spots"), 7);
+  AddReflections(&scene, sensor, p.Number("reflections"));
 
   SimulationCase result;
   result.views.push_back(view);
@@ -201,6 +216,7 @@ std::vector<BuiltinScene> PanelScenes() {
                       {"length", "120", "length of the panels along the joint (mm)"},
                       {"ambient", "0.15", "ambient light level"},
                       {"stray_spots", "0", "number of stray light spots in the image"},
+                      {"reflections", "0", "power of faint reflected laser lines between the true ones (0 = none)"},
                       {"laser_off", "on", "also render a laser-off image"}},
                      "220"),
        BuildGapFlush},

@@ -1,10 +1,10 @@
 #include "monosl/sim/simulation_output.h"
 
-#include <opencv2/imgcodecs.hpp>
 #include <filesystem>
 #include <fstream>
 
 #include "monosl/core/error.h"
+#include "monosl/core/image_file.h"
 #include "monosl/core/sensor_file.h"
 
 namespace monosl::sim {
@@ -73,16 +73,6 @@ std::vector<RenderedView> RenderSimulation(const Sensor& sensor, const Simulatio
     if (progress) progress(k + 1, total);
   }
   return out;
-}
-
-void WriteImage(const std::string& path, const cv::Mat& image) {
-  bool ok = false;
-  try {
-    ok = cv::imwrite(path, image);
-  } catch (const cv::Exception& e) {
-    throw Error(path + ": cannot write the image (" + e.err + ")");
-  }
-  if (!ok) throw Error(path + ": cannot write the image (does the folder exist, and is the extension .png or .tiff?)");
 }
 
 std::vector<std::string> WriteSimulation(const std::string& folder, const Sensor& sensor,

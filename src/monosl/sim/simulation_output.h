@@ -33,7 +33,4 @@ std::vector<std::string> WriteSimulation(const std::string& folder, const Sensor
                                          const SimulationCase& simulation, const std::vector<RenderedView>& views,
                                          const RenderOptions& options, uint64_t seed);
 
-// Writes an image, throwing monosl::Error with the path if it cannot.
-void WriteImage(const std::string& path, const cv::Mat& image);
-
 }  // namespace monosl::sim

@@ -1,0 +1,154 @@
+// Line assignment and robustness: black paint at high gain, saturation,
+// stray light, reflections, missing lines, a frame without laser, and a
+// sensor whose lines' bands overlap.
+#include "monosl/stripe/line_assignment.h"
+
+#include <gtest/gtest.h>
+
+#include "monosl/core/sensor_design.h"
+#include "monosl/stripe/extractor.h"
+#include "monosl/stripe/test_scenes.h"
+
+namespace monosl::stripe {
+namespace {
+
+sim::RenderOptions Options() {
+  sim::RenderOptions o;
+  o.laser.sheet_sigma_mm = 0.15;
+  o.camera.speckle_contrast = 0.2;
+  return o;
+}
+
+// Every assigned piece lies on a true stripe of its plane; returns how many
+// pieces lie on panel tops (the real measurement) per plane.
+std::map<int, int> CheckAssignments(const RenderedScene& scene, const StripeResult& result) {
+  std::map<int, int> on_panels;
+  const sim::Scene& s = scene.simulation.views[0].scene;
+  for (const StripePiece& piece : result.pieces) {
+    if (piece.plane < 0) continue;
+    const sim::TruthPiece* truth = TruthFor(piece, scene.truth, piece.plane);
+    EXPECT_NE(truth, nullptr) << "a piece is assigned plane " << piece.plane << " but lies on no stripe of it, at ("
+                              << piece.points[piece.points.size() / 2].pixel.transpose() << ")";
+    if (!truth) continue;
+    const std::string& surface = s.primitives[truth->points[truth->points.size() / 2].primitive].name;
+    if (surface.find("_top") != std::string::npos) ++on_panels[piece.plane];
+  }
+  return on_panels;
+}
+
+void ExpectBothPanelsOnEveryPlane(const std::map<int, int>& on_panels, int planes) {
+  for (int p = 0; p < planes; ++p) {
+    const auto it = on_panels.find(p);
+    EXPECT_TRUE(it != on_panels.end() && it->second == 2) << "plane " << p << " should have one piece on each panel";
+  }
+}
+
+TEST(LineAssignment, BlackPaintAtHighGain) {
+  const Sensor sensor = sim::SmallTestSensor();
+  sim::RenderOptions o = Options();
+  o.camera.gain = 6.0;
+  o.camera.read_noise_electrons = 20.0;
+  const RenderedScene scene = RenderScene(sensor, "gapflush", {{"albedo", "0.05"}}, o);
+  const StripeResult result = StripeExtractor({}, &sensor).Extract(scene.frame.image);
+  EXPECT_EQ(result.status, "ok") << result.reason;
+  ExpectBothPanelsOnEveryPlane(CheckAssignments(scene, result), 5);
+}
+
+TEST(LineAssignment, SaturatedStripes) {
+  const Sensor sensor = sim::SmallTestSensor();
+  sim::RenderOptions o = Options();
+  o.laser.power = 3.0;
+  o.camera.gain = 2.0;
+  const RenderedScene scene = RenderScene(sensor, "gapflush", {{"albedo", "0.8"}}, o);
+  const StripeResult result = StripeExtractor({}, &sensor).Extract(scene.frame.image);
+  ExpectBothPanelsOnEveryPlane(CheckAssignments(scene, result), 5);
+  for (const StripePiece& p : result.pieces) {
+    if (p.plane >= 0 && p.points.size() > 100) {
+      EXPECT_GT(p.saturated_fraction, 0.5);
+    }
+  }
+  // Flat-topped profiles keep their centre.
+  double sum2 = 0;
+  int n = 0;
+  for (const StripePiece& p : result.pieces) {
+    const sim::TruthPiece* truth = p.plane >= 0 ? TruthFor(p, scene.truth, p.plane) : nullptr;
+    if (!truth) continue;
+    for (size_t i = 5; i + 5 < p.points.size(); ++i) {
+      const double y = TruthRowAt(*truth, p.points[i].pixel.x());
+      if (std::isnan(y)) continue;
+      sum2 += std::pow(p.points[i].pixel.y() - y, 2);
+      ++n;
+    }
+  }
+  EXPECT_LT(std::sqrt(sum2 / n), 0.1);
+}
+
+TEST(LineAssignment, StrayLightSpotsAndReflections) {
+  const Sensor sensor = sim::SmallTestSensor();
+  const RenderedScene scene = RenderScene(sensor, "gapflush", {{"stray_spots", "5"}, {"reflections", "0.25"}}, Options());
+  const StripeResult result = StripeExtractor({}, &sensor).Extract(scene.frame.image);
+  ExpectBothPanelsOnEveryPlane(CheckAssignments(scene, result), 5);
+}
+
+TEST(LineAssignment, MissingLinesKeepTheirNumbers) {
+  const Sensor sensor = sim::SmallTestSensor();
+  sim::RenderOptions o = Options();
+  o.laser.line_power = {1, 0, 1, 1, 0};
+  const RenderedScene scene = RenderScene(sensor, "gapflush", {}, o);
+  const StripeResult result = StripeExtractor({}, &sensor).Extract(scene.frame.image);
+  const auto on_panels = CheckAssignments(scene, result);
+  EXPECT_EQ(on_panels.count(1), 0u);
+  EXPECT_EQ(on_panels.count(4), 0u);
+  for (int p : {0, 2, 3}) EXPECT_EQ(on_panels.at(p), 2) << "plane " << p;
+}
+
+TEST(LineAssignment, FrameWithoutLaserIsAStatusNotAnError) {
+  const Sensor sensor = sim::SmallTestSensor();
+  sim::RenderOptions o = Options();
+  o.laser.on = false;
+  const RenderedScene scene = RenderScene(sensor, "gapflush", {{"albedo", "0.3"}}, o);
+  const StripeResult result = StripeExtractor({}, &sensor).Extract(scene.frame.image);
+  EXPECT_EQ(result.status, "no_stripes");
+  EXPECT_TRUE(result.pieces.empty());
+  EXPECT_NE(result.reason.find("no laser stripe found"), std::string::npos);
+}
+
+// A sensor with a wide baseline: each line's band over the working range
+// overlaps its neighbours', so position alone does not decide.
+Sensor OverlappingBandsSensor() {
+  SensorDesign design;
+  design.image_width = 648;
+  design.image_height = 486;
+  design.pixel_pitch_um = 2.2 * 2590.0 / 648.0;
+  design.baseline_mm = 45.0;
+  design.line_spacing_deg = 2.5;
+  return DesignSensor(design);
+}
+
+TEST(LineAssignment, LineOrderDecidesWhenBandsOverlap) {
+  const Sensor sensor = OverlappingBandsSensor();
+  const RenderedScene scene = RenderScene(sensor, "gapflush", {{"distance", "200"}}, Options());
+  const StripeResult result = StripeExtractor({}, &sensor).Extract(scene.frame.image);
+  int multi = 0;
+  for (const StripePiece& p : result.pieces) multi += p.candidate_planes.size() > 1;
+  EXPECT_GT(multi, 0) << "the test needs a sensor whose bands overlap";
+  EXPECT_EQ(result.status, "ok") << result.reason;
+  ExpectBothPanelsOnEveryPlane(CheckAssignments(scene, result), 5);
+}
+
+TEST(LineAssignment, AmbiguityIsReportedNotGuessed) {
+  const Sensor sensor = OverlappingBandsSensor();
+  sim::RenderOptions o = Options();
+  o.laser.line_power = {0, 0, 0, 1, 0};  // one line, which could be several planes
+  const RenderedScene scene = RenderScene(sensor, "plane", {{"angle", "0"}, {"distance", "215"}}, o);
+  const StripeResult result = StripeExtractor({}, &sensor).Extract(scene.frame.image);
+  ASSERT_FALSE(result.pieces.empty());
+  CheckAssignments(scene, result);  // anything assigned is right
+  bool open = false;
+  for (const StripePiece& p : result.pieces) open = open || (p.plane < 0 && p.candidate_planes.size() > 1);
+  EXPECT_TRUE(open);
+  EXPECT_EQ(result.status, "ambiguous");
+}
+
+}  // namespace
+}  // namespace monosl::stripe

@@ -1,0 +1,15 @@
+#pragma once
+
+#include <opencv2/core.hpp>
+
+namespace monosl::stripe {
+
+// The region of interest by the thesis's moving search window (eq. 5-1,
+// 5-2): a window, started at the image centre, moves to the centroid of the
+// bright pixels inside it until it stops; it then grows while bright pixels
+// lie within a quarter of the image beyond its border, so it holds every line
+// of the fan near the densest region and leaves out remote noise. Returns the
+// full image when nothing is bright.
+cv::Rect SelectRoi(const cv::Mat& signal, double threshold, double window_fraction);
+
+}  // namespace monosl::stripe
