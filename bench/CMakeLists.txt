@@ -8,3 +8,4 @@ endfunction()
 
 monosl_bench(bench_simulator monosl_sim)
 monosl_bench(bench_stripes monosl_stripe monosl_sim)
+monosl_bench(bench_gapflush monosl_gapflush monosl_sim)

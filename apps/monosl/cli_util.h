@@ -26,5 +26,6 @@ void AddSensorCommand(CLI::App& app);
 void AddTriangulateCommand(CLI::App& app);
 void AddSimulateCommand(CLI::App& app);
 void AddStripesCommand(CLI::App& app);
+void AddGapFlushCommand(CLI::App& app);
 
 }  // namespace monosl::cli

@@ -17,6 +17,7 @@ struct CommandEntry {
 const CommandEntry kCommands[] = {
     {monosl::cli::AddSensorCommand},
     {monosl::cli::AddTriangulateCommand},
+    {monosl::cli::AddGapFlushCommand},
     {monosl::cli::AddStripesCommand},
     {monosl::cli::AddSimulateCommand},
 };

@@ -54,7 +54,13 @@ Sensor DesignSensor(const SensorDesign& design) {
   const double band_px = f * baseline * inverse_span;
   double spacing_rad = design.line_spacing_deg * kDeg;
   if (n > 1 && spacing_rad == 0.0) {
-    const double spacing_px = std::max(kBandClearance * band_px, (kUsableFraction * extent_px - band_px) / (n - 1));
+    // The widest spacing that keeps every line in the image over the range;
+    // with the automatic baseline it leaves each band clear of the next.
+    const double spacing_px = (kUsableFraction * extent_px - band_px) / (n - 1);
+    if (!(spacing_px > 0.0)) {
+      throw Error("sensor design: with a baseline of " + std::to_string(baseline).substr(0, 5) +
+                  " mm a stripe sweeps the whole image over the working range; use a smaller baseline or range");
+    }
     spacing_rad = std::atan(spacing_px / f);
   }
 
@@ -97,7 +103,12 @@ Sensor DesignSensor(const SensorDesign& design) {
 
 SensorDesign BuiltinDesign(const std::string& name) {
   SensorDesign design;
-  if (name == "thesis") return design;
+  if (name == "thesis") {
+    // A 10° triangulation angle: each line's band over the working range
+    // overlaps its neighbours', and the lines' order tells them apart.
+    design.baseline_mm = 40.0;
+    return design;
+  }
   if (name == "slip") {
     design.image_width = 1280;
     design.image_height = 960;

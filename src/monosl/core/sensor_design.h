@@ -18,7 +18,7 @@ struct SensorDesign {
   double pixel_pitch_um = 2.2;        // µm
   double focal_length_mm = 16.0;      // mm
   int line_count = 5;                 // laser planes
-  double line_spacing_deg = 0.0;      // angle between adjacent planes; 0 = widest spacing that fits
+  double line_spacing_deg = 0.0;      // angle between adjacent planes; 0 = the widest that keeps all lines in view
   double baseline_mm = 0.0;           // camera centre to laser axis; 0 = the largest with unambiguous lines
   double working_distance_mm = 220.0; // nominal, along laser Z
   double working_half_range_mm = 48.0;
@@ -33,8 +33,8 @@ struct SensorDesign {
 Sensor DesignSensor(const SensorDesign& design);
 
 // Built-in sensors: "thesis" (the thesis's five-line gap & flush module,
-// 2590×1942, 2.2 µm, 16 mm, 220 ± 48 mm) and "slip" (single line, 1280×960,
-// 8 mm, 300–1000 mm, thesis chapter 4).
+// 2590×1942, 2.2 µm, 16 mm, 220 ± 48 mm, a 40 mm baseline) and "slip"
+// (single line, 1280×960, 8 mm, 300–1000 mm, thesis chapter 4).
 std::vector<std::string> BuiltinSensorNames();
 bool IsBuiltinSensor(const std::string& name);
 Sensor BuiltinSensor(const std::string& name);

@@ -30,7 +30,7 @@ TEST(SensorDesign, ThesisModuleHasTheThesisOptics) {
 // Every line must stay inside the image and inside its own band over the
 // whole working range, so each stripe's laser line follows from where it lies.
 TEST(SensorDesign, DefaultLinesAreUnambiguousOverTheWorkingRange) {
-  const Sensor sensor = BuiltinSensor("thesis");
+  const Sensor sensor = DesignSensor(SensorDesign{});  // the automatic baseline
   double previous_bottom = -1e9;
   for (int i = 0; i < sensor.plane_count(); ++i) {
     const double top = sensor.StripePixelAt(i, sensor.working_range()->min_mm).y();
@@ -41,6 +41,18 @@ TEST(SensorDesign, DefaultLinesAreUnambiguousOverTheWorkingRange) {
     EXPECT_GT(top, previous_bottom + 20.0) << "plane " << i << " overlaps plane " << i - 1;
     previous_bottom = bottom;
   }
+}
+
+// The thesis module trades unambiguous bands for depth resolution: its
+// lines' bands overlap, but every line stays in view over the range.
+TEST(SensorDesign, ThesisLinesStayInViewOverTheWorkingRange) {
+  const Sensor sensor = BuiltinSensor("thesis");
+  for (int i = 0; i < sensor.plane_count(); ++i) {
+    EXPECT_GT(sensor.StripePixelAt(i, 172.0).y(), 0.0);
+    EXPECT_LT(sensor.StripePixelAt(i, 268.0).y(), sensor.camera().height() - 1.0);
+  }
+  EXPECT_LT(sensor.StripePixelAt(1, 172.0).y(), sensor.StripePixelAt(0, 268.0).y()) << "bands overlap";
+  EXPECT_NEAR(DescribeSensor(sensor).baseline_mm, 40.0, 1e-9);
 }
 
 TEST(SensorDesign, SingleLineSlipPreset) {

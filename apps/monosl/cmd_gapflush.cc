@@ -1,0 +1,123 @@
+// monosl gapflush — gap & flush of car body panels.
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <memory>
+
+#include "cli_util.h"
+#include "monosl/core/image_file.h"
+#include "monosl/gapflush/gauge.h"
+#include "monosl/io/gapflush_output.h"
+#include "monosl/io/overlay.h"
+
+namespace monosl::cli {
+namespace {
+
+struct GapFlushCliOptions {
+  std::vector<std::string> images;
+  std::vector<std::string> backgrounds;
+  std::string sensor = "thesis";
+  std::string reference = "left";
+  std::string edge = "sharp";
+  std::string overlay;
+  std::string truth;
+  double window = 0;
+  std::optional<double> nominal_gap, tol_gap, nominal_flush, tol_flush;
+  bool no_range_check = false;
+  bool json = false;
+};
+
+gapflush::GapFlushOptions ToOptions(const GapFlushCliOptions& o) {
+  gapflush::GapFlushOptions g;
+  if (o.reference == "left") {
+    g.reference = gapflush::ReferenceSide::kLeft;
+  } else if (o.reference == "right") {
+    g.reference = gapflush::ReferenceSide::kRight;
+  } else {
+    throw Error("--reference must be left or right, got '" + o.reference + "'");
+  }
+  if (o.edge == "sharp") {
+    g.edge = gapflush::EdgeModel::kSharp;
+  } else if (o.edge.rfind("radius=", 0) == 0) {
+    g.edge = gapflush::EdgeModel::kRadius;
+    g.edge_radius_mm = ParseNumberList(o.edge.substr(7), 1, "--edge radius")[0];
+  } else {
+    throw Error("--edge must be sharp or radius=R (R in mm, e.g. radius=2), got '" + o.edge + "'");
+  }
+  if (o.window > 0) g.surface_window_mm = o.window;
+  if (o.nominal_gap.has_value() != o.tol_gap.has_value()) throw Error("give --nominal-gap and --tol-gap together");
+  if (o.nominal_flush.has_value() != o.tol_flush.has_value()) throw Error("give --nominal-flush and --tol-flush together");
+  if (o.nominal_gap) g.gap_tolerance = gapflush::Tolerance{*o.nominal_gap, *o.tol_gap};
+  if (o.nominal_flush) g.flush_tolerance = gapflush::Tolerance{*o.nominal_flush, *o.tol_flush};
+  g.check_working_range = !o.no_range_check;
+  return g;
+}
+
+// "measured 10.161 (true 10.164, error −3 µm)" lines against a simulator truth file.
+void PrintAgainstTruth(const gapflush::GapFlushResult& r, const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw Error(path + ": cannot read the truth file");
+  nlohmann::json truth;
+  try {
+    truth = nlohmann::json::parse(in);
+  } catch (const std::exception& e) {
+    throw Error(path + ": not a JSON truth file (" + std::string(e.what()) + ")");
+  }
+  if (!truth.contains("gap_mm") || !truth.contains("flush_mm")) throw Error(path + ": has no gap_mm and flush_mm to compare with");
+  const double gap = truth["gap_mm"], flush = truth["flush_mm"];
+  std::printf("  truth  gap %.3f mm  flush %+.3f mm\n", gap, flush);
+  if (std::isfinite(r.gap_mm)) {
+    std::printf("  error  gap %+.1f µm  flush %+.1f µm\n", 1000.0 * (r.gap_mm - gap), 1000.0 * (r.flush_mm - flush));
+  }
+}
+
+void Run(const GapFlushCliOptions& o) {
+  const Sensor sensor = LoadSensorArgument(o.sensor);
+  const gapflush::GapFlushGauge gauge(sensor, ToOptions(o));
+  if (!o.backgrounds.empty() && o.backgrounds.size() != o.images.size()) {
+    throw Error("give one --background per image (" + std::to_string(o.images.size()) + " images, " +
+                std::to_string(o.backgrounds.size()) + " backgrounds)");
+  }
+  std::vector<cv::Mat> images, backgrounds;
+  for (const std::string& path : o.images) images.push_back(ReadImage(path));
+  for (const std::string& path : o.backgrounds) backgrounds.push_back(ReadImage(path));
+  const gapflush::GapFlushResult result = images.size() == 1 ? gauge.Measure(images[0], backgrounds.empty() ? cv::Mat() : backgrounds[0])
+                                                             : gauge.Measure(images, backgrounds);
+  if (!o.overlay.empty()) {
+    cv::Mat canvas = io::OverlayCanvas(images[0]);
+    io::DrawGapFlush(&canvas, result);
+    WriteImage(o.overlay, canvas);
+  }
+  if (o.json) {
+    PrintJson(io::GapFlushToJson(result));
+  } else {
+    std::printf("%s\n", io::GapFlushSummary(result).c_str());
+  }
+  if (!o.truth.empty()) PrintAgainstTruth(result, o.truth);
+}
+
+}  // namespace
+
+void AddGapFlushCommand(CLI::App& app) {
+  auto o = std::make_shared<GapFlushCliOptions>();
+  CLI::App* command = app.add_subcommand("gapflush", "Measure the gap and flush between two panels");
+  command->add_option("images", o->images, "image(s) of one joint; several are combined, outliers discarded")->required();
+  command->add_option("--sensor", o->sensor, "sensor.yaml or a built-in sensor")->capture_default_str();
+  command->add_option("--background", o->backgrounds, "laser-off image to subtract (one per image)");
+  command->add_option("--reference", o->reference, "reference panel: left or right (of the image)")->capture_default_str();
+  command->add_option("--edge", o->edge, "edge shape: sharp, or radius=R for rounded edges of radius R mm")->capture_default_str();
+  command->add_option("--window", o->window, "surface window on each panel (mm, default 12)");
+  command->add_option("--nominal-gap", o->nominal_gap, "nominal gap (mm), with --tol-gap: a pass/fail verdict");
+  command->add_option("--tol-gap", o->tol_gap, "gap tolerance (mm)");
+  command->add_option("--nominal-flush", o->nominal_flush, "nominal flush (mm), with --tol-flush");
+  command->add_option("--tol-flush", o->tol_flush, "flush tolerance (mm)");
+  command->add_flag("--no-range-check", o->no_range_check, "measure even outside the sensor's working range");
+  command->add_option("--overlay", o->overlay, "write a PNG with the stripes, edge points and values");
+  command->add_option("--truth", o->truth, "a simulator truth.json: print the errors against it");
+  command->add_flag("--json", o->json, "print one JSON object");
+  command->footer("Definitions of gap, flush and the edge points: docs/gapflush.md");
+  command->callback([o] { Run(*o); });
+}
+
+}  // namespace monosl::cli

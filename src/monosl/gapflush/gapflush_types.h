@@ -1,0 +1,81 @@
+#pragma once
+
+#include <Eigen/Core>
+#include <limits>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "monosl/core/plane.h"
+#include "monosl/stripe/stripe_types.h"
+
+namespace monosl::gapflush {
+
+// Which panel is the reference: the one on the left of the image (smaller
+// laser X) or on the right. The other is the measured panel.
+enum class ReferenceSide { kLeft, kRight };
+
+// How the panels' edges are shaped (docs/gapflush.md "Edge points").
+enum class EdgeModel {
+  kSharp,   // the edge is where the surface profile ends (thesis Fig. 5-8, points M and N)
+  kRadius,  // a rounded edge of known radius, tangent to the panel surface (thesis Fig. 5-9)
+};
+
+struct Tolerance {
+  double nominal_mm = 0.0;
+  double tolerance_mm = 0.0;  // pass when |value − nominal| ≤ tolerance
+};
+
+struct GapFlushOptions {
+  ReferenceSide reference = ReferenceSide::kLeft;
+  EdgeModel edge = EdgeModel::kSharp;
+  double edge_radius_mm = 0.0;       // kRadius: the edges' radius, > 0
+  double surface_window_mm = 12.0;   // width of each panel's surface window, 1…100 mm
+  double edge_exclusion_mm = 0.4;    // the edge zone left out of the surface fit (beyond the radius), 0…20 mm
+  double min_panel_length_mm = 2.0;  // a stripe must run this far on a panel to be used, 0.1…100 mm
+  int min_stripes = 2;               // fewer usable stripes → too_few_stripes, 1…99
+  double outlier_mm = 0.03;          // a stripe whose gap or flush is this far from the median is not used, > 0
+  double max_spread_mm = 0.12;       // used stripes differing more → inconsistent, > 0
+  bool check_working_range = true;   // outside the sensor's working range → out_of_range
+  double saturation_limit = 0.3;     // share of saturated stripe points that makes the result saturated
+  std::optional<Tolerance> gap_tolerance, flush_tolerance;
+  stripe::StripeOptions stripes;
+
+  void Check() const;  // throws monosl::Error naming the field and its range
+};
+
+// The measurement on one laser stripe.
+struct StripeGapFlush {
+  int plane = 0;
+  double gap_mm = std::numeric_limits<double>::quiet_NaN();
+  double flush_mm = std::numeric_limits<double>::quiet_NaN();
+  bool used = false;
+  std::string note;                             // why it is not used
+  Eigen::Vector3d reference_edge{0, 0, 0};      // laser frame (mm)
+  Eigen::Vector3d measured_edge{0, 0, 0};
+  Eigen::Vector2d reference_edge_px{0, 0};      // where they are in the image
+  Eigen::Vector2d measured_edge_px{0, 0};
+};
+
+struct GapFlushResult {
+  // ok | no_stripes | no_joint | too_few_stripes | inconsistent | out_of_range | saturated | ambiguous
+  std::string status = "ok";
+  std::string reason;
+  double gap_mm = std::numeric_limits<double>::quiet_NaN();    // thesis eq. 5-10, over the used stripes
+  double flush_mm = std::numeric_limits<double>::quiet_NaN();  // thesis eq. 5-11
+  double gap_spread_mm = 0.0;    // standard deviation of the used stripes' values
+  double flush_spread_mm = 0.0;
+  std::string verdict = "none";  // pass | fail | none (no tolerances, or status not ok)
+  std::vector<StripeGapFlush> stripes;
+  double distance_mm = std::numeric_limits<double>::quiet_NaN();  // the joint along laser Z
+  Plane reference_surface, measured_surface;                       // laser frame, normals towards the sensor
+  Eigen::Vector3d joint_direction{0, 1, 0};                        // laser frame, unit
+  Eigen::Vector3d across_joint{1, 0, 0};                           // t̂: in the reference surface, ⟂ joint, reference → measured
+  stripe::StripeResult stripe_result;
+  int images_total = 1, images_used = 1;
+  double milliseconds = 0.0;
+};
+
+const char* ToString(EdgeModel edge);
+
+}  // namespace monosl::gapflush

@@ -1,0 +1,184 @@
+#include "monosl/gapflush/gauge.h"
+
+#include <gtest/gtest.h>
+
+#include "monosl/core/error.h"
+#include "monosl/sim/builtin_scenes.h"
+#include "monosl/sim/renderer.h"
+#include "monosl/sim/test_support.h"
+#include "monosl/stripe/extractor.h"
+
+namespace monosl::gapflush {
+namespace {
+
+// The small test sensor sees the thesis module's field with a quarter of its
+// pixels (0.12 mm per pixel at 220 mm), so these tests allow errors of a few
+// hundredths of a millimetre; the full-size accuracy is in bench/.
+constexpr double kGapToleranceMm = 0.03;
+constexpr double kFlushToleranceMm = 0.03;
+
+sim::RenderOptions Options() {
+  sim::RenderOptions o;
+  o.camera.supersampling = 3;
+  o.camera.jitter = true;
+  o.laser.sheet_sigma_mm = 0.15;
+  return o;
+}
+
+struct Rendered {
+  sim::SimulationCase simulation;
+  sim::RenderedFrame frame;
+};
+
+Rendered Render(const Sensor& sensor, const std::string& scene, const std::map<std::string, std::string>& parameters,
+                const sim::RenderOptions& options = Options(), uint64_t seed = 1) {
+  Rendered r;
+  r.simulation = sim::BuildBuiltinScene(scene, sensor, parameters);
+  r.frame = sim::Renderer(sensor, r.simulation.views[0].scene, options).Render(seed, true);
+  return r;
+}
+
+void ExpectTruth(const GapFlushResult& result, const Rendered& r, double flush_sign = 1.0) {
+  ASSERT_EQ(result.status, "ok") << result.reason;
+  EXPECT_NEAR(result.gap_mm, r.simulation.truth["gap_mm"].get<double>(), kGapToleranceMm);
+  EXPECT_NEAR(result.flush_mm, flush_sign * r.simulation.truth["flush_mm"].get<double>(), kFlushToleranceMm);
+  int used = 0;
+  for (const StripeGapFlush& s : result.stripes) used += s.used;
+  EXPECT_GE(used, 4);
+}
+
+TEST(GapFlushGauge, SharpEdgesBothFlushSigns) {
+  const Sensor sensor = sim::SmallTestSensor();
+  const GapFlushGauge gauge(sensor, {});
+  for (const std::string flush : {"0.8", "-0.8"}) {
+    SCOPED_TRACE("flush " + flush);
+    const Rendered r = Render(sensor, "gapflush", {{"gap", "4.5"}, {"flush", flush}});
+    const GapFlushResult result = gauge.Measure(r.frame.image);
+    ExpectTruth(result, r);
+    EXPECT_NEAR(result.distance_mm, 220.0, 0.5);
+    EXPECT_NEAR(std::abs(result.joint_direction.y()), 1.0, 0.01);
+  }
+}
+
+TEST(GapFlushGauge, ReferenceOnTheRightTurnsTheFlushSign) {
+  const Sensor sensor = sim::SmallTestSensor();
+  GapFlushOptions options;
+  options.reference = ReferenceSide::kRight;
+  const Rendered r = Render(sensor, "gapflush", {{"gap", "4.5"}, {"flush", "0.6"}});
+  ExpectTruth(GapFlushGauge(sensor, options).Measure(r.frame.image), r, -1.0);
+}
+
+TEST(GapFlushGauge, RoundedEdges) {
+  const Sensor sensor = sim::SmallTestSensor();
+  GapFlushOptions options;
+  options.edge = EdgeModel::kRadius;
+  options.edge_radius_mm = 2.0;
+  const Rendered r = Render(sensor, "gapflush", {{"gap", "4"}, {"flush", "0.5"}, {"radius", "2"}});
+  ExpectTruth(GapFlushGauge(sensor, options).Measure(r.frame.image), r);
+  // Measured as if sharp, the stripe ends on the arcs: the gap comes out too wide.
+  const GapFlushResult as_sharp = GapFlushGauge(sensor, {}).Measure(r.frame.image);
+  EXPECT_GT(as_sharp.gap_mm, 4.0 + 0.2);
+}
+
+TEST(GapFlushGauge, RotatedJointAndTiltedPanels) {
+  const Sensor sensor = sim::SmallTestSensor();
+  const GapFlushGauge gauge(sensor, {});
+  const Rendered rotated = Render(sensor, "gapflush", {{"gap", "5"}, {"flush", "0.4"}, {"spin", "5"}});
+  const GapFlushResult result = gauge.Measure(rotated.frame.image);
+  ExpectTruth(result, rotated);
+  // The stripes cross the joint 5° off square: along the stripes the opening is 5/cos 5° wide.
+  EXPECT_NEAR(std::abs(result.joint_direction.x()), std::sin(5.0 * M_PI / 180.0), 0.01);
+  const Rendered tilted = Render(sensor, "gapflush", {{"gap", "5"}, {"flush", "0.4"}, {"tilt_x", "10"}, {"tilt_y", "-8"}});
+  ExpectTruth(gauge.Measure(tilted.frame.image), tilted);
+}
+
+// A bright floor behind the gap shows a stripe of every line through it:
+// deeper than both panels, it is not taken for one.
+TEST(GapFlushGauge, FloorSeenThroughTheGapIsLeftOut) {
+  const Sensor sensor = sim::SmallTestSensor();
+  const Rendered r = Render(sensor, "gapflush", {{"gap", "6"}, {"flush", "0.4"}, {"floor_albedo", "0.7"}});
+  ExpectTruth(GapFlushGauge(sensor, {}).Measure(r.frame.image), r);
+}
+
+TEST(GapFlushGauge, NarrowGap) {
+  const Sensor sensor = sim::SmallTestSensor();
+  const Rendered r = Render(sensor, "gapflush", {{"gap", "1.2"}, {"flush", "0.3"}});
+  ExpectTruth(GapFlushGauge(sensor, {}).Measure(r.frame.image), r);
+}
+
+TEST(GapFlushGauge, VerdictAgainstTolerances) {
+  const Sensor sensor = sim::SmallTestSensor();
+  const Rendered r = Render(sensor, "gapflush", {{"gap", "4"}, {"flush", "0.5"}});
+  GapFlushOptions options;
+  options.gap_tolerance = Tolerance{4.05, 0.1};
+  options.flush_tolerance = Tolerance{0.5, 0.1};
+  EXPECT_EQ(GapFlushGauge(sensor, options).Measure(r.frame.image).verdict, "pass");
+  options.flush_tolerance = Tolerance{0.8, 0.1};
+  EXPECT_EQ(GapFlushGauge(sensor, options).Measure(r.frame.image).verdict, "fail");
+  EXPECT_EQ(GapFlushGauge(sensor, {}).Measure(r.frame.image).verdict, "none");
+}
+
+TEST(GapFlushGauge, StatusesWhenTheMeasurementCannotBeTrusted) {
+  const Sensor sensor = sim::SmallTestSensor();
+  const GapFlushGauge gauge(sensor, {});
+  sim::RenderOptions dark = Options();
+  dark.laser.on = false;
+  EXPECT_EQ(gauge.Measure(Render(sensor, "gapflush", {}, dark).frame.image).status, "no_stripes");
+  EXPECT_EQ(gauge.Measure(Render(sensor, "plane", {{"angle", "5"}}).frame.image).status, "no_joint");
+  const GapFlushResult far = gauge.Measure(Render(sensor, "gapflush", {{"distance", "276"}}).frame.image);
+  EXPECT_EQ(far.status, "out_of_range");
+  EXPECT_NE(far.reason.find("outside its working range 172–268 mm"), std::string::npos) << far.reason;
+  sim::RenderOptions one_line = Options();
+  one_line.laser.line_power = {0, 0, 1, 0, 0};
+  EXPECT_EQ(gauge.Measure(Render(sensor, "gapflush", {}, one_line).frame.image).status, "too_few_stripes");
+  sim::RenderOptions bright = Options();
+  bright.laser.power = 4.0;
+  bright.camera.gain = 2.0;
+  EXPECT_EQ(gauge.Measure(Render(sensor, "gapflush", {{"albedo", "0.9"}}, bright).frame.image).status, "saturated");
+}
+
+// Stripes that disagree: the measured panel's ends moved on three stripes.
+TEST(GapFlushGauge, DisagreeingStripesAreInconsistent) {
+  const Sensor sensor = sim::SmallTestSensor();
+  const Rendered r = Render(sensor, "gapflush", {{"gap", "4"}, {"flush", "0.5"}});
+  stripe::StripeResult stripes = stripe::StripeExtractor({}, &sensor).Extract(r.frame.image);
+  const GapFlushGauge gauge(sensor, {});
+  ASSERT_EQ(gauge.MeasureStripes(stripes).status, "ok");
+  int moved = 0;
+  const double shifts[] = {3.0, -2.0, 5.0};
+  for (stripe::StripePiece& p : stripes.pieces) {
+    if (p.plane >= 1 && p.plane <= 3 && p.ends[0].x() > sensor.camera().width() / 2.0) p.ends[0].x() += shifts[moved++ % 3];
+  }
+  ASSERT_EQ(moved, 3);
+  const GapFlushResult result = gauge.MeasureStripes(stripes);
+  EXPECT_EQ(result.status, "inconsistent") << result.reason;
+}
+
+TEST(GapFlushGauge, SeveralImagesDiscardTheNonConformingOnes) {
+  const Sensor sensor = sim::SmallTestSensor();
+  const Rendered a = Render(sensor, "gapflush", {{"gap", "4"}, {"flush", "0.5"}}, Options(), 1);
+  const Rendered b = Render(sensor, "gapflush", {{"gap", "4"}, {"flush", "0.5"}}, Options(), 2);
+  sim::RenderOptions dark = Options();
+  dark.laser.on = false;
+  const Rendered off = Render(sensor, "gapflush", {{"gap", "4"}, {"flush", "0.5"}}, dark, 3);
+  const GapFlushResult result = GapFlushGauge(sensor, {}).Measure({a.frame.image, off.frame.image, b.frame.image}, {});
+  EXPECT_EQ(result.status, "ok");
+  EXPECT_EQ(result.images_total, 3);
+  EXPECT_EQ(result.images_used, 2);
+  EXPECT_NEAR(result.gap_mm, 4.0, kGapToleranceMm);
+  const std::vector<cv::Mat> one{a.frame.image}, two{a.frame.image, a.frame.image};
+  EXPECT_THROW(GapFlushGauge(sensor, {}).Measure(one, two), Error);
+}
+
+TEST(GapFlushGauge, RejectsInvalidOptions) {
+  const Sensor sensor = sim::SmallTestSensor();
+  GapFlushOptions options;
+  options.edge = EdgeModel::kRadius;  // without a radius
+  EXPECT_THROW(GapFlushGauge(sensor, options), Error);
+  options = GapFlushOptions();
+  options.surface_window_mm = 0.2;
+  EXPECT_THROW(GapFlushGauge(sensor, options), Error);
+}
+
+}  // namespace
+}  // namespace monosl::gapflush

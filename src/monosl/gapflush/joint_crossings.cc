@@ -1,0 +1,142 @@
+#include "monosl/gapflush/joint_crossings.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "monosl/triangulate/triangulate.h"
+
+namespace monosl::gapflush {
+namespace {
+
+constexpr double kMergeGapMm = 0.6;   // pieces closer than this along the stripe …
+constexpr double kMergeStepMm = 0.3;  // … and at the same depth within this, are one run
+constexpr double kBehindGapMm = 1.0;  // a run this much deeper than the panels either side is seen through the gap
+
+struct Run {
+  std::vector<ProfilePoint> points;
+  Eigen::Vector2d first_end_px, last_end_px;  // image ends at the run's start and finish
+  double x0() const { return points.front().laser.x(); }
+  double x1() const { return points.back().laser.x(); }
+};
+
+double Median(std::vector<double> v) {
+  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+  return v[v.size() / 2];
+}
+
+}  // namespace
+
+std::vector<JointCrossing> FindJointCrossings(const Sensor& sensor, const stripe::StripeResult& stripes,
+                                              const GapFlushOptions& options, std::string* reason) {
+  const Triangulator triangulator(sensor);
+  // Long runs per plane, in stripe order.
+  std::vector<std::vector<Run>> runs(sensor.plane_count());
+  int planes_with_stripes = 0;
+  for (int plane = 0; plane < sensor.plane_count(); ++plane) {
+    std::vector<Run> pieces;
+    for (const stripe::StripePiece& piece : stripes.pieces) {
+      if (piece.plane != plane) continue;
+      Run run;
+      for (const stripe::StripePoint& p : piece.points) {
+        const TriangulatedPoint t = triangulator.Triangulate(p.pixel, plane);
+        if (t.ok) run.points.push_back({t.laser, p.pixel, p.saturated});
+      }
+      if (run.points.size() < 2) continue;
+      if (run.points.front().laser.x() > run.points.back().laser.x()) std::reverse(run.points.begin(), run.points.end());
+      // ends[0] is the piece's start along the image: map the ends to the run's order.
+      const bool same_order = (piece.ends[0] - run.points.front().pixel).norm() <= (piece.ends[1] - run.points.front().pixel).norm();
+      run.first_end_px = same_order ? piece.ends[0] : piece.ends[1];
+      run.last_end_px = same_order ? piece.ends[1] : piece.ends[0];
+      pieces.push_back(std::move(run));
+    }
+    if (!pieces.empty()) ++planes_with_stripes;
+    std::sort(pieces.begin(), pieces.end(), [](const Run& a, const Run& b) { return a.x0() < b.x0(); });
+    std::vector<Run> merged;
+    for (Run& piece : pieces) {
+      if (!merged.empty()) {
+        Run& last = merged.back();
+        const ProfilePoint& a = last.points.back();
+        const ProfilePoint& b = piece.points.front();
+        if (b.laser.x() - a.laser.x() < kMergeGapMm && b.laser.x() > a.laser.x() - kMergeGapMm &&
+            std::abs(b.laser.z() - a.laser.z()) < kMergeStepMm) {
+          last.points.insert(last.points.end(), piece.points.begin(), piece.points.end());
+          last.last_end_px = piece.last_end_px;
+          continue;
+        }
+      }
+      merged.push_back(std::move(piece));
+    }
+    std::vector<Run> long_runs;
+    for (Run& r : merged) {
+      if (r.x1() - r.x0() >= options.min_panel_length_mm) long_runs.push_back(std::move(r));
+    }
+    // What is seen through the gap lies deeper than the panels on both sides of it.
+    for (size_t k = 1; k + 1 < long_runs.size();) {
+      const double depth = long_runs[k].points[long_runs[k].points.size() / 2].laser.z();
+      const double left = long_runs[k - 1].points.back().laser.z(), right = long_runs[k + 1].points.front().laser.z();
+      if (depth > std::max(left, right) + kBehindGapMm) {
+        long_runs.erase(long_runs.begin() + k);
+      } else {
+        ++k;
+      }
+    }
+    runs[plane] = std::move(long_runs);
+  }
+  if (planes_with_stripes == 0) {
+    *reason = stripes.reason.empty() ? "no laser stripe on any plane" : stripes.reason;
+    return {};
+  }
+
+  // The joint: a break between two panels. Per plane the widest break gives
+  // a first estimate; the median over the planes picks each plane's break.
+  std::vector<double> widest_centres;
+  for (const auto& plane_runs : runs) {
+    double widest = -1, centre = 0;
+    for (size_t k = 1; k < plane_runs.size(); ++k) {
+      const double gap = plane_runs[k].x0() - plane_runs[k - 1].x1();
+      if (gap > widest) {
+        widest = gap;
+        centre = 0.5 * (plane_runs[k].x0() + plane_runs[k - 1].x1());
+      }
+    }
+    if (widest >= 0) widest_centres.push_back(centre);
+  }
+  if (widest_centres.empty()) {
+    *reason = "no joint found: no laser stripe breaks between two panels at least " +
+              std::to_string(options.min_panel_length_mm).substr(0, 4) + " mm long";
+    return {};
+  }
+  const double joint_x = Median(widest_centres);
+
+  std::vector<JointCrossing> crossings;
+  for (int plane = 0; plane < sensor.plane_count(); ++plane) {
+    const auto& plane_runs = runs[plane];
+    int best = -1;
+    double best_distance = 1e300;
+    for (size_t k = 1; k < plane_runs.size(); ++k) {
+      const double centre = 0.5 * (plane_runs[k].x0() + plane_runs[k - 1].x1());
+      if (std::abs(centre - joint_x) < best_distance) {
+        best_distance = std::abs(centre - joint_x);
+        best = static_cast<int>(k);
+      }
+    }
+    if (best < 0) continue;
+    const Run& left = plane_runs[best - 1];
+    const Run& right = plane_runs[best];
+    JointCrossing c;
+    c.plane = plane;
+    PanelProfile l{left.points, left.last_end_px}, r{right.points, right.first_end_px};
+    if (options.reference == ReferenceSide::kLeft) {
+      c.reference = std::move(l);
+      c.measured = std::move(r);
+    } else {
+      c.reference = std::move(r);
+      c.measured = std::move(l);
+    }
+    crossings.push_back(std::move(c));
+  }
+  if (crossings.empty()) *reason = "no joint found on any laser stripe";
+  return crossings;
+}
+
+}  // namespace monosl::gapflush

@@ -1,0 +1,43 @@
+#pragma once
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "monosl/core/sensor.h"
+#include "monosl/gapflush/gapflush_types.h"
+#include "monosl/stripe/stripe_types.h"
+
+namespace monosl::gapflush {
+
+struct ProfilePoint {
+  Eigen::Vector3d laser{0, 0, 0};  // triangulated, laser frame (mm)
+  Eigen::Vector2d pixel{0, 0};
+  bool saturated = false;
+};
+
+// A panel as one laser stripe crosses it: its triangulated profile, ordered
+// away from the joint or towards it as along the stripe, and the sub-pixel
+// image end of the stripe at the joint.
+struct PanelProfile {
+  std::vector<ProfilePoint> points;  // in stripe order (increasing laser X)
+  Eigen::Vector2d joint_end_px{0, 0};
+};
+
+// Where one laser stripe crosses the joint: the reference and measured panels.
+struct JointCrossing {
+  int plane = 0;
+  PanelProfile reference, measured;
+};
+
+// Finds the joint on every laser stripe. Pieces of one plane that continue
+// each other (a dropout, a glint) are merged into runs; runs at least
+// `min_panel_length_mm` long are panels, except a run lying more than 1 mm
+// deeper than the panels on both sides of it (the floor seen through the
+// gap); the joint is the break between two panels nearest the joints of the
+// other stripes. What lies in the break (floor, side walls) is left out.
+// `reason` says why nothing was found.
+std::vector<JointCrossing> FindJointCrossings(const Sensor& sensor, const stripe::StripeResult& stripes,
+                                              const GapFlushOptions& options, std::string* reason);
+
+}  // namespace monosl::gapflush
