@@ -27,5 +27,6 @@ void AddTriangulateCommand(CLI::App& app);
 void AddSimulateCommand(CLI::App& app);
 void AddStripesCommand(CLI::App& app);
 void AddGapFlushCommand(CLI::App& app);
+void AddSurfaceCommand(CLI::App& app);
 
 }  // namespace monosl::cli

@@ -18,6 +18,7 @@ const CommandEntry kCommands[] = {
     {monosl::cli::AddSensorCommand},
     {monosl::cli::AddTriangulateCommand},
     {monosl::cli::AddGapFlushCommand},
+    {monosl::cli::AddSurfaceCommand},
     {monosl::cli::AddStripesCommand},
     {monosl::cli::AddSimulateCommand},
 };

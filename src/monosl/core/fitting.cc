@@ -7,6 +7,8 @@
 namespace monosl {
 namespace {
 
+constexpr size_t kScoringSample = 1500;
+
 // Centroid and scatter matrix of a subset of points.
 void Moments(const std::vector<Eigen::Vector3d>& points, const std::vector<int>* subset, Eigen::Vector3d* centroid,
              Eigen::Matrix3d* scatter) {
@@ -54,6 +56,12 @@ PlaneFit FitPlaneRobust(const std::vector<Eigen::Vector3d>& points, double inlie
   if (points.size() < 3) return best;
   std::mt19937_64 random(seed);
   std::uniform_int_distribution<size_t> pick(0, points.size() - 1);
+  // Hypotheses are scored on a fixed random sample: as good a vote, far cheaper.
+  std::vector<Eigen::Vector3d> sample;
+  if (points.size() > kScoringSample) {
+    for (size_t i = 0; i < kScoringSample; ++i) sample.push_back(points[pick(random)]);
+  }
+  const std::vector<Eigen::Vector3d>& voters = sample.empty() ? points : sample;
   size_t best_count = 0;
   Plane best_plane;
   for (int it = 0; it < iterations; ++it) {
@@ -64,7 +72,7 @@ PlaneFit FitPlaneRobust(const std::vector<Eigen::Vector3d>& points, double inlie
     if (normal.norm() < 1e-9) continue;
     const Plane plane = Plane::ThroughPoint(normal, a);
     size_t count = 0;
-    for (const Eigen::Vector3d& p : points) count += std::abs(plane.SignedDistance(p)) <= inlier_mm;
+    for (const Eigen::Vector3d& p : voters) count += std::abs(plane.SignedDistance(p)) <= inlier_mm;
     if (count > best_count) {
       best_count = count;
       best_plane = plane;

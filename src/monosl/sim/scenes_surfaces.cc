@@ -20,6 +20,29 @@ json Pose(const Eigen::Isometry3d& t) {
   return rows;
 }
 
+// A scan: the sensor steps along laser Y over `sweep` mm in `frames` views.
+// The common (world) frame is the laser frame of the unmoved sensor; each
+// view's truth holds its world_from_laser pose (written to poses.csv).
+void SweepViews(SimulationCase* simulation, const ParameterValues& p) {
+  const int frames = p.Integer("frames");
+  const double sweep = p.Number("sweep");
+  if (frames < 1 || frames > 200) throw Error("--frames must be 1…200");
+  if (frames == 1) return;
+  const SimView base = simulation->views.front();
+  simulation->views.clear();
+  for (int k = 0; k < frames; ++k) {
+    const double offset = -0.5 * sweep + sweep * k / (frames - 1);
+    SimView view = base;
+    char name[32];
+    std::snprintf(name, sizeof name, "frame_%02d", k);
+    view.name = name;
+    const Eigen::Isometry3d laser_from_world(Eigen::Translation3d(0.0, -offset, 0.0));
+    for (Primitive& primitive : view.scene.primitives) primitive.world_from_local = laser_from_world * primitive.world_from_local;
+    view.truth["world_from_laser"] = Pose(laser_from_world.inverse());
+    simulation->views.push_back(view);
+  }
+}
+
 Material SurfaceMaterial(const ParameterValues& p) {
   Material m = Paint(p.Number("albedo"), p.Number("specular"));
   if (p.Number("texture") > 0.0) {
@@ -58,6 +81,7 @@ SimulationCase BuildPlane(const Sensor&, const ParameterValues& p) {
   result.truth["distance_mm"] = std::abs(normal.dot(pose.translation()));
   result.truth["range_mm"] = distance;
   result.truth["laser_from_plane"] = Pose(pose);
+  SweepViews(&result, p);
   return result;
 }
 
@@ -102,11 +126,14 @@ SimulationCase BuildSteps(const Sensor&, const ParameterValues& p) {
   result.truth["cells"] = cells;
   result.truth["laser_from_specimen"] = Pose(pose);
   result.truth["base_normal"] = Vector(pose.linear().col(2));
+  SweepViews(&result, p);
   return result;
 }
 
 std::vector<SceneParameter> Common() {
-  return {{"albedo", "0.7", "surface reflectance"},
+  return {{"frames", "1", "views of a scan: the sensor steps along laser Y (poses in poses.csv)"},
+          {"sweep", "0", "length of the scan along laser Y (mm)"},
+          {"albedo", "0.7", "surface reflectance"},
           {"specular", "0", "strength of the laser glint"},
           {"texture", "0", "relative albedo variation of a noise texture (0 = plain)"},
           {"ambient", "0.15", "ambient light level"},

@@ -1,5 +1,6 @@
 #include "monosl/sim/simulation_output.h"
 
+#include <Eigen/Geometry>
 #include <filesystem>
 #include <fstream>
 
@@ -102,6 +103,23 @@ std::vector<std::string> WriteSimulation(const std::string& folder, const Sensor
     }
     view_truth["stripes"] = StripesJson(v.stripes, simulation.views[k].scene);
     truth["views"].push_back(view_truth);
+  }
+  // A scan's sensor poses, in the CSV that `monosl surface --poses` reads.
+  if (!simulation.views.empty() && simulation.views.front().truth.contains("world_from_laser")) {
+    const std::string poses_path = (fs::path(folder) / "poses.csv").string();
+    std::ofstream poses(poses_path);
+    poses.precision(12);
+    poses << "image,tx,ty,tz,qw,qx,qy,qz\n";
+    for (size_t k = 0; k < views.size(); ++k) {
+      const auto& m = simulation.views[k].truth["world_from_laser"];
+      Eigen::Matrix3d r;
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) r(i, j) = m[i][j];
+      const Eigen::Quaterniond q(r);
+      poses << views[k].name << ".png," << m[0][3].get<double>() << "," << m[1][3].get<double>() << "," << m[2][3].get<double>()
+            << "," << q.w() << "," << q.x() << "," << q.y() << "," << q.z() << "\n";
+    }
+    written.push_back(poses_path);
   }
   const std::string truth_path = (fs::path(folder) / "truth.json").string();
   std::ofstream out(truth_path);

@@ -1,0 +1,70 @@
+#include "monosl/surface/plane_estimate.h"
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+
+#include "monosl/core/error.h"
+#include "monosl/core/fitting.h"
+
+namespace monosl::surface {
+
+void PlaneEstimateOptions::Check() const {
+  if (!(reference_axis.norm() > 1e-9) || !reference_axis.allFinite()) throw Error("surface: the reference axis must be a non-zero vector");
+  if (inlier_mm < 0) throw Error("surface: inlier_mm must be ≥ 0");
+  if (ransac_iterations < 1) throw Error("surface: ransac_iterations must be ≥ 1");
+  if (min_points < 3) throw Error("surface: min_points must be ≥ 3");
+}
+
+PlaneEstimate EstimatePlane(const std::vector<CloudPoint>& cloud, const PlaneEstimateOptions& options) {
+  options.Check();
+  PlaneEstimate out;
+  out.points = static_cast<int>(cloud.size());
+  std::set<std::pair<int, int>> stripes;
+  for (const CloudPoint& p : cloud) stripes.insert({p.frame, p.plane});
+  out.stripes = static_cast<int>(stripes.size());
+  if (cloud.empty()) {
+    out.status = "no_stripes";
+    out.reason = "no laser stripe with a known laser line in the image";
+    return out;
+  }
+  if (out.points < options.min_points) {
+    out.status = "too_few_points";
+    out.reason = "only " + std::to_string(out.points) + " stripe points, " + std::to_string(options.min_points) + " needed";
+    return out;
+  }
+  std::vector<Eigen::Vector3d> points;
+  points.reserve(cloud.size());
+  for (const CloudPoint& p : cloud) points.push_back(p.position);
+  const PlaneFit first = FitPlane(points);
+  if (!first.ok || out.stripes < 2) {
+    out.status = "one_stripe";
+    out.reason = "the points lie on one line (a single stripe): a plane needs two stripes or more";
+    return out;
+  }
+  double band = options.inlier_mm;
+  if (band <= 0) {
+    std::vector<double> residuals;
+    for (const Eigen::Vector3d& p : points) residuals.push_back(std::abs(first.plane.SignedDistance(p)));
+    std::nth_element(residuals.begin(), residuals.begin() + residuals.size() / 2, residuals.end());
+    band = std::max(0.01, 4.0 * 1.4826 * residuals[residuals.size() / 2]);
+  }
+  const PlaneFit fit = FitPlaneRobust(points, band, options.ransac_iterations, 11);
+  if (!fit.ok) {
+    out.status = "too_few_points";
+    out.reason = "no plane holds enough of the points";
+    return out;
+  }
+  out.plane = fit.plane.offset < 0 ? fit.plane.Flipped() : fit.plane;  // normal towards the origin (the sensor)
+  const Eigen::Vector3d axis = options.reference_axis.normalized();
+  out.angle_deg = std::acos(std::min(1.0, std::abs(out.plane.normal.dot(axis)))) * 180.0 / M_PI;
+  out.distance_mm = std::abs(out.plane.offset);
+  const double along = out.plane.normal.dot(axis);
+  out.range_mm = std::abs(along) > 1e-12 ? -out.plane.offset / along : std::numeric_limits<double>::infinity();
+  out.rms_mm = fit.rms_mm;
+  out.peak_mm = fit.peak_mm;
+  out.inliers = static_cast<int>(fit.inliers.size());
+  return out;
+}
+
+}  // namespace monosl::surface
