@@ -141,10 +141,12 @@ SimulationCase BuildChessboard(const Sensor& sensor, const ParameterValues& p) {
     Eigen::Isometry3d camera_from_board;
     bool placed = false;
     for (int attempt = 0; attempt < 500 && !placed; ++attempt) {
+      // Anywhere in the field (a good calibration sees the board reach the
+      // image's corners), tilted by a third of the largest tilt or more.
       const double z = distance * (0.85 + 0.3 * random.Uniform());
-      const Eigen::Vector3d centre(z * (random.Uniform() - 0.5) * camera.width() / camera.fx() * 0.5,
-                                   z * (random.Uniform() - 0.5) * camera.height() / camera.fy() * 0.5, z);
-      const Eigen::Isometry3d centred = TiltedPose(random, centre, tilt * random.Uniform());
+      const Eigen::Vector3d centre(z * (random.Uniform() - 0.5) * camera.width() / camera.fx() * 0.9,
+                                   z * (random.Uniform() - 0.5) * camera.height() / camera.fy() * 0.9, z);
+      const Eigen::Isometry3d centred = TiltedPose(random, centre, tilt * (1.0 + 2.0 * random.Uniform()) / 3.0);
       camera_from_board = centred * Eigen::Translation3d(-0.5 * (columns - 1) * square, -0.5 * (rows - 1) * square, 0.0);
       placed = AllInside(sensor, camera_from_board, outer, 4.0);
     }

@@ -1,0 +1,199 @@
+#include "monosl/calib/intrinsics.h"
+
+#include <opencv2/calib3d.hpp>
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include "monosl/core/error.h"
+
+namespace monosl::calib {
+namespace {
+
+constexpr int kCoverageGrid = 10;
+constexpr double kCornerRegion = 0.25;  // the image's corner regions: this share of width and height
+constexpr double kMinTiltRangeDeg = 20.0;
+
+double Median(std::vector<double> v) {
+  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+  return v[v.size() / 2];
+}
+
+struct Calibration {
+  cv::Mat k, d;
+  std::vector<cv::Mat> rvecs, tvecs;
+  double rms = 0;
+};
+
+Calibration Calibrate(const std::vector<std::vector<cv::Point3f>>& object, const std::vector<std::vector<cv::Point2f>>& image,
+                      cv::Size size, int flags) {
+  Calibration c;
+  c.rms = cv::calibrateCamera(object, image, size, c.k, c.d, c.rvecs, c.tvecs, flags,
+                              cv::TermCriteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 100, DBL_EPSILON));
+  return c;
+}
+
+double ViewRms(const std::vector<cv::Point3f>& object, const std::vector<cv::Point2f>& image, const Calibration& c, size_t view) {
+  std::vector<cv::Point2f> projected;
+  cv::projectPoints(object, c.rvecs[view], c.tvecs[view], c.k, c.d, projected);
+  double sum2 = 0;
+  for (size_t i = 0; i < image.size(); ++i) sum2 += std::pow(cv::norm(image[i] - projected[i]), 2);
+  return std::sqrt(sum2 / image.size());
+}
+
+}  // namespace
+
+void IntrinsicsOptions::Check() const {
+  if (board.columns < 2 || board.rows < 2) throw Error("intrinsics: the board needs at least 2×2 inner corners");
+  if (!(square_mm > 0)) throw Error("intrinsics: --square must be a positive size in mm");
+  if (!(max_view_rms_px > 0)) throw Error("intrinsics: max_view_rms_px must be positive");
+  if (min_views < 2) throw Error("intrinsics: min_views must be at least 2");
+}
+
+IntrinsicsResult CalibrateIntrinsics(const std::vector<cv::Mat>& images, const std::vector<std::string>& names,
+                                     const IntrinsicsOptions& options) {
+  options.Check();
+  if (images.empty()) throw Error("intrinsics: no images");
+  IntrinsicsResult result;
+  const cv::Size size = images.front().size();
+  const std::vector<cv::Point3f> board = BoardPoints(options.board, options.square_mm);
+  std::vector<std::vector<cv::Point2f>> found;
+  std::vector<size_t> view_of;  // index into result.views
+  for (size_t k = 0; k < images.size(); ++k) {
+    ViewReport view;
+    view.name = k < names.size() ? names[k] : "view " + std::to_string(k);
+    if (images[k].size() != size) {
+      view.reason = "image size differs from the first image";
+    } else {
+      const ChessboardDetection d = DetectChessboard(images[k], options.board);
+      view.detector = d.detector;
+      if (d.found) {
+        found.push_back(d.corners);
+        view_of.push_back(result.views.size());
+        view.used = true;
+      } else {
+        view.reason = d.reason;
+      }
+    }
+    result.views.push_back(view);
+  }
+
+  // Coverage of the image by the corners found.
+  std::vector<char> cells(kCoverageGrid * kCoverageGrid, 0);
+  bool corner_region[4] = {false, false, false, false};
+  for (const auto& corners : found) {
+    for (const cv::Point2f& p : corners) {
+      const int i = std::clamp(static_cast<int>(p.x / size.width * kCoverageGrid), 0, kCoverageGrid - 1);
+      const int j = std::clamp(static_cast<int>(p.y / size.height * kCoverageGrid), 0, kCoverageGrid - 1);
+      cells[j * kCoverageGrid + i] = 1;
+      const bool left = p.x < kCornerRegion * size.width, right = p.x > (1 - kCornerRegion) * size.width;
+      const bool top = p.y < kCornerRegion * size.height, bottom = p.y > (1 - kCornerRegion) * size.height;
+      if (top && left) corner_region[0] = true;
+      if (top && right) corner_region[1] = true;
+      if (bottom && left) corner_region[2] = true;
+      if (bottom && right) corner_region[3] = true;
+    }
+  }
+  result.coverage = std::accumulate(cells.begin(), cells.end(), 0) / double(cells.size());
+  result.reaches_corners = corner_region[0] && corner_region[1] && corner_region[2] && corner_region[3];
+  result.k3_fixed = options.fix_k3 == FixK3::kYes || (options.fix_k3 == FixK3::kAuto && !result.reaches_corners);
+  const int flags = result.k3_fixed ? cv::CALIB_FIX_K3 : 0;
+
+  auto usable = [&]() { return static_cast<int>(found.size()); };
+  if (usable() < options.min_views) {
+    std::string why;
+    for (const ViewReport& v : result.views) {
+      if (!v.used) why += "\n  " + v.name + ": " + v.reason;
+    }
+    throw Error("intrinsics: only " + std::to_string(usable()) + " of " + std::to_string(images.size()) +
+                " views show the board, " + std::to_string(options.min_views) + " needed:" + why);
+  }
+  std::vector<std::vector<cv::Point3f>> object(found.size(), board);
+  Calibration c = Calibrate(object, found, size, flags);
+  // Reject views whose error stands out (blurred, moved during exposure, a wrong detection), once.
+  std::vector<double> errors;
+  for (size_t v = 0; v < found.size(); ++v) errors.push_back(ViewRms(board, found[v], c, v));
+  const double limit = std::max(options.max_view_rms_px, 3.0 * Median(errors));
+  std::vector<std::vector<cv::Point2f>> kept;
+  std::vector<size_t> kept_view;
+  for (size_t v = 0; v < found.size(); ++v) {
+    if (errors[v] > limit) {
+      ViewReport& report = result.views[view_of[v]];
+      report.used = false;
+      report.rms_px = errors[v];
+      char text[160];
+      std::snprintf(text, sizeof text, "reprojection error %.2f px against a median of %.2f px: blurred, moved, or a wrong detection",
+                    errors[v], Median(errors));
+      report.reason = text;
+    } else {
+      kept.push_back(found[v]);
+      kept_view.push_back(view_of[v]);
+    }
+  }
+  if (kept.size() != found.size()) {
+    if (static_cast<int>(kept.size()) < options.min_views) throw Error("intrinsics: too few consistent views remain after rejecting outliers");
+    object.assign(kept.size(), board);
+    c = Calibrate(object, kept, size, flags);
+  }
+  for (size_t v = 0; v < kept.size(); ++v) result.views[kept_view[v]].rms_px = ViewRms(board, kept[v], c, v);
+  result.rms_px = c.rms;
+
+  // Tilt range: the largest angle between two views' board normals.
+  std::vector<cv::Vec3d> normals;
+  for (const cv::Mat& r : c.rvecs) {
+    cv::Mat rotation;
+    cv::Rodrigues(r, rotation);
+    normals.emplace_back(rotation.at<double>(0, 2), rotation.at<double>(1, 2), rotation.at<double>(2, 2));
+  }
+  for (size_t a = 0; a < normals.size(); ++a)
+    for (size_t b = a + 1; b < normals.size(); ++b)
+      result.tilt_range_deg = std::max(result.tilt_range_deg, std::acos(std::clamp(normals[a].dot(normals[b]), -1.0, 1.0)) * 180.0 / M_PI);
+
+  Eigen::Matrix3d k;
+  for (int r = 0; r < 3; ++r)
+    for (int col = 0; col < 3; ++col) k(r, col) = c.k.at<double>(r, col);
+  std::vector<double> distortion(c.d.ptr<double>(), c.d.ptr<double>() + c.d.total());
+  result.camera = PinholeCamera(size.width, size.height, k, distortion);
+
+  char text[256];
+  if (!result.reaches_corners) {
+    result.warnings.push_back(std::string("the corners never reach all four corners of the image: distortion there is extrapolated") +
+                              (result.k3_fixed ? "; k3 was fixed at 0" : ""));
+  }
+  if (result.tilt_range_deg < kMinTiltRangeDeg) {
+    std::snprintf(text, sizeof text, "the board's tilt varies by only %.0f° between views: tilt it more (%.0f° or more) so the focal length is well determined",
+                  result.tilt_range_deg, kMinTiltRangeDeg);
+    result.warnings.push_back(text);
+  }
+  if (result.coverage < 0.5) {
+    std::snprintf(text, sizeof text, "the corners cover only %.0f%% of the image: move the board over the whole field", 100.0 * result.coverage);
+    result.warnings.push_back(text);
+  }
+  return result;
+}
+
+void SaveIntrinsics(const IntrinsicsResult& result, const IntrinsicsOptions& options, const std::string& path) {
+  cv::FileStorage fs;
+  try {
+    fs.open(path, cv::FileStorage::WRITE);
+  } catch (const cv::Exception& e) {
+    throw Error(path + ": cannot write (" + e.err + ")");
+  }
+  if (!fs.isOpened()) throw Error(path + ": cannot write the file (does its folder exist?)");
+  int used = 0;
+  for (const ViewReport& v : result.views) used += v.used;
+  fs << "calibration_time" << "monosl calibrate intrinsics";
+  fs << "nframes" << used << "image_width" << result.camera.width() << "image_height" << result.camera.height();
+  fs << "board_width" << options.board.columns << "board_height" << options.board.rows << "square_size" << options.square_mm;
+  fs << "flags" << (result.k3_fixed ? static_cast<int>(cv::CALIB_FIX_K3) : 0);
+  fs << "camera_matrix" << result.camera.CameraMatrixMat();
+  fs << "distortion_coefficients" << result.camera.DistortionMat();
+  fs << "avg_reprojection_error" << result.rms_px;
+  std::vector<double> errors;
+  for (const ViewReport& v : result.views) {
+    if (v.used) errors.push_back(v.rms_px);
+  }
+  fs << "per_view_reprojection_errors" << cv::Mat(errors).clone();
+}
+
+}  // namespace monosl::calib

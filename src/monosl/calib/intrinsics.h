@@ -1,0 +1,55 @@
+#pragma once
+
+#include <opencv2/core.hpp>
+#include <string>
+#include <vector>
+
+#include "monosl/calib/chessboard.h"
+#include "monosl/core/camera.h"
+
+namespace monosl::calib {
+
+enum class FixK3 { kAuto, kYes, kNo };
+
+struct IntrinsicsOptions {
+  BoardSize board;
+  double square_mm = 25.0;
+  // k3 is poorly determined when the corners never reach the image's
+  // corners; kAuto fixes it at 0 then (and says so).
+  FixK3 fix_k3 = FixK3::kAuto;
+  double max_view_rms_px = 1.0;  // a view is rejected above this and above 3× the median view error
+  int min_views = 3;
+  void Check() const;
+};
+
+struct ViewReport {
+  std::string name;
+  bool used = false;
+  std::string detector;
+  double rms_px = 0.0;
+  std::string reason;  // why it was not used
+};
+
+struct IntrinsicsResult {
+  PinholeCamera camera;
+  double rms_px = 0.0;                 // over all corners of the used views
+  std::vector<ViewReport> views;
+  double coverage = 0.0;               // share of a 10×10 grid over the image holding a corner
+  bool reaches_corners = false;        // corners in all four corner regions of the image
+  double tilt_range_deg = 0.0;         // the largest angle between two views' board normals
+  bool k3_fixed = false;
+  std::vector<std::string> warnings;
+};
+
+// Camera calibration from chessboard views (thesis 2.2; OpenCV's calibrateCamera
+// with flags 0, or CALIB_FIX_K3): views where no board is found are
+// reported, views whose reprojection error stands out are rejected and the
+// camera recalibrated without them. Throws monosl::Error when fewer than
+// `min_views` usable views remain, naming what went wrong with each.
+IntrinsicsResult CalibrateIntrinsics(const std::vector<cv::Mat>& images, const std::vector<std::string>& names,
+                                     const IntrinsicsOptions& options);
+
+// Writes camera.yaml with OpenCV's own key names and the report.
+void SaveIntrinsics(const IntrinsicsResult& result, const IntrinsicsOptions& options, const std::string& path);
+
+}  // namespace monosl::calib
