@@ -251,3 +251,19 @@ TEST(StripeExtractor, RejectsUnusableImages) {
 
 }  // namespace
 }  // namespace monosl::stripe
+
+namespace monosl::stripe {
+namespace {
+
+TEST(StripeExtractor, LeavesTheCallersImagesAlone) {
+  SyntheticLine line;
+  line.y0 = 50;
+  const cv::Mat image = MakeSyntheticStripes(200, 100, {line}, 300.0, 10.0, 1);
+  const cv::Mat background(image.size(), image.type(), cv::Scalar(250));
+  const cv::Mat before = image.clone();
+  StripeExtractor().Extract(image, background);
+  EXPECT_EQ(cv::norm(image, before, cv::NORM_INF), 0.0);
+}
+
+}  // namespace
+}  // namespace monosl::stripe

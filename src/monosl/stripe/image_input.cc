@@ -52,8 +52,13 @@ PreparedImage PrepareImage(const cv::Mat& image, const cv::Mat& background, Chan
   PreparedImage out;
   out.max_value = image.depth() == CV_8U ? 255 : 65535;
 
+  // Never written into: the caller's image stays as it was.
   cv::Mat laser = image;
-  if (!background.empty()) cv::subtract(image, background, laser);  // saturates at 0
+  if (!background.empty()) {
+    cv::Mat difference;
+    cv::subtract(image, background, difference);  // saturates at 0
+    laser = difference;
+  }
   if (laser.channels() > 1) {
     int index;  // OpenCV order: B, G, R
     switch (channel) {

@@ -1,0 +1,327 @@
+#include "monosl/calib/laser_calibration.h"
+
+#include <opencv2/calib3d.hpp>
+#include <algorithm>
+#include <cmath>
+
+#include "monosl/calib/laser_refinement.h"
+#include "monosl/core/error.h"
+#include "monosl/core/fitting.h"
+#include "monosl/stripe/extractor.h"
+
+namespace monosl::calib {
+namespace {
+
+constexpr double kAssignPx = 5.0;  // a line joins the plane whose predicted stripe it lies within this of
+
+// A stripe pixel's point on the target plane (camera frame), or NaN.
+Eigen::Vector3d OnTarget(const PinholeCamera& camera, const Eigen::Vector2d& pixel, const Plane& target) {
+  const auto ray = camera.PixelToRay(pixel);
+  if (!ray) return Eigen::Vector3d::Constant(NAN);
+  const double d = target.normal.dot(*ray);
+  if (std::abs(d) < 1e-12) return Eigen::Vector3d::Constant(NAN);
+  return (-target.offset / d) * *ray;
+}
+
+Plane TargetPlane(const TargetView& v) {
+  return Plane::ThroughPoint(v.camera_from_target.linear().col(2), v.camera_from_target.translation());
+}
+
+// Median image distance of a line's points from where `plane` puts the stripe on the view's target.
+double DistanceToPredicted(const PinholeCamera& camera, const LineGroup& line, const Plane& plane, const TargetView& view) {
+  const Plane target = TargetPlane(view);
+  const Eigen::Vector3d direction = plane.normal.cross(target.normal);
+  if (direction.norm() < 1e-9) return 1e300;
+  const Eigen::Vector3d m = target.normal.cross(direction).normalized();
+  std::vector<double> distances;
+  for (size_t i = 0; i < line.pixels.size(); i += std::max<size_t>(1, line.pixels.size() / 30)) {
+    const Eigen::Vector3d q = OnTarget(camera, line.pixels[i], target);
+    if (!q.allFinite()) continue;
+    const Eigen::Vector3d moved = q - plane.SignedDistance(q) / plane.normal.dot(m) * m;
+    distances.push_back((camera.Project(moved) - line.pixels[i]).norm());
+  }
+  if (distances.empty()) return 1e300;
+  std::nth_element(distances.begin(), distances.begin() + distances.size() / 2, distances.end());
+  return distances[distances.size() / 2];
+}
+
+// Robust planes, one per laser line, from the lines' points on their targets.
+std::vector<Plane> InitialPlanes(const PinholeCamera& camera, const std::vector<TargetView>& views, int lines,
+                                 std::vector<int>* counts, std::vector<double>* rms_mm) {
+  std::vector<Plane> planes(lines);
+  counts->assign(lines, 0);
+  rms_mm->assign(lines, 0.0);
+  for (int plane = 0; plane < lines; ++plane) {
+    std::vector<Eigen::Vector3d> points;
+    for (const TargetView& v : views) {
+      if (!v.used) continue;
+      const Plane target = TargetPlane(v);
+      for (size_t g = 0; g < v.lines.size(); ++g) {
+        if (v.line_plane[g] != plane) continue;
+        for (const auto& p : v.lines[g].pixels) {
+          const Eigen::Vector3d q = OnTarget(camera, p, target);
+          if (q.allFinite()) points.push_back(q);
+        }
+      }
+    }
+    if (points.size() < 20) throw Error("laser calibration: laser line " + std::to_string(plane) + " was seen on too few targets to fit its plane");
+    const PlaneFit first = FitPlane(points);
+    if (!first.ok) {
+      throw Error("laser calibration: the points of laser line " + std::to_string(plane) +
+                  " lie on one line: it was seen on one target pose only, or on poses that are not tilted to each other");
+    }
+    std::vector<double> residuals;
+    for (const auto& q : points) residuals.push_back(std::abs(first.plane.SignedDistance(q)));
+    std::nth_element(residuals.begin(), residuals.begin() + residuals.size() / 2, residuals.end());
+    const PlaneFit fit = FitPlaneRobust(points, std::max(0.02, 4.0 * 1.4826 * residuals[residuals.size() / 2]), 300, 3 + plane);
+    if (!fit.ok) throw Error("laser calibration: no plane fits laser line " + std::to_string(plane));
+    planes[plane] = fit.plane.offset < 0 ? fit.plane.Flipped() : fit.plane;
+    (*counts)[plane] = static_cast<int>(fit.inliers.size());
+    (*rms_mm)[plane] = fit.rms_mm;
+  }
+  return planes;
+}
+
+}  // namespace
+
+void LaserCalibrationOptions::Check() const {
+  if (lines < 0 || lines > 99) throw Error("laser calibration: --lines must be 0 (count them) … 99");
+  if (line_spacing_deg && !(*line_spacing_deg > 0 && *line_spacing_deg < 45)) throw Error("laser calibration: the line spacing must be in (0, 45)°");
+  if (min_poses < 2) throw Error("laser calibration: min_poses must be at least 2");
+  if (!(min_tilt_spread_deg >= 0)) throw Error("laser calibration: min_tilt_spread_deg must be ≥ 0");
+  if (stripe_step < 1) throw Error("laser calibration: stripe_step must be ≥ 1");
+  stripes.Check();
+}
+
+LaserCalibrationResult CalibrateLaserFromViews(const PinholeCamera& camera, std::vector<TargetView> views,
+                                               const LaserCalibrationOptions& options) {
+  options.Check();
+  LaserCalibrationResult result;
+  int lines = options.lines;
+  if (lines == 0) {
+    for (const TargetView& v : views) {
+      if (v.used) lines = std::max(lines, static_cast<int>(v.lines.size()));
+    }
+  }
+  // Lines by order where a view shows them all (thesis: sorted by y); too
+  // many lines in a view (a reflection): the longest are kept.
+  int complete = 0;
+  for (TargetView& v : views) {
+    if (!v.used) continue;
+    if (static_cast<int>(v.lines.size()) > lines) {
+      std::sort(v.lines.begin(), v.lines.end(), [](const LineGroup& a, const LineGroup& b) { return a.pixels.size() > b.pixels.size(); });
+      v.lines.resize(lines);
+      std::sort(v.lines.begin(), v.lines.end(), [](const LineGroup& a, const LineGroup& b) { return a.across < b.across; });
+    }
+    v.line_plane.assign(v.lines.size(), -1);
+    if (static_cast<int>(v.lines.size()) == lines) {
+      for (int g = 0; g < lines; ++g) v.line_plane[g] = g;
+      ++complete;
+    }
+  }
+  int usable = 0;
+  for (const TargetView& v : views) usable += v.used;
+  auto explain = [&]() {
+    std::string why;
+    for (const TargetView& v : views) {
+      why += "\n  " + v.name + ": " + (v.used ? std::to_string(v.lines.size()) + " of " + std::to_string(lines) + " laser lines" : v.reason);
+    }
+    return why;
+  };
+  if (usable > 0 && lines == 0) throw Error("laser calibration: no laser line found on any target; check the laser, the exposure and the pairs");
+  if (usable < options.min_poses) {
+    throw Error("laser calibration: " + std::to_string(usable) + " usable poses, at least " + std::to_string(options.min_poses) +
+                " needed:" + explain());
+  }
+  if (complete < 2) throw Error("laser calibration: fewer than two poses show every laser line, so the lines cannot be numbered:" + explain());
+
+  // The target planes must differ, or the laser planes are ill-conditioned.
+  std::vector<Eigen::Vector3d> normals;
+  for (const TargetView& v : views) {
+    if (v.used) normals.push_back(v.camera_from_target.linear().col(2));
+  }
+  for (size_t a = 0; a < normals.size(); ++a)
+    for (size_t b = a + 1; b < normals.size(); ++b)
+      result.tilt_spread_deg = std::max(result.tilt_spread_deg, std::acos(std::clamp(std::abs(normals[a].dot(normals[b])), -1.0, 1.0)) * 180.0 / M_PI);
+  if (result.tilt_spread_deg < options.min_tilt_spread_deg) {
+    char text[256];
+    std::snprintf(text, sizeof text,
+                  "laser calibration: the target planes differ by only %.1f° between poses, so the laser planes are poorly "
+                  "determined; tilt the target at least %.1f° more between poses",
+                  result.tilt_spread_deg, options.min_tilt_spread_deg - result.tilt_spread_deg);
+    throw Error(text);
+  }
+
+  std::vector<int> counts;
+  std::vector<double> rms_mm;
+  std::vector<Plane> planes = InitialPlanes(camera, views, lines, &counts, &rms_mm);
+  // Views that miss a line: number their lines by where the planes put them.
+  for (TargetView& v : views) {
+    if (!v.used || static_cast<int>(v.lines.size()) == lines) continue;
+    for (size_t g = 0; g < v.lines.size(); ++g) {
+      int best = -1;
+      double best_distance = kAssignPx;
+      for (int p = 0; p < lines; ++p) {
+        const double d = DistanceToPredicted(camera, v.lines[g], planes[p], v);
+        if (d < best_distance) {
+          best_distance = d;
+          best = p;
+        }
+      }
+      v.line_plane[g] = best;
+    }
+  }
+  planes = InitialPlanes(camera, views, lines, &counts, &rms_mm);
+
+  std::vector<double> rms_px(lines, 0.0);
+  if (options.refine) planes = RefineLaser(camera, planes, &views, options, &rms_px);
+
+  // Point residuals in mm against the final planes and targets.
+  for (int p = 0; p < lines; ++p) {
+    double sum2 = 0;
+    int n = 0;
+    for (const TargetView& v : views) {
+      if (!v.used) continue;
+      const Plane target = TargetPlane(v);
+      for (size_t g = 0; g < v.lines.size(); ++g) {
+        if (v.line_plane[g] != p) continue;
+        for (const auto& pixel : v.lines[g].pixels) {
+          const Eigen::Vector3d q = OnTarget(camera, pixel, target);
+          if (!q.allFinite()) continue;
+          sum2 += std::pow(planes[p].SignedDistance(q), 2);
+          ++n;
+        }
+      }
+    }
+    PlaneReport report;
+    report.plane = p;
+    report.points = n;
+    report.rms_mm = n ? std::sqrt(sum2 / n) : 0.0;
+    report.rms_px = rms_px[p];
+    if (p + 1 < lines) report.angle_to_next_deg = std::acos(std::min(1.0, std::abs(planes[p].normal.dot(planes[p + 1].normal)))) * 180.0 / M_PI;
+    result.planes.push_back(report);
+  }
+
+  SensorParts parts;
+  parts.camera = camera;
+  parts.laser_planes = planes;
+  parts.working_range = options.working_range;
+  if (options.line_spacing_deg) parts.line_spacing_deg = options.line_spacing_deg;
+  // Planes are numbered by the lines' order in the images, as the sensor file wants.
+  std::vector<std::string> warnings;
+  result.sensor = Sensor::FromParts(parts, &warnings, "laser calibration");
+  result.warnings = warnings;
+  result.views = std::move(views);
+  return result;
+}
+
+LaserCalibrationResult CalibrateLaserWithRectangle(const PinholeCamera& camera,
+                                                   const std::vector<std::pair<cv::Mat, cv::Mat>>& pairs,
+                                                   const std::vector<std::string>& names, double width_mm,
+                                                   double height_mm, const LaserCalibrationOptions& options) {
+  options.Check();
+  if (!(width_mm > 0 && height_mm > 0)) throw Error("laser calibration: the rectangle's size must be positive (--rectangle WxH in mm)");
+  std::vector<TargetView> views;
+  const stripe::StripeExtractor extractor(options.stripes);
+  for (size_t k = 0; k < pairs.size(); ++k) {
+    TargetView v;
+    v.name = k < names.size() ? names[k] : "pair " + std::to_string(k);
+    const cv::Mat& on = pairs[k].first;
+    const cv::Mat& off = pairs[k].second;
+    if (on.size() != off.size() || on.type() != off.type()) {
+      v.reason = "the laser-on and laser-off images differ in size or type";
+    } else if (on.cols != camera.width() || on.rows != camera.height()) {
+      v.reason = "the images are not the camera's size";
+    } else {
+      const RectangleDetection d = DetectRectangle(off, camera);
+      if (!d.found) {
+        v.reason = d.reason;
+      } else if (!SameTargetPosition(on, off, d)) {
+        v.reason = "the target moved between the laser-on and the laser-off image (inconsistent pair)";
+      } else {
+        const RectanglePose pose = EstimateRectanglePose(d, camera, width_mm, height_mm);
+        if (!pose.ok) {
+          v.reason = pose.reason;
+        } else {
+          v.camera_from_target = pose.camera_from_target;
+          // The sides' ends in the target frame, matched to the detected sides.
+          const Eigen::Isometry3d target_from_camera = pose.camera_from_target.inverse();
+          const std::array<Eigen::Vector3d, 4> corners{Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(width_mm, 0, 0),
+                                                       Eigen::Vector3d(width_mm, height_mm, 0), Eigen::Vector3d(0, height_mm, 0)};
+          for (int side = 0; side < 4; ++side) {
+            // Each detected vertex's nearest rectangle corner.
+            auto nearest = [&](const Eigen::Vector2d& pixel) {
+              const Eigen::Vector3d q = target_from_camera * OnTarget(camera, pixel, Plane::ThroughPoint(pose.camera_from_target.linear().col(2), pose.camera_from_target.translation()));
+              int best = 0;
+              for (int c = 1; c < 4; ++c) {
+                if ((corners[c] - q).norm() < (corners[best] - q).norm()) best = c;
+              }
+              return corners[best];
+            };
+            v.edge_sides.push_back({nearest(d.vertices[side]), nearest(d.vertices[(side + 1) % 4])});
+            v.edge_points.push_back(d.edges[side]);
+          }
+          const stripe::StripeResult stripes = extractor.Extract(on, off);
+          v.lines = GroupLaserLines(stripes, camera);
+          if (v.lines.empty()) {
+            v.reason = "no laser line found on the target";
+          } else {
+            v.used = true;
+          }
+        }
+      }
+    }
+    views.push_back(std::move(v));
+  }
+  return CalibrateLaserFromViews(camera, std::move(views), options);
+}
+
+LaserCalibrationResult CalibrateLaserWithChessboard(const PinholeCamera& camera, const std::vector<cv::Mat>& images,
+                                                    const std::vector<cv::Mat>& laser_off,
+                                                    const std::vector<std::string>& names, BoardSize board,
+                                                    double square_mm, const LaserCalibrationOptions& options) {
+  options.Check();
+  if (!laser_off.empty() && laser_off.size() != images.size()) throw Error("laser calibration: give one laser-off image per image, or none");
+  if (!(square_mm > 0)) throw Error("laser calibration: --square must be positive (mm)");
+  // Without laser-off images the white squares are bright too: only light
+  // well above them is the laser.
+  stripe::StripeOptions stripe_options = options.stripes;
+  if (laser_off.empty()) stripe_options.contrast_fraction = std::max(stripe_options.contrast_fraction, 0.45);
+  const stripe::StripeExtractor extractor(stripe_options);
+  const std::vector<cv::Point3f> board_points = BoardPoints(board, square_mm);
+  std::vector<TargetView> views;
+  for (size_t k = 0; k < images.size(); ++k) {
+    TargetView v;
+    v.name = k < names.size() ? names[k] : "image " + std::to_string(k);
+    const ChessboardDetection d = DetectChessboard(images[k], board);
+    if (images[k].cols != camera.width() || images[k].rows != camera.height()) {
+      v.reason = "the image is not the camera's size";
+    } else if (!d.found) {
+      v.reason = d.reason;
+    } else {
+      cv::Vec3d r, t;
+      cv::solvePnP(board_points, d.corners, camera.CameraMatrixMat(), camera.DistortionMat(), r, t);
+      cv::Mat rotation;
+      cv::Rodrigues(r, rotation);
+      for (int i = 0; i < 3; ++i) {
+        for (int j = 0; j < 3; ++j) v.camera_from_target.linear()(i, j) = rotation.at<double>(i, j);
+        v.camera_from_target.translation()[i] = t[i];
+      }
+      for (size_t c = 0; c < d.corners.size(); ++c) {
+        v.corners.emplace_back(d.corners[c].x, d.corners[c].y);
+        v.corner_points.emplace_back(board_points[c].x, board_points[c].y, board_points[c].z);
+      }
+      const stripe::StripeResult stripes = extractor.Extract(images[k], laser_off.empty() ? cv::Mat() : laser_off[k]);
+      v.lines = GroupLaserLines(stripes, camera);
+      if (v.lines.empty()) {
+        v.reason = "no laser line found on the board";
+      } else {
+        v.used = true;
+      }
+    }
+    views.push_back(std::move(v));
+  }
+  return CalibrateLaserFromViews(camera, std::move(views), options);
+}
+
+}  // namespace monosl::calib

@@ -1,0 +1,292 @@
+#include "monosl/calib/rectangle_target.h"
+
+#include <ceres/ceres.h>
+#include <ceres/rotation.h>
+#include <opencv2/calib3d.hpp>
+#include <opencv2/imgproc.hpp>
+#include <algorithm>
+#include <cmath>
+
+#include "monosl/calib/target_residuals.h"
+#include "monosl/core/fitting.h"
+
+namespace monosl::calib {
+namespace {
+
+constexpr int kProfileHalf = 6;         // px either side of an edge searched for the crossing
+constexpr double kSideMargin = 0.12;    // share of each side left out near the vertices
+constexpr double kMinEdgeContrast = 0.3;  // of the rectangle's contrast, for an edge sample to count
+
+cv::Mat GreyFloat(const cv::Mat& image) {
+  cv::Mat grey = image;
+  if (image.channels() == 3) cv::cvtColor(image, grey, cv::COLOR_BGR2GRAY);
+  if (image.channels() == 4) cv::cvtColor(image, grey, cv::COLOR_BGRA2GRAY);
+  cv::Mat f;
+  grey.convertTo(f, CV_32F);
+  return f;
+}
+
+double Sample(const cv::Mat& f, double x, double y) {
+  const int x0 = static_cast<int>(std::floor(x)), y0 = static_cast<int>(std::floor(y));
+  if (x0 < 0 || y0 < 0 || x0 + 1 >= f.cols || y0 + 1 >= f.rows) return NAN;
+  const double fx = x - x0, fy = y - y0;
+  const float* r0 = f.ptr<float>(y0);
+  const float* r1 = f.ptr<float>(y0 + 1);
+  return (1 - fy) * ((1 - fx) * r0[x0] + fx * r0[x0 + 1]) + fy * ((1 - fx) * r1[x0] + fx * r1[x0 + 1]);
+}
+
+// Homogeneous line through two points, and the intersection of two lines.
+Eigen::Vector3d LineThrough(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  return Eigen::Vector3d(a.x(), a.y(), 1).cross(Eigen::Vector3d(b.x(), b.y(), 1));
+}
+
+// Sub-pixel points of one side, from a towards b, whose outward normal points away from `inside`.
+std::vector<Eigen::Vector2d> EdgePoints(const cv::Mat& f, const Eigen::Vector2d& a, const Eigen::Vector2d& b,
+                                        const Eigen::Vector2d& inside, double contrast) {
+  std::vector<Eigen::Vector2d> points;
+  const Eigen::Vector2d along = (b - a).normalized();
+  Eigen::Vector2d normal(-along.y(), along.x());
+  if (normal.dot(inside - a) > 0) normal = -normal;  // outward: from the dark inside to the light plane
+  const double length = (b - a).norm();
+  for (double s = kSideMargin * length; s <= (1 - kSideMargin) * length; s += 1.0) {
+    const Eigen::Vector2d c = a + s * along;
+    double profile[2 * kProfileHalf + 1];
+    bool ok = true;
+    for (int k = -kProfileHalf; k <= kProfileHalf; ++k) {
+      profile[k + kProfileHalf] = Sample(f, c.x() + k * normal.x(), c.y() + k * normal.y());
+      ok = ok && std::isfinite(profile[k + kProfileHalf]);
+    }
+    if (!ok) continue;
+    const double dark = (profile[0] + profile[1] + profile[2]) / 3.0;
+    const double light = (profile[2 * kProfileHalf] + profile[2 * kProfileHalf - 1] + profile[2 * kProfileHalf - 2]) / 3.0;
+    if (light - dark < kMinEdgeContrast * contrast) continue;
+    const double level = 0.5 * (dark + light);
+    for (int k = 0; k < 2 * kProfileHalf; ++k) {
+      if (profile[k] < level && profile[k + 1] >= level) {
+        const double t = k - kProfileHalf + (level - profile[k]) / (profile[k + 1] - profile[k]);
+        points.push_back(c + t * normal);
+        break;
+      }
+    }
+  }
+  return points;
+}
+
+// A side's line in undistorted pixels from its edge points (total least squares).
+bool FitSide(const std::vector<Eigen::Vector2d>& points, const PinholeCamera& camera, Eigen::Vector3d* line) {
+  std::vector<Eigen::Vector3d> undistorted;
+  for (const Eigen::Vector2d& p : points) {
+    const auto u = camera.UndistortPixel(p);
+    if (u) undistorted.emplace_back(u->x(), u->y(), 0.0);
+  }
+  if (undistorted.size() < 5) return false;
+  const LineFit fit = FitLine(undistorted);
+  if (!fit.ok) return false;
+  *line = LineThrough(fit.point.head<2>(), fit.point.head<2>() + fit.direction.head<2>());
+  return true;
+}
+
+}  // namespace
+
+RectangleDetection DetectRectangle(const cv::Mat& image, const PinholeCamera& camera, VertexMethod method) {
+  RectangleDetection out;
+  const cv::Mat f = GreyFloat(image);
+  cv::Mat eight;
+  double low, high;
+  cv::minMaxLoc(f, &low, &high);
+  f.convertTo(eight, CV_8U, high > low ? 255.0 / (high - low) : 1.0, high > low ? -255.0 * low / (high - low) : 0.0);
+  cv::GaussianBlur(eight, eight, cv::Size(5, 5), 1.0);
+  cv::Mat dark;
+  cv::threshold(eight, dark, 0, 255, cv::THRESH_BINARY_INV | cv::THRESH_OTSU);
+  std::vector<std::vector<cv::Point>> contours;
+  cv::findContours(dark, contours, cv::RETR_LIST, cv::CHAIN_APPROX_SIMPLE);
+  const double min_area = 0.002 * image.total();
+  double best_area = 0;
+  std::vector<cv::Point> best;
+  bool touching = false;
+  for (const auto& contour : contours) {
+    const double area = cv::contourArea(contour);
+    if (area < min_area) continue;
+    std::vector<cv::Point> quad;
+    cv::approxPolyDP(contour, quad, 0.02 * cv::arcLength(contour, true), true);
+    if (quad.size() != 4 || !cv::isContourConvex(quad)) continue;
+    const cv::Rect box = cv::boundingRect(contour);
+    const bool at_border = box.x <= 1 || box.y <= 1 || box.x + box.width >= image.cols - 1 || box.y + box.height >= image.rows - 1;
+    if (at_border) {
+      touching = true;
+      continue;
+    }
+    if (area > best_area) {
+      best_area = area;
+      best = quad;
+    }
+  }
+  if (best.empty()) {
+    out.reason = touching ? "the rectangle is not fully visible: it touches the image border; move the target into view"
+                          : "no dark rectangle on a light plane found";
+    return out;
+  }
+  // Order around the rectangle, clockwise in the image, from the vertex nearest the top-left.
+  std::array<Eigen::Vector2d, 4> v;
+  int first = 0;
+  for (int k = 1; k < 4; ++k) {
+    if (best[k].x + best[k].y < best[first].x + best[first].y) first = k;
+  }
+  for (int k = 0; k < 4; ++k) v[k] = Eigen::Vector2d(best[(first + k) % 4].x, best[(first + k) % 4].y);
+  if ((v[1] - v[0]).x() * (v[3] - v[0]).y() - (v[1] - v[0]).y() * (v[3] - v[0]).x() < 0) std::swap(v[1], v[3]);
+
+  // Levels inside and outside for the contrast.
+  cv::Mat inside = cv::Mat::zeros(image.size(), CV_8U);
+  cv::fillConvexPoly(inside, best, cv::Scalar(255));
+  cv::Mat ring;
+  cv::dilate(inside, ring, cv::Mat(), cv::Point(-1, -1), 8);
+  cv::Mat eroded;
+  cv::erode(inside, eroded, cv::Mat(), cv::Point(-1, -1), 8);
+  const double dark_level = cv::mean(f, eroded)[0], light_level = cv::mean(f, ring - inside)[0];
+  out.contrast = light_level - dark_level;
+  if (out.contrast <= 0) {
+    out.reason = "the rectangle is not darker than the plane around it";
+    return out;
+  }
+
+  if (method == VertexMethod::kHarris) {
+    std::vector<cv::Point2f> corners;
+    for (const auto& p : v) corners.emplace_back(static_cast<float>(p.x()), static_cast<float>(p.y()));
+    cv::Mat grey8;
+    f.convertTo(grey8, CV_8U, 255.0 / std::max(1.0, high));
+    cv::cornerSubPix(grey8, corners, cv::Size(7, 7), cv::Size(-1, -1),
+                     cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 100, 1e-4));
+    for (int k = 0; k < 4; ++k) v[k] = Eigen::Vector2d(corners[k].x, corners[k].y);
+  }
+  // Edge points along each side; with kEdges the vertices follow from the
+  // sides' lines (undistorted, intersected, distorted back), twice.
+  const Eigen::Vector2d centre = 0.25 * (v[0] + v[1] + v[2] + v[3]);
+  for (int round = 0; round < 2; ++round) {
+    std::array<Eigen::Vector3d, 4> lines;
+    for (int k = 0; k < 4; ++k) {
+      out.edges[k] = EdgePoints(f, v[k], v[(k + 1) % 4], centre, out.contrast);
+      if (method == VertexMethod::kEdges && !FitSide(out.edges[k], camera, &lines[k])) {
+        out.reason = "too few sharp edge points on a side of the rectangle (blurred, or something covers it)";
+        return out;
+      }
+    }
+    if (method == VertexMethod::kHarris) break;
+    for (int k = 0; k < 4; ++k) {
+      const Eigen::Vector3d x = lines[(k + 3) % 4].cross(lines[k]);
+      if (std::abs(x.z()) < 1e-12) {
+        out.reason = "two sides of the rectangle are parallel in the image";
+        return out;
+      }
+      const Eigen::Vector2d undistorted = x.head<2>() / x.z();
+      v[k] = camera.NormalisedToPixel(camera.Distort(camera.PixelToNormalised(undistorted)));
+    }
+  }
+  out.vertices = v;
+  out.found = true;
+  return out;
+}
+
+RectanglePose EstimateRectanglePose(const RectangleDetection& detection, const PinholeCamera& camera, double width_mm,
+                                    double height_mm) {
+  RectanglePose out;
+  if (!detection.found) {
+    out.reason = detection.reason;
+    return out;
+  }
+  std::vector<cv::Point2d> vertices;
+  for (const auto& p : detection.vertices) {
+    const auto n = camera.Undistort(p);
+    if (!n) {
+      out.reason = "a vertex lies where the lens model cannot be inverted";
+      return out;
+    }
+    vertices.emplace_back(n->x(), n->y());
+  }
+  // Try the width along side 0 and along side 1; keep the better fit.
+  const cv::Mat identity = cv::Mat::eye(3, 3, CV_64F);
+  double best_error = 1e300;
+  cv::Vec3d best_r, best_t;
+  bool width_first = true;
+  for (bool along_first : {true, false}) {
+    const double a = along_first ? width_mm : height_mm, b = along_first ? height_mm : width_mm;
+    const std::vector<cv::Point3d> object{{0, 0, 0}, {a, 0, 0}, {a, b, 0}, {0, b, 0}};
+    cv::Vec3d r, t;
+    if (!cv::solvePnP(object, vertices, identity, cv::noArray(), r, t, false, cv::SOLVEPNP_IPPE)) continue;
+    std::vector<cv::Point2d> projected;
+    cv::projectPoints(object, r, t, identity, cv::noArray(), projected);
+    double error = 0;
+    for (int k = 0; k < 4; ++k) error += cv::norm(projected[k] - vertices[k]);
+    if (error < best_error) {
+      best_error = error;
+      best_r = r;
+      best_t = t;
+      width_first = along_first;
+    }
+  }
+  if (best_error >= 1e300) {
+    out.reason = "no pose fits the rectangle's vertices";
+    return out;
+  }
+  const double a = width_first ? width_mm : height_mm, b = width_first ? height_mm : width_mm;
+  const std::array<Eigen::Vector3d, 4> corners{Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(a, 0, 0), Eigen::Vector3d(a, b, 0),
+                                               Eigen::Vector3d(0, b, 0)};
+  // Every edge point against its side.
+  double rotation[3] = {best_r[0], best_r[1], best_r[2]}, translation[3] = {best_t[0], best_t[1], best_t[2]};
+  ceres::Problem problem;
+  int count = 0;
+  for (int k = 0; k < 4; ++k) {
+    for (const Eigen::Vector2d& p : detection.edges[k]) {
+      const auto n = camera.Undistort(p);
+      if (!n) continue;
+      problem.AddResidualBlock(new ceres::AutoDiffCostFunction<EdgeResidual, 1, 3, 3>(
+                                   new EdgeResidual(*n, corners[k], corners[(k + 1) % 4], camera.fx())),
+                               new ceres::HuberLoss(1.0), rotation, translation);
+      ++count;
+    }
+  }
+  if (count >= 12) {
+    ceres::Solver::Options options;
+    options.max_num_iterations = 50;
+    options.function_tolerance = 1e-12;
+    options.parameter_tolerance = 1e-12;
+    ceres::Solver::Summary summary;
+    ceres::Solve(options, &problem, &summary);
+    out.rms_px = std::sqrt(2.0 * summary.final_cost / count);
+  }
+  double matrix[9];
+  ceres::AngleAxisToRotationMatrix(rotation, matrix);  // column-major
+  Eigen::Matrix3d r;
+  for (int c = 0; c < 3; ++c)
+    for (int row = 0; row < 3; ++row) r(row, c) = matrix[c * 3 + row];
+  out.camera_from_target.linear() = r;
+  out.camera_from_target.translation() = Eigen::Vector3d(translation[0], translation[1], translation[2]);
+  if (!width_first) {
+    // Keep X along the width: turn the frame a quarter about its Z.
+    Eigen::Isometry3d swap = Eigen::Isometry3d::Identity();
+    swap.linear() << 0, 1, 0, 1, 0, 0, 0, 0, -1;
+    out.camera_from_target = out.camera_from_target * swap;
+  }
+  const Eigen::Vector3d normal = out.camera_from_target.linear().col(2);
+  out.plane = Plane::ThroughPoint(normal, out.camera_from_target.translation());
+  out.ok = true;
+  return out;
+}
+
+bool SameTargetPosition(const cv::Mat& laser_on, const cv::Mat& laser_off, const RectangleDetection& detection) {
+  if (laser_on.size() != laser_off.size() || laser_on.type() != laser_off.type() || !detection.found) return false;
+  const cv::Mat on = GreyFloat(laser_on), off = GreyFloat(laser_off);
+  // Where the target sits still the images agree at the edges (the laser
+  // adds light only on its stripes); moved, every edge shows the shift.
+  std::vector<double> differences;
+  for (const auto& side : detection.edges) {
+    for (const Eigen::Vector2d& p : side) {
+      const double d = Sample(on, p.x(), p.y()) - Sample(off, p.x(), p.y());
+      if (std::isfinite(d)) differences.push_back(std::abs(d));
+    }
+  }
+  if (differences.empty()) return false;
+  std::nth_element(differences.begin(), differences.begin() + differences.size() / 2, differences.end());
+  return differences[differences.size() / 2] < 0.15 * detection.contrast;
+}
+
+}  // namespace monosl::calib
