@@ -167,11 +167,15 @@ TEST(StripeExtractor, ColourAnd16BitImagesWithABackground) {
     ASSERT_EQ(result.pieces.size(), 5u);
     for (int k = 0; k < 5; ++k) EXPECT_EQ(result.pieces[k].plane, k);
   }
-  // The blue channel holds almost no laser light.
-  StripeOptions blue;
+  // The blue channel holds little of a red laser's light; the automatic choice takes the red.
+  StripeOptions red, blue;
+  red.channel = Channel::kRed;
   blue.channel = Channel::kBlue;
-  const StripeResult none = StripeExtractor(blue, &sensor).Extract(scene.frame.image, scene.frame.laser_off);
-  EXPECT_LT(none.pieces.size(), 5u);
+  const StripeResult in_red = StripeExtractor(red, &sensor).Extract(scene.frame.image, scene.frame.laser_off);
+  const StripeResult in_blue = StripeExtractor(blue, &sensor).Extract(scene.frame.image, scene.frame.laser_off);
+  ASSERT_FALSE(in_red.pieces.empty());
+  const double blue_light = in_blue.pieces.empty() ? 0.0 : in_blue.pieces[0].mean_intensity;
+  EXPECT_LT(blue_light, 0.1 * in_red.pieces[0].mean_intensity);
 }
 
 TEST(StripeExtractor, PolynomialSmoothingReducesNoiseOnAStraightStripe) {
