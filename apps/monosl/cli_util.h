@@ -28,5 +28,6 @@ void AddSimulateCommand(CLI::App& app);
 void AddStripesCommand(CLI::App& app);
 void AddGapFlushCommand(CLI::App& app);
 void AddSurfaceCommand(CLI::App& app);
+void AddCalibrateCommand(CLI::App& app);
 
 }  // namespace monosl::cli

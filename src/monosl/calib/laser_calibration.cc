@@ -3,6 +3,7 @@
 #include <opencv2/calib3d.hpp>
 #include <algorithm>
 #include <cmath>
+#include <map>
 
 #include "monosl/calib/laser_refinement.h"
 #include "monosl/core/error.h"
@@ -82,6 +83,30 @@ std::vector<Plane> InitialPlanes(const PinholeCamera& camera, const std::vector<
   return planes;
 }
 
+// Without a laser-off image the squares' own edges bend a stripe's profile
+// where it runs beside them: points within the profile's reach of a square
+// edge (on the board, seen in the image) are left out.
+void DropPointsNearSquareEdges(const PinholeCamera& camera, const Eigen::Isometry3d& camera_from_board, double square_mm,
+                               double stripe_sigma_px, std::vector<LineGroup>* lines) {
+  const Plane board = Plane::ThroughPoint(camera_from_board.linear().col(2), camera_from_board.translation());
+  const Eigen::Isometry3d board_from_camera = camera_from_board.inverse();
+  const double reach_px = 3.0 * std::max(1.0, stripe_sigma_px) + 1.0;
+  for (LineGroup& line : *lines) {
+    std::vector<Eigen::Vector2d> kept;
+    for (const Eigen::Vector2d& pixel : line.pixels) {
+      const Eigen::Vector3d q = OnTarget(camera, pixel, board);
+      if (!q.allFinite()) continue;
+      const Eigen::Vector3d b = board_from_camera * q;
+      const double mm_per_px = q.z() / camera.fx();
+      const double du = std::abs(b.x() / square_mm - std::round(b.x() / square_mm)) * square_mm;
+      const double dv = std::abs(b.y() / square_mm - std::round(b.y() / square_mm)) * square_mm;
+      if (std::min(du, dv) / mm_per_px > reach_px) kept.push_back(pixel);
+    }
+    line.pixels = std::move(kept);
+  }
+  lines->erase(std::remove_if(lines->begin(), lines->end(), [](const LineGroup& l) { return l.pixels.size() < 20; }), lines->end());
+}
+
 }  // namespace
 
 void LaserCalibrationOptions::Check() const {
@@ -97,10 +122,20 @@ LaserCalibrationResult CalibrateLaserFromViews(const PinholeCamera& camera, std:
                                                const LaserCalibrationOptions& options) {
   options.Check();
   LaserCalibrationResult result;
+  // Without a count given: the count most poses show (a reflection adds a
+  // line here and there, a missed line takes one away).
   int lines = options.lines;
   if (lines == 0) {
+    std::map<int, int> seen;
     for (const TargetView& v : views) {
-      if (v.used) lines = std::max(lines, static_cast<int>(v.lines.size()));
+      if (v.used) ++seen[static_cast<int>(v.lines.size())];
+    }
+    int most = 0;
+    for (const auto& [count, poses] : seen) {
+      if (poses >= most) {
+        most = poses;
+        lines = count;
+      }
     }
   }
   // Lines by order where a view shows them all (thesis: sorted by y); too
@@ -313,6 +348,7 @@ LaserCalibrationResult CalibrateLaserWithChessboard(const PinholeCamera& camera,
       }
       const stripe::StripeResult stripes = extractor.Extract(images[k], laser_off.empty() ? cv::Mat() : laser_off[k]);
       v.lines = GroupLaserLines(stripes, camera);
+      if (laser_off.empty()) DropPointsNearSquareEdges(camera, v.camera_from_target, square_mm, stripes.stripe_sigma_px, &v.lines);
       if (v.lines.empty()) {
         v.reason = "no laser line found on the board";
       } else {

@@ -15,7 +15,7 @@
 namespace monosl::calib {
 
 struct LaserCalibrationOptions {
-  int lines = 0;                             // laser lines; 0 = the most seen in one view
+  int lines = 0;                             // laser lines; 0 = the count most poses show
   std::optional<double> line_spacing_deg;    // known from the laser's datasheet: held fixed in the refinement
   std::optional<WorkingRange> working_range; // written to the sensor file
   double min_tilt_spread_deg = 10.0;         // the target planes must differ by at least this between poses

@@ -7,10 +7,13 @@
 namespace monosl::calib {
 namespace {
 
-constexpr double kCollinearPx = 2.5;  // a piece joins a line when its points lie this close to it
+constexpr double kCollinearPx = 2.5;    // a piece joins a line when its points lie this close to it …
+constexpr double kDirectionSlack = 0.02; // … plus this share of the distance the line is carried to reach it
+constexpr double kFaintShare = 0.4;      // lines fainter than this share of the brightest are not laser lines
 
 struct Group {
   std::vector<Eigen::Vector2d> pixels, undistorted;
+  double light = 0;  // summed stripe intensity
   Eigen::Vector2d point{0, 0}, direction{1, 0};  // the fitted line (undistorted pixels)
   void Fit() {
     Eigen::Vector2d mean = Eigen::Vector2d::Zero();
@@ -31,11 +34,15 @@ struct Group {
 }  // namespace
 
 std::vector<LineGroup> GroupLaserLines(const stripe::StripeResult& stripes, const PinholeCamera& camera, int min_points) {
-  // Longest pieces first: they fix the lines the short ones join.
+  const bool along_x = stripes.direction == StripeDirection::kAcross;
+  // Pieces in the order they come along the stripes, so each line grows
+  // from its neighbours and is never extrapolated far.
   std::vector<const stripe::StripePiece*> pieces;
   for (const auto& p : stripes.pieces) pieces.push_back(&p);
-  std::sort(pieces.begin(), pieces.end(), [](auto a, auto b) { return a->points.size() > b->points.size(); });
+  auto start_of = [&](const stripe::StripePiece* p) { return along_x ? p->ends[0].x() : p->ends[0].y(); };
+  std::sort(pieces.begin(), pieces.end(), [&](auto a, auto b) { return start_of(a) < start_of(b); });
   std::vector<Group> groups;
+  std::vector<double> group_end;  // how far along the stripes each group reaches
   for (const stripe::StripePiece* piece : pieces) {
     std::vector<Eigen::Vector2d> pixels, undistorted;
     for (const auto& s : piece->points) {
@@ -45,29 +52,41 @@ std::vector<LineGroup> GroupLaserLines(const stripe::StripeResult& stripes, cons
       undistorted.push_back(*u);
     }
     if (undistorted.size() < 3) continue;
-    Group* home = nullptr;
-    for (Group& g : groups) {
-      if (g.undistorted.size() < 10) continue;
-      double worst = 0;
-      for (size_t i = 0; i < undistorted.size(); i += std::max<size_t>(1, undistorted.size() / 10)) worst = std::max(worst, g.Distance(undistorted[i]));
-      if (worst < kCollinearPx) {
-        home = &g;
-        break;
+    int home = -1;
+    double best = 1e300;
+    for (size_t g = 0; g < groups.size(); ++g) {
+      const double reach = std::max(0.0, start_of(piece) - group_end[g]);
+      std::vector<double> d;
+      for (size_t i = 0; i < undistorted.size(); i += std::max<size_t>(1, undistorted.size() / 10)) d.push_back(groups[g].Distance(undistorted[i]));
+      std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());
+      const double tolerance = kCollinearPx + kDirectionSlack * reach;
+      if (d[d.size() / 2] < tolerance && d[d.size() / 2] < best) {
+        best = d[d.size() / 2];
+        home = static_cast<int>(g);
       }
     }
-    if (!home) {
+    if (home < 0) {
       groups.emplace_back();
-      home = &groups.back();
+      group_end.push_back(-1e300);
+      home = static_cast<int>(groups.size()) - 1;
     }
-    home->pixels.insert(home->pixels.end(), pixels.begin(), pixels.end());
-    home->undistorted.insert(home->undistorted.end(), undistorted.begin(), undistorted.end());
-    home->Fit();
+    Group& g = groups[home];
+    g.light += piece->mean_intensity * pixels.size();
+    g.pixels.insert(g.pixels.end(), pixels.begin(), pixels.end());
+    g.undistorted.insert(g.undistorted.end(), undistorted.begin(), undistorted.end());
+    g.Fit();
+    group_end[home] = std::max(group_end[home], along_x ? piece->ends[1].x() : piece->ends[1].y());
   }
-  const bool across = stripes.direction == StripeDirection::kAcross;
+  const bool across = along_x;
   const Eigen::Vector2d centre(camera.cx(), camera.cy());
+  // A laser line is far brighter than the plain target under room light;
+  // what is much fainter than the brightest line is the target itself.
+  double brightest = 0;
+  for (const Group& g : groups) brightest = std::max(brightest, g.light / std::max<size_t>(1, g.pixels.size()));
   std::vector<LineGroup> out;
   for (const Group& g : groups) {
     if (static_cast<int>(g.pixels.size()) < min_points) continue;
+    if (g.light / g.pixels.size() < kFaintShare * brightest) continue;
     LineGroup line;
     line.pixels = g.pixels;
     // Where the line crosses the image's central column (or row).

@@ -18,7 +18,8 @@ struct LineGroup {
 // Groups a flat target's stripe pieces into laser lines (a dark mark or a
 // chessboard's black squares break a line into pieces), ordered from the top
 // of the image (the left for stripes down it). Groups with fewer than
-// `min_points` points are dropped (reflections, specks).
+// `min_points` points, or far fainter than the brightest line (the target's
+// own bright parts, reflections), are dropped.
 std::vector<LineGroup> GroupLaserLines(const stripe::StripeResult& stripes, const PinholeCamera& camera,
                                        int min_points = 40);
 

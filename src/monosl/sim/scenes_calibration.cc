@@ -142,10 +142,17 @@ SimulationCase BuildChessboard(const Sensor& sensor, const ParameterValues& p) {
     bool placed = false;
     for (int attempt = 0; attempt < 500 && !placed; ++attempt) {
       // Anywhere in the field (a good calibration sees the board reach the
-      // image's corners), tilted by a third of the largest tilt or more.
+      // image's corners), tilted by a third of the largest tilt or more; with
+      // the laser on, where the laser's middle line crosses the field.
       const double z = distance * (0.85 + 0.3 * random.Uniform());
-      const Eigen::Vector3d centre(z * (random.Uniform() - 0.5) * camera.width() / camera.fx() * 0.9,
-                                   z * (random.Uniform() - 0.5) * camera.height() / camera.fy() * 0.9, z);
+      Eigen::Vector3d centre(z * (random.Uniform() - 0.5) * camera.width() / camera.fx() * 0.9,
+                             z * (random.Uniform() - 0.5) * camera.height() / camera.fy() * 0.9, z);
+      if (laser) {
+        const int middle = sensor.plane_count() / 2;
+        const Eigen::Vector3d on_line = sensor.camera_from_laser() *
+                                        Eigen::Vector3d(0.0, z * std::tan(sensor.plane_angles_rad()[middle]), z);
+        centre = on_line + 0.2 * (centre - Eigen::Vector3d(0, 0, z));
+      }
       const Eigen::Isometry3d centred = TiltedPose(random, centre, tilt * (1.0 + 2.0 * random.Uniform()) / 3.0);
       camera_from_board = centred * Eigen::Translation3d(-0.5 * (columns - 1) * square, -0.5 * (rows - 1) * square, 0.0);
       placed = AllInside(sensor, camera_from_board, outer, 4.0);

@@ -1,0 +1,219 @@
+// monosl calibrate intrinsics|laser — the camera, and the laser planes relative to it.
+#include <opencv2/calib3d.hpp>
+#include <opencv2/imgproc.hpp>
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+
+#include "cli_util.h"
+#include "monosl/calib/intrinsics.h"
+#include "monosl/calib/laser_calibration.h"
+#include "monosl/core/image_file.h"
+#include "monosl/core/sensor_file.h"
+#include "monosl/io/overlay.h"
+#include "monosl/io/stripes_output.h"
+
+namespace monosl::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string Stem(const std::string& path) { return fs::path(path).stem().string(); }
+
+struct IntrinsicsCli {
+  std::vector<std::string> images;
+  std::string board = "9x6";
+  double square = 25.0;
+  std::string output = "camera.yaml";
+  std::string overlay;
+  std::string fix_k3 = "auto";
+};
+
+void RunIntrinsics(const IntrinsicsCli& o) {
+  calib::IntrinsicsOptions options;
+  options.board = calib::ParseBoardSize(o.board);
+  options.square_mm = o.square;
+  if (o.fix_k3 == "auto") options.fix_k3 = calib::FixK3::kAuto;
+  else if (o.fix_k3 == "yes") options.fix_k3 = calib::FixK3::kYes;
+  else if (o.fix_k3 == "no") options.fix_k3 = calib::FixK3::kNo;
+  else throw Error("--fix-k3 must be auto, yes or no, got '" + o.fix_k3 + "'");
+  std::vector<cv::Mat> images;
+  for (const std::string& p : o.images) images.push_back(ReadImage(p));
+  const calib::IntrinsicsResult r = calib::CalibrateIntrinsics(images, o.images, options);
+  calib::SaveIntrinsics(r, options, o.output);
+  std::printf("camera: fx %.3f fy %.3f cx %.3f cy %.3f px, RMS %.3f px%s\n", r.camera.fx(), r.camera.fy(), r.camera.cx(),
+              r.camera.cy(), r.rms_px, r.k3_fixed ? " (k3 fixed at 0)" : "");
+  std::printf("  distortion:");
+  for (double d : r.camera.distortion()) std::printf(" %.6g", d);
+  std::printf("\n  corners cover %.0f%% of the image; board tilt range %.0f°\n", 100.0 * r.coverage, r.tilt_range_deg);
+  for (const calib::ViewReport& v : r.views) {
+    if (v.used) std::printf("  %-30s %.3f px  (%s)\n", v.name.c_str(), v.rms_px, v.detector.c_str());
+    else std::printf("  %-30s not used: %s\n", v.name.c_str(), v.reason.c_str());
+  }
+  for (const std::string& w : r.warnings) std::fprintf(stderr, "monosl: warning: %s\n", w.c_str());
+  if (!o.overlay.empty()) {
+    fs::create_directories(o.overlay);
+    for (size_t k = 0; k < images.size(); ++k) {
+      const calib::ChessboardDetection d = calib::DetectChessboard(images[k], options.board);
+      cv::Mat canvas = io::OverlayCanvas(images[k]);
+      if (d.found) cv::drawChessboardCorners(canvas, cv::Size(options.board.columns, options.board.rows), d.corners, true);
+      WriteImage((fs::path(o.overlay) / (Stem(o.images[k]) + "_corners.png")).string(), canvas);
+    }
+  }
+  std::printf("wrote %s\n", o.output.c_str());
+}
+
+struct LaserCli {
+  std::string camera;
+  std::string rectangle;
+  std::vector<std::string> pairs;
+  std::string chessboard;
+  double square = 0;
+  std::vector<std::string> images, backgrounds;
+  std::string output = "sensor.yaml";
+  std::string overlay;
+  std::string working_range;
+  std::string direction;
+  int lines = 0;
+  std::optional<double> line_spacing;
+  bool no_refine = false;
+};
+
+void WriteReport(const calib::LaserCalibrationResult& r, const std::string& path) {
+  cv::FileStorage fs(path, cv::FileStorage::APPEND);
+  fs << "report" << "{";
+  fs << "tilt_spread_deg" << r.tilt_spread_deg;
+  int used = 0;
+  for (const auto& v : r.views) used += v.used;
+  fs << "poses_used" << used;
+  fs << "planes" << "[";
+  for (const calib::PlaneReport& p : r.planes) {
+    fs << "{" << "plane" << p.plane << "points" << p.points << "rms_mm" << p.rms_mm << "rms_px" << p.rms_px
+       << "angle_to_next_deg" << p.angle_to_next_deg << "}";
+  }
+  fs << "]" << "}";
+}
+
+void DrawLaserView(const calib::TargetView& v, const cv::Mat& image, const std::string& path) {
+  cv::Mat canvas = io::OverlayCanvas(image);
+  const int t = std::max(1, canvas.cols / 1000);
+  for (const auto& side : v.edge_points) {
+    for (const auto& p : side) cv::circle(canvas, cv::Point(static_cast<int>(p.x()), static_cast<int>(p.y())), t, cv::Scalar(0, 255, 255), -1);
+  }
+  for (const auto& c : v.corners) cv::drawMarker(canvas, cv::Point(static_cast<int>(c.x()), static_cast<int>(c.y())), cv::Scalar(0, 255, 255), cv::MARKER_CROSS, 8 * t, t);
+  for (size_t g = 0; g < v.lines.size(); ++g) {
+    const int plane = g < v.line_plane.size() ? v.line_plane[g] : -1;
+    const cv::Scalar colour = io::PlaneColour(plane);
+    for (const auto& p : v.lines[g].pixels) cv::circle(canvas, cv::Point(static_cast<int>(p.x()), static_cast<int>(p.y())), t, colour, -1);
+    const auto& mid = v.lines[g].pixels[v.lines[g].pixels.size() / 2];
+    cv::putText(canvas, plane >= 0 ? std::to_string(plane) : "?", cv::Point(static_cast<int>(mid.x()), static_cast<int>(mid.y()) - 8 * t),
+                cv::FONT_HERSHEY_SIMPLEX, 0.6 * t, colour, t);
+  }
+  cv::putText(canvas, v.used ? v.name : v.name + ": " + v.reason, cv::Point(10 * t, 30 * t), cv::FONT_HERSHEY_SIMPLEX, 0.5 * t,
+              v.used ? cv::Scalar(255, 255, 255) : cv::Scalar(0, 0, 255), t);
+  WriteImage(path, canvas);
+}
+
+void RunLaser(const LaserCli& o) {
+  if (o.camera.empty()) throw Error("give the camera calibration with --camera camera.yaml (monosl calibrate intrinsics writes it)");
+  std::vector<std::string> warnings;
+  const PinholeCamera camera = LoadCamera(o.camera, &warnings);
+  PrintWarnings(warnings);
+  calib::LaserCalibrationOptions options;
+  options.lines = o.lines;
+  options.line_spacing_deg = o.line_spacing;
+  options.refine = !o.no_refine;
+  if (!o.working_range.empty()) {
+    const auto r = ParseNumberList(o.working_range, 2, "--working-range");
+    options.working_range = WorkingRange{r[0], r[1]};
+  }
+  if (o.direction == "across") options.stripes.direction = StripeDirection::kAcross;
+  else if (o.direction == "down") options.stripes.direction = StripeDirection::kDown;
+  else if (!o.direction.empty()) throw Error("--direction must be across or down");
+
+  calib::LaserCalibrationResult result;
+  std::vector<cv::Mat> shown;  // the image each view's overlay is drawn on
+  std::vector<std::string> names;
+  if (!o.rectangle.empty()) {
+    if (!o.chessboard.empty()) throw Error("give --rectangle or --chessboard, not both");
+    if (o.pairs.empty()) throw Error("give the laser-on/laser-off images as --pair ON OFF, one per target pose");
+    std::string text = o.rectangle;
+    std::replace(text.begin(), text.end(), 'x', ',');
+    const auto size = ParseNumberList(text, 2, "--rectangle (WxH in mm)");
+    std::vector<std::pair<cv::Mat, cv::Mat>> pairs;
+    for (size_t k = 0; k + 1 < o.pairs.size(); k += 2) {
+      pairs.push_back({ReadImage(o.pairs[k]), ReadImage(o.pairs[k + 1])});
+      shown.push_back(pairs.back().first);
+      names.push_back(o.pairs[k]);
+    }
+    result = calib::CalibrateLaserWithRectangle(camera, pairs, names, size[0], size[1], options);
+  } else if (!o.chessboard.empty()) {
+    if (!(o.square > 0)) throw Error("give the chessboard's square size with --square (mm)");
+    if (o.images.empty()) throw Error("give the chessboard images with the laser stripes on them");
+    std::vector<cv::Mat> images, off;
+    for (const auto& p : o.images) images.push_back(ReadImage(p));
+    for (const auto& p : o.backgrounds) off.push_back(ReadImage(p));
+    shown = images;
+    names = o.images;
+    result = calib::CalibrateLaserWithChessboard(camera, images, off, names, calib::ParseBoardSize(o.chessboard), o.square, options);
+  } else {
+    throw Error("give the target: --rectangle WxH with --pair ON OFF …, or --chessboard COLSxROWS --square S with images");
+  }
+  SaveSensor(result.sensor, o.output);
+  WriteReport(result, o.output);
+  std::printf("laser: %d plane(s), target tilt spread %.1f°\n", result.sensor.plane_count(), result.tilt_spread_deg);
+  for (const calib::PlaneReport& p : result.planes) {
+    std::printf("  plane %d: %6d points, RMS %.4f mm / %.3f px", p.plane, p.points, p.rms_mm, p.rms_px);
+    if (p.plane + 1 < static_cast<int>(result.planes.size())) std::printf(", %.3f° to the next", p.angle_to_next_deg);
+    std::printf("\n");
+  }
+  for (const calib::TargetView& v : result.views) {
+    if (!v.used) std::printf("  %s not used: %s\n", v.name.c_str(), v.reason.c_str());
+  }
+  for (const std::string& w : result.warnings) std::fprintf(stderr, "monosl: warning: %s\n", w.c_str());
+  if (!o.overlay.empty()) {
+    fs::create_directories(o.overlay);
+    for (size_t k = 0; k < result.views.size(); ++k) {
+      DrawLaserView(result.views[k], shown[k], (fs::path(o.overlay) / (Stem(names[k]) + "_laser.png")).string());
+    }
+  }
+  std::printf("wrote %s (monosl sensor show %s)\n", o.output.c_str(), o.output.c_str());
+}
+
+}  // namespace
+
+void AddCalibrateCommand(CLI::App& app) {
+  CLI::App* calibrate = app.add_subcommand("calibrate", "Calibrate the camera (chessboard) and the laser planes (rectangle or chessboard)");
+  calibrate->require_subcommand(1);
+
+  auto i = std::make_shared<IntrinsicsCli>();
+  CLI::App* intrinsics = calibrate->add_subcommand("intrinsics", "Camera intrinsics from chessboard views (writes camera.yaml, OpenCV's keys)");
+  intrinsics->add_option("images", i->images, "chessboard images")->required();
+  intrinsics->add_option("--board", i->board, "inner corners COLSxROWS")->capture_default_str();
+  intrinsics->add_option("--square", i->square, "square size (mm)")->capture_default_str();
+  intrinsics->add_option("-o,--output", i->output, "camera file to write")->capture_default_str();
+  intrinsics->add_option("--fix-k3", i->fix_k3, "auto (when the corners miss the image corners), yes or no")->capture_default_str();
+  intrinsics->add_option("--overlay", i->overlay, "folder for images with the detected corners");
+  intrinsics->callback([i] { RunIntrinsics(*i); });
+
+  auto l = std::make_shared<LaserCli>();
+  CLI::App* laser = calibrate->add_subcommand("laser", "Laser planes and camera_from_laser from a target seen with the laser (writes sensor.yaml)");
+  laser->add_option("--camera", l->camera, "camera.yaml (from monosl calibrate intrinsics, or OpenCV's)");
+  laser->add_option("--rectangle", l->rectangle, "a dark rectangle on a light plane, WxH in mm");
+  laser->add_option("--pair", l->pairs, "laser-on and laser-off image of one pose (repeat per pose)")->expected(2)->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  laser->add_option("--chessboard", l->chessboard, "a chessboard with the stripes on it, inner corners COLSxROWS");
+  laser->add_option("--square", l->square, "chessboard square size (mm)");
+  laser->add_option("images", l->images, "chessboard images (with --chessboard)");
+  laser->add_option("--background", l->backgrounds, "laser-off image per chessboard image (optional)");
+  laser->add_option("-o,--output", l->output, "sensor file to write")->capture_default_str();
+  laser->add_option("--lines", l->lines, "number of laser lines (default: the count most poses show)");
+  laser->add_option("--line-spacing", l->line_spacing, "the lines' angular spacing from the laser's datasheet (deg), held fixed");
+  laser->add_option("--working-range", l->working_range, "working range along laser Z, min,max (mm), for the sensor file");
+  laser->add_option("--direction", l->direction, "stripes run across or down the image (default: detected)");
+  laser->add_flag("--no-refine", l->no_refine, "skip the joint refinement (plane fits only)");
+  laser->add_option("--overlay", l->overlay, "folder for images with the detections");
+  laser->callback([l] { RunLaser(*l); });
+}
+
+}  // namespace monosl::cli

@@ -1,0 +1,226 @@
+#include "monosl/calib/laser_calibration.h"
+
+#include <gtest/gtest.h>
+
+#include "monosl/calib/intrinsics.h"
+#include "monosl/calib/rectangle_target.h"
+#include "monosl/core/error.h"
+#include "monosl/core/sensor_design.h"
+#include "monosl/gapflush/gauge.h"
+#include "monosl/sim/builtin_scenes.h"
+#include "monosl/sim/renderer.h"
+#include "monosl/sim/test_support.h"
+#include "monosl/surface/plane_estimate.h"
+#include "monosl/surface/point_cloud.h"
+#include "monosl/stripe/extractor.h"
+
+namespace monosl::calib {
+namespace {
+
+sim::RenderOptions Options() {
+  sim::RenderOptions o;
+  o.laser.sheet_sigma_mm = 0.15;
+  o.camera.supersampling = 3;
+  return o;
+}
+
+struct Pairs {
+  sim::SimulationCase simulation;
+  std::vector<std::pair<cv::Mat, cv::Mat>> images;
+  std::vector<std::string> names;
+};
+
+Pairs RenderPairs(const Sensor& sensor, const std::map<std::string, std::string>& parameters) {
+  Pairs p;
+  p.simulation = sim::BuildBuiltinScene("calib_rectangle", sensor, parameters);
+  for (size_t k = 0; k < p.simulation.views.size(); ++k) {
+    const sim::RenderedFrame f = sim::Renderer(sensor, p.simulation.views[k].scene, Options()).Render(k + 1, true);
+    p.images.push_back({f.image, f.laser_off});
+    p.names.push_back(p.simulation.views[k].name);
+  }
+  return p;
+}
+
+double AngleDeg(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  return std::acos(std::min(1.0, std::abs(a.dot(b)))) * 180.0 / M_PI;
+}
+
+// Edge fitting finds the vertices ten times closer than corner refinement (the thesis's Harris corners).
+TEST(RectangleTarget, EdgeFittedVerticesBeatCornerRefinement) {
+  const Sensor sensor = BuiltinSensor("thesis");
+  const sim::SimulationCase s = sim::BuildBuiltinScene("calib_rectangle", sensor, {{"poses", "2"}, {"tilt", "40"}});
+  for (size_t v = 0; v < s.views.size(); ++v) {
+    const cv::Mat off = sim::Renderer(sensor, s.views[v].scene, Options()).Render(v + 1, true).laser_off;
+    double worst[2] = {0, 0};
+    int m = 0;
+    for (VertexMethod method : {VertexMethod::kEdges, VertexMethod::kHarris}) {
+      const RectangleDetection d = DetectRectangle(off, sensor.camera(), method);
+      ASSERT_TRUE(d.found) << d.reason;
+      // The detection's vertex order starts anywhere: the best cyclic match.
+      double best = 1e9;
+      for (int shift = 0; shift < 4; ++shift) {
+        double e = 0;
+        for (int k = 0; k < 4; ++k) {
+          const auto& t = s.views[v].truth["vertices_px"][(k + shift) % 4];
+          e = std::max(e, (d.vertices[k] - Eigen::Vector2d(t[0], t[1])).norm());
+        }
+        best = std::min(best, e);
+      }
+      worst[m++] = best;
+    }
+    EXPECT_LT(worst[0], 0.08) << "edges";
+    EXPECT_GT(worst[1], 2.0 * worst[0]) << "corner refinement";
+    // The pose from the edges puts the target plane where it is.
+    const RectanglePose pose = EstimateRectanglePose(DetectRectangle(off, sensor.camera()), sensor.camera(), 30, 20);
+    Eigen::Isometry3d truth;
+    for (int r = 0; r < 4; ++r)
+      for (int c = 0; c < 4; ++c) truth.matrix()(r, c) = s.views[v].truth["camera_from_target"][r][c];
+    EXPECT_LT(AngleDeg(pose.plane.normal, truth.linear().col(2)), 0.01);
+    EXPECT_LT(std::abs(pose.plane.SignedDistance(truth * Eigen::Vector3d(15, 10, 0))), 0.01);
+  }
+}
+
+TEST(LaserCalibration, RecoversTheFanFromRectanglePairs) {
+  const Sensor sensor = sim::SmallTestSensor();
+  const Pairs pairs = RenderPairs(sensor, {{"poses", "6"}, {"tilt", "40"}});
+  LaserCalibrationOptions options;
+  options.working_range = WorkingRange{172, 268};
+  const LaserCalibrationResult r = CalibrateLaserWithRectangle(sensor.camera(), pairs.images, pairs.names, 30, 20, options);
+  ASSERT_EQ(r.sensor.plane_count(), 5);
+  for (int i = 0; i < 5; ++i) {
+    EXPECT_LT(AngleDeg(r.sensor.laser_planes()[i].normal, sensor.laser_planes()[i].normal), 0.02) << "plane " << i;
+    const Eigen::Vector3d p = sensor.camera_from_laser() * Eigen::Vector3d(0, 220 * std::tan(sensor.plane_angles_rad()[i]), 220);
+    EXPECT_LT(std::abs(r.sensor.laser_planes()[i].SignedDistance(p)), 0.02) << "plane " << i;
+    EXPECT_GT(r.planes[i].points, 1000);
+  }
+  const Eigen::AngleAxisd rotation(r.sensor.camera_from_laser().linear().transpose() * sensor.camera_from_laser().linear());
+  EXPECT_LT(rotation.angle() * 180.0 / M_PI, 0.05);
+  EXPECT_LT((r.sensor.camera_from_laser().translation() - sensor.camera_from_laser().translation()).norm(), 0.3);
+}
+
+TEST(LaserCalibration, FailuresSayWhatIsWrong) {
+  const Sensor sensor = sim::SmallTestSensor();
+  Pairs pairs = RenderPairs(sensor, {{"poses", "4"}, {"tilt", "40"}});
+  auto message = [&](const std::vector<std::pair<cv::Mat, cv::Mat>>& images) {
+    try {
+      CalibrateLaserWithRectangle(sensor.camera(), images, pairs.names, 30, 20, {});
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("(calibrated)");
+  };
+  // Two poses are not enough.
+  EXPECT_NE(message({pairs.images[0], pairs.images[1]}).find("2 usable poses, at least 3 needed"), std::string::npos);
+  // The target moved between the laser-on and the laser-off image: that pose is left out, and says why.
+  auto moved = pairs.images;
+  moved[0].second = pairs.images[1].second;
+  const LaserCalibrationResult without_one = CalibrateLaserWithRectangle(sensor.camera(), moved, pairs.names, 30, 20, {});
+  EXPECT_FALSE(without_one.views[0].used);
+  EXPECT_NE(without_one.views[0].reason.find("the target moved between the laser-on and the laser-off image"), std::string::npos);
+  moved[1].second = pairs.images[2].second;
+  EXPECT_NE(message(moved).find("pose_01: the target moved"), std::string::npos) << message(moved);
+  // No laser on the target.
+  auto dark = pairs.images;
+  for (auto& p : dark) p.first = p.second;
+  EXPECT_NE(message(dark).find("no laser line found on the target"), std::string::npos) << message(dark);
+  // Poses that are hardly tilted to each other.
+  const Pairs flat = RenderPairs(sensor, {{"poses", "4"}, {"tilt", "2"}});
+  try {
+    CalibrateLaserWithRectangle(sensor.camera(), flat.images, flat.names, 30, 20, {});
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("tilt the target at least"), std::string::npos) << e.what();
+  }
+  // The rectangle partly out of view: the target moved far to one side.
+  sim::SimulationCase aside = sim::BuildBuiltinScene("calib_rectangle", sensor, {{"poses", "1"}, {"tilt", "10"}});
+  for (sim::Primitive& primitive : aside.views[0].scene.primitives) {
+    primitive.world_from_local = Eigen::Translation3d(-35.0, 0.0, 0.0) * primitive.world_from_local;
+  }
+  const cv::Mat cut = sim::Renderer(sensor, aside.views[0].scene, Options()).Render(1, true).laser_off;
+  EXPECT_NE(DetectRectangle(cut, sensor.camera()).reason.find("not fully visible"), std::string::npos)
+      << DetectRectangle(cut, sensor.camera()).reason;
+}
+
+// A single-line laser whose stripe runs down the image, calibrated on the
+// chessboard used for the intrinsics, the stripe on the board.
+TEST(LaserCalibration, ChessboardVariantWithASingleVerticalLine) {
+  SensorDesign design;
+  design.image_width = 648;
+  design.image_height = 486;
+  design.pixel_pitch_um = 8.8;
+  design.line_count = 1;
+  design.direction = StripeDirection::kDown;
+  design.baseline_mm = 40;
+  const Sensor sensor = DesignSensor(design);
+  const sim::SimulationCase boards = sim::BuildBuiltinScene(
+      "calib_chessboard", sensor, {{"poses", "8"}, {"square", "4"}, {"board", "7x5"}, {"tilt", "45"}, {"laser", "on"}});
+  std::vector<cv::Mat> images, off;
+  std::vector<std::string> names;
+  for (size_t k = 0; k < boards.views.size(); ++k) {
+    const sim::RenderedFrame f = sim::Renderer(sensor, boards.views[k].scene, Options()).Render(k + 1, true);
+    images.push_back(f.image);
+    off.push_back(f.laser_off);
+    names.push_back(boards.views[k].name);
+  }
+  LaserCalibrationOptions options;
+  options.min_poses = 3;
+  const Eigen::Vector3d p = sensor.camera_from_laser() * Eigen::Vector3d(0, 0, 220);
+  // With laser-off images, and without (the stripe then runs beside the squares' edges).
+  for (bool with_off : {true, false}) {
+    SCOPED_TRACE(with_off ? "with laser-off images" : "without laser-off images");
+    const LaserCalibrationResult r =
+        CalibrateLaserWithChessboard(sensor.camera(), images, with_off ? off : std::vector<cv::Mat>{}, names, {7, 5}, 4.0, options);
+    ASSERT_EQ(r.sensor.plane_count(), 1);
+    EXPECT_EQ(r.sensor.stripe_direction(), StripeDirection::kDown);
+    EXPECT_LT(AngleDeg(r.sensor.laser_planes()[0].normal, sensor.laser_planes()[0].normal), 0.05);
+    EXPECT_LT(std::abs(r.sensor.laser_planes()[0].SignedDistance(p)), 0.05);
+  }
+}
+
+// End to end: a camera calibrated from simulated chessboards and a laser
+// calibrated from simulated rectangle pairs measure a gap & flush specimen
+// and a plane as the true sensor does. On this quarter-resolution sensor the
+// absolute range of a plane carries the intrinsics' error (its 16 mm lens
+// pins the principal point poorly); the full-resolution check is in
+// bench/bench_calibration.
+TEST(LaserCalibration, EndToEndCalibrationMeasuresAsTheTrueSensor) {
+  const Sensor truth = sim::SmallTestSensor();
+  const sim::SimulationCase boards = sim::BuildBuiltinScene("calib_chessboard", truth, {{"poses", "16"}, {"square", "4"}, {"board", "7x5"}, {"tilt", "50"}});
+  std::vector<cv::Mat> board_images;
+  std::vector<std::string> board_names;
+  sim::RenderOptions dark = Options();
+  dark.laser.on = false;
+  for (size_t k = 0; k < boards.views.size(); ++k) {
+    board_images.push_back(sim::Renderer(truth, boards.views[k].scene, dark).Render(k + 1).image);
+    board_names.push_back(boards.views[k].name);
+  }
+  IntrinsicsOptions intrinsics;
+  intrinsics.board = {7, 5};
+  intrinsics.square_mm = 4.0;
+  intrinsics.fix_k3 = FixK3::kYes;
+  const IntrinsicsResult camera = CalibrateIntrinsics(board_images, board_names, intrinsics);
+  const Pairs pairs = RenderPairs(truth, {{"poses", "8"}, {"tilt", "40"}});
+  LaserCalibrationOptions options;
+  options.working_range = WorkingRange{172, 268};
+  const Sensor calibrated = CalibrateLaserWithRectangle(camera.camera, pairs.images, pairs.names, 30, 20, options).sensor;
+
+  const sim::SimulationCase specimen = sim::BuildBuiltinScene("gapflush", truth, {{"gap", "4"}, {"flush", "0.6"}});
+  const cv::Mat image = sim::Renderer(truth, specimen.views[0].scene, Options()).Render(9).image;
+  const gapflush::GapFlushResult with_truth = gapflush::GapFlushGauge(truth, {}).Measure(image);
+  const gapflush::GapFlushResult with_calibration = gapflush::GapFlushGauge(calibrated, {}).Measure(image);
+  ASSERT_EQ(with_calibration.status, "ok") << with_calibration.reason;
+  EXPECT_NEAR(with_calibration.gap_mm, with_truth.gap_mm, 0.005);
+  EXPECT_NEAR(with_calibration.flush_mm, with_truth.flush_mm, 0.005);
+
+  const sim::SimulationCase plane = sim::BuildBuiltinScene("plane", truth, {{"angle", "25"}});
+  const cv::Mat plane_image = sim::Renderer(truth, plane.views[0].scene, Options()).Render(10).image;
+  const auto estimate = [&](const Sensor& s) {
+    return surface::EstimatePlane(surface::StripeCloud(s, stripe::StripeExtractor({}, &s).Extract(plane_image)));
+  };
+  const surface::PlaneEstimate a = estimate(truth), b = estimate(calibrated);
+  EXPECT_NEAR(b.angle_deg, a.angle_deg, 0.02);
+  EXPECT_NEAR(b.range_mm, a.range_mm, 0.06);
+}
+
+}  // namespace
+}  // namespace monosl::calib
