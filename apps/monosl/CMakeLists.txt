@@ -1,6 +1,6 @@
 file(GLOB command_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cc)
 add_executable(monosl main.cc cli_util.cc ${command_sources})
-target_link_libraries(monosl PRIVATE monosl_core monosl_triangulate monosl_sim monosl_stripe monosl_gapflush monosl_surface monosl_calib monosl_io CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(monosl PRIVATE monosl_core monosl_triangulate monosl_sim monosl_stripe monosl_gapflush monosl_surface monosl_calib monosl_slip monosl_io opencv::videoio CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 if(MONOSL_TESTS)
   # End-to-end checks of the command line: exit codes and messages.
@@ -13,4 +13,8 @@ if(MONOSL_TESTS)
   set_tests_properties(cli_bad_sensor_exit_code PROPERTIES WILL_FAIL TRUE)
   add_test(NAME cli_bad_sensor_message COMMAND sh -c "$<TARGET_FILE:monosl> sensor show /nonexistent/sensor.yaml 2>&1 >/dev/null; test $? -eq 2")
   add_test(NAME cli_unknown_option_exit_code COMMAND sh -c "$<TARGET_FILE:monosl> sensor show --bogus 2>/dev/null; test $? -eq 2")
+endif()
+
+if(MONOSL_TESTS)
+  add_test(NAME cli_slip_sequence COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/tests/cli_slip.sh $<TARGET_FILE:monosl>)
 endif()

@@ -29,5 +29,6 @@ void AddStripesCommand(CLI::App& app);
 void AddGapFlushCommand(CLI::App& app);
 void AddSurfaceCommand(CLI::App& app);
 void AddCalibrateCommand(CLI::App& app);
+void AddSlipCommand(CLI::App& app);
 
 }  // namespace monosl::cli

@@ -20,6 +20,7 @@ const CommandEntry kCommands[] = {
     {monosl::cli::AddGapFlushCommand},
     {monosl::cli::AddSurfaceCommand},
     {monosl::cli::AddStripesCommand},
+    {monosl::cli::AddSlipCommand},
     {monosl::cli::AddCalibrateCommand},
     {monosl::cli::AddSimulateCommand},
 };

@@ -8,14 +8,11 @@
 #include <cmath>
 
 #include "monosl/calib/target_residuals.h"
+#include "monosl/core/edge_points.h"
 #include "monosl/core/fitting.h"
 
 namespace monosl::calib {
 namespace {
-
-constexpr int kProfileHalf = 6;         // px either side of an edge searched for the crossing
-constexpr double kSideMargin = 0.12;    // share of each side left out near the vertices
-constexpr double kMinEdgeContrast = 0.3;  // of the rectangle's contrast, for an edge sample to count
 
 cv::Mat GreyFloat(const cv::Mat& image) {
   cv::Mat grey = image;
@@ -26,63 +23,11 @@ cv::Mat GreyFloat(const cv::Mat& image) {
   return f;
 }
 
-double Sample(const cv::Mat& f, double x, double y) {
-  const int x0 = static_cast<int>(std::floor(x)), y0 = static_cast<int>(std::floor(y));
-  if (x0 < 0 || y0 < 0 || x0 + 1 >= f.cols || y0 + 1 >= f.rows) return NAN;
-  const double fx = x - x0, fy = y - y0;
-  const float* r0 = f.ptr<float>(y0);
-  const float* r1 = f.ptr<float>(y0 + 1);
-  return (1 - fy) * ((1 - fx) * r0[x0] + fx * r0[x0 + 1]) + fy * ((1 - fx) * r1[x0] + fx * r1[x0 + 1]);
-}
-
-// Homogeneous line through two points, and the intersection of two lines.
-Eigen::Vector3d LineThrough(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-  return Eigen::Vector3d(a.x(), a.y(), 1).cross(Eigen::Vector3d(b.x(), b.y(), 1));
-}
-
-// Sub-pixel points of one side, from a towards b, whose outward normal points away from `inside`.
-std::vector<Eigen::Vector2d> EdgePoints(const cv::Mat& f, const Eigen::Vector2d& a, const Eigen::Vector2d& b,
-                                        const Eigen::Vector2d& inside, double contrast) {
-  std::vector<Eigen::Vector2d> points;
-  const Eigen::Vector2d along = (b - a).normalized();
-  Eigen::Vector2d normal(-along.y(), along.x());
-  if (normal.dot(inside - a) > 0) normal = -normal;  // outward: from the dark inside to the light plane
-  const double length = (b - a).norm();
-  for (double s = kSideMargin * length; s <= (1 - kSideMargin) * length; s += 1.0) {
-    const Eigen::Vector2d c = a + s * along;
-    double profile[2 * kProfileHalf + 1];
-    bool ok = true;
-    for (int k = -kProfileHalf; k <= kProfileHalf; ++k) {
-      profile[k + kProfileHalf] = Sample(f, c.x() + k * normal.x(), c.y() + k * normal.y());
-      ok = ok && std::isfinite(profile[k + kProfileHalf]);
-    }
-    if (!ok) continue;
-    const double dark = (profile[0] + profile[1] + profile[2]) / 3.0;
-    const double light = (profile[2 * kProfileHalf] + profile[2 * kProfileHalf - 1] + profile[2 * kProfileHalf - 2]) / 3.0;
-    if (light - dark < kMinEdgeContrast * contrast) continue;
-    const double level = 0.5 * (dark + light);
-    for (int k = 0; k < 2 * kProfileHalf; ++k) {
-      if (profile[k] < level && profile[k + 1] >= level) {
-        const double t = k - kProfileHalf + (level - profile[k]) / (profile[k + 1] - profile[k]);
-        points.push_back(c + t * normal);
-        break;
-      }
-    }
-  }
-  return points;
-}
-
 // A side's line in undistorted pixels from its edge points (total least squares).
 bool FitSide(const std::vector<Eigen::Vector2d>& points, const PinholeCamera& camera, Eigen::Vector3d* line) {
-  std::vector<Eigen::Vector3d> undistorted;
-  for (const Eigen::Vector2d& p : points) {
-    const auto u = camera.UndistortPixel(p);
-    if (u) undistorted.emplace_back(u->x(), u->y(), 0.0);
-  }
-  if (undistorted.size() < 5) return false;
-  const LineFit fit = FitLine(undistorted);
-  if (!fit.ok) return false;
-  *line = LineThrough(fit.point.head<2>(), fit.point.head<2>() + fit.direction.head<2>());
+  const std::optional<ImageLine> fit = FitImageLine(points, camera);
+  if (!fit) return false;
+  *line = fit->homogeneous;
   return true;
 }
 
@@ -164,7 +109,7 @@ RectangleDetection DetectRectangle(const cv::Mat& image, const PinholeCamera& ca
   for (int round = 0; round < 2; ++round) {
     std::array<Eigen::Vector3d, 4> lines;
     for (int k = 0; k < 4; ++k) {
-      out.edges[k] = EdgePoints(f, v[k], v[(k + 1) % 4], centre, out.contrast);
+      out.edges[k] = EdgePointsAlong(f, v[k], v[(k + 1) % 4], centre, out.contrast);
       if (method == VertexMethod::kEdges && !FitSide(out.edges[k], camera, &lines[k])) {
         out.reason = "too few sharp edge points on a side of the rectangle (blurred, or something covers it)";
         return out;
@@ -280,7 +225,7 @@ bool SameTargetPosition(const cv::Mat& laser_on, const cv::Mat& laser_off, const
   std::vector<double> differences;
   for (const auto& side : detection.edges) {
     for (const Eigen::Vector2d& p : side) {
-      const double d = Sample(on, p.x(), p.y()) - Sample(off, p.x(), p.y());
+      const double d = SampleBilinear(on, p.x(), p.y()) - SampleBilinear(off, p.x(), p.y());
       if (std::isfinite(d)) differences.push_back(std::abs(d));
     }
   }

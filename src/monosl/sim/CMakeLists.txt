@@ -1,5 +1,5 @@
 monosl_module(sim
   SOURCES ray_grid.cc scene.cc tracer.cc renderer.cc stripe_truth.cc scene_parameters.cc specimen.cc
-          builtin_scenes.cc scenes_panels.cc scenes_surfaces.cc scenes_calibration.cc
+          builtin_scenes.cc scenes_panels.cc scenes_surfaces.cc scenes_calibration.cc scenes_slip.cc
           scene_file.cc simulation_output.cc
   DEPS monosl_core opencv::imgproc opencv::imgcodecs nlohmann_json::nlohmann_json yaml-cpp)

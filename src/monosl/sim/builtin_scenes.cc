@@ -7,7 +7,7 @@ namespace monosl::sim {
 const std::vector<BuiltinScene>& BuiltinScenes() {
   static const std::vector<BuiltinScene> scenes = [] {
     std::vector<BuiltinScene> all;
-    for (auto family : {PanelScenes, SurfaceScenes, CalibrationScenes}) {
+    for (auto family : {PanelScenes, SurfaceScenes, CalibrationScenes, SlipScenes}) {
       for (BuiltinScene& s : family()) all.push_back(std::move(s));
     }
     return all;

@@ -44,5 +44,6 @@ SimulationCase BuildBuiltinScene(const std::string& name, const Sensor& sensor,
 std::vector<BuiltinScene> PanelScenes();        // gapflush, sample_pattern
 std::vector<BuiltinScene> SurfaceScenes();      // plane, steps
 std::vector<BuiltinScene> CalibrationScenes();  // calib_rectangle, calib_chessboard
+std::vector<BuiltinScene> SlipScenes();         // slip_sequence
 
 }  // namespace monosl::sim

@@ -20,11 +20,13 @@ TEST(BuiltinScenes, EveryOneRendersWithItsTruth) {
       {"steps", {"cells", "laser_from_specimen"}},
       {"calib_rectangle", {"laser_planes", "camera_from_laser", "poses", "rectangle_mm"}},
       {"calib_chessboard", {"laser_planes", "poses", "square_mm", "board_inner_corners"}},
+      {"slip_sequence", {"frames", "label_mm", "frame_rate_hz"}},
   };
   ASSERT_EQ(BuiltinScenes().size(), expected_keys.size());
   for (const BuiltinScene& builtin : BuiltinScenes()) {
     std::map<std::string, std::string> small;
     if (builtin.name == "calib_rectangle" || builtin.name == "calib_chessboard") small["poses"] = "2";
+    if (builtin.name == "slip_sequence") small = {{"frames", "3"}, {"event_frames", "1"}, {"slips", "0.5"}, {"rotations", "1"}};
     const SimulationCase simulation = BuildBuiltinScene(builtin.name, sensor, small);
     ASSERT_FALSE(simulation.views.empty()) << builtin.name;
     for (const std::string& key : expected_keys.at(builtin.name)) {

@@ -1,0 +1,155 @@
+// monosl slip — slippage of a grasped object, frame by frame (thesis ch. 4).
+#include <opencv2/videoio.hpp>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+
+#include "cli_util.h"
+#include "monosl/core/image_file.h"
+#include "monosl/io/line_sink.h"
+#include "monosl/io/overlay.h"
+#include "monosl/io/slip_output.h"
+#include "monosl/slip/face_pose.h"
+#include "monosl/slip/features.h"
+#include "monosl/slip/slip_tracker.h"
+
+namespace monosl::cli {
+namespace {
+
+struct SlipCliOptions {
+  std::vector<std::string> inputs;
+  std::string sensor = "slip";
+  double threshold = 0.5;
+  bool json = false;
+  std::string udp, serial, overlay_dir, truth;
+};
+
+bool IsVideo(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return ext == ".avi" || ext == ".mp4" || ext == ".mkv" || ext == ".mov" || ext == ".webm" || ext == ".mjpeg";
+}
+
+// Frames one by one from image files or one video.
+class FrameSource {
+ public:
+  explicit FrameSource(const std::vector<std::string>& inputs) : inputs_(inputs) {
+    if (inputs.size() == 1 && IsVideo(inputs[0])) {
+      if (!std::filesystem::exists(inputs[0])) throw Error(inputs[0] + ": no such file");
+      video_.open(inputs[0]);
+      if (!video_.isOpened()) throw Error(inputs[0] + ": cannot open the video (unsupported codec?); extract its frames as PNG instead");
+    }
+  }
+  bool Next(cv::Mat* frame) {
+    if (video_.isOpened()) return video_.read(*frame) && !frame->empty();
+    if (next_ >= inputs_.size()) return false;
+    *frame = ReadImage(inputs_[next_++]);
+    return true;
+  }
+
+ private:
+  std::vector<std::string> inputs_;
+  size_t next_ = 0;
+  cv::VideoCapture video_;
+};
+
+// Frames of a simulator truth file, to print errors against.
+nlohmann::json LoadTruthFrames(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw Error(path + ": cannot read the truth file");
+  nlohmann::json truth;
+  try {
+    truth = nlohmann::json::parse(in);
+  } catch (const std::exception& e) {
+    throw Error(path + ": not a JSON truth file (" + std::string(e.what()) + ")");
+  }
+  if (!truth.contains("frames") || !truth["frames"].is_array()) throw Error(path + ": has no slip frames (make it with `monosl simulate slip_sequence`)");
+  return truth["frames"];
+}
+
+void Run(const SlipCliOptions& o) {
+  const Sensor sensor = LoadSensorArgument(o.sensor);
+  if (sensor.plane_count() != 1) {
+    std::cerr << "monosl: warning: the sensor has " << sensor.plane_count() << " laser planes; slip sensing uses the first\n";
+  }
+  slip::SlipTracker tracker(o.threshold);
+  std::vector<std::unique_ptr<io::LineSink>> sinks;
+  if (!o.udp.empty()) sinks.push_back(io::OpenUdpSink(o.udp));
+  if (!o.serial.empty()) sinks.push_back(io::OpenSerialSink(o.serial));
+  if (!o.overlay_dir.empty()) std::filesystem::create_directories(o.overlay_dir);
+  const nlohmann::json truth = o.truth.empty() ? nlohmann::json() : LoadTruthFrames(o.truth);
+
+  FrameSource source(o.inputs);
+  cv::Mat frame;
+  double sum_sq = 0, worst = 0;
+  int measured = 0, events = 0, true_events = 0, missed = 0, false_events = 0, count = 0;
+  while (source.Next(&frame)) {
+    const slip::SlipFeatures features = slip::DetectSlipFeatures(frame, sensor);
+    const slip::FacePose pose = slip::EstimateFacePose(features, sensor);
+    const slip::SlipReading reading = tracker.Update(pose);
+    ++count;
+    const nlohmann::json line = io::SlipReadingToJson(reading, pose);
+    if (o.json) {
+      PrintJson(line);
+    } else {
+      std::printf("%s\n", io::SlipReadingSummary(reading).c_str());
+    }
+    std::fflush(stdout);
+    for (auto& sink : sinks) {
+      if (!sink->Send(line.dump())) std::cerr << "monosl: warning: " << sink->description() << ": " << sink->error() << "\n";
+    }
+    if (!o.overlay_dir.empty()) {
+      cv::Mat canvas = io::OverlayCanvas(frame);
+      io::DrawSlipFeatures(&canvas, features, reading);
+      char name[32];
+      std::snprintf(name, sizeof name, "frame_%04d.png", reading.frame);
+      WriteImage((std::filesystem::path(o.overlay_dir) / name).string(), canvas);
+    }
+    events += reading.event;
+    if (!truth.is_null() && reading.frame < static_cast<int>(truth.size())) {
+      const nlohmann::json& t = truth[reading.frame];
+      const bool event = t["event"].get<bool>();
+      true_events += event;
+      if (reading.measured) {
+        const double error = reading.slip_mm - t["slip_mm"].get<double>();
+        sum_sq += error * error;
+        worst = std::max(worst, std::abs(error));
+        ++measured;
+        missed += event && !reading.event;
+        false_events += !event && reading.event;
+      } else {
+        missed += event;
+      }
+    }
+  }
+  if (count == 0) throw Error("no frames to measure");
+  if (!truth.is_null()) {
+    std::fprintf(stderr, "against the truth: %d of %d frames measured, slip error rms %.4f mm, max %.4f mm; "
+                         "events %d of %d found, %d missed, %d false\n",
+                 measured, count, measured ? std::sqrt(sum_sq / measured) : NAN, worst, true_events - missed, true_events, missed,
+                 false_events);
+  }
+}
+
+}  // namespace
+
+void AddSlipCommand(CLI::App& app) {
+  auto o = std::make_shared<SlipCliOptions>();
+  CLI::App* command = app.add_subcommand("slip", "Follow a grasped object's slip from a partly visible rectangle and one laser line");
+  command->add_option("inputs", o->inputs, "frames (images, in order) or one video")->required();
+  command->add_option("--sensor", o->sensor, "sensor.yaml or a built-in sensor")->capture_default_str();
+  command->add_option("--threshold", o->threshold, "a per-frame increment above this is a slip event (mm)")->capture_default_str();
+  command->add_flag("--json", o->json, "one JSON line per frame");
+  command->add_option("--udp", o->udp, "also send each frame's JSON line to host:port (UDP)");
+  command->add_option("--serial", o->serial, "also send it to a serial device, device[:baud] (default 115200)");
+  command->add_option("--overlay-dir", o->overlay_dir, "write a PNG per frame with the features found");
+  command->add_option("--truth", o->truth, "a simulator truth.json: print the errors against it");
+  command->footer("Slip is the motion of the middle of the rectangle's visible edge along the object's face; "
+                  "fields in docs/formats.md");
+  command->callback([o] { Run(*o); });
+}
+
+}  // namespace monosl::cli

@@ -1,0 +1,180 @@
+// Built-in slip scene (thesis chapter 4): a grasped object whose face
+// carries a rectangular label, one edge of it out of view, a single laser
+// line across the face, slipping by programmed steps over a sequence.
+#include <algorithm>
+#include <cmath>
+#include <optional>
+
+#include "monosl/core/error.h"
+#include "monosl/sim/builtin_scenes.h"
+
+namespace monosl::sim {
+namespace {
+
+using nlohmann::json;
+constexpr double kDeg = M_PI / 180.0;
+
+json Pose(const Eigen::Isometry3d& t) {
+  json rows = json::array();
+  for (int r = 0; r < 4; ++r) rows.push_back(json::array({t(r, 0), t(r, 1), t(r, 2), t(r, 3)}));
+  return rows;
+}
+json Vector(const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); }
+
+SimulationCase BuildSlipSequence(const Sensor& sensor, const ParameterValues& p) {
+  const PinholeCamera& camera = sensor.camera();
+  const double distance = p.Number("distance");
+  const double label_w = p.Number("label_width");
+  const int frames = p.Integer("frames");
+  const std::vector<double> event_frames = p.Numbers("event_frames"), slips = p.Numbers("slips"), turns = p.Numbers("rotations");
+  if (frames < 2 || frames > 2000) throw Error("scene slip_sequence: --frames must be 2…2000");
+  if (event_frames.size() != slips.size() || slips.size() != turns.size()) {
+    throw Error("scene slip_sequence: --event-frames, --slips and --rotations must list as many values each");
+  }
+  const std::string hidden = p.Text("hidden");
+  if (hidden != "bottom" && hidden != "top") throw Error("scene slip_sequence: --hidden must be bottom or top");
+  const double sign = hidden == "bottom" ? 1.0 : -1.0;
+
+  // The label's visible end edge lies between the laser line and the image
+  // border on the visible side, at `visible` of the way to the border; its
+  // sides run on past the other border.
+  const double laser_row = sensor.StripePixelAt(0, distance).y();
+  if (laser_row < 0.1 * camera.height() || laser_row > 0.9 * camera.height()) {
+    throw Error("scene slip_sequence: at this distance the laser line is near the image border; choose a --distance inside the working range");
+  }
+  const double mm_per_px = distance / camera.fy();
+  const double room_px = sign > 0 ? laser_row : camera.height() - laser_row;
+  const double visible = p.Number("visible");
+  if (visible < 0.1 || visible > 0.9) throw Error("scene slip_sequence: --visible must be 0.1…0.9");
+  const double edge_row = laser_row - sign * visible * room_px;
+  // Face frame: x along the label's visible edge, y along its sides towards
+  // the hidden edge, z into the face (away from the camera).
+  Eigen::Isometry3d camera_from_face = Eigen::Isometry3d::Identity();
+  camera_from_face.linear() = (Eigen::AngleAxisd(p.Number("tilt_x") * kDeg, Eigen::Vector3d::UnitX()) *
+                               Eigen::AngleAxisd(p.Number("tilt_y") * kDeg, Eigen::Vector3d::UnitY()) *
+                               Eigen::AngleAxisd(p.Number("spin") * kDeg, Eigen::Vector3d::UnitZ()))
+                                  .toRotationMatrix();
+  if (sign < 0) camera_from_face.linear() = camera_from_face.linear() * Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  // The label's visible edge centred across the image at `edge_row`.
+  const Eigen::Vector3d edge_centre(0.0, (edge_row - camera.cy()) * mm_per_px, distance);
+  camera_from_face.translation() = edge_centre;
+
+  // The label runs on past the hidden image border (its far edge must stay
+  // out of view even after the object has slipped), so its length follows
+  // from where the border's rays meet the face.
+  const Eigen::Isometry3d face_from_camera = camera_from_face.inverse();
+  double label_h = 0.0, half_span = 0.0;
+  for (double column : {-0.2 * camera.width(), 1.2 * camera.width()}) {
+    for (double row : {-0.2 * camera.height(), 1.2 * camera.height()}) {
+      const std::optional<Eigen::Vector3d> ray = camera.PixelToRay(Eigen::Vector2d(column, row));
+      if (!ray) continue;
+      const Eigen::Vector3d direction = face_from_camera.linear() * ray->normalized();
+      const Eigen::Vector3d origin = face_from_camera.translation();
+      if (direction.z() <= 1e-6) {
+        throw Error("scene slip_sequence: the face is tilted too far to be seen to the image border; reduce --tilt-x/--tilt-y");
+      }
+      const Eigen::Vector3d on_face = origin + direction * (-origin.z() / direction.z());
+      label_h = std::max(label_h, on_face.y() + 20.0);
+      half_span = std::max(half_span, std::abs(on_face.x()));
+    }
+  }
+  // Both ends of the visible edge must be in the image, clear of its borders.
+  for (double u : {-0.5 * label_w, 0.5 * label_w}) {
+    const Eigen::Vector2d corner = camera.Project(camera_from_face * Eigen::Vector3d(u, 0, 0));
+    if (corner.x() < 0.05 * camera.width() || corner.x() > 0.95 * camera.width()) {
+      throw Error("scene slip_sequence: the label's visible corners fall outside the image; use a narrower --label-width or a larger --distance");
+    }
+  }
+  // The face fills the view unless a width is given (then its side edges may show).
+  const double face_w = p.Number("face_width") > 0 ? p.Number("face_width") : 2.0 * half_span;
+  const double face_h = 2.0 * label_h + 60.0;
+  // A given length may end the label in view: then all four edges show.
+  if (p.Number("label_length") > 0) label_h = p.Number("label_length");
+  if (face_w < label_w + 10.0) throw Error("scene slip_sequence: --face-width must exceed --label-width by at least 10 mm");
+  Material face;
+  face.albedo = Eigen::Vector3d::Constant(p.Number("albedo"));
+  face.texture.kind = Texture::Kind::kRectangle;
+  face.texture.albedo2 = Eigen::Vector3d::Constant(p.Number("label_albedo"));
+  // The face rectangle's (u, v) runs from its corner: put the label's visible edge at the face frame's origin.
+  const double face_u0 = -0.5 * face_w, face_v0 = -0.5 * face_h + 0.5 * label_h - 30.0;
+  face.texture.origin = Eigen::Vector2d(-0.5 * label_w - face_u0, 0.0 - face_v0);
+  face.texture.size = Eigen::Vector2d(label_w, label_h);
+  const Eigen::Vector3d pivot(0.0, p.Number("pivot"), 0.0);  // where the gripper holds the object: rotations turn about it
+
+  SimulationCase result;
+  json frames_truth = json::array();
+  double cumulative = 0.0, turn = 0.0;
+  Eigen::Vector3d first_reference = Eigen::Vector3d::Zero(), previous_reference = Eigen::Vector3d::Zero();
+  for (int k = 0; k < frames; ++k) {
+    double step = 0.0, step_turn = 0.0;
+    for (size_t e = 0; e < event_frames.size(); ++e) {
+      if (static_cast<int>(event_frames[e]) == k) {
+        step += slips[e];
+        step_turn += turns[e];
+      }
+    }
+    cumulative += step;
+    turn += step_turn;
+    // The object slides along its sides (out of the gripper) and turns about its face normal.
+    const Eigen::Isometry3d motion = Eigen::Translation3d(0.0, cumulative, 0.0) * Eigen::Translation3d(pivot) *
+                                     Eigen::AngleAxisd(turn * kDeg, Eigen::Vector3d::UnitZ()) * Eigen::Translation3d(-pivot);
+    const Eigen::Isometry3d camera_from_object = camera_from_face * motion;
+    SimView view;
+    char name[32];
+    std::snprintf(name, sizeof name, "frame_%04d", k);
+    view.name = name;
+    view.scene.frame = Scene::Frame::kCamera;
+    view.scene.ambient = p.Number("ambient");
+    const Eigen::Isometry3d face_pose = camera_from_object * Eigen::Translation3d(face_u0 + 0.5 * face_w, face_v0 + 0.5 * face_h, 0.0);
+    view.scene.primitives.push_back(Primitive::Rectangle("face", face_pose, face_w, face_h, face));
+    Material background;
+    background.albedo = Eigen::Vector3d::Constant(0.04);
+    view.scene.primitives.push_back(Primitive::Rectangle(
+        "background", Eigen::Isometry3d(Eigen::Translation3d(0, 0, distance + 400.0)), 4000, 4000, background));
+    // The reference point: the middle of the label's visible edge.
+    const Eigen::Vector3d reference = camera_from_object * Eigen::Vector3d(0, 0, 0);
+    if (k == 0) first_reference = previous_reference = reference;
+    const double slip = (reference - first_reference).norm(), increment = (reference - previous_reference).norm();
+    previous_reference = reference;
+    view.truth = {{"camera_from_object", Pose(camera_from_object)}, {"reference_mm", Vector(reference)},
+                  {"slip_mm", slip}, {"increment_mm", increment}, {"rotation_deg", turn}};
+    frames_truth.push_back({{"frame", k}, {"slip_mm", slip}, {"increment_mm", increment}, {"rotation_deg", turn},
+                            {"event", increment > p.Number("threshold")}});
+    result.views.push_back(view);
+  }
+  result.truth["frames"] = frames_truth;
+  result.truth["label_mm"] = {label_w, label_h};
+  result.truth["visible_edge_mm"] = label_w;
+  result.truth["frame_rate_hz"] = 30;
+  result.truth["reference"] = "the middle of the label's visible end edge (P1P2)";
+  return result;
+}
+
+}  // namespace
+
+std::vector<BuiltinScene> SlipScenes() {
+  return {{"slip_sequence",
+           "a grasped object's face with a rectangular label, one edge out of view, crossed by one laser line, slipping by "
+           "programmed steps (30 frames/s)",
+           {{"distance", "500", "distance of the face (mm)"},
+            {"label_width", "100", "width of the label, the length of its visible edge (mm); its sides run on out of view"},
+            {"visible", "0.6", "where the label's visible edge lies, as a share of the way from the laser line to the image border"},
+            {"label_length", "0", "length of the label's sides (mm); 0 = they run on out of view (the thesis's case)"},
+            {"hidden", "bottom", "which label edge is out of view: bottom or top"},
+            {"face_width", "0", "width of the object's face (mm); 0 = it fills the view"},
+            {"tilt_x", "8", "tilt of the face about camera X (deg)"},
+            {"tilt_y", "-6", "tilt of the face about camera Y (deg)"},
+            {"spin", "4", "rotation of the label in the image (deg)"},
+            {"albedo", "0.75", "face reflectance"},
+            {"label_albedo", "0.08", "label reflectance"},
+            {"ambient", "0.35", "ambient light level"},
+            {"frames", "60", "frames in the sequence"},
+            {"event_frames", "10,20,30,40", "frames at which the object slips"},
+            {"slips", "0.2,0.6,0.4,1.0", "how far it slips each time (mm)"},
+            {"rotations", "1,0,1,0", "how far it turns about its face normal each time (deg)"},
+            {"pivot", "10", "the object turns about a point this far from the visible edge, along the label's centre line (mm)"},
+            {"threshold", "0.5", "a step above this is a slip event in the truth (mm)"}},
+           BuildSlipSequence}};
+}
+
+}  // namespace monosl::sim

@@ -1,0 +1,217 @@
+#include <gtest/gtest.h>
+
+#include "monosl/core/error.h"
+#include "monosl/core/sensor_design.h"
+#include "monosl/sim/builtin_scenes.h"
+#include "monosl/sim/renderer.h"
+#include "monosl/slip/face_pose.h"
+#include "monosl/slip/features.h"
+#include "monosl/slip/slip_tracker.h"
+
+namespace monosl::slip {
+namespace {
+
+// The built-in slip sensor's optics with a quarter of its pixels (0.23 mm
+// per pixel at 500 mm), so the tolerances here are a few times looser than
+// the full-size figures in bench/bench_slip.
+Sensor SmallSlipSensor() {
+  SensorDesign design = BuiltinDesign("slip");
+  design.image_width = 640;
+  design.image_height = 480;
+  design.pixel_pitch_um *= 2.0;
+  return DesignSensor(design);
+}
+
+sim::RenderOptions Rendering() {
+  sim::RenderOptions o;
+  o.camera.supersampling = 3;
+  o.camera.jitter = true;
+  o.camera.speckle_contrast = 0.2;
+  return o;
+}
+
+Eigen::Isometry3d TruthPose(const nlohmann::json& truth) {
+  Eigen::Matrix4d m;
+  for (int r = 0; r < 4; ++r) {
+    for (int c = 0; c < 4; ++c) m(r, c) = truth["camera_from_object"][r][c].get<double>();
+  }
+  return Eigen::Isometry3d(m);
+}
+
+std::map<std::string, std::string> Frames(int n, const std::string& events, const std::string& slips, const std::string& turns) {
+  return {{"frames", std::to_string(n)}, {"event_frames", events}, {"slips", slips}, {"rotations", turns}};
+}
+
+struct Sequence {
+  sim::SimulationCase simulation;
+  std::vector<cv::Mat> images;
+};
+
+Sequence Render(const Sensor& sensor, std::map<std::string, std::string> parameters, const sim::RenderOptions& options = Rendering()) {
+  Sequence s;
+  if (!parameters.count("frames")) parameters.merge(Frames(1 + 1, "1", "0.5", "0"));
+  s.simulation = sim::BuildBuiltinScene("slip_sequence", sensor, parameters);
+  for (size_t k = 0; k < s.simulation.views.size(); ++k) {
+    s.images.push_back(sim::Renderer(sensor, s.simulation.views[k].scene, options).Render(40 + k).image);
+  }
+  return s;
+}
+
+void ExpectPoseMatchesTruth(const FacePose& pose, const nlohmann::json& truth, double label_width) {
+  ASSERT_TRUE(pose.ok) << pose.status << ": " << pose.reason;
+  const Eigen::Isometry3d expected = TruthPose(truth);
+  const Eigen::Vector3d error = expected.inverse() * pose.reference();  // in the object frame
+  EXPECT_LT(error.head<2>().norm(), 0.1) << error.transpose();          // along the face
+  EXPECT_LT(std::abs(error.z()), 0.6);                                   // depth: triangulation at 0.23 mm/px
+  const double normal_deg = std::acos(std::min(1.0, pose.face.normal.dot(expected.linear().col(2)))) * 180.0 / M_PI;
+  EXPECT_LT(normal_deg, 0.3);
+  EXPECT_GT(pose.camera_from_object.linear().col(0).dot(expected.linear().col(0)), std::cos(0.3 * M_PI / 180.0));
+  EXPECT_NEAR(pose.edge_length_mm, label_width, 0.3);
+  EXPECT_LT(pose.skew_deg, 1.0);
+}
+
+TEST(SlipPose, MatchesTruthWithTheHiddenEdgeEitherSide) {
+  const Sensor sensor = SmallSlipSensor();
+  for (const std::string hidden : {"bottom", "top"}) {
+    SCOPED_TRACE("hidden " + hidden);
+    const Sequence s = Render(sensor, {{"hidden", hidden}, {"label_width", "90"}, {"tilt_x", "12"}});
+    const SlipFeatures features = DetectSlipFeatures(s.images[0], sensor);
+    ASSERT_TRUE(features.found) << features.reason;
+    EXPECT_FALSE(features.whole_rectangle);
+    ExpectPoseMatchesTruth(EstimateFacePose(features, sensor), s.simulation.views[0].truth, 90.0);
+  }
+}
+
+TEST(SlipPose, SizeEstimateAcrossDistancesAndLabelWidths) {
+  const Sensor sensor = SmallSlipSensor();
+  for (const auto& [distance, width] : std::vector<std::pair<std::string, double>>{{"350", 60.0}, {"800", 140.0}}) {
+    SCOPED_TRACE("distance " + distance);
+    const Sequence s = Render(sensor, {{"distance", distance}, {"label_width", std::to_string(width)}, {"tilt_y", "18"}});
+    const FacePose pose = EstimateFacePose(DetectSlipFeatures(s.images[0], sensor), sensor);
+    ASSERT_TRUE(pose.ok) << pose.reason;
+    // The depth error of triangulation scales with distance²; the edge length with it.
+    EXPECT_NEAR(pose.edge_length_mm, width, distance == "350" ? 0.15 : 0.5);
+  }
+}
+
+TEST(SlipPose, RefinementImposesTheRightAngle) {
+  const Sensor sensor = SmallSlipSensor();
+  const Sequence s = Render(sensor, {{"tilt_x", "25"}, {"tilt_y", "-20"}, {"distance", "600"}});
+  const SlipFeatures features = DetectSlipFeatures(s.images[0], sensor);
+  PoseOptions direct;
+  direct.refine = false;
+  const FacePose unrefined = EstimateFacePose(features, sensor, direct);
+  const FacePose refined = EstimateFacePose(features, sensor);
+  ASSERT_TRUE(unrefined.ok && refined.ok);
+  const Eigen::Matrix3d r = refined.camera_from_object.linear();
+  EXPECT_NEAR(r.col(0).dot(r.col(1)), 0.0, 1e-9);
+  EXPECT_LE(refined.rms_px, unrefined.rms_px + 1e-6);
+  ExpectPoseMatchesTruth(refined, s.simulation.views[0].truth, 100.0);
+}
+
+TEST(SlipPose, WholeRectangleInViewUsesTheEndNearerTheLaser) {
+  const Sensor sensor = SmallSlipSensor();
+  const Sequence s = Render(sensor, {{"label_length", "100"}, {"visible", "0.3"}});
+  const SlipFeatures features = DetectSlipFeatures(s.images[0], sensor);
+  ASSERT_TRUE(features.found) << features.reason;
+  EXPECT_TRUE(features.whole_rectangle);
+  ExpectPoseMatchesTruth(EstimateFacePose(features, sensor), s.simulation.views[0].truth, 100.0);
+}
+
+TEST(SlipSequence, SlipsTurnsAndEventsFollowTheTruth) {
+  const Sensor sensor = SmallSlipSensor();
+  // 0.2 mm with a 1° turn (below the threshold), then 1.0 mm (an event), then 0.3 mm.
+  const Sequence s = Render(sensor, Frames(8, "2,5,6", "0.2,1.0,0.3", "1,0,0"));
+  SlipTracker tracker(0.5);
+  for (size_t k = 0; k < s.images.size(); ++k) {
+    SCOPED_TRACE("frame " + std::to_string(k));
+    const SlipReading reading = tracker.Update(EstimateFacePose(DetectSlipFeatures(s.images[k], sensor), sensor));
+    const nlohmann::json& truth = s.simulation.truth["frames"][k];
+    ASSERT_TRUE(reading.measured) << reading.reason;
+    EXPECT_EQ(reading.frame, static_cast<int>(k));
+    EXPECT_NEAR(reading.slip_mm, truth["slip_mm"].get<double>(), 0.08);
+    EXPECT_NEAR(reading.increment_mm, truth["increment_mm"].get<double>(), 0.1);
+    EXPECT_NEAR(reading.rotation_deg, truth["rotation_deg"].get<double>(), 0.2);
+    EXPECT_EQ(reading.event, truth["event"].get<bool>());
+    EXPECT_EQ(reading.event, k == 5);
+  }
+}
+
+TEST(SlipFeatures, FramesWithoutRectangleOrLaserGetAStatus) {
+  const Sensor sensor = SmallSlipSensor();
+  {
+    const Sequence plain = Render(sensor, {{"label_albedo", "0.75"}});
+    const SlipFeatures features = DetectSlipFeatures(plain.images[0], sensor);
+    EXPECT_FALSE(features.found);
+    EXPECT_EQ(features.status, "no_rectangle");
+    EXPECT_FALSE(features.reason.empty());
+  }
+  {
+    sim::RenderOptions dark = Rendering();
+    dark.laser.power = 0.0;
+    const Sequence off = Render(sensor, {}, dark);
+    const SlipFeatures features = DetectSlipFeatures(off.images[0], sensor);
+    EXPECT_EQ(features.status, "no_laser");
+    const FacePose pose = EstimateFacePose(features, sensor);
+    EXPECT_FALSE(pose.ok);
+    EXPECT_EQ(pose.status, "no_laser");
+  }
+  {
+    // A short label that ends before the laser line reaches it.
+    const Sequence short_label = Render(sensor, {{"label_length", "20"}, {"visible", "0.7"}});
+    const SlipFeatures features = DetectSlipFeatures(short_label.images[0], sensor);
+    EXPECT_FALSE(features.found);
+    EXPECT_EQ(features.status, "laser_misses_rectangle") << features.reason;
+  }
+}
+
+TEST(SlipFeatures, RejectsImagesThatDoNotFitTheSensor) {
+  const Sensor sensor = SmallSlipSensor();
+  EXPECT_THROW(DetectSlipFeatures(cv::Mat(), sensor), Error);
+  EXPECT_THROW(DetectSlipFeatures(cv::Mat::zeros(100, 100, CV_8U), sensor), Error);
+  EXPECT_THROW(DetectSlipFeatures(cv::Mat::zeros(480, 640, CV_32F), sensor), Error);
+  try {
+    DetectSlipFeatures(cv::Mat::zeros(100, 100, CV_8U), sensor);
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("640"), std::string::npos) << e.what();
+  }
+}
+
+FacePose SyntheticPose(const Eigen::Vector3d& reference, double turn_deg) {
+  FacePose pose;
+  pose.ok = true;
+  pose.camera_from_object.linear() = Eigen::AngleAxisd(turn_deg * M_PI / 180.0, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  pose.camera_from_object.translation() = reference;
+  pose.edge_length_mm = 50.0;
+  return pose;
+}
+
+TEST(SlipTracker, SeparatesMotionAlongTheFaceFromMotionAlongItsNormal) {
+  SlipTracker tracker(0.5);
+  tracker.Update(SyntheticPose({0, 0, 500}, 0));
+  // 0.3 mm along the face, 0.4 mm away from the camera, a 2° turn.
+  const SlipReading a = tracker.Update(SyntheticPose({0.3, 0, 500.4}, 2.0));
+  EXPECT_NEAR(a.slip_mm, 0.3, 1e-12);
+  EXPECT_NEAR(a.normal_mm, 0.4, 1e-12);
+  EXPECT_NEAR(a.displacement_mm, 0.5, 1e-12);
+  EXPECT_NEAR(a.rotation_deg, 2.0, 1e-9);
+  EXPECT_FALSE(a.event);
+  // A frame without a pose: no numbers, and the next increment spans it.
+  FacePose lost;
+  lost.status = "no_rectangle";
+  const SlipReading gap = tracker.Update(lost);
+  EXPECT_FALSE(gap.measured);
+  EXPECT_EQ(gap.status, "no_rectangle");
+  const SlipReading b = tracker.Update(SyntheticPose({0.9, 0.0, 500.4}, -1.0));
+  EXPECT_EQ(b.frame, 3);
+  EXPECT_NEAR(b.increment_mm, 0.6, 1e-12);
+  EXPECT_TRUE(b.event);
+  EXPECT_NEAR(b.rotation_deg, -1.0, 1e-9);
+  tracker.Reset();
+  EXPECT_NEAR(tracker.Update(SyntheticPose({5, 5, 600}, 0)).slip_mm, 0.0, 1e-12);
+  EXPECT_THROW(SlipTracker(0.0), Error);
+  EXPECT_THROW(SlipTracker(-1.0), Error);
+}
+
+}  // namespace
+}  // namespace monosl::slip

@@ -1,0 +1,46 @@
+#include "monosl/slip/slip_tracker.h"
+
+#include <cmath>
+
+#include "monosl/core/error.h"
+
+namespace monosl::slip {
+
+SlipTracker::SlipTracker(double threshold_mm) : threshold_mm_(threshold_mm) {
+  if (!(threshold_mm > 0) || !std::isfinite(threshold_mm)) {
+    throw Error("slip: the event threshold must be a positive number of millimetres (the thesis uses 0.5)");
+  }
+}
+
+void SlipTracker::Reset() {
+  frame_ = 0;
+  first_.reset();
+  previous_.reset();
+}
+
+SlipReading SlipTracker::Update(const FacePose& pose) {
+  SlipReading reading;
+  reading.frame = frame_++;
+  reading.status = pose.status;
+  reading.reason = pose.reason;
+  if (!pose.ok) return reading;
+  const Eigen::Isometry3d& now = pose.camera_from_object;
+  if (!first_) first_ = previous_ = now;
+  const Eigen::Vector3d normal = first_->linear().col(2);
+  auto along_face = [&](const Eigen::Vector3d& v) { return (v - v.dot(normal) * normal).norm(); };
+  const Eigen::Vector3d moved = now.translation() - first_->translation();
+  reading.measured = true;
+  reading.slip_mm = along_face(moved);
+  reading.increment_mm = along_face(now.translation() - previous_->translation());
+  reading.displacement_mm = moved.norm();
+  reading.normal_mm = moved.dot(normal);
+  // The edge direction now, in the first frame's face plane, against the first edge direction.
+  const Eigen::Vector3d x0 = first_->linear().col(0), x = now.linear().col(0);
+  reading.rotation_deg = std::atan2(x0.cross(x).dot(normal), x0.dot(x)) * 180.0 / M_PI;
+  reading.edge_length_mm = pose.edge_length_mm;
+  reading.event = reading.increment_mm > threshold_mm_;
+  previous_ = now;
+  return reading;
+}
+
+}  // namespace monosl::slip

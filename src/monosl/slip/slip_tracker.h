@@ -1,0 +1,45 @@
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include "monosl/slip/face_pose.h"
+
+namespace monosl::slip {
+
+// One frame's slip reading (thesis 4.2.2, 4.3.1).
+struct SlipReading {
+  int frame = 0;
+  std::string status = "ok";  // ok, or why the frame gave no pose (no_rectangle, no_laser, …)
+  std::string reason;
+  bool measured = false;      // false: the numbers below are not set
+  // Slip is the reference point's motion along the face (the first
+  // frame's face plane): an object slipping in a gripper slides along its
+  // contact faces. The motion along the normal is reported apart, as it is
+  // measured through triangulation alone and is far noisier at long range.
+  double slip_mm = 0.0;          // along the face since the first frame
+  double increment_mm = 0.0;     // along the face since the last measured frame
+  double displacement_mm = 0.0;  // the whole 3D displacement since the first frame (thesis eq. 4-24)
+  double normal_mm = 0.0;        // its part along the first frame's face normal (+ = away from the camera)
+  double rotation_deg = 0.0;     // turn about the face normal since the first frame
+  double edge_length_mm = 0.0;
+  bool event = false;         // increment above the threshold: the gripper should raise its force
+};
+
+// Follows the object's reference point from frame to frame. The first
+// measured frame is the reference; a frame without a pose leaves the state
+// as it was, so the next increment spans the gap.
+class SlipTracker {
+ public:
+  explicit SlipTracker(double threshold_mm = 0.5);  // throws monosl::Error unless > 0
+  SlipReading Update(const FacePose& pose);
+  void Reset();
+  double threshold_mm() const { return threshold_mm_; }
+
+ private:
+  double threshold_mm_;
+  int frame_ = 0;
+  std::optional<Eigen::Isometry3d> first_, previous_;
+};
+
+}  // namespace monosl::slip
