@@ -13,6 +13,7 @@
 
 #include "monosl/calib/intrinsics.h"
 #include "monosl/calib/laser_calibration.h"
+#include "monosl/core/error.h"
 #include "monosl/core/sensor_design.h"
 #include "monosl/gapflush/gauge.h"
 #include "monosl/sim/builtin_scenes.h"
@@ -112,7 +113,7 @@ Errors GeometricTrial(const Sensor& sensor, int poses, double tilt, uint64_t see
   return Compare(sensor, calib::CalibrateLaserFromViews(camera, views, options).sensor);
 }
 
-void PrintRow(const char* label, const std::vector<Errors>& trials) {
+void PrintRow(const char* label, const std::vector<Errors>& trials, int refused = 0) {
   Errors mean, worst;
   for (const Errors& e : trials) {
     mean.normal_deg += e.normal_deg / trials.size();
@@ -124,8 +125,10 @@ void PrintRow(const char* label, const std::vector<Errors>& trials) {
     worst.rotation_deg = std::max(worst.rotation_deg, e.rotation_deg);
     worst.translation_mm = std::max(worst.translation_mm, e.translation_mm);
   }
-  std::printf("%-12s | %8.4f° %8.4f° | %8.4f %8.4f mm | %8.4f° %8.4f° | %7.4f %7.4f mm\n", label, mean.normal_deg, worst.normal_deg,
+  std::printf("%-12s | %8.4f° %8.4f° | %8.4f %8.4f mm | %8.4f° %8.4f° | %7.4f %7.4f mm", label, mean.normal_deg, worst.normal_deg,
               mean.position_mm, worst.position_mm, mean.rotation_deg, worst.rotation_deg, mean.translation_mm, worst.translation_mm);
+  if (refused > 0) std::printf("  (%d trials refused: too few poses show every line)", refused);
+  std::printf("\n");
   std::fflush(stdout);
 }
 
@@ -152,10 +155,17 @@ int main(int argc, char** argv) {
   }
   for (int poses = 3; poses <= 12; ++poses) {
     std::vector<Errors> rows;
-    for (int t = 0; t < trials; ++t) rows.push_back(GeometricTrial(sensor, poses, 60, 100 + t));
+    int refused = 0;
+    for (int t = 0; t < trials; ++t) {
+      try {
+        rows.push_back(GeometricTrial(sensor, poses, 60, 100 + t));
+      } catch (const Error&) {
+        ++refused;  // the calibration says why; a user would add poses
+      }
+    }
     char label[32];
     std::snprintf(label, sizeof label, "%d poses", poses);
-    PrintRow(label, rows);
+    PrintRow(label, rows, refused);
   }
 
   // The full pipeline on rendered pairs (8 poses, tilt 40°).
