@@ -30,5 +30,6 @@ void AddGapFlushCommand(CLI::App& app);
 void AddSurfaceCommand(CLI::App& app);
 void AddCalibrateCommand(CLI::App& app);
 void AddSlipCommand(CLI::App& app);
+void AddCirclesCommand(CLI::App& app);
 
 }  // namespace monosl::cli

@@ -10,6 +10,7 @@
 #include "monosl/core/sensor_design.h"
 #include "monosl/core/sensor_file.h"
 #include "monosl/sim/builtin_scenes.h"
+#include "monosl/sim/flat_scenes.h"
 #include "monosl/sim/scene_file.h"
 #include "monosl/sim/simulation_output.h"
 
@@ -78,14 +79,23 @@ std::map<std::string, std::string> SceneParameters(const std::vector<std::string
   return out;
 }
 
+void PrintParameters(const std::vector<sim::SceneParameter>& parameters) {
+  for (const sim::SceneParameter& p : parameters) {
+    std::string flag = p.name;
+    std::replace(flag.begin(), flag.end(), '_', '-');
+    std::printf("    --%-18s %-22s %s\n", flag.c_str(), p.default_value.c_str(), p.help.c_str());
+  }
+}
+
 void PrintSceneList() {
   for (const sim::BuiltinScene& scene : sim::BuiltinScenes()) {
     std::cout << scene.name << " — " << scene.summary << "\n";
-    for (const sim::SceneParameter& p : scene.parameters) {
-      std::string flag = p.name;
-      std::replace(flag.begin(), flag.end(), '_', '-');
-      std::printf("    --%-18s %-22s %s\n", flag.c_str(), p.default_value.c_str(), p.help.c_str());
-    }
+    PrintParameters(scene.parameters);
+  }
+  std::cout << "\n2D scenes (no sensor; the camera options do not apply):\n";
+  for (const sim::FlatScene& scene : sim::FlatScenes()) {
+    std::cout << scene.name << " — " << scene.summary << "\n";
+    PrintParameters(scene.parameters);
   }
   std::cout << "\nAny scene can also come from a file: monosl simulate scene.yaml -o DIR (docs/formats.md)\n";
 }
@@ -106,6 +116,13 @@ void RunSimulate(SimulateOptions& o, const std::vector<std::string>& extras) {
   }
   if (o.scene.empty()) throw Error("simulate: name a built-in scene or a scene file (monosl simulate --list shows them)");
   if (o.output.empty()) throw Error("simulate: give the output folder with -o DIR");
+  if (sim::IsFlatScene(o.scene)) {
+    const std::map<std::string, std::string> parameters = SceneParameters(extras);
+    const sim::FlatSimulation simulation = sim::BuildFlatScene(o.scene, parameters, o.seed);
+    const auto files = sim::WriteFlatSimulation(o.output, o.scene, parameters, simulation, o.seed);
+    std::cout << "wrote " << files.size() << " files to " << o.output << "\n";
+    return;
+  }
   if (o.ideal) {
     const auto ideal = sim::RenderOptions::Ideal().camera;
     o.render.camera.blur_sigma_px = ideal.blur_sigma_px;

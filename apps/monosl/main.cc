@@ -21,6 +21,7 @@ const CommandEntry kCommands[] = {
     {monosl::cli::AddSurfaceCommand},
     {monosl::cli::AddStripesCommand},
     {monosl::cli::AddSlipCommand},
+    {monosl::cli::AddCirclesCommand},
     {monosl::cli::AddCalibrateCommand},
     {monosl::cli::AddSimulateCommand},
 };

@@ -1,0 +1,63 @@
+// monosl circles — circular objects in an image (thesis 3.2.2.2, CCDA).
+#include <chrono>
+#include <cstdio>
+#include <memory>
+
+#include "cli_util.h"
+#include "monosl/circles/ccda.h"
+#include "monosl/core/image_file.h"
+#include "monosl/io/circles_output.h"
+#include "monosl/io/overlay.h"
+
+namespace monosl::cli {
+namespace {
+
+struct CirclesCliOptions {
+  std::string image;
+  std::string overlay;
+  bool json = false;
+  circles::CircleOptions detector;
+};
+
+void Run(const CirclesCliOptions& o) {
+  const circles::CircleDetector detector(o.detector);
+  const cv::Mat image = ReadImage(o.image);
+  const auto start = std::chrono::steady_clock::now();
+  const std::vector<circles::Circle> found = detector.Detect(image);
+  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  if (!o.overlay.empty()) {
+    cv::Mat canvas = io::OverlayCanvas(image);
+    io::DrawCircles(&canvas, found);
+    WriteImage(o.overlay, canvas);
+  }
+  if (o.json) {
+    nlohmann::json j = io::CirclesToJson(found);
+    j["milliseconds"] = std::round(ms * 1000.0) / 1000.0;
+    PrintJson(j);
+    return;
+  }
+  std::printf("%zu circle%s in %.2f ms\n", found.size(), found.size() == 1 ? "" : "s", ms);
+  for (size_t i = 0; i < found.size(); ++i) {
+    const circles::Circle& c = found[i];
+    std::printf("  %2zu  centre (%8.2f, %8.2f)  radius %7.2f px  score %.2f%s\n", i + 1, c.centre.x(), c.centre.y(), c.radius, c.score,
+                c.complete ? "  (whole contour)" : "");
+  }
+}
+
+}  // namespace
+
+void AddCirclesCommand(CLI::App& app) {
+  auto o = std::make_shared<CirclesCliOptions>();
+  CLI::App* command = app.add_subcommand("circles", "Find circular objects in an image");
+  command->add_option("image", o->image, "the image (8- or 16-bit, mono or colour)")->required();
+  command->add_option("--min-radius", o->detector.min_radius_px, "smallest radius (px)")->capture_default_str();
+  command->add_option("--max-radius", o->detector.max_radius_px, "largest radius (px); 0 = half the shorter image side")->capture_default_str();
+  command->add_option("--min-score", o->detector.min_score, "share of the rim that must show an edge (0…1)")->capture_default_str();
+  command->add_option("--canny", o->detector.canny_high, "Canny's upper threshold; the lower is 0.4× it")->capture_default_str()
+      ->each([o](const std::string&) { o->detector.canny_low = 0.4 * o->detector.canny_high; });
+  command->add_option("--overlay", o->overlay, "write a PNG with the circles drawn");
+  command->add_flag("--json", o->json, "print one JSON object");
+  command->callback([o] { Run(*o); });
+}
+
+}  // namespace monosl::cli

@@ -1,0 +1,345 @@
+#include "monosl/sim/flat_scenes.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "monosl/core/error.h"
+#include "monosl/core/image_file.h"
+#include "monosl/sim/flat_image.h"
+#include "monosl/sim/random.h"
+
+namespace monosl::sim {
+namespace {
+
+using nlohmann::json;
+
+constexpr double kExpectedVisible = 0.5;  // circles with at least this share of their rim in view should be found
+
+Eigen::Vector3d Grey(double v) { return Eigen::Vector3d::Constant(v); }
+
+// A colour whose brightness differs from `background` by at least `contrast`.
+Eigen::Vector3d ContrastingColour(Random& random, double background, double contrast) {
+  for (;;) {
+    const Eigen::Vector3d c(random.Uniform(), random.Uniform(), random.Uniform());
+    const double luminance = 0.114 * c[0] + 0.587 * c[1] + 0.299 * c[2];
+    if (std::abs(luminance - background) >= contrast) return c;
+  }
+}
+
+FlatCamera CameraFrom(const ParameterValues& p) {
+  FlatCamera camera;
+  camera.noise_sigma = p.Number("noise");
+  camera.blur_sigma_px = p.Number("blur");
+  if (camera.noise_sigma < 0 || camera.blur_sigma_px < 0) throw Error("flat scenes: --noise and --blur must be ≥ 0");
+  return camera;
+}
+
+FlatPicture Background(const ParameterValues& p, uint64_t seed) {
+  FlatPicture picture;
+  picture.width = p.Integer("width");
+  picture.height = p.Integer("height");
+  if (picture.width < 64 || picture.height < 64 || picture.width > 8192 || picture.height > 8192) {
+    throw Error("flat scenes: --width and --height must be 64…8192 px");
+  }
+  picture.background = Grey(p.Number("background"));
+  picture.texture_contrast = p.Number("texture");
+  picture.texture_seed = seed;
+  return picture;
+}
+
+// Rectangles of random size, angle and colour behind everything else.
+void AddClutter(FlatPicture* picture, Random& random, int count) {
+  for (int k = 0; k < count; ++k) {
+    FlatShape s;
+    s.kind = FlatShape::Kind::kRectangle;
+    s.centre = Eigen::Vector2d(random.Uniform() * picture->width, random.Uniform() * picture->height);
+    s.half_size = Eigen::Vector2d(4 + 40 * random.Uniform(), 2 + 25 * random.Uniform());
+    s.angle_deg = 180 * random.Uniform();
+    s.colour = ContrastingColour(random, picture->background[0], 0.1);
+    picture->shapes.push_back(s);
+  }
+}
+
+FlatSimulation BuildCircles(const ParameterValues& p, uint64_t seed) {
+  Random random(seed, 11);
+  FlatPicture picture = Background(p, seed);
+  const int count = p.Integer("count");
+  const std::vector<double> radii = p.Numbers("radius");
+  if (radii.size() != 2 || radii[0] < 3 || radii[1] < radii[0]) throw Error("scene circles: --radius must be min,max with 3 ≤ min ≤ max");
+  if (count < 0 || count > 100) throw Error("scene circles: --count must be 0…100");
+  AddClutter(&picture, random, p.Integer("clutter"));
+
+  // Circles that do not touch each other, fully inside the image.
+  std::vector<size_t> circles;
+  for (int attempt = 0; static_cast<int>(circles.size()) < count && attempt < 2000; ++attempt) {
+    FlatShape s;
+    const double r = radii[0] + (radii[1] - radii[0]) * random.Uniform();
+    s.centre = Eigen::Vector2d(r + 3 + random.Uniform() * (picture.width - 2 * r - 6), r + 3 + random.Uniform() * (picture.height - 2 * r - 6));
+    s.half_size = Eigen::Vector2d(r, r);
+    bool clear = s.centre.x() - r > 2 && s.centre.y() - r > 2 && s.centre.x() + r < picture.width - 3 && s.centre.y() + r < picture.height - 3;
+    for (size_t i : circles) {
+      clear = clear && (picture.shapes[i].centre - s.centre).norm() > picture.shapes[i].half_size.x() + r + 6;
+    }
+    if (!clear) continue;
+    s.colour = ContrastingColour(random, picture.background[0], 0.2);
+    // Shading (darker towards the rim) only on circles darker than the
+    // background, where it keeps the rim's contrast: a light ball shaded to
+    // the background's brightness would have no edge where its truth is.
+    const double luminance = 0.114 * s.colour[0] + 0.587 * s.colour[1] + 0.299 * s.colour[2];
+    s.shading = luminance < picture.background[0] && random.Uniform() < 0.5 ? 0.5 : 0.0;
+    circles.push_back(picture.shapes.size());
+    picture.shapes.push_back(s);
+  }
+  // Ellipses that are not circles (axis ratio 0.4–0.75), for the detector to reject.
+  std::vector<size_t> ellipses;
+  const int ellipse_count = p.Integer("ellipses");
+  for (int attempt = 0; static_cast<int>(ellipses.size()) < ellipse_count && attempt < 2000; ++attempt) {
+    FlatShape s;
+    const double a = radii[0] + (radii[1] - radii[0]) * random.Uniform();
+    s.half_size = Eigen::Vector2d(a, a * (0.4 + 0.35 * random.Uniform()));
+    s.centre = Eigen::Vector2d(a + random.Uniform() * (picture.width - 2 * a), a + random.Uniform() * (picture.height - 2 * a));
+    s.angle_deg = 180 * random.Uniform();
+    s.colour = ContrastingColour(random, picture.background[0], 0.2);
+    bool clear = true;
+    for (size_t i : circles) clear = clear && (picture.shapes[i].centre - s.centre).norm() > picture.shapes[i].half_size.x() + a + 6;
+    for (size_t i : ellipses) clear = clear && (picture.shapes[i].centre - s.centre).norm() > picture.shapes[i].half_size.x() + a + 6;
+    if (!clear) continue;
+    ellipses.push_back(picture.shapes.size());
+    picture.shapes.push_back(s);
+  }
+  // Occluders over a share of the circles: a rectangle whose edge cuts the circle.
+  const double occluded = p.Number("occluded");
+  for (size_t i : circles) {
+    if (random.Uniform() >= occluded) continue;
+    const FlatShape& c = picture.shapes[i];
+    const double r = c.half_size.x();
+    const double direction = 2 * M_PI * random.Uniform();
+    const Eigen::Vector2d normal(std::cos(direction), std::sin(direction));
+    FlatShape s;
+    s.kind = FlatShape::Kind::kRectangle;
+    s.half_size = Eigen::Vector2d(1.2 * r, 1.5 * r);
+    s.angle_deg = direction * 180 / M_PI;
+    // The occluder's near edge at 0.2…0.6 r from the centre.
+    s.centre = c.centre + normal * (s.half_size.x() + r * (0.2 + 0.4 * random.Uniform()));
+    s.colour = ContrastingColour(random, picture.background[0], 0.15);
+    picture.shapes.push_back(s);
+  }
+
+  FlatSimulation out;
+  out.images.push_back(RenderFlat(picture, CameraFrom(p), seed));
+  out.names.push_back("image");
+  json list = json::array();
+  for (size_t i : circles) {
+    const FlatShape& s = picture.shapes[i];
+    const double visible = VisibleRimFraction(picture, i);
+    list.push_back({{"x", s.centre.x()}, {"y", s.centre.y()}, {"r", s.half_size.x()}, {"visible", visible},
+                    {"expected", visible >= kExpectedVisible}});
+  }
+  json not_circles = json::array();
+  for (size_t i : ellipses) {
+    const FlatShape& s = picture.shapes[i];
+    not_circles.push_back({{"x", s.centre.x()}, {"y", s.centre.y()}, {"a", s.half_size.x()}, {"b", s.half_size.y()}, {"angle_deg", s.angle_deg}});
+  }
+  out.truth = {{"circles", list}, {"ellipses", not_circles},
+               {"expected_rule", "a circle is expected to be found when at least half of its rim is in view"}};
+  return out;
+}
+
+// "a:b:c,d:e:f" → rows of numbers.
+std::vector<std::vector<double>> Events(const ParameterValues& p, const std::string& name, size_t fields) {
+  std::vector<std::vector<double>> rows;
+  const std::string text = p.Text(name);
+  size_t start = 0;
+  while (start < text.size()) {
+    const size_t end = std::min(text.find(',', start), text.size());
+    std::vector<double> row;
+    size_t at = start;
+    while (at < end) {
+      const size_t colon = std::min(text.find(':', at), end);
+      try {
+        row.push_back(std::stod(text.substr(at, colon - at)));
+      } catch (const std::exception&) {
+        throw Error("scene ball_sequence: --" + name + " must be a list like 60:20,200:15 (got '" + text + "')");
+      }
+      at = colon + 1;
+    }
+    if (row.size() != fields) {
+      throw Error("scene ball_sequence: each --" + name + " entry needs " + std::to_string(fields) + " numbers separated by ':'");
+    }
+    rows.push_back(row);
+    start = end + 1;
+  }
+  return rows;
+}
+
+// A smooth 0 → 1 → 0 bump over [start − ramp, start + length + ramp].
+double Bump(double frame, double start, double length, double ramp) {
+  if (frame < start - ramp || frame > start + length + ramp) return 0.0;
+  if (frame < start) return 0.5 - 0.5 * std::cos(M_PI * (frame - (start - ramp)) / ramp);
+  if (frame > start + length) return 0.5 + 0.5 * std::cos(M_PI * (frame - (start + length)) / ramp);
+  return 1.0;
+}
+
+FlatSimulation BuildBallSequence(const ParameterValues& p, uint64_t seed) {
+  Random random(seed, 13);
+  FlatPicture base = Background(p, seed);
+  AddClutter(&base, random, p.Integer("clutter"));
+  const double radius = p.Number("radius");
+  const std::vector<double> colour = p.Numbers("colour");
+  if (colour.size() != 3) throw Error("scene ball_sequence: --colour must be b,g,r (0…1)");
+  const Eigen::Vector3d target_colour(colour[0], colour[1], colour[2]);
+  // Distractors: circles of other colours (hue at least 60° away), not moving.
+  for (int k = 0; k < p.Integer("distractors"); ++k) {
+    FlatShape s;
+    const double r = radius * (0.6 + 0.8 * random.Uniform());
+    s.half_size = Eigen::Vector2d(r, r);
+    s.centre = Eigen::Vector2d(r + random.Uniform() * (base.width - 2 * r), r + random.Uniform() * (base.height - 2 * r));
+    const Eigen::Vector3d palette[] = {{0.9, 0.3, 0.1}, {0.2, 0.2, 0.85}, {0.85, 0.2, 0.7}, {0.3, 0.75, 0.2}, {0.9, 0.9, 0.9}};
+    s.colour = palette[k % 5];
+    s.shading = 0.4;
+    base.shapes.push_back(s);
+  }
+  const int frames = p.Integer("frames");
+  if (frames < 1 || frames > 100000) throw Error("scene ball_sequence: --frames must be 1…100000");
+  const auto occlusions = Events(p, "occlusions", 2);
+  const auto lights = Events(p, "illumination", 3);
+  const auto views = Events(p, "viewpoint", 3);
+  const std::vector<double> tint = p.Numbers("tint");
+  if (tint.size() != 3) throw Error("scene ball_sequence: --tint must be b,g,r factors");
+  const double speed = p.Number("speed");
+
+  FlatSimulation out;
+  const FlatCamera camera = CameraFrom(p);
+  json frames_truth = json::array();
+  for (int k = 0; k < frames; ++k) {
+    FlatPicture picture = base;
+    const double t = k * speed;
+    const Eigen::Vector2d centre(0.5 * base.width + 0.33 * base.width * std::sin(2 * M_PI * t / 240.0),
+                                 0.5 * base.height + 0.3 * base.height * std::sin(2 * M_PI * t / 170.0 + 0.7));
+    double ratio = 1.0;
+    for (const auto& v : views) ratio = std::min(ratio, 1.0 - (1.0 - v[2]) * Bump(k, v[0], v[1], 0.25 * v[1]));
+    FlatShape target;
+    target.centre = centre;
+    target.half_size = Eigen::Vector2d(radius, radius * ratio);
+    target.angle_deg = 20.0;
+    target.colour = target_colour;
+    target.shading = ratio < 1.0 ? 0.0 : 0.35;  // a disc seen obliquely is flat
+    picture.shapes.push_back(target);
+    const size_t target_index = picture.shapes.size() - 1;
+    // Occluder boards slide in from the left, cover the target, slide out to the right.
+    for (const auto& o : occlusions) {
+      const double ramp = 8.0;
+      if (k < o[0] - ramp || k > o[0] + o[1] + ramp) continue;
+      const double cover = k < o[0] ? (k - o[0]) / ramp : k > o[0] + o[1] ? (k - o[0] - o[1]) / ramp : 0.0;
+      FlatShape board;
+      board.kind = FlatShape::Kind::kRectangle;
+      board.half_size = Eigen::Vector2d(2.0 * radius, 2.5 * radius);
+      board.centre = centre + Eigen::Vector2d(cover * 4.5 * radius, 0.0);
+      board.colour = Grey(0.3);
+      picture.shapes.push_back(board);
+    }
+    double light = 1.0;
+    Eigen::Vector3d light_tint(1, 1, 1);
+    for (const auto& l : lights) {
+      const double b = Bump(k, l[0], l[1], 3.0);
+      light = std::min(light, 1.0 - (1.0 - l[2]) * b);
+      for (int c = 0; c < 3; ++c) light_tint[c] = 1.0 + (tint[c] - 1.0) * b;
+    }
+    picture.illumination = light;
+    picture.tint = light_tint;
+    out.images.push_back(RenderFlat(picture, camera, seed * 100003ull + k));
+    char name[32];
+    std::snprintf(name, sizeof name, "frame_%04d", k);
+    out.names.push_back(name);
+    const double visible = VisibleRimFraction(picture, target_index);
+    frames_truth.push_back({{"frame", k}, {"x", centre.x()}, {"y", centre.y()}, {"r", radius}, {"axis_ratio", ratio},
+                            {"visible", visible}, {"illumination", light}});
+  }
+  out.truth = {{"frames", frames_truth}, {"target_colour_bgr", colour}, {"frame_rate_hz", 30}};
+  return out;
+}
+
+std::vector<SceneParameter> CommonParameters() {
+  return {{"width", "640", "image width (px)"},
+          {"height", "480", "image height (px)"},
+          {"background", "0.45", "background brightness (0…1)"},
+          {"texture", "0.15", "background mottling (0…1)"},
+          {"clutter", "12", "random rectangles behind the objects"},
+          {"noise", "2", "Gaussian noise (grey levels)"},
+          {"blur", "0.7", "optical blur σ (px)"}};
+}
+
+std::vector<SceneParameter> With(std::vector<SceneParameter> own) {
+  for (SceneParameter& p : CommonParameters()) own.push_back(p);
+  return own;
+}
+
+}  // namespace
+
+const std::vector<FlatScene>& FlatScenes() {
+  static const std::vector<FlatScene> scenes = {
+      {"circles", "a still image of known circles among clutter, ellipses that are not circles, and occluders (2D)",
+       With({{"count", "8", "circles"},
+             {"radius", "8,60", "radius range min,max (px)"},
+             {"ellipses", "3", "ellipses (axis ratio 0.4–0.75) that must not be taken for circles"},
+             {"occluded", "0.3", "share of circles partly covered by a board"}}),
+       BuildCircles},
+      {"ball_sequence",
+       "a coloured disc moving over clutter and distractor circles, with full occlusions, a drastic illumination change "
+       "and a viewpoint change that flattens it to an ellipse (2D, 30 frames/s)",
+       With({{"frames", "300", "frames in the sequence"},
+             {"radius", "26", "target radius (px)"},
+             {"colour", "0.1,0.8,0.95", "target colour b,g,r (0…1); the default is yellow"},
+             {"distractors", "5", "circles of other colours"},
+             {"speed", "1", "path speed factor (1 ≈ 5 px/frame at most)"},
+             {"occlusions", "60:15,200:12", "full occlusions start:frames, comma-separated"},
+             {"illumination", "110:45:0.35", "light changes start:frames:level"},
+             {"tint", "1.6,0.8,0.55", "colour of the changed light b,g,r"},
+             {"viewpoint", "240:40:0.45", "viewpoint changes start:frames:axis ratio"}}),
+       BuildBallSequence},
+  };
+  return scenes;
+}
+
+bool IsFlatScene(const std::string& name) {
+  for (const FlatScene& s : FlatScenes()) {
+    if (s.name == name) return true;
+  }
+  return false;
+}
+
+FlatSimulation BuildFlatScene(const std::string& name, const std::map<std::string, std::string>& parameters, uint64_t seed) {
+  for (const FlatScene& s : FlatScenes()) {
+    if (s.name == name) return s.build(ParameterValues(name, s.parameters, parameters), seed);
+  }
+  throw Error("unknown 2D scene '" + name + "'; the 2D scenes are: circles, ball_sequence");
+}
+
+std::vector<std::string> WriteFlatSimulation(const std::string& folder, const std::string& scene,
+                                             const std::map<std::string, std::string>& parameters,
+                                             const FlatSimulation& simulation, uint64_t seed) {
+  std::filesystem::create_directories(folder);
+  std::vector<std::string> files;
+  json views = json::array();
+  for (size_t k = 0; k < simulation.images.size(); ++k) {
+    const std::string file = simulation.names[k] + ".png";
+    WriteImage((std::filesystem::path(folder) / file).string(), simulation.images[k]);
+    files.push_back(file);
+    views.push_back({{"name", simulation.names[k]}, {"image", file}});
+  }
+  json truth = simulation.truth;
+  truth["scene"] = scene;
+  truth["parameters"] = parameters;
+  truth["seed"] = seed;
+  truth["views"] = views;
+  const std::string path = (std::filesystem::path(folder) / "truth.json").string();
+  std::ofstream out(path);
+  out << truth.dump(1) << "\n";
+  if (!out) throw Error(path + ": cannot write");
+  files.push_back("truth.json");
+  return files;
+}
+
+}  // namespace monosl::sim
