@@ -174,4 +174,18 @@ std::optional<Circle> RefineOnRadialEdges(const cv::Mat& grey, const Circle& sta
   return c;
 }
 
+std::vector<double> RimSupportBySector(const cv::Mat& grey, const Circle& circle, int sectors) {
+  std::vector<double> support(sectors, 0.0), rays_in(sectors, 0.0);
+  const std::vector<RayEdge> rays = CastRays(grey, circle, std::max(3.0, 0.12 * circle.radius));
+  const double tolerance = std::max(kOnRimPx, kOnRimShare * circle.radius);
+  const int n = static_cast<int>(rays.size());
+  for (int k = 0; k < n; ++k) {
+    const int sector = k * sectors / n;
+    rays_in[sector] += 1.0;
+    support[sector] += rays[k].found && rays[k].radial && std::abs((rays[k].point - circle.centre).norm() - circle.radius) <= tolerance;
+  }
+  for (int u = 0; u < sectors; ++u) support[u] = rays_in[u] > 0 ? support[u] / rays_in[u] : 0.0;
+  return support;
+}
+
 }  // namespace monosl::circles

@@ -2,6 +2,7 @@
 
 #include <opencv2/core.hpp>
 #include <optional>
+#include <vector>
 
 #include "monosl/circles/circle.h"
 
@@ -15,5 +16,9 @@ namespace monosl::circles {
 // `support`. `grey` is CV_32F. Empty when the fit wanders off, or when
 // fewer than `early_reject` of the first rays find an edge near the start.
 std::optional<Circle> RefineOnRadialEdges(const cv::Mat& grey, const Circle& start, double early_reject = 0.0);
+
+// For each of `sectors` equal stretches of the rim, the share of its rays
+// whose edge lies on the circle square-on (no fitting: the circle as given).
+std::vector<double> RimSupportBySector(const cv::Mat& grey, const Circle& circle, int sectors);
 
 }  // namespace monosl::circles

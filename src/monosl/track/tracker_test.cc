@@ -1,0 +1,231 @@
+#include "monosl/track/tracker.h"
+
+#include <gtest/gtest.h>
+
+#include <opencv2/imgproc.hpp>
+
+#include "monosl/core/error.h"
+#include "monosl/sim/flat_image.h"
+#include "monosl/sim/flat_scenes.h"
+#include "monosl/track/fusion.h"
+#include "monosl/track/hue_histogram.h"
+
+namespace monosl::track {
+namespace {
+
+cv::Mat Hsv(const cv::Mat& bgr) {
+  cv::Mat hsv;
+  cv::cvtColor(bgr, hsv, cv::COLOR_BGR2HSV);
+  return hsv;
+}
+
+TEST(HueHistogram, BhattacharyyaOfSameDisjointAndGrey) {
+  const cv::Mat yellow(20, 20, CV_8UC3, cv::Scalar(20, 200, 230)), blue(20, 20, CV_8UC3, cv::Scalar(220, 60, 20));
+  const cv::Mat grey(20, 20, CV_8UC3, cv::Scalar(128, 128, 128));
+  const HueOptions o;
+  const HueHistogram y = HueHistogram::FromHsv(Hsv(yellow), cv::Mat(), o), b = HueHistogram::FromHsv(Hsv(blue), cv::Mat(), o);
+  EXPECT_NEAR(y.Bhattacharyya(y), 1.0, 1e-12);
+  EXPECT_NEAR(y.Bhattacharyya(b), 0.0, 1e-12);
+  const HueHistogram g = HueHistogram::FromHsv(Hsv(grey), cv::Mat(), o);
+  EXPECT_NEAR(g.colourless(), 1.0, 1e-12);  // grey has no hue
+  EXPECT_NEAR(y.Bhattacharyya(g), 0.0, 1e-12);
+  // Half yellow, half grey: ρ = √½ against pure yellow.
+  cv::Mat half = yellow.clone();
+  grey(cv::Rect(0, 0, 10, 20)).copyTo(half(cv::Rect(0, 0, 10, 20)));
+  EXPECT_NEAR(y.Bhattacharyya(HueHistogram::FromHsv(Hsv(half), cv::Mat(), o)), std::sqrt(0.5), 1e-9);
+  // The back-projection is 255 on the model's hue and 0 elsewhere.
+  const cv::Mat p = y.BackProject(Hsv(half), o);
+  EXPECT_EQ(p.at<uint8_t>(5, 15), 255);
+  EXPECT_EQ(p.at<uint8_t>(5, 2), 0);
+}
+
+TEST(Fusion, WeightedWhenTheCuesAgreeTheBetterOneWhenTheyDoNot) {
+  const CueEstimate colour{true, {100, 100}, 20, 0.6}, shape{true, {104, 100}, 20, 0.9};
+  // Eq. 3-21: x = (ρc xc + ρs xs) / (ρc + ρs).
+  EXPECT_NEAR(FuseEstimates(colour, shape).x(), (0.6 * 100 + 0.9 * 104) / 1.5, 1e-12);
+  EXPECT_NEAR(FuseEstimates(colour, shape).y(), 100.0, 1e-12);
+  const CueEstimate far_shape{true, {140, 100}, 20, 0.9};
+  EXPECT_EQ(FuseEstimates(colour, far_shape), far_shape.centre);
+  const CueEstimate better_colour{true, {100, 100}, 20, 0.95};
+  EXPECT_EQ(FuseEstimates(better_colour, far_shape), better_colour.centre);
+  EXPECT_EQ(FuseEstimates(colour, CueEstimate{}), colour.centre);
+  EXPECT_EQ(FuseEstimates(CueEstimate{}, shape), shape.centre);
+}
+
+// A 320×240 version of the benchmark's sequences, short.
+sim::FlatSimulation Sequence(const std::map<std::string, std::string>& events, int frames, uint64_t seed = 3) {
+  std::map<std::string, std::string> p = {{"width", "320"}, {"height", "240"}, {"radius", "14"}, {"frames", std::to_string(frames)},
+                                          {"occlusions", ""}, {"illumination", ""}, {"viewpoint", ""}, {"clutter", "6"}, {"distractors", "3"}};
+  for (const auto& [k, v] : events) p[k] = v;
+  return sim::BuildFlatScene("ball_sequence", p, seed);
+}
+
+circles::Circle TruthCircle(const sim::FlatSimulation& s, int k) {
+  circles::Circle c;
+  c.centre = Eigen::Vector2d(s.truth["frames"][k]["x"].get<double>(), s.truth["frames"][k]["y"].get<double>());
+  c.radius = s.truth["frames"][k]["r"].get<double>();
+  return c;
+}
+
+struct TrackRun {
+  std::vector<TrackState> states;
+  std::vector<double> errors;  // NaN where nothing was found
+  double HitRate(const sim::FlatSimulation& s, int from, int to, double px) const {
+    int hits = 0, visible = 0;
+    for (int k = from; k < to; ++k) {
+      if (s.truth["frames"][k]["visible"].get<double>() < 0.5) continue;
+      ++visible;
+      hits += std::isfinite(errors[k]) && errors[k] <= px;
+    }
+    return visible ? static_cast<double>(hits) / visible : 0.0;
+  }
+};
+
+TrackRun Track(const sim::FlatSimulation& s, TrackerOptions options = {}) {
+  CircleTracker tracker(options);
+  tracker.Initialise(s.images[0], TruthCircle(s, 0));
+  TrackRun r;
+  r.states.emplace_back();
+  r.errors.push_back(0.0);
+  for (size_t k = 1; k < s.images.size(); ++k) {
+    r.states.push_back(tracker.Update(s.images[k]));
+    const TrackState& st = r.states.back();
+    r.errors.push_back(st.found ? (st.centre - TruthCircle(s, k).centre).norm() : NAN);
+  }
+  return r;
+}
+
+TEST(CircleTracker, FollowsTheTargetThroughClutter) {
+  const sim::FlatSimulation s = Sequence({}, 60);
+  const TrackRun r = Track(s);
+  EXPECT_GE(r.HitRate(s, 1, 60, 3.0), 0.95);
+  for (size_t k = 1; k < r.states.size(); ++k) {
+    EXPECT_EQ(r.states[k].mode, Mode::kTrack) << k;
+    EXPECT_NEAR(r.states[k].radius, 14.0, 1.5) << k;
+  }
+}
+
+TEST(CircleTracker, DeclaresTheLossInAFullOcclusionAndRecoversAfterIt) {
+  const sim::FlatSimulation s = Sequence({{"occlusions", "20:10"}}, 60);
+  const TrackRun r = Track(s);
+  bool lost = false, detected = false;
+  for (int k = 12; k < 30; ++k) {  // the board slides in over the 8 frames before 20
+    lost = lost || r.states[k].lost;
+    detected = detected || r.states[k].mode == Mode::kDetect;
+  }
+  EXPECT_TRUE(lost);
+  EXPECT_TRUE(detected);
+  // Back on the target within 10 frames of it being half in view again.
+  int visible_again = 30;
+  while (s.truth["frames"][visible_again]["visible"].get<double>() < 0.5) ++visible_again;
+  int reacquired = visible_again;
+  while (reacquired < 60 && !(std::isfinite(r.errors[reacquired]) && r.errors[reacquired] <= 5.0)) ++reacquired;
+  EXPECT_LE(reacquired - visible_again, 10);
+  EXPECT_GE(r.HitRate(s, reacquired, 60, 5.0), 0.95);
+}
+
+TEST(CircleTracker, FusionHoldsWhereEachCueAloneFails) {
+  TrackerOptions colour_only, shape_only;
+  colour_only.use_shape = false;
+  shape_only.use_colour = false;
+  {
+    // A drastic change of light (dim, bluish): the hue model no longer fits.
+    const sim::FlatSimulation s = Sequence({{"illumination", "15:30:0.3"}}, 50);
+    const double fusion = Track(s).HitRate(s, 15, 45, 5.0), colour = Track(s, colour_only).HitRate(s, 15, 45, 5.0);
+    EXPECT_GE(fusion, 0.9);
+    EXPECT_GT(fusion, colour + 0.2);
+  }
+  {
+    // The disc turned away to an ellipse: no circle to detect.
+    const sim::FlatSimulation s = Sequence({{"viewpoint", "15:25:0.45"}}, 50);
+    const double fusion = Track(s).HitRate(s, 15, 45, 5.0), shape = Track(s, shape_only).HitRate(s, 15, 45, 5.0);
+    EXPECT_GE(fusion, 0.9);
+    EXPECT_GT(fusion, shape + 0.2);
+  }
+}
+
+// Frames of a disc whose hue drifts by 36° (three bins) towards red. The
+// disc is four rings of equal area, 6° of hue apart, so its histogram spans
+// two bins and its likeness to a fixed model falls off gradually.
+std::vector<cv::Mat> DriftingHue(int frames) {
+  auto colour_of_hue = [](double hue_deg) {  // BGR, red to yellow for 0…60°
+    return Eigen::Vector3d(0.1, 0.1 + 0.85 * hue_deg / 60.0, 0.95);
+  };
+  std::vector<cv::Mat> out;
+  for (int k = 0; k < frames; ++k) {
+    sim::FlatPicture picture;
+    picture.width = 320;
+    picture.height = 240;
+    const double drift = 36.0 * k / (frames - 1);
+    for (int ring = 0; ring < 4; ++ring) {
+      sim::FlatShape disc;
+      disc.centre = Eigen::Vector2d(100 + k, 120);
+      const double r = 14.0 * std::sqrt(1.0 - ring / 4.0);
+      disc.half_size = Eigen::Vector2d(r, r);
+      disc.colour = colour_of_hue(40.0 + 6.0 * ring - drift);
+      picture.shapes.push_back(disc);
+    }
+    out.push_back(sim::RenderFlat(picture, sim::FlatCamera(), 100 + k));
+  }
+  return out;
+}
+
+TEST(CircleTracker, ModelUpdatesFollowAGradualChangeOfColour) {
+  const std::vector<cv::Mat> frames = DriftingHue(60);
+  circles::Circle start;
+  start.centre = Eigen::Vector2d(100, 120);
+  start.radius = 14;
+  auto final_rho = [&](int period) {
+    TrackerOptions o;
+    o.update_period = period;
+    CircleTracker tracker(o);
+    tracker.Initialise(frames[0], start);
+    TrackState s;
+    for (size_t k = 1; k < frames.size(); ++k) s = tracker.Update(frames[k]);
+    EXPECT_TRUE(s.found);
+    EXPECT_LT((s.centre - Eigen::Vector2d(159, 120)).norm(), 1.0);
+    return s.rho_colour;
+  };
+  // Checked every 2 frames, the model follows the colour; never checked, it
+  // no longer matches (the shape alone keeps the target).
+  const double updated = final_rho(2), frozen = final_rho(100000);
+  EXPECT_GT(updated, 0.7);
+  EXPECT_LT(frozen, 0.3);
+}
+
+TEST(CircleTracker, AutomaticStartAndPanTilt) {
+  const sim::FlatSimulation s = Sequence({{"distractors", "0"}, {"clutter", "0"}}, 3);
+  TrackerOptions o;
+  o.focal_px = 300.0;
+  CircleTracker tracker(o);
+  const TrackState first = tracker.Update(s.images[0]);  // no target given: the best circle becomes it
+  ASSERT_TRUE(first.found);
+  EXPECT_LT((first.centre - TruthCircle(s, 0).centre).norm(), 1.0);
+  const TrackState next = tracker.Update(s.images[1]);
+  ASSERT_TRUE(next.found);
+  EXPECT_NEAR(next.pan_deg, std::atan((next.centre.x() - 159.5) / 300.0) * 180 / M_PI, 1e-9);
+  EXPECT_NEAR(next.tilt_deg, std::atan((next.centre.y() - 119.5) / 300.0) * 180 / M_PI, 1e-9);
+}
+
+TEST(CircleTracker, BadInputIsAClearError) {
+  CircleTracker tracker;
+  EXPECT_THROW(tracker.Update(cv::Mat::zeros(240, 320, CV_8U)), Error);  // needs colour
+  const cv::Mat grey(240, 320, CV_8UC3, cv::Scalar(120, 120, 120));
+  circles::Circle c;
+  c.centre = Eigen::Vector2d(100, 100);
+  c.radius = 20;
+  EXPECT_THROW(tracker.Initialise(grey, c), Error);  // nothing coloured to learn
+  const sim::FlatSimulation s = Sequence({}, 2);
+  tracker.Initialise(s.images[0], TruthCircle(s, 0));
+  EXPECT_THROW(tracker.Update(cv::Mat::zeros(100, 100, CV_8UC3)), Error);  // the size changed
+  TrackerOptions bad;
+  bad.low_threshold = 0.9;
+  bad.high_threshold = 0.5;
+  EXPECT_THROW(CircleTracker{bad}, Error);
+  TrackerOptions none;
+  none.use_colour = none.use_shape = false;
+  EXPECT_THROW(CircleTracker{none}, Error);
+}
+
+}  // namespace
+}  // namespace monosl::track
