@@ -12,62 +12,13 @@
 #include <functional>
 
 #include "monosl/circles/ccda.h"
+#include "monosl/io/circles_truth.h"
 #include "monosl/sim/flat_scenes.h"
 #include "timing.h"
 
 using namespace monosl;
 
 namespace {
-
-struct Score {
-  int true_positives = 0, false_positives = 0, expected = 0;
-  double centre_error_sum = 0, radius_error_sum = 0, centre_error_max = 0;
-  double Precision() const { return true_positives + false_positives ? double(true_positives) / (true_positives + false_positives) : 0; }
-  double Recall() const { return expected ? double(true_positives) / expected : 0; }
-  double F() const { return Precision() + Recall() > 0 ? 2 * Precision() * Recall() / (Precision() + Recall()) : 0; }
-};
-
-// Detections matched one-to-one to the truth: a match has its centre within
-// `tolerance_px` and its radius within max(1.5 px, 5 %). Truth circles with
-// less than half their rim in view are neither required nor counted against.
-void Match(const std::vector<circles::Circle>& found, const nlohmann::json& truth, double tolerance_px, Score* score) {
-  std::vector<bool> used(found.size(), false);
-  for (const auto& t : truth["circles"]) {
-    const Eigen::Vector2d centre(t["x"].get<double>(), t["y"].get<double>());
-    const double r = t["r"].get<double>();
-    const bool expected = t["expected"].get<bool>();
-    int best = -1;
-    for (size_t i = 0; i < found.size(); ++i) {
-      if (used[i]) continue;
-      const double d = (found[i].centre - centre).norm();
-      if (d <= tolerance_px && std::abs(found[i].radius - r) <= std::max(1.5, 0.05 * r) &&
-          (best < 0 || d < (found[best].centre - centre).norm())) {
-        best = static_cast<int>(i);
-      }
-    }
-    if (best >= 0) used[best] = true;
-    if (!expected) continue;
-    ++score->expected;
-    if (best >= 0) {
-      ++score->true_positives;
-      const double d = (found[best].centre - centre).norm();
-      score->centre_error_sum += d;
-      score->centre_error_max = std::max(score->centre_error_max, d);
-      score->radius_error_sum += std::abs(found[best].radius - r);
-    }
-  }
-  // Unmatched detections are false, unless they sit on a circle that was not required.
-  for (size_t i = 0; i < found.size(); ++i) {
-    if (used[i]) continue;
-    bool on_partial = false;
-    for (const auto& t : truth["circles"]) {
-      if ((found[i].centre - Eigen::Vector2d(t["x"].get<double>(), t["y"].get<double>())).norm() < 0.3 * t["r"].get<double>()) {
-        on_partial = on_partial || !t["expected"].get<bool>();
-      }
-    }
-    score->false_positives += !on_partial;
-  }
-}
 
 using Detector = std::function<std::vector<circles::Circle>(const cv::Mat& grey_or_colour)>;
 
@@ -94,7 +45,7 @@ Detector Hough(int method, double param1, double param2) {
 }
 
 struct Result {
-  Score at1, at3;
+  io::CircleScore at1, at3;
   double ms = 0;
 };
 
@@ -104,8 +55,8 @@ Result Evaluate(const Detector& detect, const std::vector<sim::FlatSimulation>& 
   for (const auto& s : images) {
     std::vector<circles::Circle> found;
     times.push_back(bench::MedianMs([&] { found = detect(s.images[0]); }, 3));
-    Match(found, s.truth, 1.0, &r.at1);
-    Match(found, s.truth, 3.0, &r.at3);
+    io::MatchCirclesToTruth(found, s.truth, 1.0, &r.at1);
+    io::MatchCirclesToTruth(found, s.truth, 3.0, &r.at3);
   }
   std::sort(times.begin(), times.end());
   r.ms = times[times.size() / 2];

@@ -31,5 +31,6 @@ void AddSurfaceCommand(CLI::App& app);
 void AddCalibrateCommand(CLI::App& app);
 void AddSlipCommand(CLI::App& app);
 void AddCirclesCommand(CLI::App& app);
+void AddTrackCommand(CLI::App& app);
 
 }  // namespace monosl::cli

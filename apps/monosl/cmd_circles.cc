@@ -1,12 +1,14 @@
 // monosl circles — circular objects in an image (thesis 3.2.2.2, CCDA).
 #include <chrono>
 #include <cstdio>
+#include <fstream>
 #include <memory>
 
 #include "cli_util.h"
 #include "monosl/circles/ccda.h"
 #include "monosl/core/image_file.h"
 #include "monosl/io/circles_output.h"
+#include "monosl/io/circles_truth.h"
 #include "monosl/io/overlay.h"
 
 namespace monosl::cli {
@@ -14,10 +16,27 @@ namespace {
 
 struct CirclesCliOptions {
   std::string image;
-  std::string overlay;
+  std::string overlay, truth;
   bool json = false;
   circles::CircleOptions detector;
 };
+
+// Prints the detections' score against a simulator truth file to stderr.
+void ReportAgainstTruth(const std::vector<circles::Circle>& found, const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw Error(path + ": cannot read the truth file");
+  nlohmann::json truth;
+  try {
+    truth = nlohmann::json::parse(in);
+  } catch (const std::exception& e) {
+    throw Error(path + ": not a JSON truth file (" + std::string(e.what()) + ")");
+  }
+  io::CircleScore score;
+  io::MatchCirclesToTruth(found, truth, 1.0, &score);
+  std::fprintf(stderr, "against the truth (centre within 1 px): %d of %d expected circles found, %d false; mean centre error %.3f px\n",
+               score.true_positives, score.expected, score.false_positives,
+               score.true_positives ? score.centre_error_sum / score.true_positives : 0.0);
+}
 
 void Run(const CirclesCliOptions& o) {
   const circles::CircleDetector detector(o.detector);
@@ -30,6 +49,7 @@ void Run(const CirclesCliOptions& o) {
     io::DrawCircles(&canvas, found);
     WriteImage(o.overlay, canvas);
   }
+  if (!o.truth.empty()) ReportAgainstTruth(found, o.truth);
   if (o.json) {
     nlohmann::json j = io::CirclesToJson(found);
     j["milliseconds"] = std::round(ms * 1000.0) / 1000.0;
@@ -57,6 +77,7 @@ void AddCirclesCommand(CLI::App& app) {
       ->each([o](const std::string&) { o->detector.canny_low = 0.4 * o->detector.canny_high; });
   command->add_option("--overlay", o->overlay, "write a PNG with the circles drawn");
   command->add_flag("--json", o->json, "print one JSON object");
+  command->add_option("--truth", o->truth, "a simulator truth.json (`monosl simulate circles`): print the score against it");
   command->callback([o] { Run(*o); });
 }
 

@@ -1,5 +1,4 @@
 // monosl slip — slippage of a grasped object, frame by frame (thesis ch. 4).
-#include <opencv2/videoio.hpp>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -8,6 +7,7 @@
 #include <memory>
 
 #include "cli_util.h"
+#include "frame_source.h"
 #include "monosl/core/image_file.h"
 #include "monosl/io/line_sink.h"
 #include "monosl/io/overlay.h"
@@ -25,35 +25,6 @@ struct SlipCliOptions {
   double threshold = 0.5;
   bool json = false;
   std::string udp, serial, overlay_dir, truth;
-};
-
-bool IsVideo(const std::string& path) {
-  std::string ext = std::filesystem::path(path).extension().string();
-  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return ext == ".avi" || ext == ".mp4" || ext == ".mkv" || ext == ".mov" || ext == ".webm" || ext == ".mjpeg";
-}
-
-// Frames one by one from image files or one video.
-class FrameSource {
- public:
-  explicit FrameSource(const std::vector<std::string>& inputs) : inputs_(inputs) {
-    if (inputs.size() == 1 && IsVideo(inputs[0])) {
-      if (!std::filesystem::exists(inputs[0])) throw Error(inputs[0] + ": no such file");
-      video_.open(inputs[0]);
-      if (!video_.isOpened()) throw Error(inputs[0] + ": cannot open the video (unsupported codec?); extract its frames as PNG instead");
-    }
-  }
-  bool Next(cv::Mat* frame) {
-    if (video_.isOpened()) return video_.read(*frame) && !frame->empty();
-    if (next_ >= inputs_.size()) return false;
-    *frame = ReadImage(inputs_[next_++]);
-    return true;
-  }
-
- private:
-  std::vector<std::string> inputs_;
-  size_t next_ = 0;
-  cv::VideoCapture video_;
 };
 
 // Frames of a simulator truth file, to print errors against.

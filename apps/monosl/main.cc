@@ -22,6 +22,7 @@ const CommandEntry kCommands[] = {
     {monosl::cli::AddStripesCommand},
     {monosl::cli::AddSlipCommand},
     {monosl::cli::AddCirclesCommand},
+    {monosl::cli::AddTrackCommand},
     {monosl::cli::AddCalibrateCommand},
     {monosl::cli::AddSimulateCommand},
 };

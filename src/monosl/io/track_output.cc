@@ -1,0 +1,60 @@
+#include "monosl/io/track_output.h"
+
+#include <opencv2/imgproc.hpp>
+#include <cmath>
+#include <cstdio>
+
+namespace monosl::io {
+namespace {
+
+double Round(double value, int decimals) {
+  const double scale = std::pow(10.0, decimals);
+  return std::round(value * scale) / scale;
+}
+
+cv::Point Pixel(const Eigen::Vector2d& p) { return cv::Point(static_cast<int>(std::lround(p.x())), static_cast<int>(std::lround(p.y()))); }
+
+}  // namespace
+
+nlohmann::json TrackStateToJson(const track::TrackState& s) {
+  nlohmann::json j = {{"frame", s.frame}, {"mode", track::ToString(s.mode)}, {"found", s.found}, {"lost", s.lost}};
+  if (s.found) {
+    j["x"] = Round(s.centre.x(), 3);
+    j["y"] = Round(s.centre.y(), 3);
+    j["r"] = Round(s.radius, 3);
+    j["pan_deg"] = Round(s.pan_deg, 4);
+    j["tilt_deg"] = Round(s.tilt_deg, 4);
+  }
+  j["rho_colour"] = Round(s.rho_colour, 4);
+  j["rho_shape"] = Round(s.rho_shape, 4);
+  return j;
+}
+
+std::string TrackStateSummary(const track::TrackState& s) {
+  char text[200];
+  if (s.found) {
+    std::snprintf(text, sizeof text, "frame %4d  %-6s  (%8.2f, %8.2f) r %6.2f px  rho colour %.2f shape %.2f  pan %+6.2f° tilt %+6.2f°", s.frame,
+                  track::ToString(s.mode), s.centre.x(), s.centre.y(), s.radius, s.rho_colour, s.rho_shape, s.pan_deg, s.tilt_deg);
+  } else {
+    std::snprintf(text, sizeof text, "frame %4d  %-6s  %s", s.frame, track::ToString(s.mode), s.lost ? "target lost" : "no target");
+  }
+  return text;
+}
+
+void DrawTrackState(cv::Mat* canvas, const track::TrackState& s) {
+  const cv::Scalar target(0, 0, 255), colour_cue(0, 200, 255), shape_cue(255, 160, 0), window(0, 255, 0);
+  if (s.found) {
+    constexpr int kShift = 4;
+    cv::circle(*canvas, cv::Point(static_cast<int>(std::lround(s.centre.x() * 16)), static_cast<int>(std::lround(s.centre.y() * 16))),
+               static_cast<int>(std::lround(s.radius * 16)), target, 2, cv::LINE_AA, kShift);
+    cv::rectangle(*canvas, s.window, window, 1);
+  }
+  if (s.colour_valid) cv::drawMarker(*canvas, Pixel(s.colour_centre), colour_cue, cv::MARKER_TILTED_CROSS, 9, 1);
+  if (s.shape_valid) cv::drawMarker(*canvas, Pixel(s.shape_centre), shape_cue, cv::MARKER_CROSS, 9, 1);
+  char label[96];  // ASCII: OpenCV's fonts have no degree sign or rho
+  std::snprintf(label, sizeof label, "%d %s%s  colour %.2f  shape %.2f", s.frame, track::ToString(s.mode), s.lost ? " LOST" : "", s.rho_colour,
+                s.rho_shape);
+  cv::putText(*canvas, label, cv::Point(6, 16), cv::FONT_HERSHEY_SIMPLEX, 0.45, s.found ? target : cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+}
+
+}  // namespace monosl::io
