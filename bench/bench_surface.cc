@@ -153,6 +153,10 @@ int main(int argc, char** argv) {
     const auto g = surface::FitHeightGrid(grid_points, speed_options);
     nodes = g.cols() * g.rows();
   }, 5);
-  std::printf("  height grid, 50 000 points, %d nodes (200×200)  %6.1f ms  (target ≤ 200 ms)\n", nodes, grid_ms);
+  surface::HeightGridOptions factorised = speed_options;
+  factorised.always_factorise = true;
+  const double factorised_ms = bench::MedianMs([&] { surface::FitHeightGrid(grid_points, factorised); }, 5);
+  std::printf("  height grid, 50 000 points, %d nodes (200×200)  %6.1f ms  (target ≤ 200 ms; sparse Cholesky of the same system %.1f ms, ratio %.2f)\n",
+              nodes, grid_ms, factorised_ms, grid_ms / factorised_ms);
   return 0;
 }

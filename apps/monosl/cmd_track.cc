@@ -19,7 +19,7 @@ namespace {
 struct TrackCliOptions {
   std::vector<std::string> inputs;
   std::string init, truth, overlay_dir, overlay_video;
-  bool json = false;
+  bool json = false, automatic = false;
   track::TrackerOptions tracker;
 };
 
@@ -119,7 +119,9 @@ void AddTrackCommand(CLI::App& app) {
   auto o = std::make_shared<TrackCliOptions>();
   CLI::App* command = app.add_subcommand("track", "Follow a coloured circular object through frames, fusing colour and shape");
   command->add_option("inputs", o->inputs, "frames (8-bit colour images, in order) or one video")->required();
-  command->add_option("--init", o->init, "x,y,r of the target in the first frame (px); without it the first frame's best circle is taken");
+  CLI::Option* init =
+      command->add_option("--init", o->init, "x,y,r of the target in the first frame (px)");
+  command->add_flag("--auto", o->automatic, "take the first frame's best circle as the target (the default without --init)")->excludes(init);
   command->add_option("--focal", o->tracker.focal_px, "focal length (px) for pan/tilt; 0 = a 60° horizontal field of view")->capture_default_str();
   command->add_option("--low", o->tracker.low_threshold, "T_l: below it in both cues the target is lost")->capture_default_str();
   command->add_option("--high", o->tracker.high_threshold, "T_h: models matching less than this are updated")->capture_default_str();

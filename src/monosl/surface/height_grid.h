@@ -10,6 +10,10 @@ struct HeightGridOptions {
   double cell_mm = 1.0;    // grid spacing
   double stiffness = 1.0;  // τ of thesis eq. 6-9, relative (gridfit's scaling): larger is smoother, > 0
   double margin_mm = 0.0;  // extra border around the points
+  // The solver: densely covered large grids are solved coarse to fine by
+  // conjugate gradients (to 1e-10 relative residual), others by a sparse
+  // Cholesky factorisation; true factorises always.
+  bool always_factorise = false;
   void Check() const;
 };
 
@@ -29,7 +33,7 @@ struct HeightGrid {
 // data point (μ_p x = y), smoothness rows that ask second differences of
 // neighbouring nodes along x and y to vanish (ν_p x = 0), and
 // min ‖μ_p x − y‖² + τ‖ν_p x‖², solved as a sparse least-squares problem by
-// its normal equations (Eigen's sparse Cholesky). τ is scaled by the ratio of
+// its normal equations. τ is scaled by the ratio of
 // the two operators' norms, so 1 balances data and smoothness whatever the
 // grid and the point count.
 HeightGrid FitHeightGrid(const std::vector<Eigen::Vector3d>& points, const HeightGridOptions& options);

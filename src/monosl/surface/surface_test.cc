@@ -142,6 +142,35 @@ TEST(HeightGrid, FollowsAnAnalyticSurface) {
   EXPECT_THROW(FitHeightGrid(points, options), Error);
 }
 
+// A grid of 130×130 nodes, densely covered: solved coarse to fine by
+// conjugate gradients rather than factorised; the answer must be as good.
+TEST(HeightGrid, LargeDenseGridFollowsAnAnalyticSurface) {
+  auto f = [](double x, double y) { return 3.0 * std::sin(x / 15.0) * std::cos(y / 25.0) + 0.01 * x * y / 10.0; };
+  std::mt19937 random(4);
+  std::uniform_real_distribution<double> u(0.0, 129.0);
+  std::normal_distribution<double> noise(0.0, 0.005);
+  std::vector<Eigen::Vector3d> points;
+  for (int i = 0; i < 60000; ++i) {
+    const double x = u(random), y = u(random);
+    points.emplace_back(x, y, f(x, y) + noise(random));
+  }
+  HeightGridOptions options;
+  options.stiffness = 0.1;
+  const HeightGrid grid = FitHeightGrid(points, options);
+  EXPECT_GE(grid.cols() * grid.rows(), 120 * 120);
+  double worst = 0;
+  for (double y = 5; y <= 124; y += 3.0) {
+    for (double x = 5; x <= 124; x += 3.0) worst = std::max(worst, std::abs(grid.At(x, y) - f(x, y)));
+  }
+  EXPECT_LT(worst, 0.03);  // the smoothing's own bias on this surface
+  options.always_factorise = true;
+  const HeightGrid exact = FitHeightGrid(points, options);
+  double difference = 0;
+  for (int j = 0; j < grid.rows(); ++j)
+    for (int i = 0; i < grid.cols(); ++i) difference = std::max(difference, std::abs<double>(grid.heights.at<float>(j, i) - exact.heights.at<float>(j, i)));
+  EXPECT_LT(difference, 1e-5);
+}
+
 TEST(Landing, SafeAndUnsafeGround) {
   const Sensor sensor = sim::SmallTestSensor();
   auto assess = [&](const std::string& angle, double footprint) {
