@@ -23,3 +23,9 @@ if(MONOSL_TESTS)
   add_test(NAME cli_circles COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/tests/cli_circles.sh $<TARGET_FILE:monosl>)
   add_test(NAME cli_track COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/tests/cli_track.sh $<TARGET_FILE:monosl>)
 endif()
+
+if(MONOSL_TESTS)
+  add_test(NAME cli_measure COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/tests/cli_measure.sh $<TARGET_FILE:monosl>)
+  # The README's demo (`make demo` runs it after the build).
+  add_test(NAME demo COMMAND sh -c "bash '${PROJECT_SOURCE_DIR}/scripts/demo' '${CMAKE_BINARY_DIR}' > '${CMAKE_BINARY_DIR}/demo.log' 2>&1 && grep -q 'ok, pass' '${CMAKE_BINARY_DIR}/demo.log'")
+endif()

@@ -201,11 +201,14 @@ void AddCalibrateCommand(CLI::App& app) {
   CLI::App* laser = calibrate->add_subcommand("laser", "Laser planes and camera_from_laser from a target seen with the laser (writes sensor.yaml)");
   laser->add_option("--camera", l->camera, "camera.yaml (from monosl calibrate intrinsics, or OpenCV's)");
   laser->add_option("--rectangle", l->rectangle, "a dark rectangle on a light plane, WxH in mm");
-  laser->add_option("--pair", l->pairs, "laser-on and laser-off image of one pose (repeat per pose)")->expected(2)->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  laser->add_option("--pair", l->pairs, "laser-on and laser-off image of one pose (repeat per pose)")->expected(2)->allow_extra_args(false)->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   laser->add_option("--chessboard", l->chessboard, "a chessboard with the stripes on it, inner corners COLSxROWS");
   laser->add_option("--square", l->square, "chessboard square size (mm)");
   laser->add_option("images", l->images, "chessboard images (with --chessboard)");
-  laser->add_option("--background", l->backgrounds, "laser-off image per chessboard image (optional)");
+  laser->add_option("--background", l->backgrounds, "laser-off image per chessboard image, repeated in their order (optional)")
+      ->expected(1)
+      ->allow_extra_args(false)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   laser->add_option("-o,--output", l->output, "sensor file to write")->capture_default_str();
   laser->add_option("--lines", l->lines, "number of laser lines (default: the count most poses show)");
   laser->add_option("--line-spacing", l->line_spacing, "the lines' angular spacing from the laser's datasheet (deg), held fixed");

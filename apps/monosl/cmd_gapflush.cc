@@ -104,7 +104,10 @@ void AddGapFlushCommand(CLI::App& app) {
   CLI::App* command = app.add_subcommand("gapflush", "Measure the gap and flush between two panels");
   command->add_option("images", o->images, "image(s) of one joint; several are combined, outliers discarded")->required();
   command->add_option("--sensor", o->sensor, "sensor.yaml or a built-in sensor")->capture_default_str();
-  command->add_option("--background", o->backgrounds, "laser-off image to subtract (one per image)");
+  command->add_option("--background", o->backgrounds, "laser-off image to subtract (repeat once per image)")
+      ->expected(1)
+      ->allow_extra_args(false)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   command->add_option("--reference", o->reference, "reference panel: left or right (of the image)")->capture_default_str();
   command->add_option("--edge", o->edge, "edge shape: sharp, or radius=R for rounded edges of radius R mm")->capture_default_str();
   command->add_option("--window", o->window, "surface window on each panel (mm, default 12)");

@@ -138,7 +138,10 @@ void AddSurfaceCommand(CLI::App& app) {
   CLI::App* command = app.add_subcommand("surface", "Measure a surface: plane angle and distance, height grid, landing site");
   command->add_option("images", o->images, "image(s); several are fused with --poses")->required();
   command->add_option("--sensor", o->sensor, "sensor.yaml or a built-in sensor")->capture_default_str();
-  command->add_option("--background", o->backgrounds, "laser-off image to subtract (one per image)");
+  command->add_option("--background", o->backgrounds, "laser-off image to subtract (repeat once per image)")
+      ->expected(1)
+      ->allow_extra_args(false)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   command->add_option("--poses", o->poses, "CSV of the sensor's pose per image (docs/formats.md), to fuse frames");
   command->add_option("--reference-axis", o->reference_axis, "direction the angle is measured from, x,y,z (default laser Z)")
       ->capture_default_str();
