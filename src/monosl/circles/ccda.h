@@ -21,7 +21,7 @@ struct CircleOptions {
   double max_arc_turn_deg = 75.0;    // a sharper turn between two segments ends an arc
   int min_arc_points = 12;           // shorter contour pieces are noise
   double max_arc_rms_px = 1.0;       // an arc farther than this (or 4 % of its radius) from its circle is not circular
-  double min_candidate_support = 0.4;  // eq. 3-18 on the edge map, before refinement  // eq. 3-18 on the edge map, before refinement  // eq. 3-18 on the edge map, before refinement  // eq. 3-18 on the edge map, before refinement
+  double min_candidate_support = 0.4;  // eq. 3-18 on the edge map, before refinement
   double min_score = 0.45;           // share of the rim with a sub-pixel edge on the refined circle
   // … and the longest unbroken stretch of it: a partly hidden circle keeps
   // its rim in one or two long arcs, a circle that merely grazes an ellipse
