@@ -37,7 +37,7 @@ Detector Hough(int method, double param1, double param2) {
   return [=](const cv::Mat& image) {
     cv::Mat grey;
     cv::cvtColor(image, grey, cv::COLOR_BGR2GRAY);
-    cv::GaussianBlur(grey, grey, cv::Size(0, 0), 1.0);
+    cv::GaussianBlur(grey, grey, cv::Size(5, 5), 1.0);  // the blur CCDA uses
     std::vector<cv::Vec3f> found;
     cv::HoughCircles(grey, found, method, method == cv::HOUGH_GRADIENT_ALT ? 1.5 : 1.0, 12, param1, param2, 6, 70);
     return FromHough(found);
