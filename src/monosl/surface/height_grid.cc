@@ -125,6 +125,12 @@ constexpr int kDirectNodes = 64 * 64;
 // The share of nodes next to data above which a grid counts as covered.
 constexpr double kCoveredShare = 0.9;
 
+Eigen::VectorXd Factorised(const NormalEquations& system) {
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(system.matrix);
+  if (solver.info() != Eigen::Success) throw Error("height grid: the least-squares system could not be factorised");
+  return solver.solve(system.rhs);
+}
+
 // Coarse to fine: the same fit on a grid of twice the cell, interpolated,
 // starts conjugate gradients on this one, which then only has to remove
 // the fine detail (a cascadic multigrid). The smallest grid is factorised.
@@ -135,11 +141,7 @@ constexpr double kCoveredShare = 0.9;
 Eigen::VectorXd Solve(const std::vector<Eigen::Vector3d>& points, const GridGeometry& g, double stiffness, double lambda, bool direct) {
   const NormalEquations system = Assemble(points, g, stiffness, lambda);
   const int n = g.nx * g.ny;
-  if (direct || n <= kDirectNodes || g.nx < 8 || g.ny < 8) {
-    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(system.matrix);
-    if (solver.info() != Eigen::Success) throw Error("height grid: the least-squares system could not be factorised");
-    return solver.solve(system.rhs);
-  }
+  if (direct || n <= kDirectNodes || g.nx < 8 || g.ny < 8) return Factorised(system);
   GridGeometry coarse = g;
   coarse.cell = 2 * g.cell;
   coarse.nx = (g.nx + 2) / 2;
@@ -157,14 +159,9 @@ Eigen::VectorXd Solve(const std::vector<Eigen::Vector3d>& points, const GridGeom
   Eigen::ConjugateGradient<Eigen::SparseMatrix<double>, Eigen::Lower | Eigen::Upper> cg(system.matrix);
   cg.setTolerance(1e-10);
   cg.setMaxIterations(g.nx + g.ny);
-  Eigen::VectorXd z = cg.solveWithGuess(system.rhs, guess);
-  if (cg.info() != Eigen::Success) {
-    // Rare (large holes make the system stiff): the exact factorisation.
-    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(system.matrix);
-    if (solver.info() != Eigen::Success) throw Error("height grid: the least-squares system could not be factorised");
-    z = solver.solve(system.rhs);
-  }
-  return z;
+  const Eigen::VectorXd z = cg.solveWithGuess(system.rhs, guess);
+  // Rare (large holes make the system stiff): the exact factorisation.
+  return cg.info() == Eigen::Success ? z : Factorised(system);
 }
 
 }  // namespace
