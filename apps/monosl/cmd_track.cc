@@ -1,4 +1,5 @@
 // monosl track — follow a circular object through frames (thesis ch. 3).
+#include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 #include <cmath>
 #include <cstdio>
@@ -50,6 +51,7 @@ void Run(const TrackCliOptions& o) {
   cv::Mat frame;
   int count = 0, visible = 0, hits = 0, wrong = 0, invisible = 0, held_on_invisible = 0;
   while (source.Next(&frame)) {
+    if (frame.channels() == 4 && frame.depth() == CV_8U) cv::cvtColor(frame, frame, cv::COLOR_BGRA2BGR);  // PNGs with alpha
     if (frame.channels() != 3 || frame.depth() != CV_8U) {
       throw Error("frame " + std::to_string(count) + ": tracking needs 8-bit colour frames (this one has " + std::to_string(frame.channels()) +
                   " channel(s))");

@@ -97,6 +97,10 @@ double CircleTracker::ShapeRho(const cv::Mat& frame, const circles::Circle& circ
 void CircleTracker::Initialise(const cv::Mat& frame, const circles::Circle& target) {
   if (frame.empty() || frame.type() != CV_8UC3) throw Error("tracker: frames must be 8-bit colour (BGR) images");
   if (!(target.radius >= 2)) throw Error("tracker: the initial circle needs a radius of at least 2 px");
+  if (!(target.centre.x() >= 0 && target.centre.y() >= 0 && target.centre.x() <= frame.cols - 1 && target.centre.y() <= frame.rows - 1)) {
+    throw Error("tracker: the initial circle's centre lies outside the " + std::to_string(frame.cols) + "×" + std::to_string(frame.rows) +
+                " frame");
+  }
   size_ = frame.size();
   colour_model_ = HueHistogram(options_.hue.bins);
   shape_model_.sectors.assign(options_.sectors, 1.0 / options_.sectors);

@@ -215,6 +215,8 @@ TEST(CircleTracker, BadInputIsAClearError) {
   c.centre = Eigen::Vector2d(100, 100);
   c.radius = 20;
   EXPECT_THROW(tracker.Initialise(grey, c), Error);  // nothing coloured to learn
+  c.centre = Eigen::Vector2d(400, 100);
+  EXPECT_THROW(tracker.Initialise(grey, c), Error);  // outside the frame
   const sim::FlatSimulation s = Sequence({}, 2);
   tracker.Initialise(s.images[0], TruthCircle(s, 0));
   EXPECT_THROW(tracker.Update(cv::Mat::zeros(100, 100, CV_8UC3)), Error);  // the size changed
