@@ -1,6 +1,7 @@
 #include "cli_util.h"
 
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <sstream>
 
@@ -23,6 +24,16 @@ void PrintWarnings(const std::vector<std::string>& warnings) {
 }
 
 void PrintJson(const nlohmann::json& value) { std::cout << value.dump() << std::endl; }
+
+nlohmann::json ReadTruthFile(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw Error(path + ": cannot read the truth file");
+  try {
+    return nlohmann::json::parse(in);
+  } catch (const std::exception& e) {
+    throw Error(path + ": not a JSON truth file (" + std::string(e.what()) + ")");
+  }
+}
 
 std::vector<double> ParseNumberList(const std::string& text, size_t count, const std::string& option) {
   std::vector<double> values;

@@ -18,6 +18,10 @@ void PrintWarnings(const std::vector<std::string>& warnings);
 // One JSON object on a line of its own on stdout.
 void PrintJson(const nlohmann::json& value);
 
+// A simulator truth.json; throws monosl::Error naming the file when it
+// cannot be read or is not JSON.
+nlohmann::json ReadTruthFile(const std::string& path);
+
 // "x,y" or "x,y,z" → numbers; throws monosl::Error naming the option.
 std::vector<double> ParseNumberList(const std::string& text, size_t count, const std::string& option);
 

@@ -1,7 +1,6 @@
 // monosl circles — circular objects in an image (thesis 3.2.2.2, CCDA).
 #include <chrono>
 #include <cstdio>
-#include <fstream>
 #include <memory>
 
 #include "cli_util.h"
@@ -23,14 +22,7 @@ struct CirclesCliOptions {
 
 // Prints the detections' score against a simulator truth file to stderr.
 void ReportAgainstTruth(const std::vector<circles::Circle>& found, const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw Error(path + ": cannot read the truth file");
-  nlohmann::json truth;
-  try {
-    truth = nlohmann::json::parse(in);
-  } catch (const std::exception& e) {
-    throw Error(path + ": not a JSON truth file (" + std::string(e.what()) + ")");
-  }
+  const nlohmann::json truth = ReadTruthFile(path);
   io::CircleScore score;
   io::MatchCirclesToTruth(found, truth, 1.0, &score);
   std::fprintf(stderr, "against the truth (centre within 1 px): %d of %d expected circles found, %d false; mean centre error %.3f px\n",

@@ -1,7 +1,6 @@
 // monosl gapflush — gap & flush of car body panels.
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <iostream>
 #include <memory>
 
@@ -56,14 +55,7 @@ gapflush::GapFlushOptions ToOptions(const GapFlushCliOptions& o) {
 
 // "measured 10.161 (true 10.164, error −3 µm)" lines against a simulator truth file.
 void PrintAgainstTruth(const gapflush::GapFlushResult& r, const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw Error(path + ": cannot read the truth file");
-  nlohmann::json truth;
-  try {
-    truth = nlohmann::json::parse(in);
-  } catch (const std::exception& e) {
-    throw Error(path + ": not a JSON truth file (" + std::string(e.what()) + ")");
-  }
+  const nlohmann::json truth = ReadTruthFile(path);
   if (!truth.contains("gap_mm") || !truth.contains("flush_mm")) throw Error(path + ": has no gap_mm and flush_mm to compare with");
   const double gap = truth["gap_mm"], flush = truth["flush_mm"];
   std::printf("  truth  gap %.3f mm  flush %+.3f mm\n", gap, flush);

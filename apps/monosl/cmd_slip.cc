@@ -2,7 +2,6 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <memory>
 
@@ -29,14 +28,7 @@ struct SlipCliOptions {
 
 // Frames of a simulator truth file, to print errors against.
 nlohmann::json LoadTruthFrames(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw Error(path + ": cannot read the truth file");
-  nlohmann::json truth;
-  try {
-    truth = nlohmann::json::parse(in);
-  } catch (const std::exception& e) {
-    throw Error(path + ": not a JSON truth file (" + std::string(e.what()) + ")");
-  }
+  const nlohmann::json truth = ReadTruthFile(path);
   if (!truth.contains("frames") || !truth["frames"].is_array()) throw Error(path + ": has no slip frames (make it with `monosl simulate slip_sequence`)");
   return truth["frames"];
 }

@@ -4,7 +4,6 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <memory>
 
 #include "cli_util.h"
@@ -25,14 +24,7 @@ struct TrackCliOptions {
 };
 
 nlohmann::json LoadTruthFrames(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw Error(path + ": cannot read the truth file");
-  nlohmann::json truth;
-  try {
-    truth = nlohmann::json::parse(in);
-  } catch (const std::exception& e) {
-    throw Error(path + ": not a JSON truth file (" + std::string(e.what()) + ")");
-  }
+  const nlohmann::json truth = ReadTruthFile(path);
   if (!truth.contains("frames") || !truth["frames"].is_array() || truth["frames"].empty() || !truth["frames"][0].contains("r")) {
     throw Error(path + ": has no tracking frames (make it with `monosl simulate ball_sequence`)");
   }
@@ -63,8 +55,7 @@ void Run(const TrackCliOptions& o) {
       start.radius = v[2];
       tracker.Initialise(frame, start);
     }
-    track::TrackState state = tracker.Update(frame);
-    state.frame = count;  // the command's own frame numbers, from 0
+    const track::TrackState state = tracker.Update(frame);
     if (o.json) {
       PrintJson(io::TrackStateToJson(state));
     } else {

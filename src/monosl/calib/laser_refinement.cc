@@ -34,6 +34,23 @@ void StripeResidual(const Eigen::Matrix<T, 3, 1>& n, const T& offset, const T* t
 
 // A plane of the fan: angle θ about the laser X axis; the fan's pose as a
 // quaternion and a translation in the plane square to the initial X axis.
+// Calls visit(view index, plane index, undistorted ray) for every
+// `step`-th stripe point of every used view whose line has a plane.
+template <typename Visit>
+void ForEachStripeSample(const PinholeCamera& camera, const std::vector<TargetView>& views, int step, Visit visit) {
+  for (size_t k = 0; k < views.size(); ++k) {
+    const TargetView& v = views[k];
+    if (!v.used) continue;
+    for (size_t g = 0; g < v.lines.size(); ++g) {
+      const int plane = v.line_plane[g];
+      if (plane < 0) continue;
+      for (size_t i = 0; i < v.lines[g].pixels.size(); i += std::max(1, step)) {
+        if (const auto ray = camera.Undistort(v.lines[g].pixels[i])) visit(k, plane, *ray);
+      }
+    }
+  }
+}
+
 struct FanStripe {
   Eigen::Vector2d ray;
   Eigen::Vector3d origin, e1, e2;
@@ -136,30 +153,20 @@ std::vector<Plane> RefineLaser(const PinholeCamera& camera, const std::vector<Pl
     offset = initial[0].offset;
   }
   std::vector<int> counts(n_planes, 0);
-  for (size_t k = 0; k < views->size(); ++k) {
-    const TargetView& v = (*views)[k];
-    if (!v.used) continue;
-    for (size_t g = 0; g < v.lines.size(); ++g) {
-      const int plane = v.line_plane[g];
-      if (plane < 0) continue;
-      for (size_t i = 0; i < v.lines[g].pixels.size(); i += std::max(1, options.stripe_step)) {
-        const auto n = camera.Undistort(v.lines[g].pixels[i]);
-        if (!n) continue;
-        ++counts[plane];
-        if (n_planes >= 2) {
-          const bool known = options.line_spacing_deg.has_value();
-          double* angle = known ? &theta[0] : &theta[plane];
-          problem.AddResidualBlock(new ceres::AutoDiffCostFunction<FanStripe, 2, 4, 2, 1, 3, 3>(
-                                       new FanStripe{*n, origin, e1, e2, f, spacing, plane, known}),
-                                   new ceres::HuberLoss(1.0), quaternion, shift, angle, targets[k].rotation,
-                                   targets[k].translation);
-        } else {
-          problem.AddResidualBlock(new ceres::AutoDiffCostFunction<FreePlaneStripe, 2, 3, 1, 3, 3>(new FreePlaneStripe{*n, f}),
-                                   new ceres::HuberLoss(1.0), normal, &offset, targets[k].rotation, targets[k].translation);
-        }
-      }
+  ForEachStripeSample(camera, *views, options.stripe_step, [&](size_t k, int plane, const Eigen::Vector2d& ray) {
+    ++counts[plane];
+    if (n_planes >= 2) {
+      const bool known = options.line_spacing_deg.has_value();
+      double* angle = known ? &theta[0] : &theta[plane];
+      problem.AddResidualBlock(new ceres::AutoDiffCostFunction<FanStripe, 2, 4, 2, 1, 3, 3>(
+                                   new FanStripe{ray, origin, e1, e2, f, spacing, plane, known}),
+                               new ceres::HuberLoss(1.0), quaternion, shift, angle, targets[k].rotation,
+                               targets[k].translation);
+    } else {
+      problem.AddResidualBlock(new ceres::AutoDiffCostFunction<FreePlaneStripe, 2, 3, 1, 3, 3>(new FreePlaneStripe{ray, f}),
+                               new ceres::HuberLoss(1.0), normal, &offset, targets[k].rotation, targets[k].translation);
     }
-  }
+  });
   if (n_planes >= 2) {
     problem.SetManifold(quaternion, new ceres::EigenQuaternionManifold);
     // Turning the laser frame about X and every θ the other way changes
@@ -198,22 +205,12 @@ std::vector<Plane> RefineLaser(const PinholeCamera& camera, const std::vector<Pl
   // Image residual per plane with the refined values.
   rms_px_per_plane->assign(n_planes, 0.0);
   std::vector<double> sum2(n_planes, 0.0);
-  for (size_t k = 0; k < views->size(); ++k) {
-    const TargetView& v = (*views)[k];
-    if (!v.used) continue;
-    for (size_t g = 0; g < v.lines.size(); ++g) {
-      const int plane = v.line_plane[g];
-      if (plane < 0) continue;
-      for (size_t i = 0; i < v.lines[g].pixels.size(); i += std::max(1, options.stripe_step)) {
-        const auto n = camera.Undistort(v.lines[g].pixels[i]);
-        if (!n) continue;
-        double residual[2];
-        StripeResidual<double>(planes[plane].normal, planes[plane].offset, targets[k].rotation, targets[k].translation, *n, f,
-                               residual);
-        sum2[plane] += residual[0] * residual[0] + residual[1] * residual[1];
-      }
-    }
-  }
+  ForEachStripeSample(camera, *views, options.stripe_step, [&](size_t k, int plane, const Eigen::Vector2d& ray) {
+    double residual[2];
+    StripeResidual<double>(planes[plane].normal, planes[plane].offset, targets[k].rotation, targets[k].translation, ray, f,
+                           residual);
+    sum2[plane] += residual[0] * residual[0] + residual[1] * residual[1];
+  });
   for (int i = 0; i < n_planes; ++i) (*rms_px_per_plane)[i] = counts[i] ? std::sqrt(sum2[i] / counts[i]) : 0.0;
   return planes;
 }

@@ -44,9 +44,10 @@ std::string TrackStateSummary(const track::TrackState& s) {
 void DrawTrackState(cv::Mat* canvas, const track::TrackState& s) {
   const cv::Scalar target(0, 0, 255), colour_cue(0, 200, 255), shape_cue(255, 160, 0), window(0, 255, 0);
   if (s.found) {
-    constexpr int kShift = 4;
-    cv::circle(*canvas, cv::Point(static_cast<int>(std::lround(s.centre.x() * 16)), static_cast<int>(std::lround(s.centre.y() * 16))),
-               static_cast<int>(std::lround(s.radius * 16)), target, 2, cv::LINE_AA, kShift);
+    constexpr int kShift = 4;  // sub-pixel drawing
+    constexpr double kScale = 1 << kShift;
+    cv::circle(*canvas, cv::Point(static_cast<int>(std::lround(s.centre.x() * kScale)), static_cast<int>(std::lround(s.centre.y() * kScale))),
+               static_cast<int>(std::lround(s.radius * kScale)), target, 2, cv::LINE_AA, kShift);
     cv::rectangle(*canvas, s.window, window, 1);
   }
   if (s.colour_valid) cv::drawMarker(*canvas, Pixel(s.colour_centre), colour_cue, cv::MARKER_TILTED_CROSS, 9, 1);

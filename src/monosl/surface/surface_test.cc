@@ -117,16 +117,23 @@ TEST(PointCloud, FusedScanLiesOnTheSteps) {
   EXPECT_EQ(frames.size(), 5u);
 }
 
-TEST(HeightGrid, FollowsAnAnalyticSurface) {
-  auto f = [](double x, double y) { return 0.004 * x * x - 0.2 * y + 2.0 * std::sin(x / 8.0); };
-  std::mt19937 random(3);
-  std::uniform_real_distribution<double> u(0.0, 60.0);
+// `count` points of z = f(x, y) at random over [0, side]², with 5 µm of noise.
+template <typename Surface>
+std::vector<Eigen::Vector3d> SampleSurface(Surface f, double side, int count, unsigned seed) {
+  std::mt19937 random(seed);
+  std::uniform_real_distribution<double> u(0.0, side);
   std::normal_distribution<double> noise(0.0, 0.005);
   std::vector<Eigen::Vector3d> points;
-  for (int i = 0; i < 20000; ++i) {
+  for (int i = 0; i < count; ++i) {
     const double x = u(random), y = u(random);
     points.emplace_back(x, y, f(x, y) + noise(random));
   }
+  return points;
+}
+
+TEST(HeightGrid, FollowsAnAnalyticSurface) {
+  auto f = [](double x, double y) { return 0.004 * x * x - 0.2 * y + 2.0 * std::sin(x / 8.0); };
+  const std::vector<Eigen::Vector3d> points = SampleSurface(f, 60.0, 20000, 3);
   HeightGridOptions options;
   options.cell_mm = 1.0;
   options.stiffness = 0.1;
@@ -146,14 +153,7 @@ TEST(HeightGrid, FollowsAnAnalyticSurface) {
 // conjugate gradients rather than factorised; the answer must be as good.
 TEST(HeightGrid, LargeDenseGridFollowsAnAnalyticSurface) {
   auto f = [](double x, double y) { return 3.0 * std::sin(x / 15.0) * std::cos(y / 25.0) + 0.01 * x * y / 10.0; };
-  std::mt19937 random(4);
-  std::uniform_real_distribution<double> u(0.0, 129.0);
-  std::normal_distribution<double> noise(0.0, 0.005);
-  std::vector<Eigen::Vector3d> points;
-  for (int i = 0; i < 60000; ++i) {
-    const double x = u(random), y = u(random);
-    points.emplace_back(x, y, f(x, y) + noise(random));
-  }
+  const std::vector<Eigen::Vector3d> points = SampleSurface(f, 129.0, 60000, 4);
   HeightGridOptions options;
   options.stiffness = 0.1;
   const HeightGrid grid = FitHeightGrid(points, options);

@@ -284,9 +284,11 @@ CircleTracker::Candidate CircleTracker::FindTarget(const cv::Mat& frame, bool al
   Candidate best;
   double best_merit = 0;
   const std::vector<circles::Circle> found = detector_.Detect(StretchedGrey(frame));
-  for (const circles::Circle& c : found) {
+  std::vector<double> shapes(found.size(), 0.0);
+  for (size_t i = 0; i < found.size(); ++i) {
+    const circles::Circle& c = found[i];
     const double colour = options_.use_colour ? ColourRho(frame, c.centre, c.radius) : 0.0;
-    const double shape = options_.use_shape ? ShapeRho(frame, c) : 0.0;
+    const double shape = shapes[i] = options_.use_shape ? ShapeRho(frame, c) : 0.0;
     // The target must be recognised by its colour when colour is in use; shape alone cannot tell it from other circles.
     if (options_.use_colour && colour < options_.low_threshold) continue;
     if (!options_.use_colour && shape < options_.low_threshold) continue;
@@ -300,11 +302,11 @@ CircleTracker::Candidate CircleTracker::FindTarget(const cv::Mat& frame, bool al
   // after a loss, a sharp circle of the target's size close to where it
   // was lost is taken as the target.
   if (!best.found && allow_shape_only && options_.use_shape) {
-    for (const circles::Circle& c : found) {
-      const double shape = ShapeRho(frame, c);
-      if (shape >= options_.high_threshold && (c.centre - centre_).norm() <= 3 * shape_model_.radius && shape > best_merit) {
-        best_merit = shape;
-        best = {true, c, options_.use_colour ? ColourRho(frame, c.centre, c.radius) : 0.0, shape};
+    for (size_t i = 0; i < found.size(); ++i) {
+      const circles::Circle& c = found[i];
+      if (shapes[i] >= options_.high_threshold && (c.centre - centre_).norm() <= 3 * shape_model_.radius && shapes[i] > best_merit) {
+        best_merit = shapes[i];
+        best = {true, c, options_.use_colour ? ColourRho(frame, c.centre, c.radius) : 0.0, shapes[i]};
       }
     }
   }

@@ -41,7 +41,7 @@ struct TrackerOptions {
 
 // One frame's result.
 struct TrackState {
-  int frame = 0;
+  int frame = 0;                 // 0, 1, … in the order of the Update calls
   Mode mode = Mode::kDetect;     // the mode this frame was processed in
   bool found = false;            // the target's position is known this frame
   bool lost = false;             // tracking gave up this frame; detection follows
