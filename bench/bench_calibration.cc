@@ -14,7 +14,9 @@
 #include "monosl/calib/intrinsics.h"
 #include "monosl/calib/laser_calibration.h"
 #include "monosl/core/error.h"
+#include "monosl/core/geometry.h"
 #include "monosl/core/sensor_design.h"
+#include "monosl/core/units.h"
 #include "monosl/gapflush/gauge.h"
 #include "monosl/sim/builtin_scenes.h"
 #include "monosl/sim/renderer.h"
@@ -34,11 +36,11 @@ struct Errors {
 Errors Compare(const Sensor& truth, const Sensor& estimate) {
   Errors e;
   for (int i = 0; i < truth.plane_count(); ++i) {
-    e.normal_deg = std::max(e.normal_deg, std::acos(std::min(1.0, std::abs(truth.laser_planes()[i].normal.dot(estimate.laser_planes()[i].normal)))) * 180.0 / M_PI);
+    e.normal_deg = std::max(e.normal_deg, AngleBetweenAxes(truth.laser_planes()[i].normal, estimate.laser_planes()[i].normal) * kDegPerRad);
     const Eigen::Vector3d p = truth.camera_from_laser() * Eigen::Vector3d(0, 220 * std::tan(truth.plane_angles_rad()[i]), 220);
     e.position_mm = std::max(e.position_mm, std::abs(estimate.laser_planes()[i].SignedDistance(p)));
   }
-  e.rotation_deg = Eigen::AngleAxisd(truth.camera_from_laser().linear().transpose() * estimate.camera_from_laser().linear()).angle() * 180.0 / M_PI;
+  e.rotation_deg = Eigen::AngleAxisd(truth.camera_from_laser().linear().transpose() * estimate.camera_from_laser().linear()).angle() * kDegPerRad;
   e.translation_mm = (truth.camera_from_laser().translation() - estimate.camera_from_laser().translation()).norm();
   return e;
 }

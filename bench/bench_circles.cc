@@ -12,7 +12,7 @@
 #include <functional>
 
 #include "monosl/circles/ccda.h"
-#include "monosl/io/circles_truth.h"
+#include "monosl/testing/circle_truth.h"
 #include "monosl/sim/flat_scenes.h"
 #include "timing.h"
 
@@ -45,7 +45,7 @@ Detector Hough(int method, double param1, double param2) {
 }
 
 struct Result {
-  io::CircleScore at1, at3;
+  testing::CircleScore at1, at3;
   double ms = 0;
 };
 
@@ -55,8 +55,8 @@ Result Evaluate(const Detector& detect, const std::vector<sim::FlatSimulation>& 
   for (const auto& s : images) {
     std::vector<circles::Circle> found;
     times.push_back(bench::MedianMs([&] { found = detect(s.images[0]); }, 3));
-    io::MatchCirclesToTruth(found, s.truth, 1.0, &r.at1);
-    io::MatchCirclesToTruth(found, s.truth, 3.0, &r.at3);
+    testing::MatchCirclesToTruth(found, s.truth, 1.0, &r.at1);
+    testing::MatchCirclesToTruth(found, s.truth, 3.0, &r.at3);
   }
   std::sort(times.begin(), times.end());
   r.ms = times[times.size() / 2];

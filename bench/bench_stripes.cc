@@ -11,7 +11,7 @@
 #include "monosl/sim/renderer.h"
 #include "monosl/sim/stripe_truth.h"
 #include "monosl/stripe/extractor.h"
-#include "monosl/stripe/synthetic_stripes.h"
+#include "monosl/testing/synthetic_stripes.h"
 #include "timing.h"
 
 using namespace monosl;
@@ -31,9 +31,9 @@ Accuracy Measure(stripe::Estimator estimator, double w, double snr, int trials) 
   int ends = 0;
   const double amplitude = 8000.0, noise = amplitude / snr;
   for (int trial = 0; trial < trials; ++trial) {
-    std::vector<stripe::SyntheticLine> lines;
+    std::vector<testing::SyntheticLine> lines;
     for (int k = 0; k < 4; ++k) {
-      stripe::SyntheticLine line;
+      testing::SyntheticLine line;
       line.y0 = 40.0 + 50.0 * k + 0.173 * trial + 0.31 * k;
       line.slope = 0.004 * (k - 1.5);
       line.x_start = 30.3 + 7.77 * k + 0.37 * trial;
@@ -42,7 +42,7 @@ Accuracy Measure(stripe::Estimator estimator, double w, double snr, int trials) 
       line.sigma = w;
       lines.push_back(line);
     }
-    const cv::Mat image = stripe::MakeSyntheticStripes(512, 240, lines, 2000.0, noise, 1000 + trial);
+    const cv::Mat image = testing::MakeSyntheticStripes(512, 240, lines, 2000.0, noise, 1000 + trial);
     stripe::StripeOptions options;
     options.estimator = estimator;
     options.direction = StripeDirection::kAcross;
@@ -50,7 +50,7 @@ Accuracy Measure(stripe::Estimator estimator, double w, double snr, int trials) 
     const stripe::StripeResult result = stripe::StripeExtractor(options).Extract(image);
     for (const stripe::StripePiece& piece : result.pieces) {
       // The synthetic line this piece is.
-      const stripe::SyntheticLine* truth = nullptr;
+      const testing::SyntheticLine* truth = nullptr;
       for (const auto& line : lines) {
         if (std::abs(line.CentreAt(piece.points.front().pixel.x()) - piece.points.front().pixel.y()) < 3.0) truth = &line;
       }
@@ -153,7 +153,7 @@ int main() {
   bool ok = true;
   for (double w : {1.0, 1.5, 2.0, 3.0}) {
     for (double snr : {10.0, 20.0, 50.0, 100.0}) {
-      const double crb = stripe::CentreCramerRaoBound(w, snr);
+      const double crb = testing::CentreCramerRaoBound(w, snr);
       const Accuracy com = Measure(stripe::Estimator::kCentreOfMass, w, snr, 6);
       const Accuracy gauss = Measure(stripe::Estimator::kGaussian3, w, snr, 6);
       const Accuracy steger = Measure(stripe::Estimator::kSteger, w, snr, 6);

@@ -35,23 +35,5 @@ nlohmann::json ReadTruthFile(const std::string& path) {
   }
 }
 
-std::vector<double> ParseNumberList(const std::string& text, size_t count, const std::string& option) {
-  std::vector<double> values;
-  std::stringstream stream(text);
-  std::string item;
-  while (std::getline(stream, item, ',')) {
-    try {
-      size_t used = 0;
-      values.push_back(std::stod(item, &used));
-      if (used != item.size()) throw std::invalid_argument(item);
-    } catch (const std::exception&) {
-      throw Error(option + ": '" + item + "' is not a number (expected " + std::to_string(count) + " comma-separated numbers)");
-    }
-  }
-  if (values.size() != count) {
-    throw Error(option + ": expected " + std::to_string(count) + " comma-separated numbers, got '" + text + "'");
-  }
-  return values;
-}
 
 }  // namespace monosl::cli

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "monosl/core/error.h"
+#include "monosl/core/number_parsing.h"
 #include "monosl/core/sensor.h"
 
 namespace monosl::cli {
@@ -21,9 +22,6 @@ void PrintJson(const nlohmann::json& value);
 // A simulator truth.json; throws monosl::Error naming the file when it
 // cannot be read or is not JSON.
 nlohmann::json ReadTruthFile(const std::string& path);
-
-// "x,y" or "x,y,z" → numbers; throws monosl::Error naming the option.
-std::vector<double> ParseNumberList(const std::string& text, size_t count, const std::string& option);
 
 // Registers a subcommand: each cmd_*.cc file provides one of these.
 void AddSensorCommand(CLI::App& app);

@@ -125,7 +125,7 @@ void RunLaser(const LaserCli& o) {
   options.line_spacing_deg = o.line_spacing;
   options.refine = !o.no_refine;
   if (!o.working_range.empty()) {
-    const auto r = ParseNumberList(o.working_range, 2, "--working-range");
+    const auto r = ParseNumberList(o.working_range, "--working-range", 2);
     options.working_range = WorkingRange{r[0], r[1]};
   }
   if (o.direction == "across") options.stripes.direction = StripeDirection::kAcross;
@@ -140,7 +140,7 @@ void RunLaser(const LaserCli& o) {
     if (o.pairs.empty()) throw Error("give the laser-on/laser-off images as --pair ON OFF, one per target pose");
     std::string text = o.rectangle;
     std::replace(text.begin(), text.end(), 'x', ',');
-    const auto size = ParseNumberList(text, 2, "--rectangle (WxH in mm)");
+    const auto size = ParseNumberList(text, "--rectangle (WxH in mm)", 2);
     std::vector<std::pair<cv::Mat, cv::Mat>> pairs;
     for (size_t k = 0; k + 1 < o.pairs.size(); k += 2) {
       pairs.push_back({ReadImage(o.pairs[k]), ReadImage(o.pairs[k + 1])});

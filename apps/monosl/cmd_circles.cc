@@ -7,7 +7,7 @@
 #include "monosl/circles/ccda.h"
 #include "monosl/core/image_file.h"
 #include "monosl/io/circles_output.h"
-#include "monosl/io/circles_truth.h"
+#include "monosl/testing/circle_truth.h"
 #include "monosl/io/overlay.h"
 
 namespace monosl::cli {
@@ -23,8 +23,8 @@ struct CirclesCliOptions {
 // Prints the detections' score against a simulator truth file to stderr.
 void ReportAgainstTruth(const std::vector<circles::Circle>& found, const std::string& path) {
   const nlohmann::json truth = ReadTruthFile(path);
-  io::CircleScore score;
-  io::MatchCirclesToTruth(found, truth, 1.0, &score);
+  testing::CircleScore score;
+  testing::MatchCirclesToTruth(found, truth, 1.0, &score);
   std::fprintf(stderr, "against the truth (centre within 1 px): %d of %d expected circles found, %d false; mean centre error %.3f px\n",
                score.true_positives, score.expected, score.false_positives,
                score.true_positives ? score.centre_error_sum / score.true_positives : 0.0);

@@ -40,7 +40,7 @@ gapflush::GapFlushOptions ToOptions(const GapFlushCliOptions& o) {
     g.edge = gapflush::EdgeModel::kSharp;
   } else if (o.edge.rfind("radius=", 0) == 0) {
     g.edge = gapflush::EdgeModel::kRadius;
-    g.edge_radius_mm = ParseNumberList(o.edge.substr(7), 1, "--edge radius")[0];
+    g.edge_radius_mm = ParseNumberList(o.edge.substr(7), "--edge radius", 1)[0];
   } else {
     throw Error("--edge must be sharp or radius=R (R in mm, e.g. radius=2), got '" + o.edge + "'");
   }

@@ -135,10 +135,10 @@ void RunSimulate(SimulateOptions& o, const std::vector<std::string>& extras) {
     o.render.laser.line_power.clear();
     std::stringstream s(o.line_power);
     std::string item;
-    while (std::getline(s, item, ',')) o.render.laser.line_power.push_back(ParseNumberList(item, 1, "--line-power")[0]);
+    while (std::getline(s, item, ',')) o.render.laser.line_power.push_back(ParseNumberList(item, "--line-power", 1)[0]);
   }
   if (!o.laser_colour.empty()) {
-    const auto c = ParseNumberList(o.laser_colour, 3, "--laser-colour");
+    const auto c = ParseNumberList(o.laser_colour, "--laser-colour", 3);
     o.render.laser.colour = Eigen::Vector3d(c[0], c[1], c[2]);
   }
   const Sensor sensor = LoadSensorArgument(o.sensor);
@@ -172,7 +172,7 @@ void RunDesign(DesignOptions& o) {
     std::vector<double> coefficients;
     std::stringstream s(o.distortion);
     std::string item;
-    while (std::getline(s, item, ',')) coefficients.push_back(ParseNumberList(item, 1, "--distortion")[0]);
+    while (std::getline(s, item, ',')) coefficients.push_back(ParseNumberList(item, "--distortion", 1)[0]);
     SensorParts parts = sensor.parts();
     parts.camera = PinholeCamera(parts.camera.width(), parts.camera.height(), parts.camera.camera_matrix(), coefficients);
     sensor = Sensor::FromParts(parts);

@@ -49,7 +49,7 @@ Eigen::Isometry3d GridFromCloud(const Eigen::Vector3d& axis) {
 void Run(const SurfaceCliOptions& o) {
   const auto start = std::chrono::steady_clock::now();
   const Sensor sensor = LoadSensorArgument(o.sensor);
-  const std::vector<double> axis_values = ParseNumberList(o.reference_axis, 3, "--reference-axis");
+  const std::vector<double> axis_values = ParseNumberList(o.reference_axis, "--reference-axis", 3);
   const Eigen::Vector3d axis(axis_values[0], axis_values[1], axis_values[2]);
   if (!o.backgrounds.empty() && o.backgrounds.size() != o.images.size()) throw Error("give one --background per image");
   std::vector<surface::FramePose> poses;

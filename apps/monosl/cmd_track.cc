@@ -49,7 +49,7 @@ void Run(const TrackCliOptions& o) {
                   " channel(s))");
     }
     if (count == 0 && !o.init.empty()) {
-      const std::vector<double> v = ParseNumberList(o.init, 3, "--init");
+      const std::vector<double> v = ParseNumberList(o.init, "--init", 3);
       circles::Circle start;
       start.centre = Eigen::Vector2d(v[0], v[1]);
       start.radius = v[2];

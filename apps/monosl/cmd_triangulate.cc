@@ -5,6 +5,7 @@
 
 #include "cli_util.h"
 #include "monosl/core/error.h"
+#include "monosl/core/units.h"
 #include "monosl/triangulate/triangulate.h"
 
 namespace monosl::cli {
@@ -29,7 +30,7 @@ void AddTriangulateCommand(CLI::App& app) {
   command->add_flag("--json", options->json, "Print JSON lines instead of text");
   command->callback([options] {
     const Sensor sensor = LoadSensorArgument(options->sensor);
-    const std::vector<double> xy = ParseNumberList(options->pixel, 2, "pixel");
+    const std::vector<double> xy = ParseNumberList(options->pixel, "pixel", 2);
     const Eigen::Vector2d pixel(xy[0], xy[1]);
     if (!sensor.camera().Contains(pixel)) {
       throw Error("pixel (" + options->pixel + ") is outside the " + std::to_string(sensor.camera().width()) + "×" +
@@ -45,7 +46,7 @@ void AddTriangulateCommand(CLI::App& app) {
         if (p.ok) {
           j["camera_mm"] = {p.camera.x(), p.camera.y(), p.camera.z()};
           j["laser_mm"] = {p.laser.x(), p.laser.y(), p.laser.z()};
-          j["ray_plane_angle_deg"] = p.ray_plane_angle_rad * 180.0 / M_PI;
+          j["ray_plane_angle_deg"] = p.ray_plane_angle_rad * kDegPerRad;
         }
         PrintJson(j);
       } else if (!p.ok) {
@@ -53,7 +54,7 @@ void AddTriangulateCommand(CLI::App& app) {
       } else {
         std::printf("plane %d: camera (%.4f, %.4f, %.4f) mm   laser (%.4f, %.4f, %.4f) mm   ray–plane angle %.2f°\n", plane,
                     p.camera.x(), p.camera.y(), p.camera.z(), p.laser.x(), p.laser.y(), p.laser.z(),
-                    p.ray_plane_angle_rad * 180.0 / M_PI);
+                    p.ray_plane_angle_rad * kDegPerRad);
       }
     }
   });

@@ -6,6 +6,9 @@
 #include <numeric>
 
 #include "monosl/core/error.h"
+#include "monosl/core/geometry.h"
+#include "monosl/core/statistics.h"
+#include "monosl/core/units.h"
 
 namespace monosl::calib {
 namespace {
@@ -13,11 +16,6 @@ namespace {
 constexpr int kCoverageGrid = 10;
 constexpr double kCornerRegion = 0.25;  // the image's corner regions: this share of width and height
 constexpr double kMinTiltRangeDeg = 20.0;
-
-double Median(std::vector<double> v) {
-  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-  return v[v.size() / 2];
-}
 
 struct Calibration {
   cv::Mat k, d;
@@ -139,7 +137,7 @@ IntrinsicsResult CalibrateIntrinsics(const std::vector<cv::Mat>& images, const s
   result.rms_px = c.rms;
 
   // Tilt range: the largest angle between two views' board normals.
-  std::vector<cv::Vec3d> normals;
+  std::vector<Eigen::Vector3d> normals;
   for (const cv::Mat& r : c.rvecs) {
     cv::Mat rotation;
     cv::Rodrigues(r, rotation);
@@ -147,7 +145,7 @@ IntrinsicsResult CalibrateIntrinsics(const std::vector<cv::Mat>& images, const s
   }
   for (size_t a = 0; a < normals.size(); ++a)
     for (size_t b = a + 1; b < normals.size(); ++b)
-      result.tilt_range_deg = std::max(result.tilt_range_deg, std::acos(std::clamp(normals[a].dot(normals[b]), -1.0, 1.0)) * 180.0 / M_PI);
+      result.tilt_range_deg = std::max(result.tilt_range_deg, AngleBetween(normals[a], normals[b]) * kDegPerRad);
 
   Eigen::Matrix3d k;
   for (int r = 0; r < 3; ++r)

@@ -7,7 +7,7 @@
 #include "monosl/core/image_file.h"
 #include "monosl/sim/builtin_scenes.h"
 #include "monosl/sim/renderer.h"
-#include "monosl/sim/test_support.h"
+#include "monosl/testing/test_sensors.h"
 
 namespace monosl::calib {
 namespace {

@@ -8,6 +8,9 @@
 #include "monosl/calib/laser_refinement.h"
 #include "monosl/core/error.h"
 #include "monosl/core/fitting.h"
+#include "monosl/core/geometry.h"
+#include "monosl/core/statistics.h"
+#include "monosl/core/units.h"
 #include "monosl/stripe/extractor.h"
 
 namespace monosl::calib {
@@ -17,11 +20,7 @@ constexpr double kAssignPx = 5.0;  // a line joins the plane whose predicted str
 
 // A stripe pixel's point on the target plane (camera frame), or NaN.
 Eigen::Vector3d OnTarget(const PinholeCamera& camera, const Eigen::Vector2d& pixel, const Plane& target) {
-  const auto ray = camera.PixelToRay(pixel);
-  if (!ray) return Eigen::Vector3d::Constant(NAN);
-  const double d = target.normal.dot(*ray);
-  if (std::abs(d) < 1e-12) return Eigen::Vector3d::Constant(NAN);
-  return (-target.offset / d) * *ray;
+  return PixelOnPlane(camera, pixel, target).value_or(Eigen::Vector3d::Constant(NAN));
 }
 
 Plane TargetPlane(const TargetView& v) {
@@ -42,8 +41,7 @@ double DistanceToPredicted(const PinholeCamera& camera, const LineGroup& line, c
     distances.push_back((camera.Project(moved) - line.pixels[i]).norm());
   }
   if (distances.empty()) return 1e300;
-  std::nth_element(distances.begin(), distances.begin() + distances.size() / 2, distances.end());
-  return distances[distances.size() / 2];
+  return Median(std::move(distances));
 }
 
 // Robust planes, one per laser line, from the lines' points on their targets.
@@ -73,8 +71,7 @@ std::vector<Plane> InitialPlanes(const PinholeCamera& camera, const std::vector<
     }
     std::vector<double> residuals;
     for (const auto& q : points) residuals.push_back(std::abs(first.plane.SignedDistance(q)));
-    std::nth_element(residuals.begin(), residuals.begin() + residuals.size() / 2, residuals.end());
-    const PlaneFit fit = FitPlaneRobust(points, std::max(0.02, 4.0 * 1.4826 * residuals[residuals.size() / 2]), 300, 3 + plane);
+    const PlaneFit fit = FitPlaneRobust(points, std::max(0.02, 4.0 * 1.4826 * Median(std::move(residuals))), 300, 3 + plane);
     if (!fit.ok) throw Error("laser calibration: no plane fits laser line " + std::to_string(plane));
     planes[plane] = fit.plane.offset < 0 ? fit.plane.Flipped() : fit.plane;
     (*counts)[plane] = static_cast<int>(fit.inliers.size());
@@ -177,7 +174,7 @@ LaserCalibrationResult CalibrateLaserFromViews(const PinholeCamera& camera, std:
   }
   for (size_t a = 0; a < normals.size(); ++a)
     for (size_t b = a + 1; b < normals.size(); ++b)
-      result.tilt_spread_deg = std::max(result.tilt_spread_deg, std::acos(std::clamp(std::abs(normals[a].dot(normals[b])), -1.0, 1.0)) * 180.0 / M_PI);
+      result.tilt_spread_deg = std::max(result.tilt_spread_deg, AngleBetweenAxes(normals[a], normals[b]) * kDegPerRad);
   if (result.tilt_spread_deg < options.min_tilt_spread_deg) {
     char text[256];
     std::snprintf(text, sizeof text,
@@ -233,7 +230,7 @@ LaserCalibrationResult CalibrateLaserFromViews(const PinholeCamera& camera, std:
     report.points = n;
     report.rms_mm = n ? std::sqrt(sum2 / n) : 0.0;
     report.rms_px = rms_px[p];
-    if (p + 1 < lines) report.angle_to_next_deg = std::acos(std::min(1.0, std::abs(planes[p].normal.dot(planes[p + 1].normal)))) * 180.0 / M_PI;
+    if (p + 1 < lines) report.angle_to_next_deg = AngleBetweenAxes(planes[p].normal, planes[p + 1].normal) * kDegPerRad;
     result.planes.push_back(report);
   }
 

@@ -5,17 +5,21 @@
 #include "monosl/calib/intrinsics.h"
 #include "monosl/calib/rectangle_target.h"
 #include "monosl/core/error.h"
+#include "monosl/core/geometry.h"
 #include "monosl/core/sensor_design.h"
+#include "monosl/core/units.h"
 #include "monosl/gapflush/gauge.h"
 #include "monosl/sim/builtin_scenes.h"
 #include "monosl/sim/renderer.h"
-#include "monosl/sim/test_support.h"
+#include "monosl/testing/test_sensors.h"
 #include "monosl/surface/plane_estimate.h"
 #include "monosl/surface/point_cloud.h"
 #include "monosl/stripe/extractor.h"
 
 namespace monosl::calib {
 namespace {
+
+using namespace monosl::testing;
 
 sim::RenderOptions Options() {
   sim::RenderOptions o;
@@ -42,7 +46,7 @@ Pairs RenderPairs(const Sensor& sensor, const std::map<std::string, std::string>
 }
 
 double AngleDeg(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
-  return std::acos(std::min(1.0, std::abs(a.dot(b)))) * 180.0 / M_PI;
+  return AngleBetweenAxes(a, b) * kDegPerRad;
 }
 
 // Edge fitting finds the vertices ten times closer than corner refinement (the thesis's Harris corners).
@@ -81,7 +85,7 @@ TEST(RectangleTarget, EdgeFittedVerticesBeatCornerRefinement) {
 }
 
 TEST(LaserCalibration, RecoversTheFanFromRectanglePairs) {
-  const Sensor sensor = sim::SmallTestSensor();
+  const Sensor sensor = testing::SmallTestSensor();
   const Pairs pairs = RenderPairs(sensor, {{"poses", "6"}, {"tilt", "40"}});
   LaserCalibrationOptions options;
   options.working_range = WorkingRange{172, 268};
@@ -94,12 +98,12 @@ TEST(LaserCalibration, RecoversTheFanFromRectanglePairs) {
     EXPECT_GT(r.planes[i].points, 1000);
   }
   const Eigen::AngleAxisd rotation(r.sensor.camera_from_laser().linear().transpose() * sensor.camera_from_laser().linear());
-  EXPECT_LT(rotation.angle() * 180.0 / M_PI, 0.05);
+  EXPECT_LT(rotation.angle() * kDegPerRad, 0.05);
   EXPECT_LT((r.sensor.camera_from_laser().translation() - sensor.camera_from_laser().translation()).norm(), 0.3);
 }
 
 TEST(LaserCalibration, FailuresSayWhatIsWrong) {
-  const Sensor sensor = sim::SmallTestSensor();
+  const Sensor sensor = testing::SmallTestSensor();
   Pairs pairs = RenderPairs(sensor, {{"poses", "4"}, {"tilt", "40"}});
   auto message = [&](const std::vector<std::pair<cv::Mat, cv::Mat>>& images) {
     try {
@@ -184,7 +188,7 @@ TEST(LaserCalibration, ChessboardVariantWithASingleVerticalLine) {
 // pins the principal point poorly); the full-resolution check is in
 // bench/bench_calibration.
 TEST(LaserCalibration, EndToEndCalibrationMeasuresAsTheTrueSensor) {
-  const Sensor truth = sim::SmallTestSensor();
+  const Sensor truth = testing::SmallTestSensor();
   const sim::SimulationCase boards = sim::BuildBuiltinScene("calib_chessboard", truth, {{"poses", "16"}, {"square", "4"}, {"board", "7x5"}, {"tilt", "50"}});
   std::vector<cv::Mat> board_images;
   std::vector<std::string> board_names;

@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "monosl/core/statistics.h"
+
 namespace monosl::calib {
 namespace {
 
@@ -58,10 +60,10 @@ std::vector<LineGroup> GroupLaserLines(const stripe::StripeResult& stripes, cons
       const double reach = std::max(0.0, start_of(piece) - group_end[g]);
       std::vector<double> d;
       for (size_t i = 0; i < undistorted.size(); i += std::max<size_t>(1, undistorted.size() / 10)) d.push_back(groups[g].Distance(undistorted[i]));
-      std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());
+      const double distance = Median(std::move(d));
       const double tolerance = kCollinearPx + kDirectionSlack * reach;
-      if (d[d.size() / 2] < tolerance && d[d.size() / 2] < best) {
-        best = d[d.size() / 2];
+      if (distance < tolerance && distance < best) {
+        best = distance;
         home = static_cast<int>(g);
       }
     }

@@ -7,6 +7,7 @@
 
 #include "monosl/calib/target_residuals.h"
 #include "monosl/core/laser_fan.h"
+#include "monosl/core/units.h"
 
 namespace monosl::calib {
 namespace {
@@ -129,7 +130,7 @@ std::vector<Plane> RefineLaser(const PinholeCamera& camera, const std::vector<Pl
   double quaternion[4] = {0, 0, 0, 1}, shift[2] = {0, 0};
   double normal[3] = {0, 0, 1}, offset = 0;
   Eigen::Vector3d origin, e1, e2;
-  double spacing = options.line_spacing_deg ? *options.line_spacing_deg * M_PI / 180.0 : -1.0;
+  double spacing = options.line_spacing_deg ? *options.line_spacing_deg * kRadPerDeg : -1.0;
   if (n_planes >= 2) {
     const LaserFrame frame = DeriveLaserFrame(camera, initial);
     const Eigen::Quaterniond q(frame.camera_from_laser.linear());

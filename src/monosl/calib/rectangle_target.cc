@@ -8,20 +8,13 @@
 #include <cmath>
 
 #include "monosl/calib/target_residuals.h"
+#include "monosl/core/dark_regions.h"
 #include "monosl/core/edge_points.h"
 #include "monosl/core/fitting.h"
+#include "monosl/core/statistics.h"
 
 namespace monosl::calib {
 namespace {
-
-cv::Mat GreyFloat(const cv::Mat& image) {
-  cv::Mat grey = image;
-  if (image.channels() == 3) cv::cvtColor(image, grey, cv::COLOR_BGR2GRAY);
-  if (image.channels() == 4) cv::cvtColor(image, grey, cv::COLOR_BGRA2GRAY);
-  cv::Mat f;
-  grey.convertTo(f, CV_32F);
-  return f;
-}
 
 // A side's line in undistorted pixels from its edge points (total least squares).
 bool FitSide(const std::vector<Eigen::Vector2d>& points, const PinholeCamera& camera, Eigen::Vector3d* line) {
@@ -36,22 +29,13 @@ bool FitSide(const std::vector<Eigen::Vector2d>& points, const PinholeCamera& ca
 RectangleDetection DetectRectangle(const cv::Mat& image, const PinholeCamera& camera, VertexMethod method) {
   RectangleDetection out;
   const cv::Mat f = GreyFloat(image);
-  cv::Mat eight;
   double low, high;
   cv::minMaxLoc(f, &low, &high);
-  f.convertTo(eight, CV_8U, high > low ? 255.0 / (high - low) : 1.0, high > low ? -255.0 * low / (high - low) : 0.0);
-  cv::GaussianBlur(eight, eight, cv::Size(5, 5), 1.0);
-  cv::Mat dark;
-  cv::threshold(eight, dark, 0, 255, cv::THRESH_BINARY_INV | cv::THRESH_OTSU);
-  std::vector<std::vector<cv::Point>> contours;
-  cv::findContours(dark, contours, cv::RETR_LIST, cv::CHAIN_APPROX_SIMPLE);
-  const double min_area = 0.002 * image.total();
   double best_area = 0;
   std::vector<cv::Point> best;
   bool touching = false;
-  for (const auto& contour : contours) {
+  for (const auto& contour : RegionContours(DarkMask(f, 1.0), 0.002 * image.total(), false)) {
     const double area = cv::contourArea(contour);
-    if (area < min_area) continue;
     std::vector<cv::Point> quad;
     cv::approxPolyDP(contour, quad, 0.02 * cv::arcLength(contour, true), true);
     if (quad.size() != 4 || !cv::isContourConvex(quad)) continue;
@@ -230,8 +214,7 @@ bool SameTargetPosition(const cv::Mat& laser_on, const cv::Mat& laser_off, const
     }
   }
   if (differences.empty()) return false;
-  std::nth_element(differences.begin(), differences.begin() + differences.size() / 2, differences.end());
-  return differences[differences.size() / 2] < 0.15 * detection.contrast;
+  return Median(std::move(differences)) < 0.15 * detection.contrast;
 }
 
 }  // namespace monosl::calib

@@ -1,4 +1,4 @@
 monosl_module(circles
   SOURCES circle_geometry.cc radial_refinement.cc ccda.cc
   DEPS monosl_core opencv::imgproc
-  TEST_DEPS monosl_sim)
+  TEST_DEPS monosl_testing monosl_sim)

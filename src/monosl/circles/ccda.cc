@@ -8,11 +8,11 @@
 #include "monosl/circles/radial_refinement.h"
 #include "monosl/core/edge_points.h"
 #include "monosl/core/error.h"
+#include "monosl/core/units.h"
 
 namespace monosl::circles {
 namespace {
 
-constexpr double kRadToDeg = 180.0 / M_PI;
 constexpr double kArcRmsShare = 0.04;     // an arc may stray this share of its radius from its circle
 
 struct Candidate {
@@ -200,7 +200,7 @@ std::vector<Circle> CircleDetector::Detect(const cv::Mat& image, cv::Rect roi) c
     points.clear();
     for (const cv::Point& p : contour) points.emplace_back(p.x, p.y);
     const std::vector<int> vertices = DouglasPeuckerClosed(points, o.corner_epsilon_px);
-    for (const auto& [first, last] : Arcs(points, vertices, o.max_arc_turn_deg / kRadToDeg)) {
+    for (const auto& [first, last] : Arcs(points, vertices, o.max_arc_turn_deg / kDegPerRad)) {
       arc.clear();
       for (int i = first; i <= last && i < first + static_cast<int>(points.size()); ++i) arc.push_back(points[i % points.size()]);
       AddArcCandidates(arc, 0, static_cast<int>(arc.size()), 0, o, radius_ok, &candidates);

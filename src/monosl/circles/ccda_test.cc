@@ -6,6 +6,7 @@
 
 #include "monosl/circles/circle_geometry.h"
 #include "monosl/core/error.h"
+#include "monosl/core/units.h"
 #include "monosl/sim/flat_image.h"
 #include "monosl/sim/flat_scenes.h"
 
@@ -15,7 +16,7 @@ namespace {
 TEST(CircleGeometry, ThreePointsAndLeastSquaresRecoverAnExactCircle) {
   const Eigen::Vector2d centre(40.25, -12.5);
   const double r = 17.3;
-  auto at = [&](double deg) -> Eigen::Vector2d { return centre + r * Eigen::Vector2d(std::cos(deg * M_PI / 180), std::sin(deg * M_PI / 180)); };
+  auto at = [&](double deg) -> Eigen::Vector2d { return centre + r * Eigen::Vector2d(std::cos(deg * kRadPerDeg), std::sin(deg * kRadPerDeg)); };
   const auto three = CircleThroughThreePoints(at(10), at(100), at(250));
   ASSERT_TRUE(three);
   EXPECT_NEAR((three->centre - centre).norm(), 0.0, 1e-9);

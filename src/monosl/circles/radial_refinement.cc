@@ -5,6 +5,8 @@
 #include <vector>
 
 #include "monosl/circles/circle_geometry.h"
+#include "monosl/core/statistics.h"
+#include "monosl/core/units.h"
 
 namespace monosl::circles {
 namespace {
@@ -18,7 +20,7 @@ constexpr int kMaxGapRays = 2;            // an unbroken arc may skip this many 
 // A rim point's gradient must point along its ray within this angle: the
 // sides of a small square or an ellipse meet some rays at the right
 // distance, but not square-on.
-const double kMaxSkew = std::tan(15.0 * M_PI / 180.0);
+const double kMaxSkew = std::tan(15.0 * kRadPerDeg);
 
 struct RayEdge {
   bool found = false;
@@ -140,9 +142,7 @@ std::optional<Circle> RefineOnRadialEdges(const cv::Mat& grey, const Circle& sta
     if (!sane(c)) return std::nullopt;
     residuals.clear();
     for (const auto& p : points) residuals.push_back(std::abs((p - c.centre).norm() - c.radius));
-    std::vector<double> sorted = residuals;
-    std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
-    const double limit = std::max(0.75, 3.0 * 1.4826 * sorted[sorted.size() / 2]);
+    const double limit = std::max(0.75, 3.0 * 1.4826 * Median(residuals));
     std::vector<Eigen::Vector2d> kept;
     for (size_t i = 0; i < points.size(); ++i) {
       if (residuals[i] <= limit) kept.push_back(points[i]);

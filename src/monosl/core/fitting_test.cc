@@ -4,6 +4,8 @@
 
 #include <random>
 
+#include "monosl/core/geometry.h"
+
 namespace monosl {
 namespace {
 
@@ -22,7 +24,7 @@ TEST(Fitting, PlaneThroughNoisyPointsWithOutliers) {
   const PlaneFit robust = FitPlaneRobust(points, 0.05);
   ASSERT_TRUE(robust.ok);
   EXPECT_EQ(robust.inliers.size(), 400u);
-  const double angle = std::acos(std::min(1.0, std::abs(robust.plane.normal.dot(truth.normal))));
+  const double angle = AngleBetweenAxes(robust.plane.normal, truth.normal);
   EXPECT_LT(angle, 1e-4);
   EXPECT_NEAR(robust.rms_mm, 0.005, 0.001);
   EXPECT_GT(plain.rms_mm, 0.3);  // the least-squares fit alone is pulled off

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "monosl/core/error.h"
+#include "monosl/core/geometry.h"
 
 namespace monosl {
 
@@ -60,17 +61,6 @@ StripeDirection OrientAxis(const PinholeCamera& camera, const Eigen::Vector3d& p
   const double along = direction == StripeDirection::kAcross ? d.x() : d.y();
   if (along < 0.0) *axis = -*axis;
   return direction;
-}
-
-Eigen::Isometry3d FrameFrom(const Eigen::Vector3d& origin, const Eigen::Vector3d& x, const Eigen::Vector3d& z_guess) {
-  const Eigen::Vector3d z = (z_guess - z_guess.dot(x) * x).normalized();
-  const Eigen::Vector3d y = z.cross(x);
-  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
-  t.linear().col(0) = x;
-  t.linear().col(1) = y;
-  t.linear().col(2) = z;
-  t.translation() = origin;
-  return t;
 }
 
 }  // namespace
@@ -140,11 +130,11 @@ LaserFrame DeriveLaserFrame(const PinholeCamera& camera, const std::vector<Plane
   }
 
   // Provisional frame (X sign unknown) to find the working point.
-  Eigen::Isometry3d provisional = FrameFrom(origin, axis, z_direction);
+  Eigen::Isometry3d provisional = FrameFromAxes(origin, axis, z_direction);
   const double distance = nominal_distance_mm.value_or(NominalDistanceAlongZ(provisional));
   const Eigen::Vector3d working_point = origin + distance * provisional.linear().col(2);
   frame.stripe_direction = OrientAxis(camera, working_point, &axis);
-  frame.camera_from_laser = FrameFrom(origin, axis, z_direction);
+  frame.camera_from_laser = FrameFromAxes(origin, axis, z_direction);
 
   const FanFit fit = FitFanToFrame(planes, frame.camera_from_laser);
   frame.plane_angles_rad = fit.plane_angles_rad;

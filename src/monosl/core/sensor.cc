@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "monosl/core/error.h"
+#include "monosl/core/units.h"
 
 namespace monosl {
 namespace {
@@ -91,7 +92,7 @@ Sensor Sensor::FromParts(SensorParts parts, std::vector<std::string>* warnings, 
       if (single.worst_axis_angle_rad > kAxisAngleToleranceRad || single.worst_axis_distance_mm > kAxisDistanceToleranceMm) {
         throw Error(where + ": laser_planes row " + std::to_string(i) +
                     " does not contain the laser X axis of camera_from_laser (off by " +
-                    Format(single.worst_axis_angle_rad * 180.0 / M_PI) + "° and " +
+                    Format(single.worst_axis_angle_rad * kDegPerRad) + "° and " +
                     Format(single.worst_axis_distance_mm) +
                     " mm); recalibrate, or remove camera_from_laser to derive it from the planes");
       }

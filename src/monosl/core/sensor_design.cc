@@ -4,11 +4,11 @@
 #include <cmath>
 
 #include "monosl/core/error.h"
+#include "monosl/core/units.h"
 
 namespace monosl {
 namespace {
 
-constexpr double kDeg = M_PI / 180.0;
 // Image height (fraction) the stripes may use over the whole working range,
 // and how much wider than the band a stripe sweeps the spacing must be.
 constexpr double kUsableFraction = 0.92;
@@ -52,7 +52,7 @@ Sensor DesignSensor(const SensorDesign& design) {
     baseline = band / (f * inverse_span);
   }
   const double band_px = f * baseline * inverse_span;
-  double spacing_rad = design.line_spacing_deg * kDeg;
+  double spacing_rad = design.line_spacing_deg * kRadPerDeg;
   if (n > 1 && spacing_rad == 0.0) {
     // The widest spacing that keeps every line in the image over the range;
     // with the automatic baseline it leaves each band clear of the next.
@@ -94,10 +94,10 @@ Sensor DesignSensor(const SensorDesign& design) {
     const Eigen::Vector3d normal = along.cross(in_plane).normalized();
     parts.laser_planes.push_back(Plane::ThroughPoint(normal, origin));
   }
-  if (n > 1) parts.line_spacing_deg = spacing_rad / kDeg;
+  if (n > 1) parts.line_spacing_deg = spacing_rad / kRadPerDeg;
   // The fan must cover the image along the stripes at the nearest distance, with 2° to spare.
   const double half_field = std::atan(0.5 * length_px / f);
-  parts.fan_angle_deg = design.fan_angle_deg > 0.0 ? design.fan_angle_deg : 2.0 * (half_field / kDeg + 2.0);
+  parts.fan_angle_deg = design.fan_angle_deg > 0.0 ? design.fan_angle_deg : 2.0 * (half_field / kRadPerDeg + 2.0);
   return Sensor::FromParts(std::move(parts), nullptr, "sensor design");
 }
 

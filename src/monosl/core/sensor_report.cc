@@ -2,21 +2,10 @@
 
 #include <cmath>
 
+#include "monosl/core/geometry.h"
+#include "monosl/core/units.h"
+
 namespace monosl {
-namespace {
-
-constexpr double kRadToDeg = 180.0 / M_PI;
-
-// The point of `plane` (camera frame) seen at `pixel`, or NaN.
-Eigen::Vector3d PointOnPlaneAt(const PinholeCamera& camera, const Plane& plane, const Eigen::Vector2d& pixel) {
-  const auto ray = camera.PixelToRay(pixel);
-  if (!ray) return Eigen::Vector3d::Constant(NAN);
-  const double t = -plane.offset / plane.normal.dot(*ray);
-  return t * *ray;
-}
-
-}  // namespace
-
 SensorReport DescribeSensor(const Sensor& sensor) {
   const PinholeCamera& camera = sensor.camera();
   SensorReport r;
@@ -32,7 +21,7 @@ SensorReport DescribeSensor(const Sensor& sensor) {
   r.plane_count = sensor.plane_count();
   r.stripe_direction = sensor.stripe_direction();
   const auto& angles = sensor.plane_angles_rad();
-  if (angles.size() >= 2) r.line_spacing_deg = std::abs(angles.back() - angles.front()) / (angles.size() - 1) * kRadToDeg;
+  if (angles.size() >= 2) r.line_spacing_deg = std::abs(angles.back() - angles.front()) / (angles.size() - 1) * kDegPerRad;
   r.fan_angle_deg = sensor.fan_angle_deg();
   r.working_range = sensor.working_range();
   r.nominal_distance_mm = sensor.nominal_distance_mm();
@@ -43,7 +32,7 @@ SensorReport DescribeSensor(const Sensor& sensor) {
   const Eigen::Vector3d working_point = camera_from_laser * Eigen::Vector3d(0, 0, r.nominal_distance_mm);
   const Eigen::Vector3d camera_ray = working_point.normalized();
   const Eigen::Vector3d laser_ray = (working_point - origin).normalized();
-  r.triangulation_angle_deg = std::acos(std::min(1.0, camera_ray.dot(laser_ray))) * kRadToDeg;
+  r.triangulation_angle_deg = AngleBetween(camera_ray, laser_ray) * kDegPerRad;
 
   // Resolution from the plane nearest the middle of the fan.
   const int middle = sensor.plane_count() / 2;
@@ -53,11 +42,11 @@ SensorReport DescribeSensor(const Sensor& sensor) {
   const Eigen::Vector2d across_step = across ? Eigen::Vector2d(0, 1) : Eigen::Vector2d(1, 0);
   const Eigen::Vector2d along_step = across ? Eigen::Vector2d(1, 0) : Eigen::Vector2d(0, 1);
   const Eigen::Isometry3d laser_from_camera = sensor.laser_from_camera();
-  const Eigen::Vector3d p0 = laser_from_camera * PointOnPlaneAt(camera, plane, pixel - 0.5 * across_step);
-  const Eigen::Vector3d p1 = laser_from_camera * PointOnPlaneAt(camera, plane, pixel + 0.5 * across_step);
+  const Eigen::Vector3d p0 = laser_from_camera * PixelOnPlane(camera, pixel - 0.5 * across_step, plane).value_or(Eigen::Vector3d::Constant(NAN));
+  const Eigen::Vector3d p1 = laser_from_camera * PixelOnPlane(camera, pixel + 0.5 * across_step, plane).value_or(Eigen::Vector3d::Constant(NAN));
   r.depth_resolution_mm_per_px = std::abs(p1.z() - p0.z());
-  const Eigen::Vector3d q0 = PointOnPlaneAt(camera, plane, pixel - 0.5 * along_step);
-  const Eigen::Vector3d q1 = PointOnPlaneAt(camera, plane, pixel + 0.5 * along_step);
+  const Eigen::Vector3d q0 = PixelOnPlane(camera, pixel - 0.5 * along_step, plane).value_or(Eigen::Vector3d::Constant(NAN));
+  const Eigen::Vector3d q1 = PixelOnPlane(camera, pixel + 0.5 * along_step, plane).value_or(Eigen::Vector3d::Constant(NAN));
   r.lateral_resolution_mm_per_px = (q1 - q0).norm();
 
   const double depth = working_point.z();

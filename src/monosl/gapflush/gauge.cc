@@ -8,6 +8,8 @@
 
 #include "monosl/core/error.h"
 #include "monosl/core/fitting.h"
+#include "monosl/core/geometry.h"
+#include "monosl/core/statistics.h"
 #include "monosl/gapflush/joint_crossings.h"
 #include "monosl/gapflush/rounded_edge.h"
 #include "monosl/stripe/extractor.h"
@@ -20,32 +22,11 @@ constexpr int kRefinements = 3;           // rounds of surface window → edge p
 constexpr double kInlierFloorMm = 0.02;   // surface fit inlier band, at least
 constexpr double kInlierNoiseFactor = 4.0;
 
-double Median(std::vector<double> v) {
-  if (v.empty()) return NAN;
-  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-  if (v.size() % 2) return v[v.size() / 2];
-  const double upper = v[v.size() / 2];
-  return 0.5 * (upper + *std::max_element(v.begin(), v.begin() + v.size() / 2));
-}
-
-double StandardDeviation(const std::vector<double>& v) {
-  if (v.size() < 2) return 0.0;
-  const double mean = std::accumulate(v.begin(), v.end(), 0.0) / v.size();
-  double sum2 = 0;
-  for (double x : v) sum2 += (x - mean) * (x - mean);
-  return std::sqrt(sum2 / (v.size() - 1));
-}
-
 // The point where a pixel's ray meets a plane (laser frame), or NaN.
 Eigen::Vector3d RayOnPlane(const Sensor& sensor, const Eigen::Vector2d& pixel, const Plane& plane_laser) {
-  const auto ray = sensor.camera().PixelToRay(pixel);
-  if (!ray) return Eigen::Vector3d::Constant(NAN);
-  const Eigen::Isometry3d laser_from_camera = sensor.laser_from_camera();
-  const Eigen::Vector3d origin = laser_from_camera.translation();
-  const Eigen::Vector3d direction = laser_from_camera.linear() * *ray;
-  const double denominator = plane_laser.normal.dot(direction);
-  if (std::abs(denominator) < 1e-12) return Eigen::Vector3d::Constant(NAN);
-  return origin - plane_laser.SignedDistance(origin) / denominator * direction;
+  const std::optional<Eigen::Vector3d> point =
+      PixelOnPlane(sensor.camera(), pixel, plane_laser.TransformedBy(sensor.camera_from_laser()));
+  return point ? sensor.laser_from_camera() * *point : Eigen::Vector3d::Constant(NAN);
 }
 
 // pass or fail against the tolerances given, "none" without any.

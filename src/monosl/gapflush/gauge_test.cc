@@ -3,13 +3,16 @@
 #include <gtest/gtest.h>
 
 #include "monosl/core/error.h"
+#include "monosl/core/units.h"
 #include "monosl/sim/builtin_scenes.h"
 #include "monosl/sim/renderer.h"
-#include "monosl/sim/test_support.h"
+#include "monosl/testing/test_sensors.h"
 #include "monosl/stripe/extractor.h"
 
 namespace monosl::gapflush {
 namespace {
+
+using namespace monosl::testing;
 
 // The small test sensor sees the thesis module's field with a quarter of its
 // pixels (0.12 mm per pixel at 220 mm), so these tests allow errors of a few
@@ -48,7 +51,7 @@ void ExpectTruth(const GapFlushResult& result, const Rendered& r, double flush_s
 }
 
 TEST(GapFlushGauge, SharpEdgesBothFlushSigns) {
-  const Sensor sensor = sim::SmallTestSensor();
+  const Sensor sensor = testing::SmallTestSensor();
   const GapFlushGauge gauge(sensor, {});
   for (const std::string flush : {"0.8", "-0.8"}) {
     SCOPED_TRACE("flush " + flush);
@@ -61,7 +64,7 @@ TEST(GapFlushGauge, SharpEdgesBothFlushSigns) {
 }
 
 TEST(GapFlushGauge, ReferenceOnTheRightTurnsTheFlushSign) {
-  const Sensor sensor = sim::SmallTestSensor();
+  const Sensor sensor = testing::SmallTestSensor();
   GapFlushOptions options;
   options.reference = ReferenceSide::kRight;
   const Rendered r = Render(sensor, "gapflush", {{"gap", "4.5"}, {"flush", "0.6"}});
@@ -69,7 +72,7 @@ TEST(GapFlushGauge, ReferenceOnTheRightTurnsTheFlushSign) {
 }
 
 TEST(GapFlushGauge, RoundedEdges) {
-  const Sensor sensor = sim::SmallTestSensor();
+  const Sensor sensor = testing::SmallTestSensor();
   GapFlushOptions options;
   options.edge = EdgeModel::kRadius;
   options.edge_radius_mm = 2.0;
@@ -81,13 +84,13 @@ TEST(GapFlushGauge, RoundedEdges) {
 }
 
 TEST(GapFlushGauge, RotatedJointAndTiltedPanels) {
-  const Sensor sensor = sim::SmallTestSensor();
+  const Sensor sensor = testing::SmallTestSensor();
   const GapFlushGauge gauge(sensor, {});
   const Rendered rotated = Render(sensor, "gapflush", {{"gap", "5"}, {"flush", "0.4"}, {"spin", "5"}});
   const GapFlushResult result = gauge.Measure(rotated.frame.image);
   ExpectTruth(result, rotated);
   // The stripes cross the joint 5° off square: along the stripes the opening is 5/cos 5° wide.
-  EXPECT_NEAR(std::abs(result.joint_direction.x()), std::sin(5.0 * M_PI / 180.0), 0.01);
+  EXPECT_NEAR(std::abs(result.joint_direction.x()), std::sin(5.0 * kRadPerDeg), 0.01);
   const Rendered tilted = Render(sensor, "gapflush", {{"gap", "5"}, {"flush", "0.4"}, {"tilt_x", "10"}, {"tilt_y", "-8"}});
   ExpectTruth(gauge.Measure(tilted.frame.image), tilted);
 }
@@ -95,19 +98,19 @@ TEST(GapFlushGauge, RotatedJointAndTiltedPanels) {
 // A bright floor behind the gap shows a stripe of every line through it:
 // deeper than both panels, it is not taken for one.
 TEST(GapFlushGauge, FloorSeenThroughTheGapIsLeftOut) {
-  const Sensor sensor = sim::SmallTestSensor();
+  const Sensor sensor = testing::SmallTestSensor();
   const Rendered r = Render(sensor, "gapflush", {{"gap", "6"}, {"flush", "0.4"}, {"floor_albedo", "0.7"}});
   ExpectTruth(GapFlushGauge(sensor, {}).Measure(r.frame.image), r);
 }
 
 TEST(GapFlushGauge, NarrowGap) {
-  const Sensor sensor = sim::SmallTestSensor();
+  const Sensor sensor = testing::SmallTestSensor();
   const Rendered r = Render(sensor, "gapflush", {{"gap", "1.2"}, {"flush", "0.3"}});
   ExpectTruth(GapFlushGauge(sensor, {}).Measure(r.frame.image), r);
 }
 
 TEST(GapFlushGauge, VerdictAgainstTolerances) {
-  const Sensor sensor = sim::SmallTestSensor();
+  const Sensor sensor = testing::SmallTestSensor();
   const Rendered r = Render(sensor, "gapflush", {{"gap", "4"}, {"flush", "0.5"}});
   GapFlushOptions options;
   options.gap_tolerance = Tolerance{4.05, 0.1};
@@ -119,7 +122,7 @@ TEST(GapFlushGauge, VerdictAgainstTolerances) {
 }
 
 TEST(GapFlushGauge, StatusesWhenTheMeasurementCannotBeTrusted) {
-  const Sensor sensor = sim::SmallTestSensor();
+  const Sensor sensor = testing::SmallTestSensor();
   const GapFlushGauge gauge(sensor, {});
   sim::RenderOptions dark = Options();
   dark.laser.on = false;
@@ -139,7 +142,7 @@ TEST(GapFlushGauge, StatusesWhenTheMeasurementCannotBeTrusted) {
 
 // Stripes that disagree: the measured panel's ends moved on three stripes.
 TEST(GapFlushGauge, DisagreeingStripesAreInconsistent) {
-  const Sensor sensor = sim::SmallTestSensor();
+  const Sensor sensor = testing::SmallTestSensor();
   const Rendered r = Render(sensor, "gapflush", {{"gap", "4"}, {"flush", "0.5"}});
   stripe::StripeResult stripes = stripe::StripeExtractor({}, &sensor).Extract(r.frame.image);
   const GapFlushGauge gauge(sensor, {});
@@ -155,7 +158,7 @@ TEST(GapFlushGauge, DisagreeingStripesAreInconsistent) {
 }
 
 TEST(GapFlushGauge, SeveralImagesDiscardTheNonConformingOnes) {
-  const Sensor sensor = sim::SmallTestSensor();
+  const Sensor sensor = testing::SmallTestSensor();
   const Rendered a = Render(sensor, "gapflush", {{"gap", "4"}, {"flush", "0.5"}}, Options(), 1);
   const Rendered b = Render(sensor, "gapflush", {{"gap", "4"}, {"flush", "0.5"}}, Options(), 2);
   sim::RenderOptions dark = Options();
@@ -171,7 +174,7 @@ TEST(GapFlushGauge, SeveralImagesDiscardTheNonConformingOnes) {
 }
 
 TEST(GapFlushGauge, RejectsInvalidOptions) {
-  const Sensor sensor = sim::SmallTestSensor();
+  const Sensor sensor = testing::SmallTestSensor();
   GapFlushOptions options;
   options.edge = EdgeModel::kRadius;  // without a radius
   EXPECT_THROW(GapFlushGauge(sensor, options), Error);

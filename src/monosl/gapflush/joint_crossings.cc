@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "monosl/core/statistics.h"
 #include "monosl/triangulate/triangulate.h"
 
 namespace monosl::gapflush {
@@ -18,11 +19,6 @@ struct Run {
   double x0() const { return points.front().laser.x(); }
   double x1() const { return points.back().laser.x(); }
 };
-
-double Median(std::vector<double> v) {
-  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-  return v[v.size() / 2];
-}
 
 }  // namespace
 

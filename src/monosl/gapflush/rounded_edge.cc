@@ -5,6 +5,8 @@
 #include <cmath>
 #include <limits>
 
+#include "monosl/core/statistics.h"
+
 namespace monosl::gapflush {
 namespace {
 
@@ -14,11 +16,6 @@ constexpr double kStrayFactor = 3.0;     // stripes whose arc rms exceeds this Ã
 struct ArcPoint {
   double u, w, s;
 };
-
-double Median(std::vector<double> v) {
-  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-  return v[v.size() / 2];
-}
 
 // The centre position c where most points lie on a circle of radius R
 // centred at (c, R): thesis eq. 5-4's circle factor on the profile.

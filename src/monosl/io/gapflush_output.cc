@@ -4,39 +4,33 @@
 #include <cmath>
 #include <cstdio>
 
+#include "monosl/core/json_values.h"
 #include "monosl/io/stripes_output.h"
 
 namespace monosl::io {
-namespace {
-
 using nlohmann::json;
-
-json Number(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
-json Vector(const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); }
-
-}  // namespace
 
 json GapFlushToJson(const gapflush::GapFlushResult& r) {
   json out;
   out["status"] = r.status;
   if (!r.reason.empty()) out["reason"] = r.reason;
-  out["gap_mm"] = Number(r.gap_mm);
-  out["flush_mm"] = Number(r.flush_mm);
+  out["gap_mm"] = JsonNumber(r.gap_mm);
+  out["flush_mm"] = JsonNumber(r.flush_mm);
   out["gap_spread_mm"] = r.gap_spread_mm;
   out["flush_spread_mm"] = r.flush_spread_mm;
   out["verdict"] = r.verdict;
-  out["distance_mm"] = Number(r.distance_mm);
+  out["distance_mm"] = JsonNumber(r.distance_mm);
   out["milliseconds"] = r.milliseconds;
   out["stripe_milliseconds"] = r.stripe_result.milliseconds;
   out["images_total"] = r.images_total;
   out["images_used"] = r.images_used;
-  out["joint_direction"] = Vector(r.joint_direction);
-  out["reference_normal"] = Vector(r.reference_surface.normal);
-  out["measured_normal"] = Vector(r.measured_surface.normal);
+  out["joint_direction"] = JsonVector(r.joint_direction);
+  out["reference_normal"] = JsonVector(r.reference_surface.normal);
+  out["measured_normal"] = JsonVector(r.measured_surface.normal);
   json stripes = json::array();
   for (const gapflush::StripeGapFlush& s : r.stripes) {
-    json j{{"plane", s.plane}, {"gap_mm", Number(s.gap_mm)}, {"flush_mm", Number(s.flush_mm)}, {"used", s.used},
-           {"reference_edge_mm", Vector(s.reference_edge)}, {"measured_edge_mm", Vector(s.measured_edge)},
+    json j{{"plane", s.plane}, {"gap_mm", JsonNumber(s.gap_mm)}, {"flush_mm", JsonNumber(s.flush_mm)}, {"used", s.used},
+           {"reference_edge_mm", JsonVector(s.reference_edge)}, {"measured_edge_mm", JsonVector(s.measured_edge)},
            {"reference_edge_px", {s.reference_edge_px.x(), s.reference_edge_px.y()}},
            {"measured_edge_px", {s.measured_edge_px.x(), s.measured_edge_px.y()}}};
     if (!s.note.empty()) j["note"] = s.note;

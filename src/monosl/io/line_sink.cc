@@ -11,6 +11,7 @@
 #include <map>
 
 #include "monosl/core/error.h"
+#include "monosl/core/number_parsing.h"
 
 namespace monosl::io {
 namespace {
@@ -109,10 +110,8 @@ std::unique_ptr<LineSink> OpenSerialSink(const std::string& device_and_baud) {
   if (colon != std::string::npos) {
     device = device_and_baud.substr(0, colon);
     try {
-      size_t used = 0;
-      baud = std::stoi(device_and_baud.substr(colon + 1), &used);
-      if (used != device_and_baud.size() - colon - 1) throw std::invalid_argument("trailing");
-    } catch (const std::exception&) {
+      baud = ParseInteger(device_and_baud.substr(colon + 1), "serial baud rate");
+    } catch (const Error&) {
       throw Error("serial: '" + device_and_baud + "' is not device[:baud] (e.g. /dev/ttyUSB0:115200)");
     }
   }

@@ -9,13 +9,12 @@
 
 #include "monosl/core/error.h"
 #include "monosl/core/image_file.h"
+#include "monosl/core/json_values.h"
 
 namespace monosl::io {
 namespace {
 
 using nlohmann::json;
-
-json Number(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
 template <typename T>
 void Put(std::ofstream& out, T value) {
@@ -107,11 +106,11 @@ json PlaneToJson(const surface::PlaneEstimate& p) {
   out["status"] = p.status;
   if (!p.reason.empty()) out["reason"] = p.reason;
   if (p.status == "ok") out["normal"] = {p.plane.normal.x(), p.plane.normal.y(), p.plane.normal.z()};
-  out["angle_deg"] = Number(p.angle_deg);
-  out["distance_mm"] = Number(p.distance_mm);
-  out["range_mm"] = Number(p.range_mm);
-  out["rms_mm"] = Number(p.rms_mm);
-  out["peak_mm"] = Number(p.peak_mm);
+  out["angle_deg"] = JsonNumber(p.angle_deg);
+  out["distance_mm"] = JsonNumber(p.distance_mm);
+  out["range_mm"] = JsonNumber(p.range_mm);
+  out["rms_mm"] = JsonNumber(p.rms_mm);
+  out["peak_mm"] = JsonNumber(p.peak_mm);
   out["points"] = p.points;
   out["inliers"] = p.inliers;
   out["stripes"] = p.stripes;
@@ -119,8 +118,8 @@ json PlaneToJson(const surface::PlaneEstimate& p) {
 }
 
 json LandingToJson(const surface::LandingAssessment& l) {
-  return {{"verdict", l.verdict}, {"reason", l.reason}, {"slope_deg", Number(l.slope_deg)},
-          {"roughness_mm", Number(l.roughness_mm)}, {"largest_step_mm", Number(l.largest_step_mm)}, {"coverage", l.coverage}};
+  return {{"verdict", l.verdict}, {"reason", l.reason}, {"slope_deg", JsonNumber(l.slope_deg)},
+          {"roughness_mm", JsonNumber(l.roughness_mm)}, {"largest_step_mm", JsonNumber(l.largest_step_mm)}, {"coverage", l.coverage}};
 }
 
 json GridToJson(const surface::HeightGrid& g) {

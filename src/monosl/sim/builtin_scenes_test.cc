@@ -5,14 +5,14 @@
 #include "monosl/core/error.h"
 #include "monosl/sim/renderer.h"
 #include "monosl/sim/simulation_output.h"
-#include "monosl/sim/test_support.h"
+#include "monosl/testing/test_sensors.h"
 
 namespace monosl::sim {
 namespace {
 
 // Every built-in scene renders and its truth carries what measurements check.
 TEST(BuiltinScenes, EveryOneRendersWithItsTruth) {
-  const Sensor sensor = SmallTestSensor();
+  const Sensor sensor = testing::SmallTestSensor();
   const std::map<std::string, std::vector<std::string>> expected_keys = {
       {"gapflush", {"gap_mm", "flush_mm", "stripes", "reference_normal"}},
       {"sample_pattern", {"gap_mm", "flush_mm", "stripes", "position"}},
@@ -43,7 +43,7 @@ TEST(BuiltinScenes, EveryOneRendersWithItsTruth) {
 }
 
 TEST(BuiltinScenes, SamplePatternCarriesTheThesisTable) {
-  const Sensor sensor = SmallTestSensor();
+  const Sensor sensor = testing::SmallTestSensor();
   const double gaps[] = {10.164, 10.172, 10.188}, flushes[] = {0.94, 2.13, 5.21};
   for (int k = 0; k < 3; ++k) {
     const SimulationCase s = BuildBuiltinScene("sample_pattern", sensor, {{"position", std::string("S").append(std::to_string(k + 1))}});
@@ -53,7 +53,7 @@ TEST(BuiltinScenes, SamplePatternCarriesTheThesisTable) {
 }
 
 TEST(BuiltinScenes, CalibrationTargetsAreInView) {
-  const Sensor sensor = SmallTestSensor();
+  const Sensor sensor = testing::SmallTestSensor();
   const SimulationCase s = BuildBuiltinScene("calib_rectangle", sensor, {{"poses", "6"}, {"tilt", "50"}});
   ASSERT_EQ(s.views.size(), 6u);
   for (const SimView& v : s.views) {
@@ -66,7 +66,7 @@ TEST(BuiltinScenes, CalibrationTargetsAreInView) {
 }
 
 TEST(BuiltinScenes, BadParametersAreRejectedClearly) {
-  const Sensor sensor = SmallTestSensor();
+  const Sensor sensor = testing::SmallTestSensor();
   try {
     BuildBuiltinScene("gapflush", sensor, {{"gapp", "3"}});
     FAIL();

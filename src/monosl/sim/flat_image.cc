@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "monosl/core/error.h"
+#include "monosl/core/units.h"
 #include "monosl/sim/random.h"
 
 namespace monosl::sim {
@@ -24,7 +25,7 @@ double ValueNoise(double x, double y, double cell, uint64_t seed) {
 
 // The point in the shape's own frame (axes along half_size).
 Eigen::Vector2d ToShape(const FlatShape& s, const Eigen::Vector2d& p) {
-  const double a = s.angle_deg * M_PI / 180.0;
+  const double a = s.angle_deg * kRadPerDeg;
   const Eigen::Vector2d d = p - s.centre;
   return Eigen::Vector2d(std::cos(a) * d.x() + std::sin(a) * d.y(), -std::sin(a) * d.x() + std::cos(a) * d.y());
 }
@@ -107,7 +108,7 @@ cv::Mat RenderFlat(const FlatPicture& picture, const FlatCamera& camera, uint64_
 
 double VisibleRimFraction(const FlatPicture& picture, size_t index) {
   const FlatShape& s = picture.shapes.at(index);
-  const double a = s.angle_deg * M_PI / 180.0;
+  const double a = s.angle_deg * kRadPerDeg;
   constexpr int kSamples = 360;
   int visible = 0;
   for (int k = 0; k < kSamples; ++k) {

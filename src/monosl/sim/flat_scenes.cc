@@ -7,6 +7,8 @@
 
 #include "monosl/core/error.h"
 #include "monosl/core/image_file.h"
+#include "monosl/core/number_parsing.h"
+#include "monosl/core/units.h"
 #include "monosl/sim/flat_image.h"
 #include "monosl/sim/random.h"
 
@@ -120,7 +122,7 @@ FlatSimulation BuildCircles(const ParameterValues& p, uint64_t seed) {
     FlatShape s;
     s.kind = FlatShape::Kind::kRectangle;
     s.half_size = Eigen::Vector2d(1.2 * r, 1.5 * r);
-    s.angle_deg = direction * 180 / M_PI;
+    s.angle_deg = direction * kDegPerRad;
     // The occluder's near edge at 0.2…0.6 r from the centre.
     s.centre = c.centre + normal * (s.half_size.x() + r * (0.2 + 0.4 * random.Uniform()));
     s.colour = ContrastingColour(random, picture.background[0], 0.15);
@@ -158,11 +160,9 @@ std::vector<std::vector<double>> Events(const ParameterValues& p, const std::str
     size_t at = start;
     while (at < end) {
       const size_t colon = std::min(text.find(':', at), end);
-      try {
-        row.push_back(std::stod(text.substr(at, colon - at)));
-      } catch (const std::exception&) {
-        throw Error("scene ball_sequence: --" + name + " must be a list like 60:20,200:15 (got '" + text + "')");
-      }
+      const std::optional<double> value = TryParseNumber(text.substr(at, colon - at));
+      if (!value) throw Error("scene ball_sequence: --" + name + " must be a list like 60:20,200:15 (got '" + text + "')");
+      row.push_back(*value);
       at = colon + 1;
     }
     if (row.size() != fields) {

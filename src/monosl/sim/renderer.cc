@@ -7,6 +7,7 @@
 #include <optional>
 
 #include "monosl/core/error.h"
+#include "monosl/core/units.h"
 #include "monosl/sim/random.h"
 #include "monosl/sim/ray_grid.h"
 #include "monosl/sim/tracer.h"
@@ -15,7 +16,6 @@ namespace monosl::sim {
 namespace {
 
 constexpr int kTile = 16;
-constexpr double kDeg = M_PI / 180.0;
 // Streams of the per-row random generators, one per use.
 constexpr uint64_t kStreamJitter = 1ull << 40;
 constexpr uint64_t kStreamNoiseOn = 2ull << 40;
@@ -54,8 +54,8 @@ LaserInWorld PrepareLaser(const Sensor& sensor, const Scene& scene, const Eigen:
   w.emitter = world_from_laser.translation();
   w.x_axis = world_from_laser.linear().col(0);
   w.nominal_range = sensor.nominal_distance_mm();
-  w.half_fan = 0.5 * sensor.fan_angle_deg().value_or(30.0) * kDeg;
-  w.edge = laser.fan_edge_deg * kDeg;
+  w.half_fan = 0.5 * sensor.fan_angle_deg().value_or(30.0) * kRadPerDeg;
+  w.edge = laser.fan_edge_deg * kRadPerDeg;
   w.sigma_nominal = laser.sheet_sigma_mm;
   w.divergence = laser.divergence_mrad * 1e-3;
   // The sheet is never thicker than at the far end of a generous range.

@@ -7,7 +7,7 @@
 #include "monosl/core/error.h"
 #include "monosl/sim/builtin_scenes.h"
 #include "monosl/sim/stripe_truth.h"
-#include "monosl/sim/test_support.h"
+#include "monosl/testing/test_sensors.h"
 
 namespace monosl::sim {
 namespace {
@@ -54,7 +54,7 @@ double WorstCentreError(const Sensor& sensor, const Scene& scene, const RenderOp
 }
 
 TEST(Renderer, StripeCentreOnAPlaneMatchesTheProjectedIntersection) {
-  const Sensor sensor = SmallTestSensor();
+  const Sensor sensor = testing::SmallTestSensor();
   for (const std::string angle : {"0", "35"}) {
     const SimulationCase plane = BuildBuiltinScene("plane", sensor, {{"angle", angle}, {"axis", "30"}});
     int columns = 0;
@@ -66,7 +66,7 @@ TEST(Renderer, StripeCentreOnAPlaneMatchesTheProjectedIntersection) {
 }
 
 TEST(Renderer, StripeCentreIsRightThroughLensDistortion) {
-  SensorParts parts = SmallTestSensor().parts();
+  SensorParts parts = testing::SmallTestSensor().parts();
   parts.camera = PinholeCamera(parts.camera.width(), parts.camera.height(), parts.camera.camera_matrix(),
                                {-0.25, 0.12, 1e-3, -5e-4, 0.0});
   const Sensor sensor = Sensor::FromParts(parts);
@@ -78,7 +78,7 @@ TEST(Renderer, StripeCentreIsRightThroughLensDistortion) {
 }
 
 TEST(Renderer, SameSeedSameBytesOtherSeedOtherNoise) {
-  const Sensor sensor = SmallTestSensor();
+  const Sensor sensor = testing::SmallTestSensor();
   const SimulationCase scene = BuildBuiltinScene("gapflush", sensor, {{"albedo", "0.3"}});
   RenderOptions options;
   options.camera.speckle_contrast = 0.5;
@@ -92,7 +92,7 @@ TEST(Renderer, SameSeedSameBytesOtherSeedOtherNoise) {
 }
 
 TEST(Renderer, NoiseHasTheRequestedStatistics) {
-  const Sensor sensor = SmallTestSensor();
+  const Sensor sensor = testing::SmallTestSensor();
   Scene scene;
   Material grey;
   grey.albedo = Eigen::Vector3d::Constant(0.5);
@@ -116,7 +116,7 @@ TEST(Renderer, NoiseHasTheRequestedStatistics) {
 }
 
 TEST(Renderer, EightBitOutputSaturates) {
-  const Sensor sensor = SmallTestSensor();
+  const Sensor sensor = testing::SmallTestSensor();
   const SimulationCase scene = BuildBuiltinScene("plane", sensor, {{"angle", "0"}, {"albedo", "1"}});
   RenderOptions options;
   options.camera.gain = 6.0;
@@ -128,7 +128,7 @@ TEST(Renderer, EightBitOutputSaturates) {
 }
 
 TEST(Renderer, ColourImagesShowARedLaserInTheRedChannel) {
-  const Sensor sensor = SmallTestSensor();
+  const Sensor sensor = testing::SmallTestSensor();
   const SimulationCase scene = BuildBuiltinScene("plane", sensor, {{"angle", "0"}});
   RenderOptions options = RenderOptions::Ideal();
   options.camera.colour = true;
@@ -142,7 +142,7 @@ TEST(Renderer, ColourImagesShowARedLaserInTheRedChannel) {
 }
 
 TEST(Renderer, RejectsInvalidOptions) {
-  const Sensor sensor = SmallTestSensor();
+  const Sensor sensor = testing::SmallTestSensor();
   Scene scene;
   RenderOptions options;
   options.camera.supersampling = 0;

@@ -6,12 +6,13 @@
 #include <fstream>
 
 #include "monosl/core/error.h"
+#include "monosl/core/number_parsing.h"
+#include "monosl/core/units.h"
 
 namespace monosl::sim {
 namespace {
 
 using nlohmann::json;
-constexpr double kDeg = M_PI / 180.0;
 
 json YamlToJson(const YAML::Node& node) {
   switch (node.Type()) {
@@ -22,12 +23,7 @@ json YamlToJson(const YAML::Node& node) {
       if (node.Tag() == "!") return s;  // quoted
       if (s == "true" || s == "yes" || s == "on") return true;
       if (s == "false" || s == "no" || s == "off") return false;
-      try {
-        size_t used = 0;
-        const double value = std::stod(s, &used);
-        if (used == s.size()) return value;
-      } catch (const std::exception&) {
-      }
+      if (const std::optional<double> value = TryParseNumber(s)) return *value;
       return s;
     }
     case YAML::NodeType::Sequence: {
@@ -121,7 +117,7 @@ Eigen::Isometry3d ReadPose(const Entry& e) {
   }
   if (p.Has("translation")) pose.translation() = p["translation"].Vector3();
   if (p.Has("rotation_deg")) {
-    const Eigen::Vector3d a = p["rotation_deg"].Vector3() * kDeg;
+    const Eigen::Vector3d a = p["rotation_deg"].Vector3() * kRadPerDeg;
     pose.linear() = (Eigen::AngleAxisd(a.z(), Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(a.y(), Eigen::Vector3d::UnitY()) *
                      Eigen::AngleAxisd(a.x(), Eigen::Vector3d::UnitX()))
                         .toRotationMatrix();
@@ -196,7 +192,7 @@ Primitive ReadPrimitive(const Entry& e, int index) {
       to = a[1];
       if (!(to > from)) throw Error(e.where() + ".angles_deg must be [from, to] with to > from");
     }
-    return Primitive::Cylinder(name, pose, positive("radius"), positive("length"), from * kDeg, to * kDeg, material);
+    return Primitive::Cylinder(name, pose, positive("radius"), positive("length"), from * kRadPerDeg, to * kRadPerDeg, material);
   }
   if (type == "sphere") {
     const Eigen::Vector3d centre = e.Has("centre") ? e["centre"].Vector3() : pose.translation();

@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "monosl/core/error.h"
+#include "monosl/core/number_parsing.h"
 
 namespace monosl::sim {
 
@@ -29,12 +30,7 @@ const std::string& ParameterValues::Raw(const std::string& name) const {
 
 double ParameterValues::Number(const std::string& name) const {
   const std::string& text = Raw(name);
-  try {
-    size_t used = 0;
-    const double value = std::stod(text, &used);
-    if (used == text.size() && std::isfinite(value)) return value;
-  } catch (const std::exception&) {
-  }
+  if (const std::optional<double> value = TryParseNumber(text)) return *value;
   throw Error("scene " + scene_ + ": --" + name + " must be a number, got '" + text + "'");
 }
 
@@ -51,13 +47,9 @@ std::vector<double> ParameterValues::Numbers(const std::string& name) const {
   std::stringstream stream(Raw(name));
   std::string item;
   while (std::getline(stream, item, ',')) {
-    try {
-      size_t used = 0;
-      out.push_back(std::stod(item, &used));
-      if (used != item.size()) throw std::invalid_argument(item);
-    } catch (const std::exception&) {
-      throw Error("scene " + scene_ + ": --" + name + " must be comma-separated numbers, got '" + Raw(name) + "'");
-    }
+    const std::optional<double> value = TryParseNumber(item);
+    if (!value) throw Error("scene " + scene_ + ": --" + name + " must be comma-separated numbers, got '" + Raw(name) + "'");
+    out.push_back(*value);
   }
   return out;
 }
@@ -65,15 +57,11 @@ std::vector<double> ParameterValues::Numbers(const std::string& name) const {
 std::pair<double, double> ParameterValues::Pair(const std::string& name) const {
   const std::string& text = Raw(name);
   const auto x = text.find_first_of("xX×");
-  try {
-    if (x != std::string::npos) {
-      size_t a = 0, b = 0;
-      const std::string first = text.substr(0, x);
-      const std::string second = text.substr(text.find_first_not_of("xX×\xc3\x97", x));
-      const double p = std::stod(first, &a), q = std::stod(second, &b);
-      if (a == first.size() && b == second.size()) return {p, q};
-    }
-  } catch (const std::exception&) {
+  if (x != std::string::npos) {
+    const size_t second = text.find_first_not_of("xX×\xc3\x97", x);
+    const std::optional<double> p = TryParseNumber(text.substr(0, x));
+    const std::optional<double> q = second == std::string::npos ? std::nullopt : TryParseNumber(text.substr(second));
+    if (p && q) return {*p, *q};
   }
   throw Error("scene " + scene_ + ": --" + name + " must be two numbers as AxB (e.g. 30x20), got '" + text + "'");
 }

@@ -3,6 +3,8 @@
 #include <cmath>
 
 #include "monosl/core/error.h"
+#include "monosl/core/json_values.h"
+#include "monosl/core/units.h"
 #include "monosl/sim/builtin_scenes.h"
 #include "monosl/sim/random.h"
 
@@ -10,20 +12,13 @@ namespace monosl::sim {
 namespace {
 
 using nlohmann::json;
-constexpr double kDeg = M_PI / 180.0;
-
-json Pose(const Eigen::Isometry3d& t) {
-  json rows = json::array();
-  for (int r = 0; r < 4; ++r) rows.push_back(json::array({t(r, 0), t(r, 1), t(r, 2), t(r, 3)}));
-  return rows;
-}
 
 json LaserTruth(const Sensor& sensor) {
   json planes = json::array();
   for (const Plane& p : sensor.laser_planes()) {
     planes.push_back({p.normal.x(), p.normal.y(), p.normal.z(), p.offset});
   }
-  return {{"laser_planes", planes}, {"camera_from_laser", Pose(sensor.camera_from_laser())}};
+  return {{"laser_planes", planes}, {"camera_from_laser", JsonPose(sensor.camera_from_laser())}};
 }
 
 // A target pose (camera frame, target Z pointing away from the camera, as
@@ -61,7 +56,7 @@ SimulationCase BuildRectangle(const Sensor& sensor, const ParameterValues& p) {
   const auto [width, height] = p.Pair("rectangle");
   const auto [board_w, board_h] = p.Pair("board");
   const int poses = p.Integer("poses");
-  const double tilt = p.Number("tilt") * kDeg;
+  const double tilt = p.Number("tilt") * kRadPerDeg;
   if (poses < 1 || poses > 100) throw Error("scene calib_rectangle: --poses must be 1…100");
   if (width <= 0 || height <= 0 || board_w <= width || board_h <= height) {
     throw Error("scene calib_rectangle: --rectangle must be positive and smaller than --board");
@@ -106,9 +101,9 @@ SimulationCase BuildRectangle(const Sensor& sensor, const ParameterValues& p) {
       const Eigen::Vector2d pixel = sensor.camera().Project(camera_from_target * v);
       vertices_px.push_back({pixel.x(), pixel.y()});
     }
-    view.truth["camera_from_target"] = Pose(camera_from_target);
+    view.truth["camera_from_target"] = JsonPose(camera_from_target);
     view.truth["vertices_px"] = vertices_px;
-    poses_truth.push_back({{"name", view.name}, {"camera_from_target", Pose(camera_from_target)}, {"vertices_px", vertices_px}});
+    poses_truth.push_back({{"name", view.name}, {"camera_from_target", JsonPose(camera_from_target)}, {"vertices_px", vertices_px}});
     result.views.push_back(view);
   }
   result.truth = LaserTruth(sensor);
@@ -127,7 +122,7 @@ SimulationCase BuildChessboard(const Sensor& sensor, const ParameterValues& p) {
     throw Error("scene calib_chessboard: --board must be the inner corner count as COLSxROWS, e.g. 9x6");
   }
   if (poses < 1 || poses > 100) throw Error("scene calib_chessboard: --poses must be 1…100");
-  const double tilt = p.Number("tilt") * kDeg, distance = p.Number("distance");
+  const double tilt = p.Number("tilt") * kRadPerDeg, distance = p.Number("distance");
   const bool laser = p.Flag("laser");
   Random random(static_cast<uint64_t>(p.Integer("pose_seed")), 91);
   // Inner corners at (i·s, j·s); the squares run one square beyond them.
@@ -177,8 +172,8 @@ SimulationCase BuildChessboard(const Sensor& sensor, const ParameterValues& p) {
     m.texture.origin = Eigen::Vector2d(margin, margin);
     m.texture.size = Eigen::Vector2d((columns + 1) * square, (rows + 1) * square);
     view.scene.primitives.push_back(Board("board", camera_from_board, x0, y0, board_w, board_h, m));
-    view.truth["camera_from_board"] = Pose(camera_from_board);
-    poses_truth.push_back({{"name", view.name}, {"camera_from_board", Pose(camera_from_board)}});
+    view.truth["camera_from_board"] = JsonPose(camera_from_board);
+    poses_truth.push_back({{"name", view.name}, {"camera_from_board", JsonPose(camera_from_board)}});
     result.views.push_back(view);
   }
   result.truth = LaserTruth(sensor);

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "monosl/core/error.h"
+#include "monosl/core/json_values.h"
 #include "monosl/sim/builtin_scenes.h"
 #include "monosl/sim/specimen.h"
 
@@ -10,14 +11,6 @@ namespace monosl::sim {
 namespace {
 
 using nlohmann::json;
-
-json Vector(const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); }
-
-json Pose(const Eigen::Isometry3d& t) {
-  json rows = json::array();
-  for (int r = 0; r < 4; ++r) rows.push_back(json::array({t(r, 0), t(r, 1), t(r, 2), t(r, 3)}));
-  return rows;
-}
 
 SpecimenPlacement PlacementFrom(const ParameterValues& p) {
   SpecimenPlacement s;
@@ -57,7 +50,7 @@ json JointStripeTruth(const Sensor& sensor, const Eigen::Isometry3d& laser_from_
     const Plane plane = sensor.PlaneInLaser(i);
     const Eigen::Vector3d ref = PlaneCrossing(plane, laser_from_specimen * Eigen::Vector3d(u_ref, 0, w_ref), along);
     const Eigen::Vector3d meas = PlaneCrossing(plane, laser_from_specimen * Eigen::Vector3d(u_meas, 0, w_meas), along);
-    stripes.push_back({{"plane", i}, {"reference_edge_mm", Vector(ref)}, {"measured_edge_mm", Vector(meas)},
+    stripes.push_back({{"plane", i}, {"reference_edge_mm", JsonVector(ref)}, {"measured_edge_mm", JsonVector(meas)},
                        {"gap_mm", gap}, {"flush_mm", flush}});
   }
   return stripes;
@@ -125,8 +118,8 @@ SimulationCase BuildGapFlush(const Sensor& sensor, const ParameterValues& p) {
   truth["flush_mm"] = flush;
   truth["reference"] = "left";
   truth["edge_radius_mm"] = {radius, radius_measured};
-  truth["laser_from_specimen"] = Pose(pose);
-  truth["reference_normal"] = Vector(pose.linear().col(2));
+  truth["laser_from_specimen"] = JsonPose(pose);
+  truth["reference_normal"] = JsonVector(pose.linear().col(2));
   truth["stripes"] = JointStripeTruth(sensor, pose, 0.0, -radius, gap, flush - radius_measured, gap, flush);
   truth["definitions"] = "docs/gapflush.md";
   return result;
@@ -186,7 +179,7 @@ SimulationCase BuildSamplePattern(const Sensor& sensor, const ParameterValues& p
   result.truth["flush_mm"] = j.flush;
   result.truth["reference"] = "left";
   result.truth["position"] = position;
-  result.truth["laser_from_specimen"] = Pose(pose);
+  result.truth["laser_from_specimen"] = JsonPose(pose);
   result.truth["stripes"] = JointStripeTruth(sensor, pose, 0.0, 0.0, j.gap, j.flush, j.gap, j.flush);
   result.truth["definitions"] = "docs/gapflush.md";
   return result;

@@ -6,20 +6,14 @@
 #include <optional>
 
 #include "monosl/core/error.h"
+#include "monosl/core/json_values.h"
+#include "monosl/core/units.h"
 #include "monosl/sim/builtin_scenes.h"
 
 namespace monosl::sim {
 namespace {
 
 using nlohmann::json;
-constexpr double kDeg = M_PI / 180.0;
-
-json Pose(const Eigen::Isometry3d& t) {
-  json rows = json::array();
-  for (int r = 0; r < 4; ++r) rows.push_back(json::array({t(r, 0), t(r, 1), t(r, 2), t(r, 3)}));
-  return rows;
-}
-json Vector(const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); }
 
 SimulationCase BuildSlipSequence(const Sensor& sensor, const ParameterValues& p) {
   const PinholeCamera& camera = sensor.camera();
@@ -50,9 +44,9 @@ SimulationCase BuildSlipSequence(const Sensor& sensor, const ParameterValues& p)
   // Face frame: x along the label's visible edge, y along its sides towards
   // the hidden edge, z into the face (away from the camera).
   Eigen::Isometry3d camera_from_face = Eigen::Isometry3d::Identity();
-  camera_from_face.linear() = (Eigen::AngleAxisd(p.Number("tilt_x") * kDeg, Eigen::Vector3d::UnitX()) *
-                               Eigen::AngleAxisd(p.Number("tilt_y") * kDeg, Eigen::Vector3d::UnitY()) *
-                               Eigen::AngleAxisd(p.Number("spin") * kDeg, Eigen::Vector3d::UnitZ()))
+  camera_from_face.linear() = (Eigen::AngleAxisd(p.Number("tilt_x") * kRadPerDeg, Eigen::Vector3d::UnitX()) *
+                               Eigen::AngleAxisd(p.Number("tilt_y") * kRadPerDeg, Eigen::Vector3d::UnitY()) *
+                               Eigen::AngleAxisd(p.Number("spin") * kRadPerDeg, Eigen::Vector3d::UnitZ()))
                                   .toRotationMatrix();
   if (sign < 0) camera_from_face.linear() = camera_from_face.linear() * Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   // The label's visible edge centred across the image at `edge_row`.
@@ -117,7 +111,7 @@ SimulationCase BuildSlipSequence(const Sensor& sensor, const ParameterValues& p)
     turn += step_turn;
     // The object slides along its sides (out of the gripper) and turns about its face normal.
     const Eigen::Isometry3d motion = Eigen::Translation3d(0.0, cumulative, 0.0) * Eigen::Translation3d(pivot) *
-                                     Eigen::AngleAxisd(turn * kDeg, Eigen::Vector3d::UnitZ()) * Eigen::Translation3d(-pivot);
+                                     Eigen::AngleAxisd(turn * kRadPerDeg, Eigen::Vector3d::UnitZ()) * Eigen::Translation3d(-pivot);
     const Eigen::Isometry3d camera_from_object = camera_from_face * motion;
     SimView view;
     char name[32];
@@ -136,7 +130,7 @@ SimulationCase BuildSlipSequence(const Sensor& sensor, const ParameterValues& p)
     if (k == 0) first_reference = previous_reference = reference;
     const double slip = (reference - first_reference).norm(), increment = (reference - previous_reference).norm();
     previous_reference = reference;
-    view.truth = {{"camera_from_object", Pose(camera_from_object)}, {"reference_mm", Vector(reference)},
+    view.truth = {{"camera_from_object", JsonPose(camera_from_object)}, {"reference_mm", JsonVector(reference)},
                   {"slip_mm", slip}, {"increment_mm", increment}, {"rotation_deg", turn}};
     frames_truth.push_back({{"frame", k}, {"slip_mm", slip}, {"increment_mm", increment}, {"rotation_deg", turn},
                             {"event", increment > p.Number("threshold")}});

@@ -3,6 +3,9 @@
 #include <cmath>
 
 #include "monosl/core/error.h"
+#include "monosl/core/geometry.h"
+#include "monosl/core/json_values.h"
+#include "monosl/core/units.h"
 #include "monosl/sim/builtin_scenes.h"
 #include "monosl/sim/specimen.h"
 
@@ -10,15 +13,6 @@ namespace monosl::sim {
 namespace {
 
 using nlohmann::json;
-constexpr double kDeg = M_PI / 180.0;
-
-json Vector(const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); }
-
-json Pose(const Eigen::Isometry3d& t) {
-  json rows = json::array();
-  for (int r = 0; r < 4; ++r) rows.push_back(json::array({t(r, 0), t(r, 1), t(r, 2), t(r, 3)}));
-  return rows;
-}
 
 // A scan: the sensor steps along laser Y over `sweep` mm in `frames` views.
 // The common (world) frame is the laser frame of the unmoved sensor; each
@@ -38,7 +32,7 @@ void SweepViews(SimulationCase* simulation, const ParameterValues& p) {
     view.name = name;
     const Eigen::Isometry3d laser_from_world(Eigen::Translation3d(0.0, -offset, 0.0));
     for (Primitive& primitive : view.scene.primitives) primitive.world_from_local = laser_from_world * primitive.world_from_local;
-    view.truth["world_from_laser"] = Pose(laser_from_world.inverse());
+    view.truth["world_from_laser"] = JsonPose(laser_from_world.inverse());
     simulation->views.push_back(view);
   }
 }
@@ -56,8 +50,8 @@ Material SurfaceMaterial(const ParameterValues& p) {
 // A plane through (0, 0, distance) in the laser frame, turned by `angle`
 // about an axis in the laser XY plane at `axis` degrees from X.
 SimulationCase BuildPlane(const Sensor&, const ParameterValues& p) {
-  const double angle = p.Number("angle") * kDeg, axis_angle = p.Number("axis") * kDeg, distance = p.Number("distance");
-  if (std::abs(angle) >= 85.0 * kDeg) throw Error("scene plane: --angle must be within ±85°");
+  const double angle = p.Number("angle") * kRadPerDeg, axis_angle = p.Number("axis") * kRadPerDeg, distance = p.Number("distance");
+  if (std::abs(angle) >= 85.0 * kRadPerDeg) throw Error("scene plane: --angle must be within ±85°");
   if (!(distance > 0.0)) throw Error("scene plane: --distance must be positive");
   const Eigen::Vector3d axis(std::cos(axis_angle), std::sin(axis_angle), 0.0);
   const Eigen::Matrix3d turn = Eigen::AngleAxisd(angle, axis).toRotationMatrix();
@@ -76,11 +70,11 @@ SimulationCase BuildPlane(const Sensor&, const ParameterValues& p) {
   SimulationCase result;
   result.views.push_back(view);
   const Eigen::Vector3d normal = pose.linear().col(2);  // towards the sensor
-  result.truth["normal"] = Vector(normal);
-  result.truth["angle_deg"] = std::acos(std::min(1.0, -normal.z())) / kDeg;
+  result.truth["normal"] = JsonVector(normal);
+  result.truth["angle_deg"] = AngleBetween(normal, -Eigen::Vector3d::UnitZ()) * kDegPerRad;
   result.truth["distance_mm"] = std::abs(normal.dot(pose.translation()));
   result.truth["range_mm"] = distance;
-  result.truth["laser_from_plane"] = Pose(pose);
+  result.truth["laser_from_plane"] = JsonPose(pose);
   SweepViews(&result, p);
   return result;
 }
@@ -124,8 +118,8 @@ SimulationCase BuildSteps(const Sensor&, const ParameterValues& p) {
   SimulationCase result;
   result.views.push_back(view);
   result.truth["cells"] = cells;
-  result.truth["laser_from_specimen"] = Pose(pose);
-  result.truth["base_normal"] = Vector(pose.linear().col(2));
+  result.truth["laser_from_specimen"] = JsonPose(pose);
+  result.truth["base_normal"] = JsonVector(pose.linear().col(2));
   SweepViews(&result, p);
   return result;
 }

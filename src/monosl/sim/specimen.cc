@@ -2,32 +2,18 @@
 
 #include <cmath>
 
+#include "monosl/core/geometry.h"
+#include "monosl/core/units.h"
+
 namespace monosl::sim {
-namespace {
-
-constexpr double kDeg = M_PI / 180.0;
-
-// A rotation whose columns are the given specimen-frame axes.
-Eigen::Isometry3d Frame(const Eigen::Vector3d& x, const Eigen::Vector3d& y, const Eigen::Vector3d& z,
-                        const Eigen::Vector3d& origin) {
-  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
-  t.linear().col(0) = x;
-  t.linear().col(1) = y;
-  t.linear().col(2) = z;
-  t.translation() = origin;
-  return t;
-}
-
-}  // namespace
-
 Eigen::Isometry3d SpecimenPlacement::LaserFromSpecimen() const {
   Eigen::Matrix3d facing;  // u → X, v → −Y, w → −Z
   facing << 1, 0, 0, 0, -1, 0, 0, 0, -1;
   Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
-  t.linear() = (Eigen::AngleAxisd(tilt_x_deg * kDeg, Eigen::Vector3d::UnitX()) *
-                Eigen::AngleAxisd(tilt_y_deg * kDeg, Eigen::Vector3d::UnitY()))
+  t.linear() = (Eigen::AngleAxisd(tilt_x_deg * kRadPerDeg, Eigen::Vector3d::UnitX()) *
+                Eigen::AngleAxisd(tilt_y_deg * kRadPerDeg, Eigen::Vector3d::UnitY()))
                    .toRotationMatrix() *
-               facing * Eigen::AngleAxisd(spin_deg * kDeg, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+               facing * Eigen::AngleAxisd(spin_deg * kRadPerDeg, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   t.translation() = Eigen::Vector3d(offset_x_mm, offset_y_mm, distance_mm);
   return t;
 }
@@ -46,12 +32,12 @@ void AddFlatFace(Scene* scene, const Eigen::Isometry3d& world_from_specimen, con
   // Rounded edges: cylinders along v; their local y is −u, so φ = atan2(−u, w).
   if (f.radius_left > 0.0) {
     const Eigen::Vector3d centre(f.u0 + f.radius_left, 0.0, f.height - f.radius_left);
-    scene->primitives.push_back(Primitive::Cylinder(f.name + "_edge_left", world_from_specimen * Frame(v, -u, w, centre),
+    scene->primitives.push_back(Primitive::Cylinder(f.name + "_edge_left", world_from_specimen * PoseFromColumns(v, -u, w, centre),
                                                     f.radius_left, f.length, 0.0, M_PI / 2, f.material));
   }
   if (f.radius_right > 0.0) {
     const Eigen::Vector3d centre(f.u1 - f.radius_right, 0.0, f.height - f.radius_right);
-    scene->primitives.push_back(Primitive::Cylinder(f.name + "_edge_right", world_from_specimen * Frame(v, -u, w, centre),
+    scene->primitives.push_back(Primitive::Cylinder(f.name + "_edge_right", world_from_specimen * PoseFromColumns(v, -u, w, centre),
                                                     f.radius_right, f.length, -M_PI / 2, 0.0, f.material));
   }
   if (f.wall_depth > 0.0) {
@@ -59,12 +45,12 @@ void AddFlatFace(Scene* scene, const Eigen::Isometry3d& world_from_specimen, con
     const double bottom = f.height - f.wall_depth;
     if (left_top > bottom) {
       const Eigen::Vector3d centre(f.u0, 0.0, 0.5 * (left_top + bottom));
-      scene->primitives.push_back(Primitive::Rectangle(f.name + "_wall_left", world_from_specimen * Frame(v, -w, -u, centre),
+      scene->primitives.push_back(Primitive::Rectangle(f.name + "_wall_left", world_from_specimen * PoseFromColumns(v, -w, -u, centre),
                                                        f.length, left_top - bottom, f.material));
     }
     if (right_top > bottom) {
       const Eigen::Vector3d centre(f.u1, 0.0, 0.5 * (right_top + bottom));
-      scene->primitives.push_back(Primitive::Rectangle(f.name + "_wall_right", world_from_specimen * Frame(v, w, u, centre),
+      scene->primitives.push_back(Primitive::Rectangle(f.name + "_wall_right", world_from_specimen * PoseFromColumns(v, w, u, centre),
                                                        f.length, right_top - bottom, f.material));
     }
   }

@@ -4,13 +4,13 @@
 #include <cmath>
 #include <optional>
 
+#include "monosl/core/units.h"
 #include "monosl/sim/renderer.h"
 #include "monosl/sim/tracer.h"
 
 namespace monosl::sim {
 namespace {
 
-constexpr double kDeg = M_PI / 180.0;
 // Adjacent surfaces closer than this where the stripe crosses from one to the
 // other are one piece (a face running into a wall); farther, two pieces.
 constexpr double kJoinMm = 1.0;
@@ -89,7 +89,7 @@ TruthPoint RefineEnd(const FanTracer& fan, double phi_in, double phi_out, const 
 
 std::vector<TruthPiece> TraceStripes(const Sensor& sensor, const Scene& scene, double step_px) {
   std::vector<TruthPiece> pieces;
-  const double half_fan = 0.5 * sensor.fan_angle_deg().value_or(30.0) * kDeg;
+  const double half_fan = 0.5 * sensor.fan_angle_deg().value_or(30.0) * kRadPerDeg;
   const double step = step_px / sensor.camera().fx();  // rad per sample: about step_px pixels at any range
   const double step_mm = step * sensor.nominal_distance_mm() * 4.0;
   for (int plane = 0; plane < sensor.plane_count(); ++plane) {

@@ -5,7 +5,7 @@
 #include "monosl/sim/builtin_scenes.h"
 #include "monosl/sim/renderer.h"
 #include "monosl/sim/specimen.h"
-#include "monosl/sim/test_support.h"
+#include "monosl/testing/test_sensors.h"
 
 namespace monosl::sim {
 namespace {
@@ -22,7 +22,7 @@ std::vector<TruthPiece> PiecesOn(const std::vector<TruthPiece>& pieces, const Sc
 // A thin occluder between the laser and a wall casts a shadow exactly where
 // the rays from the emitter past its edges put it.
 TEST(StripeTruth, ShadowsFallWhereTheGeometryPutsThem) {
-  const Sensor sensor = SmallTestSensor();
+  const Sensor sensor = testing::SmallTestSensor();
   Scene scene;
   Material white;
   Eigen::Isometry3d wall = Eigen::Isometry3d(Eigen::Translation3d(0, 0, 220));
@@ -57,7 +57,7 @@ TEST(StripeTruth, ShadowsFallWhereTheGeometryPutsThem) {
 }
 
 TEST(StripeTruth, RadiusedEdgesBendTheStripeAlongTheArc) {
-  const Sensor sensor = SmallTestSensor();
+  const Sensor sensor = testing::SmallTestSensor();
   const double r = 2.0;
   const SimulationCase gapflush = BuildBuiltinScene("gapflush", sensor, {{"radius", "2"}, {"tilt_y", "-8"}});
   const Scene& scene = gapflush.views[0].scene;
@@ -79,7 +79,7 @@ TEST(StripeTruth, RadiusedEdgesBendTheStripeAlongTheArc) {
 }
 
 TEST(StripeTruth, SharpEdgeEndsAreExact) {
-  const Sensor sensor = SmallTestSensor();
+  const Sensor sensor = testing::SmallTestSensor();
   const SimulationCase gapflush = BuildBuiltinScene("gapflush", sensor, {{"gap", "3"}, {"spin", "4"}});
   const Scene& scene = gapflush.views[0].scene;
   const auto pieces = TraceStripes(sensor, scene);

@@ -23,6 +23,7 @@
 // 7 parameters) whose projected sides and laser line match the four image
 // lines, each line weighted by how many points it was fitted to. The
 // object's frame then replaces eq. 4-21, 4-22.
+#include "monosl/core/units.h"
 #include "monosl/slip/face_pose.h"
 
 #include <ceres/ceres.h>
@@ -32,7 +33,6 @@
 namespace monosl::slip {
 namespace {
 
-constexpr double kRadToDeg = 180.0 / M_PI;
 constexpr double kMinLineSigmaPx = 0.02;  // floor on a line's point scatter when weighting it
 
 Eigen::Vector3d Ray(const Eigen::Matrix3d& k_inverse, const Eigen::Vector2d& undistorted) {
@@ -150,7 +150,7 @@ FacePose EstimateFacePose(const SlipFeatures& features, const Sensor& sensor, co
   if (!c1 || !c2) return fail("the visible vertices do not meet the face plane in front of the camera");
   const Eigen::Vector3d x0 = (*c2 - *c1).normalized();
   d = d.normalized();
-  out.skew_deg = std::abs(90.0 - std::acos(std::clamp(std::abs(x0.dot(d)), 0.0, 1.0)) * kRadToDeg);
+  out.skew_deg = std::abs(90.0 - std::acos(std::clamp(std::abs(x0.dot(d)), 0.0, 1.0)) * kDegPerRad);
 
   Eigen::Matrix3d r;
   r.col(0) = x0;

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "monosl/core/dark_regions.h"
 #include "monosl/core/error.h"
 #include "monosl/slip/laser_line.h"
 
@@ -90,14 +91,6 @@ WholeFit WholeOutline(const std::vector<cv::Point>& contour, const ImageLine& la
   return WholeFit::kOk;
 }
 
-cv::Mat GreyFloat(const cv::Mat& image) {
-  cv::Mat grey = image;
-  if (image.channels() == 3) cv::cvtColor(image, grey, cv::COLOR_BGR2GRAY);
-  cv::Mat f;
-  grey.convertTo(f, CV_32F);
-  return f;
-}
-
 }  // namespace
 
 SlipFeatures DetectSlipFeatures(const cv::Mat& image, const Sensor& sensor, const FeatureOptions& options) {
@@ -126,27 +119,18 @@ SlipFeatures DetectSlipFeatures(const cv::Mat& image, const Sensor& sensor, cons
   // Dark regions: blur, Otsu threshold, the laser's light across a dark
   // region closed over, small regions dropped.
   const cv::Mat f = GreyFloat(image);
-  cv::Mat eight;
-  double low, high;
-  cv::minMaxLoc(f, &low, &high);
-  const double scale = high > low ? 255.0 / (high - low) : 1.0;
-  f.convertTo(eight, CV_8U, scale, -low * scale);
-  cv::GaussianBlur(eight, eight, cv::Size(0, 0), options.blur_sigma_px);
-  cv::Mat dark;
-  cv::threshold(eight, dark, 0, 255, cv::THRESH_BINARY_INV | cv::THRESH_OTSU);
+  cv::Mat dark = DarkMask(f, options.blur_sigma_px);
   const bool across = sensor.stripe_direction() == StripeDirection::kAcross;
   const int band = 2 * options.laser_band_px + 1;
   cv::morphologyEx(dark, dark, cv::MORPH_CLOSE, cv::getStructuringElement(cv::MORPH_RECT, across ? cv::Size(1, band) : cv::Size(band, 1)));
 
-  std::vector<std::vector<cv::Point>> contours;
-  cv::findContours(dark, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
-  const double min_area = options.min_area_fraction * image.total();
+  const std::vector<std::vector<cv::Point>> contours = RegionContours(dark, options.min_area_fraction * image.total(), true);
   Outline best;
   int best_index = -1;
   bool uncrossed = false;  // a rectangle in view that the laser does not cross
   for (int i = 0; i < static_cast<int>(contours.size()); ++i) {
     const double area = cv::contourArea(contours[i]);
-    if (area < min_area || area <= best.area) continue;
+    if (area <= best.area) continue;
     Outline candidate;
     const bool touches = std::any_of(contours[i].begin(), contours[i].end(), [&](const cv::Point& p) { return AtBorder(p, image.size()); });
     bool ok = false;

@@ -1,7 +1,9 @@
 #include <gtest/gtest.h>
 
 #include "monosl/core/error.h"
+#include "monosl/core/geometry.h"
 #include "monosl/core/sensor_design.h"
+#include "monosl/core/units.h"
 #include "monosl/sim/builtin_scenes.h"
 #include "monosl/sim/renderer.h"
 #include "monosl/slip/face_pose.h"
@@ -63,9 +65,9 @@ void ExpectPoseMatchesTruth(const FacePose& pose, const nlohmann::json& truth, d
   const Eigen::Vector3d error = expected.inverse() * pose.reference();  // in the object frame
   EXPECT_LT(error.head<2>().norm(), 0.1) << error.transpose();          // along the face
   EXPECT_LT(std::abs(error.z()), 0.6);                                   // depth: triangulation at 0.23 mm/px
-  const double normal_deg = std::acos(std::min(1.0, pose.face.normal.dot(expected.linear().col(2)))) * 180.0 / M_PI;
+  const double normal_deg = AngleBetween(pose.face.normal, expected.linear().col(2)) * kDegPerRad;
   EXPECT_LT(normal_deg, 0.3);
-  EXPECT_GT(pose.camera_from_object.linear().col(0).dot(expected.linear().col(0)), std::cos(0.3 * M_PI / 180.0));
+  EXPECT_GT(pose.camera_from_object.linear().col(0).dot(expected.linear().col(0)), std::cos(0.3 * kRadPerDeg));
   EXPECT_NEAR(pose.edge_length_mm, label_width, 0.3);
   EXPECT_LT(pose.skew_deg, 1.0);
 }
@@ -180,7 +182,7 @@ TEST(SlipFeatures, RejectsImagesThatDoNotFitTheSensor) {
 FacePose SyntheticPose(const Eigen::Vector3d& reference, double turn_deg) {
   FacePose pose;
   pose.ok = true;
-  pose.camera_from_object.linear() = Eigen::AngleAxisd(turn_deg * M_PI / 180.0, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  pose.camera_from_object.linear() = Eigen::AngleAxisd(turn_deg * kRadPerDeg, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   pose.camera_from_object.translation() = reference;
   pose.edge_length_mm = 50.0;
   return pose;

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "monosl/core/error.h"
+#include "monosl/core/units.h"
 
 namespace monosl::slip {
 
@@ -36,7 +37,7 @@ SlipReading SlipTracker::Update(const FacePose& pose) {
   reading.normal_mm = moved.dot(normal);
   // The edge direction now, in the first frame's face plane, against the first edge direction.
   const Eigen::Vector3d x0 = first_->linear().col(0), x = now.linear().col(0);
-  reading.rotation_deg = std::atan2(x0.cross(x).dot(normal), x0.dot(x)) * 180.0 / M_PI;
+  reading.rotation_deg = std::atan2(x0.cross(x).dot(normal), x0.dot(x)) * kDegPerRad;
   reading.edge_length_mm = pose.edge_length_mm;
   reading.event = reading.increment_mm > threshold_mm_;
   previous_ = now;

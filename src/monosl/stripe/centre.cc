@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "monosl/core/statistics.h"
+
 namespace monosl::stripe {
 namespace {
 
@@ -255,9 +257,8 @@ double MeasureStripeSigma(const cv::Mat& signal, const std::vector<int>& xs, con
     if (variance > 0) widths.push_back(std::sqrt(variance));
   }
   if (widths.empty()) return 1.5;
-  std::nth_element(widths.begin(), widths.begin() + widths.size() / 2, widths.end());
   // The window's floor makes the second moment a little high for wide windows; it is a starting value.
-  return widths[widths.size() / 2];
+  return Median(std::move(widths));
 }
 
 }  // namespace monosl::stripe

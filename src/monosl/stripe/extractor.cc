@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "monosl/core/error.h"
+#include "monosl/core/statistics.h"
 #include "monosl/stripe/centre.h"
 #include "monosl/stripe/image_input.h"
 #include "monosl/stripe/line_assignment.h"
@@ -104,12 +105,6 @@ void TrimNearEnds(std::vector<Centre>* points, const Eigen::Vector2d ends[2], do
   const double high = ends[1].x() < width - 0.75 ? ends[1].x() - reach : 1e300;
   points->erase(std::remove_if(points->begin(), points->end(), [&](const Centre& c) { return c.x < low || c.x > high; }),
                 points->end());
-}
-
-double Median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-  return v[v.size() / 2];
 }
 
 }  // namespace

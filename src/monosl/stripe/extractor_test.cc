@@ -5,11 +5,13 @@
 
 #include "monosl/core/error.h"
 #include "monosl/core/sensor_design.h"
-#include "monosl/stripe/synthetic_stripes.h"
-#include "monosl/stripe/test_scenes.h"
+#include "monosl/testing/synthetic_stripes.h"
+#include "monosl/testing/rendered_scene.h"
 
 namespace monosl::stripe {
 namespace {
+
+using namespace monosl::testing;
 
 // RMS error of an estimator on synthetic stripes of σ 1.5 px and A/σ 50,
 // and the worst end error along the stripes.
@@ -65,7 +67,7 @@ TEST(StripeExtractor, EstimatorsAgainstTheCramerRaoBound) {
 }
 
 TEST(StripeExtractor, MatchesSimulatorTruthOnAGapAndFlushSpecimen) {
-  const Sensor sensor = sim::SmallTestSensor();
+  const Sensor sensor = testing::SmallTestSensor();
   sim::RenderOptions options;
   options.laser.sheet_sigma_mm = 0.15;
   options.camera.supersampling = 3;
@@ -152,7 +154,7 @@ TEST(StripeExtractor, StripesDownTheImage) {
 }
 
 TEST(StripeExtractor, ColourAnd16BitImagesWithABackground) {
-  const Sensor sensor = sim::SmallTestSensor();
+  const Sensor sensor = testing::SmallTestSensor();
   sim::RenderOptions options;
   options.camera.colour = true;
   options.camera.bits = 12;
@@ -223,7 +225,7 @@ TEST(StripeExtractor, RoiHoldsTheStripesAndLeavesOutRemoteLight) {
 // The thesis's threshold (the brightest 5–10 % of the ROI pass) with the
 // removal of small regions (eq. 5-3) finds the same stripes on a clean image.
 TEST(StripeExtractor, ThesisThresholdRule) {
-  const Sensor sensor = sim::SmallTestSensor();
+  const Sensor sensor = testing::SmallTestSensor();
   sim::RenderOptions options;
   options.laser.sheet_sigma_mm = 0.15;
   const RenderedScene scene = RenderScene(sensor, "plane", {{"angle", "15"}}, options);
@@ -237,7 +239,7 @@ TEST(StripeExtractor, ThesisThresholdRule) {
 }
 
 TEST(StripeExtractor, RejectsUnusableImages) {
-  const Sensor sensor = sim::SmallTestSensor();
+  const Sensor sensor = testing::SmallTestSensor();
   const StripeExtractor extractor({}, &sensor);
   try {
     extractor.Extract(cv::Mat(100, 120, CV_8U, cv::Scalar(0)));

@@ -7,10 +7,12 @@
 
 #include "monosl/core/sensor_design.h"
 #include "monosl/stripe/extractor.h"
-#include "monosl/stripe/test_scenes.h"
+#include "monosl/testing/rendered_scene.h"
 
 namespace monosl::stripe {
 namespace {
+
+using namespace monosl::testing;
 
 sim::RenderOptions Options() {
   sim::RenderOptions o;
@@ -44,7 +46,7 @@ void ExpectBothPanelsOnEveryPlane(const std::map<int, int>& on_panels, int plane
 }
 
 TEST(LineAssignment, BlackPaintAtHighGain) {
-  const Sensor sensor = sim::SmallTestSensor();
+  const Sensor sensor = testing::SmallTestSensor();
   sim::RenderOptions o = Options();
   o.camera.gain = 6.0;
   o.camera.read_noise_electrons = 20.0;
@@ -55,7 +57,7 @@ TEST(LineAssignment, BlackPaintAtHighGain) {
 }
 
 TEST(LineAssignment, SaturatedStripes) {
-  const Sensor sensor = sim::SmallTestSensor();
+  const Sensor sensor = testing::SmallTestSensor();
   sim::RenderOptions o = Options();
   o.laser.power = 3.0;
   o.camera.gain = 2.0;
@@ -84,14 +86,14 @@ TEST(LineAssignment, SaturatedStripes) {
 }
 
 TEST(LineAssignment, StrayLightSpotsAndReflections) {
-  const Sensor sensor = sim::SmallTestSensor();
+  const Sensor sensor = testing::SmallTestSensor();
   const RenderedScene scene = RenderScene(sensor, "gapflush", {{"stray_spots", "5"}, {"reflections", "0.25"}}, Options());
   const StripeResult result = StripeExtractor({}, &sensor).Extract(scene.frame.image);
   ExpectBothPanelsOnEveryPlane(CheckAssignments(scene, result), 5);
 }
 
 TEST(LineAssignment, MissingLinesKeepTheirNumbers) {
-  const Sensor sensor = sim::SmallTestSensor();
+  const Sensor sensor = testing::SmallTestSensor();
   sim::RenderOptions o = Options();
   o.laser.line_power = {1, 0, 1, 1, 0};
   const RenderedScene scene = RenderScene(sensor, "gapflush", {}, o);
@@ -103,7 +105,7 @@ TEST(LineAssignment, MissingLinesKeepTheirNumbers) {
 }
 
 TEST(LineAssignment, FrameWithoutLaserIsAStatusNotAnError) {
-  const Sensor sensor = sim::SmallTestSensor();
+  const Sensor sensor = testing::SmallTestSensor();
   sim::RenderOptions o = Options();
   o.laser.on = false;
   const RenderedScene scene = RenderScene(sensor, "gapflush", {{"albedo", "0.3"}}, o);

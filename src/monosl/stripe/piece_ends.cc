@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "monosl/core/statistics.h"
+
 namespace monosl::stripe {
 namespace {
 
@@ -64,8 +66,7 @@ Eigen::Vector2d End(const cv::Mat& m, double sigma, const std::vector<Centre>& p
   }
   const Eigen::Vector2d fallback(last.x, last.y);
   if (plateau.size() < 3) return fallback;
-  std::nth_element(plateau.begin(), plateau.begin() + plateau.size() / 2, plateau.end());
-  const double level = 0.5 * plateau[plateau.size() / 2];
+  const double level = 0.5 * Median(std::move(plateau));
   if (!(level > 0)) return fallback;
 
   int previous_x = last_column - direction * kPlateauFrom;

@@ -9,6 +9,8 @@
 
 #include "monosl/core/error.h"
 #include "monosl/core/fitting.h"
+#include "monosl/core/geometry.h"
+#include "monosl/core/units.h"
 
 namespace monosl::surface {
 
@@ -58,7 +60,7 @@ LandingAssessment AssessLanding(const HeightGrid& grid, const LandingOptions& op
     out.reason = "the measured cells do not span an area";
     return out;
   }
-  out.slope_deg = std::acos(std::min(1.0, std::abs(plane.plane.normal.dot(options.up.normalized())))) * 180.0 / M_PI;
+  out.slope_deg = AngleBetweenAxes(plane.plane.normal, options.up) * kDegPerRad;
   out.roughness_mm = plane.rms_mm;
   double step = 0;
   const int half_window = std::max(1, static_cast<int>(std::round(0.5 * options.step_window_mm / grid.cell)));

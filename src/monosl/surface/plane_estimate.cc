@@ -6,6 +6,9 @@
 
 #include "monosl/core/error.h"
 #include "monosl/core/fitting.h"
+#include "monosl/core/geometry.h"
+#include "monosl/core/statistics.h"
+#include "monosl/core/units.h"
 
 namespace monosl::surface {
 
@@ -46,8 +49,7 @@ PlaneEstimate EstimatePlane(const std::vector<CloudPoint>& cloud, const PlaneEst
   if (band <= 0) {
     std::vector<double> residuals;
     for (const Eigen::Vector3d& p : points) residuals.push_back(std::abs(first.plane.SignedDistance(p)));
-    std::nth_element(residuals.begin(), residuals.begin() + residuals.size() / 2, residuals.end());
-    band = std::max(0.01, 4.0 * 1.4826 * residuals[residuals.size() / 2]);
+    band = std::max(0.01, 4.0 * 1.4826 * Median(std::move(residuals)));
   }
   const PlaneFit fit = FitPlaneRobust(points, band, options.ransac_iterations, 11);
   if (!fit.ok) {
@@ -57,7 +59,7 @@ PlaneEstimate EstimatePlane(const std::vector<CloudPoint>& cloud, const PlaneEst
   }
   out.plane = fit.plane.offset < 0 ? fit.plane.Flipped() : fit.plane;  // normal towards the origin (the sensor)
   const Eigen::Vector3d axis = options.reference_axis.normalized();
-  out.angle_deg = std::acos(std::min(1.0, std::abs(out.plane.normal.dot(axis)))) * 180.0 / M_PI;
+  out.angle_deg = AngleBetweenAxes(out.plane.normal, axis) * kDegPerRad;
   out.distance_mm = std::abs(out.plane.offset);
   const double along = out.plane.normal.dot(axis);
   out.range_mm = std::abs(along) > 1e-12 ? -out.plane.offset / along : std::numeric_limits<double>::infinity();

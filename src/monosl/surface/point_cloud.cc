@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "monosl/core/units.h"
 #include "monosl/triangulate/triangulate.h"
 
 namespace monosl::surface {
@@ -9,7 +10,7 @@ namespace monosl::surface {
 std::vector<CloudPoint> StripeCloud(const Sensor& sensor, const stripe::StripeResult& stripes, int frame,
                                     double min_angle_deg) {
   const Triangulator triangulator(sensor);
-  const double min_angle = min_angle_deg * M_PI / 180.0;
+  const double min_angle = min_angle_deg * kRadPerDeg;
   std::vector<CloudPoint> cloud;
   for (const stripe::StripePiece& piece : stripes.pieces) {
     if (piece.plane < 0) continue;

@@ -5,6 +5,8 @@
 #include <sstream>
 
 #include "monosl/core/error.h"
+#include "monosl/core/number_parsing.h"
+#include "monosl/core/units.h"
 
 namespace monosl::surface {
 namespace {
@@ -42,15 +44,7 @@ std::vector<FramePose> ReadPoses(const std::string& path) {
       throw Error(where + ": expected " + std::to_string(header.size()) + " values, got " + std::to_string(fields.size()));
     }
     std::vector<double> v;
-    for (size_t i = 1; i < fields.size(); ++i) {
-      try {
-        size_t used = 0;
-        v.push_back(std::stod(fields[i], &used));
-        if (used != fields[i].size() || !std::isfinite(v.back())) throw std::invalid_argument(fields[i]);
-      } catch (const std::exception&) {
-        throw Error(where + ": '" + fields[i] + "' (" + header[i] + ") is not a number");
-      }
-    }
+    for (size_t i = 1; i < fields.size(); ++i) v.push_back(ParseNumber(fields[i], where + ", " + header[i]));
     FramePose pose;
     pose.image = fields[0];
     pose.world_from_laser.translation() = Eigen::Vector3d(v[0], v[1], v[2]);
@@ -59,7 +53,7 @@ std::vector<FramePose> ReadPoses(const std::string& path) {
       if (std::abs(q.norm() - 1.0) > 1e-3) throw Error(where + ": the quaternion is not a unit quaternion (norm " + std::to_string(q.norm()) + ")");
       pose.world_from_laser.linear() = q.normalized().toRotationMatrix();
     } else {
-      const Eigen::Vector3d r = Eigen::Vector3d(v[3], v[4], v[5]) * M_PI / 180.0;
+      const Eigen::Vector3d r = Eigen::Vector3d(v[3], v[4], v[5]) * kRadPerDeg;
       pose.world_from_laser.linear() = r.norm() > 0 ? Eigen::AngleAxisd(r.norm(), r.normalized()).toRotationMatrix()
                                                     : Eigen::Matrix3d::Identity();
     }

@@ -7,9 +7,10 @@
 #include <set>
 
 #include "monosl/core/error.h"
+#include "monosl/core/units.h"
 #include "monosl/sim/builtin_scenes.h"
 #include "monosl/sim/renderer.h"
-#include "monosl/sim/test_support.h"
+#include "monosl/testing/test_sensors.h"
 #include "monosl/stripe/extractor.h"
 #include "monosl/surface/height_grid.h"
 #include "monosl/surface/landing.h"
@@ -19,6 +20,8 @@
 
 namespace monosl::surface {
 namespace {
+
+using namespace monosl::testing;
 
 sim::RenderOptions Options() {
   sim::RenderOptions o;
@@ -45,7 +48,7 @@ std::vector<CloudPoint> ScanCloud(const Sensor& sensor, const sim::SimulationCas
 }
 
 TEST(PlaneEstimate, AngleAndDistanceOfTiltedPlanes) {
-  const Sensor sensor = sim::SmallTestSensor();
+  const Sensor sensor = testing::SmallTestSensor();
   for (const std::string axis : {"0", "90", "45"}) {
     for (const std::string angle : {"0.5", "30.55", "50"}) {
       SCOPED_TRACE("angle " + angle + " about an axis at " + axis + "°");
@@ -56,14 +59,14 @@ TEST(PlaneEstimate, AngleAndDistanceOfTiltedPlanes) {
       EXPECT_NEAR(estimate.distance_mm, plane.truth["distance_mm"].get<double>(), 0.1);
       EXPECT_NEAR(estimate.range_mm, plane.truth["range_mm"].get<double>(), 0.1);
       const Eigen::Vector3d truth(plane.truth["normal"][0], plane.truth["normal"][1], plane.truth["normal"][2]);
-      EXPECT_GT(estimate.plane.normal.dot(truth), std::cos(0.1 * M_PI / 180.0)) << "normal towards the sensor";
+      EXPECT_GT(estimate.plane.normal.dot(truth), std::cos(0.1 * kRadPerDeg)) << "normal towards the sensor";
       EXPECT_LT(estimate.rms_mm, 0.2);  // the small sensor: 1.4 mm of depth per pixel
     }
   }
 }
 
 TEST(PlaneEstimate, AngleFromAnotherReferenceAxis) {
-  const Sensor sensor = sim::SmallTestSensor();
+  const Sensor sensor = testing::SmallTestSensor();
   const sim::SimulationCase plane = sim::BuildBuiltinScene("plane", sensor, {{"angle", "20"}, {"axis", "0"}});
   PlaneEstimateOptions options;
   // The plane's own normal as the reference (gravity from an IMU, say): 0°.
@@ -85,7 +88,7 @@ TEST(PlaneEstimate, StatusesInsteadOfGuesses) {
 
 // Frames of a scan fused with their poses land on the true steps.
 TEST(PointCloud, FusedScanLiesOnTheSteps) {
-  const Sensor sensor = sim::SmallTestSensor();
+  const Sensor sensor = testing::SmallTestSensor();
   const sim::SimulationCase steps = sim::BuildBuiltinScene("steps", sensor, {{"frames", "5"}, {"sweep", "20"}});
   ASSERT_EQ(steps.views.size(), 5u);
   const std::vector<CloudPoint> cloud = ScanCloud(sensor, steps);
@@ -172,7 +175,7 @@ TEST(HeightGrid, LargeDenseGridFollowsAnAnalyticSurface) {
 }
 
 TEST(Landing, SafeAndUnsafeGround) {
-  const Sensor sensor = sim::SmallTestSensor();
+  const Sensor sensor = testing::SmallTestSensor();
   auto assess = [&](const std::string& angle, double footprint) {
     const sim::SimulationCase ground = sim::BuildBuiltinScene("plane", sensor, {{"angle", angle}, {"frames", "5"}, {"sweep", "40"}});
     std::vector<Eigen::Vector3d> points;
@@ -225,7 +228,7 @@ TEST(Poses, ReadsQuaternionsAndRotationVectors) {
     ReadPoses(bad);
     FAIL();
   } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("line 2: 'x' (tz) is not a number"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("line 2, tz: 'x' is not a number"), std::string::npos) << e.what();
   }
 }
 

@@ -6,6 +6,7 @@
 
 #include "monosl/circles/radial_refinement.h"
 #include "monosl/core/error.h"
+#include "monosl/core/units.h"
 #include "monosl/track/fusion.h"
 
 namespace monosl::track {
@@ -185,10 +186,10 @@ CircleTracker::Estimate CircleTracker::ShapeEstimate(const cv::Mat& frame, const
 }
 
 void CircleTracker::Finish(TrackState* s, const cv::Size& size) const {
-  const double f = options_.focal_px > 0 ? options_.focal_px : 0.5 * size.width / std::tan(30.0 * M_PI / 180.0);
+  const double f = options_.focal_px > 0 ? options_.focal_px : 0.5 * size.width / std::tan(30.0 * kRadPerDeg);
   if (s->found) {
-    s->pan_deg = std::atan((s->centre.x() - 0.5 * (size.width - 1)) / f) * 180.0 / M_PI;
-    s->tilt_deg = std::atan((s->centre.y() - 0.5 * (size.height - 1)) / f) * 180.0 / M_PI;
+    s->pan_deg = std::atan((s->centre.x() - 0.5 * (size.width - 1)) / f) * kDegPerRad;
+    s->tilt_deg = std::atan((s->centre.y() - 0.5 * (size.height - 1)) / f) * kDegPerRad;
   }
 }
 

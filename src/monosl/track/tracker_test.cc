@@ -5,6 +5,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "monosl/core/error.h"
+#include "monosl/core/units.h"
 #include "monosl/sim/flat_image.h"
 #include "monosl/sim/flat_scenes.h"
 #include "monosl/track/fusion.h"
@@ -203,8 +204,8 @@ TEST(CircleTracker, AutomaticStartAndPanTilt) {
   EXPECT_LT((first.centre - TruthCircle(s, 0).centre).norm(), 1.0);
   const TrackState next = tracker.Update(s.images[1]);
   ASSERT_TRUE(next.found);
-  EXPECT_NEAR(next.pan_deg, std::atan((next.centre.x() - 159.5) / 300.0) * 180 / M_PI, 1e-9);
-  EXPECT_NEAR(next.tilt_deg, std::atan((next.centre.y() - 119.5) / 300.0) * 180 / M_PI, 1e-9);
+  EXPECT_NEAR(next.pan_deg, std::atan((next.centre.x() - 159.5) / 300.0) * kDegPerRad, 1e-9);
+  EXPECT_NEAR(next.tilt_deg, std::atan((next.centre.y() - 119.5) / 300.0) * kDegPerRad, 1e-9);
 }
 
 TEST(CircleTracker, BadInputIsAClearError) {

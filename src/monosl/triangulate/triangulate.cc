@@ -4,6 +4,7 @@
 #include <string>
 
 #include "monosl/core/error.h"
+#include "monosl/core/geometry.h"
 
 namespace monosl {
 
@@ -16,15 +17,11 @@ TriangulatedPoint Triangulator::TriangulateRay(const Eigen::Vector3d& ray, int p
   }
   TriangulatedPoint out;
   const Plane& plane = sensor_.laser_planes()[plane_index];
-  const double denominator = plane.normal.dot(ray);
-  const double length = ray.norm();
-  if (!(length > 0.0) || std::abs(denominator) < 1e-15 * length) return out;
-  const double t = -plane.offset / denominator;
-  if (!(t > 0.0)) return out;
-  out.camera = t * ray;
-  if (!(out.camera.z() > 0.0)) return out;
+  const std::optional<Eigen::Vector3d> point = RayPlaneIntersection(Eigen::Vector3d::Zero(), ray, plane);
+  if (!point || !(point->z() > 0.0)) return out;
+  out.camera = *point;
   out.laser = laser_from_camera_ * out.camera;
-  out.ray_plane_angle_rad = std::asin(std::min(1.0, std::abs(denominator) / length));
+  out.ray_plane_angle_rad = std::asin(std::min(1.0, std::abs(plane.normal.dot(ray)) / ray.norm()));
   out.ok = true;
   return out;
 }

@@ -2,7 +2,7 @@
 
 #include "monosl/core/sensor_design.h"
 
-namespace monosl::sim {
+namespace monosl::testing {
 
 // A small five-line sensor with the thesis module's field of view (a quarter
 // of its resolution), for tests that render many images.
@@ -15,4 +15,4 @@ inline Sensor SmallTestSensor(int lines = 5) {
   return DesignSensor(design);
 }
 
-}  // namespace monosl::sim
+}  // namespace monosl::testing

@@ -1,10 +1,10 @@
-#include "monosl/stripe/synthetic_stripes.h"
+#include "monosl/testing/synthetic_stripes.h"
 
 #include <algorithm>
 #include <cmath>
 #include <random>
 
-namespace monosl::stripe {
+namespace monosl::testing {
 
 cv::Mat MakeSyntheticStripes(int width, int height, const std::vector<SyntheticLine>& lines, double background,
                              double noise_sigma, uint64_t seed, int depth) {
@@ -41,4 +41,4 @@ cv::Mat MakeSyntheticStripes(int width, int height, const std::vector<SyntheticL
 
 double CentreCramerRaoBound(double sigma, double snr) { return std::sqrt(2.0 * sigma / std::sqrt(M_PI)) / snr; }
 
-}  // namespace monosl::stripe
+}  // namespace monosl::testing

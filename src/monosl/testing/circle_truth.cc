@@ -1,11 +1,11 @@
-#include "monosl/io/circles_truth.h"
+#include "monosl/testing/circle_truth.h"
 
 #include <algorithm>
 #include <cmath>
 
 #include "monosl/core/error.h"
 
-namespace monosl::io {
+namespace monosl::testing {
 
 void MatchCirclesToTruth(const std::vector<circles::Circle>& found, const nlohmann::json& truth, double tolerance_px, CircleScore* score) {
   if (!truth.contains("circles") || !truth["circles"].is_array()) throw Error("the truth has no circles (make it with `monosl simulate circles`)");
@@ -47,4 +47,4 @@ void MatchCirclesToTruth(const std::vector<circles::Circle>& found, const nlohma
   }
 }
 
-}  // namespace monosl::io
+}  // namespace monosl::testing

@@ -4,7 +4,7 @@
 #include <opencv2/core.hpp>
 #include <vector>
 
-namespace monosl::stripe {
+namespace monosl::testing {
 
 // A straight stripe with a Gaussian profile across it and sharp ends along it.
 struct SyntheticLine {
@@ -27,4 +27,4 @@ cv::Mat MakeSyntheticStripes(int width, int height, const std::vector<SyntheticL
 // px and peak-to-noise ratio `snr` (Hagen, Kupinski & Dereniak 2007): px.
 double CentreCramerRaoBound(double sigma, double snr);
 
-}  // namespace monosl::stripe
+}  // namespace monosl::testing

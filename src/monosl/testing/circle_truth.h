@@ -5,7 +5,7 @@
 
 #include "monosl/circles/circle.h"
 
-namespace monosl::io {
+namespace monosl::testing {
 
 // Detections scored against a simulator truth file's "circles" (the
 // `circles` scene, docs/formats.md).
@@ -23,4 +23,4 @@ struct CircleScore {
 // Adds to `score`. Throws monosl::Error for a truth without circles.
 void MatchCirclesToTruth(const std::vector<circles::Circle>& found, const nlohmann::json& truth, double tolerance_px, CircleScore* score);
 
-}  // namespace monosl::io
+}  // namespace monosl::testing

@@ -1,6 +1,6 @@
 #pragma once
 
-// Shared by the stripe tests: rendered scenes with their stripe truth, and
+// Rendered scenes with their stripe truth, and
 // the comparison of extracted pieces with it.
 #include <map>
 #include <string>
@@ -8,10 +8,10 @@
 #include "monosl/sim/builtin_scenes.h"
 #include "monosl/sim/renderer.h"
 #include "monosl/sim/stripe_truth.h"
-#include "monosl/sim/test_support.h"
+#include "monosl/testing/test_sensors.h"
 #include "monosl/stripe/stripe_types.h"
 
-namespace monosl::stripe {
+namespace monosl::testing {
 
 struct RenderedScene {
   sim::SimulationCase simulation;
@@ -30,7 +30,7 @@ inline RenderedScene RenderScene(const Sensor& sensor, const std::string& name,
 }
 
 // The truth piece an extracted piece lies on (same plane, same place), or null.
-inline const sim::TruthPiece* TruthFor(const StripePiece& piece, const std::vector<sim::TruthPiece>& truth, int plane) {
+inline const sim::TruthPiece* TruthFor(const stripe::StripePiece& piece, const std::vector<sim::TruthPiece>& truth, int plane) {
   const Eigen::Vector2d mid = piece.points[piece.points.size() / 2].pixel;
   for (const sim::TruthPiece& t : truth) {
     if (t.plane != plane) continue;
@@ -56,4 +56,4 @@ inline double TruthRowAt(const sim::TruthPiece& t, double x) {
   return NAN;
 }
 
-}  // namespace monosl::stripe
+}  // namespace monosl::testing
