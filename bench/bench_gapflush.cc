@@ -26,7 +26,7 @@ struct Stats {
   std::vector<double> gap_errors, flush_errors, gaps, flushes, times;
   int not_ok = 0;
   void Add(const gapflush::GapFlushResult& r, double gap, double flush) {
-    if (r.status != "ok") {
+    if (r.status != gapflush::GapFlushStatus::kOk) {
       ++not_ok;
       return;
     }

@@ -12,6 +12,7 @@
 #include <cstdlib>
 
 #include "monosl/core/sensor_design.h"
+#include "monosl/io/status_names.h"
 #include "monosl/sim/builtin_scenes.h"
 #include "monosl/sim/renderer.h"
 #include "monosl/slip/face_pose.h"
@@ -63,7 +64,7 @@ void RunCase(const Sensor& sensor, const Case& c, int frames, uint64_t seed, Err
     const auto& truth = simulation.truth["frames"][k];
     if (!reading.measured) {
       ++plane->unmeasured;
-      std::printf("    frame %d: %s (%s)\n", k, reading.status.c_str(), reading.reason.c_str());
+      std::printf("    frame %d: %s (%s)\n", k, io::ToString(reading.status), reading.reason.c_str());
       continue;
     }
     const double rotation_error = reading.rotation_deg - truth["rotation_deg"].get<double>();
@@ -152,6 +153,6 @@ int main(int argc, char** argv) {
   const double baseline_ms = bench::MedianMs([&] { BaselineFrame(image); }, 201);
   std::printf("speed at 640×480, one thread: monosl %.3f ms/frame (%.0f frames/s, status %s); "
               "baseline (blur, Otsu, Canny, HoughLinesP, brightest pixel per column) %.3f ms (%.0f frames/s); ratio %.2f\n",
-              monosl_ms, 1000.0 / monosl_ms, reading.status.c_str(), baseline_ms, 1000.0 / baseline_ms, monosl_ms / baseline_ms);
+              monosl_ms, 1000.0 / monosl_ms, io::ToString(reading.status), baseline_ms, 1000.0 / baseline_ms, monosl_ms / baseline_ms);
   return 0;
 }

@@ -10,6 +10,7 @@
 #include <random>
 
 #include "monosl/core/sensor_design.h"
+#include "monosl/io/status_names.h"
 #include "monosl/sim/builtin_scenes.h"
 #include "monosl/sim/renderer.h"
 #include "monosl/stripe/extractor.h"
@@ -63,8 +64,8 @@ int main(int argc, char** argv) {
       for (int i = 0; i < repeats; ++i) {
         const cv::Mat image = Render(sensor, plane.views[0], 100 + i);
         const surface::PlaneEstimate e = surface::EstimatePlane(surface::StripeCloud(sensor, extractor.Extract(image)));
-        if (e.status != "ok") {
-          status = e.status;
+        if (e.status != surface::PlaneStatus::kOk) {
+          status = io::ToString(e.status);
           continue;
         }
         ++ok;

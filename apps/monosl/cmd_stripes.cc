@@ -6,6 +6,7 @@
 #include "cli_util.h"
 #include "monosl/core/image_file.h"
 #include "monosl/io/overlay.h"
+#include "monosl/io/status_names.h"
 #include "monosl/io/stripes_output.h"
 #include "monosl/stripe/extractor.h"
 
@@ -48,7 +49,7 @@ void Run(const StripesOptions& o) {
     return;
   }
   std::printf("%s: %zu stripe piece(s), %s the image, status %s (%.1f ms)\n", o.image.c_str(), result.pieces.size(),
-              ToString(result.direction), result.status.c_str(), result.milliseconds);
+              ToString(result.direction), io::ToString(result.status), result.milliseconds);
   if (!result.reason.empty()) std::printf("  %s\n", result.reason.c_str());
   for (const stripe::StripePiece& p : result.pieces) {
     std::printf("  plane %-2s  %5zu points  ends (%.2f, %.2f) – (%.2f, %.2f)  confidence %.2f\n",

@@ -7,6 +7,7 @@
 
 #include "cli_util.h"
 #include "monosl/core/image_file.h"
+#include "monosl/io/status_names.h"
 #include "monosl/io/surface_output.h"
 #include "monosl/stripe/extractor.h"
 #include "monosl/surface/height_grid.h"
@@ -77,7 +78,7 @@ void Run(const SurfaceCliOptions& o) {
       }
     }
     surface::AddToCloud(points, world_from_laser, &cloud);
-    frames.push_back({{"image", o.images[k]}, {"stripe_status", stripes.status}, {"points", points.size()}});
+    frames.push_back({{"image", o.images[k]}, {"stripe_status", io::ToString(stripes.status)}, {"points", points.size()}});
   }
   surface::PlaneEstimateOptions plane_options;
   plane_options.reference_axis = axis;
@@ -121,14 +122,14 @@ void Run(const SurfaceCliOptions& o) {
     PrintJson(out);
     return;
   }
-  if (plane.status == "ok") {
+  if (plane.status == surface::PlaneStatus::kOk) {
     std::printf("plane at %.3f° to the reference axis, %.3f mm away (range %.3f mm along it), flatness rms %.3f mm, peak %.3f mm\n",
                 plane.angle_deg, plane.distance_mm, plane.range_mm, plane.rms_mm, plane.peak_mm);
     std::printf("  %d points on %d stripes of %zu image(s), %d inliers\n", plane.points, plane.stripes, o.images.size(), plane.inliers);
   } else {
-    std::printf("no plane: %s — %s\n", plane.status.c_str(), plane.reason.c_str());
+    std::printf("no plane: %s — %s\n", io::ToString(plane.status), plane.reason.c_str());
   }
-  if (landing) std::printf("landing site: %s — %s\n", landing->verdict.c_str(), landing->reason.c_str());
+  if (landing) std::printf("landing site: %s — %s\n", io::ToString(landing->verdict), landing->reason.c_str());
 }
 
 }  // namespace

@@ -212,7 +212,7 @@ TEST(LaserCalibration, EndToEndCalibrationMeasuresAsTheTrueSensor) {
   const cv::Mat image = sim::Renderer(truth, specimen.views[0].scene, Options()).Render(9).image;
   const gapflush::GapFlushResult with_truth = gapflush::GapFlushGauge(truth, {}).Measure(image);
   const gapflush::GapFlushResult with_calibration = gapflush::GapFlushGauge(calibrated, {}).Measure(image);
-  ASSERT_EQ(with_calibration.status, "ok") << with_calibration.reason;
+  ASSERT_EQ(with_calibration.status, gapflush::GapFlushStatus::kOk) << with_calibration.reason;
   EXPECT_NEAR(with_calibration.gap_mm, with_truth.gap_mm, 0.005);
   EXPECT_NEAR(with_calibration.flush_mm, with_truth.flush_mm, 0.005);
 

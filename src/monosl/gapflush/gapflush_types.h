@@ -57,15 +57,27 @@ struct StripeGapFlush {
   Eigen::Vector2d measured_edge_px{0, 0};
 };
 
+// Whether a gap & flush measurement can be trusted, and if not, why (docs/gapflush.md).
+enum class GapFlushStatus {
+  kOk,
+  kNoStripes,      // no laser light with a known line
+  kNoJoint,        // the stripes do not break between two panels
+  kTooFewStripes,  // fewer stripes agree on the joint than required
+  kInconsistent,   // the stripes (or the images) disagree
+  kOutOfRange,     // the joint lies outside the sensor's working range
+  kSaturated,      // too many stripe points saturated
+  kAmbiguous,      // more than one assignment of laser lines fits
+};
+enum class Verdict { kNone, kPass, kFail };  // none: no tolerances given, or no trusted value
+
 struct GapFlushResult {
-  // ok | no_stripes | no_joint | too_few_stripes | inconsistent | out_of_range | saturated | ambiguous
-  std::string status = "ok";
+  GapFlushStatus status = GapFlushStatus::kOk;
   std::string reason;
   double gap_mm = std::numeric_limits<double>::quiet_NaN();    // thesis eq. 5-10, over the used stripes
   double flush_mm = std::numeric_limits<double>::quiet_NaN();  // thesis eq. 5-11
   double gap_spread_mm = 0.0;    // standard deviation of the used stripes' values
   double flush_spread_mm = 0.0;
-  std::string verdict = "none";  // pass | fail | none (no tolerances, or status not ok)
+  Verdict verdict = Verdict::kNone;
   std::vector<StripeGapFlush> stripes;
   double distance_mm = std::numeric_limits<double>::quiet_NaN();  // the joint along laser Z
   Plane reference_surface, measured_surface;                       // laser frame, normals towards the sensor

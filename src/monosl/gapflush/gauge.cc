@@ -29,13 +29,13 @@ Eigen::Vector3d RayOnPlane(const Sensor& sensor, const Eigen::Vector2d& pixel, c
   return point ? sensor.laser_from_camera() * *point : Eigen::Vector3d::Constant(NAN);
 }
 
-// pass or fail against the tolerances given, "none" without any.
-std::string VerdictFor(double gap, double flush, const GapFlushOptions& o) {
-  if (!o.gap_tolerance && !o.flush_tolerance) return "none";
+// pass or fail against the tolerances given, none without any.
+Verdict VerdictFor(double gap, double flush, const GapFlushOptions& o) {
+  if (!o.gap_tolerance && !o.flush_tolerance) return Verdict::kNone;
   bool pass = true;
   if (o.gap_tolerance) pass = pass && std::abs(gap - o.gap_tolerance->nominal_mm) <= o.gap_tolerance->tolerance_mm;
   if (o.flush_tolerance) pass = pass && std::abs(flush - o.flush_tolerance->nominal_mm) <= o.flush_tolerance->tolerance_mm;
-  return pass ? "pass" : "fail";
+  return pass ? Verdict::kPass : Verdict::kFail;
 }
 
 // A plane with its normal towards the sensor (the laser origin).
@@ -112,12 +112,12 @@ GapFlushResult GapFlushGauge::MeasureStripes(const stripe::StripeResult& stripes
   GapFlushResult result;
   result.stripe_result = stripes;
   std::string saturation_reason;  // set below; takes precedence over what saturation spoils
-  auto fail = [&](const std::string& status, const std::string& reason) {
-    result.status = saturation_reason.empty() ? status : "saturated";
+  auto fail = [&](GapFlushStatus status, const std::string& reason) {
+    result.status = saturation_reason.empty() ? status : GapFlushStatus::kSaturated;
     result.reason = saturation_reason.empty() ? reason : saturation_reason;
     return result;
   };
-  if (stripes.status == "no_stripes") return fail("no_stripes", stripes.reason);
+  if (stripes.status == stripe::StripeStatus::kNoStripes) return fail(GapFlushStatus::kNoStripes, stripes.reason);
   // Saturated stripes lose their profile: say so before anything they spoil.
   double saturated = 0, points = 0;
   for (const stripe::StripePiece& p : stripes.pieces) {
@@ -136,7 +136,7 @@ GapFlushResult GapFlushGauge::MeasureStripes(const stripe::StripeResult& stripes
   std::string reason;
   const std::vector<JointCrossing> crossings = FindJointCrossings(sensor_, stripes, options_, &reason);
   if (crossings.empty()) {
-    return fail(stripes.status == "ambiguous" ? "ambiguous" : "no_joint", stripes.status == "ambiguous" ? stripes.reason : reason);
+    return fail(stripes.status == stripe::StripeStatus::kAmbiguous ? GapFlushStatus::kAmbiguous : GapFlushStatus::kNoJoint, stripes.status == stripe::StripeStatus::kAmbiguous ? stripes.reason : reason);
   }
   const size_t n = crossings.size();
   const bool radius = options_.edge == EdgeModel::kRadius;
@@ -151,7 +151,7 @@ GapFlushResult GapFlushGauge::MeasureStripes(const stripe::StripeResult& stripes
   for (size_t k = 0; k < n; ++k) {
     ref_edge[k] = RayOnPlane(sensor_, crossings[k].reference.joint_end_px, laser_planes[k]);
     meas_edge[k] = RayOnPlane(sensor_, crossings[k].measured.joint_end_px, laser_planes[k]);
-    if (!ref_edge[k].allFinite() || !meas_edge[k].allFinite()) return fail("no_joint", "a stripe end at the joint cannot be triangulated");
+    if (!ref_edge[k].allFinite() || !meas_edge[k].allFinite()) return fail(GapFlushStatus::kNoJoint, "a stripe end at the joint cannot be triangulated");
   }
   Eigen::Vector3d across = Eigen::Vector3d::Zero();
   for (size_t k = 0; k < n; ++k) across += meas_edge[k] - ref_edge[k];
@@ -174,7 +174,7 @@ GapFlushResult GapFlushGauge::MeasureStripes(const stripe::StripeResult& stripes
       meas_fit = FitPanelOnOneStripe(crossings[0].measured, meas_edge[0], -across, exclusion, options_.surface_window_mm, laser_planes[0]);
     }
     if (!ref_fit.ok || !meas_fit.ok) {
-      return fail("no_joint", std::string("too few points on the ") + (!ref_fit.ok ? "reference" : "measured") +
+      return fail(GapFlushStatus::kNoJoint, std::string("too few points on the ") + (!ref_fit.ok ? "reference" : "measured") +
                                   " panel's surface window to fit its surface");
     }
     const Eigen::Vector3d n_ref = ref_fit.plane.normal;
@@ -208,7 +208,7 @@ GapFlushResult GapFlushGauge::MeasureStripes(const stripe::StripeResult& stripes
       const RoundedEdgeFit a = FitRoundedEdges(ref_points, ref_fit.plane, across, joint, r, ref_edge, laser_planes, ref_fit.rms);
       const RoundedEdgeFit b = FitRoundedEdges(meas_points, meas_fit.plane, -across, joint, r, meas_edge, laser_planes, meas_fit.rms);
       if (!a.ok || !b.ok) {
-        return fail("no_joint", std::string("no rounded edge of radius ") + std::to_string(r).substr(0, 4) + " mm fits the " +
+        return fail(GapFlushStatus::kNoJoint, std::string("no rounded edge of radius ") + std::to_string(r).substr(0, 4) + " mm fits the " +
                                     (!a.ok ? "reference" : "measured") + " panel's profiles; check --edge");
       }
       for (size_t k = 0; k < n; ++k) {
@@ -248,7 +248,7 @@ GapFlushResult GapFlushGauge::MeasureStripes(const stripe::StripeResult& stripes
     }
     result.stripes.push_back(s);
   }
-  if (gaps.empty()) return fail("no_joint", "no stripe gives an edge on both panels");
+  if (gaps.empty()) return fail(GapFlushStatus::kNoJoint, "no stripe gives an edge on both panels");
 
   // Outlier test against the median, then the totals (thesis eq. 5-10, 5-11).
   const double gap_median = Median(gaps), flush_median = Median(flushes);
@@ -277,33 +277,33 @@ GapFlushResult GapFlushGauge::MeasureStripes(const stripe::StripeResult& stripes
   char text[256];
   const int used = static_cast<int>(used_gaps.size());
   if (!saturation_reason.empty()) {
-    result.status = "saturated";
+    result.status = GapFlushStatus::kSaturated;
     result.reason = saturation_reason;
   } else if (options_.check_working_range && sensor_.working_range() && !sensor_.working_range()->Contains(result.distance_mm)) {
     std::snprintf(text, sizeof text, "the joint is %.1f mm from the sensor, outside its working range %.0f–%.0f mm",
                   result.distance_mm, sensor_.working_range()->min_mm, sensor_.working_range()->max_mm);
-    result.status = "out_of_range";
+    result.status = GapFlushStatus::kOutOfRange;
     result.reason = text;
   } else if (used < options_.min_stripes) {
     std::snprintf(text, sizeof text, "only %d stripe(s) agree on the joint, %d needed (%zu crossed it)", used,
                   options_.min_stripes, n);
-    result.status = stripes.status == "ambiguous" ? "ambiguous" : "too_few_stripes";
-    result.reason = stripes.status == "ambiguous" ? stripes.reason : text;
+    result.status = stripes.status == stripe::StripeStatus::kAmbiguous ? GapFlushStatus::kAmbiguous : GapFlushStatus::kTooFewStripes;
+    result.reason = stripes.status == stripe::StripeStatus::kAmbiguous ? stripes.reason : text;
   } else if (used < static_cast<int>((gaps.size() + 1) / 2)) {
     std::snprintf(text, sizeof text, "the stripes disagree: only %d of %zu agree within %.3f mm", used, gaps.size(),
                   options_.outlier_mm);
-    result.status = "inconsistent";
+    result.status = GapFlushStatus::kInconsistent;
     result.reason = text;
   } else if (*std::max_element(used_gaps.begin(), used_gaps.end()) - *std::min_element(used_gaps.begin(), used_gaps.end()) >
                  options_.max_spread_mm ||
              *std::max_element(used_flushes.begin(), used_flushes.end()) -
                      *std::min_element(used_flushes.begin(), used_flushes.end()) > options_.max_spread_mm) {
     std::snprintf(text, sizeof text, "the stripes' values spread more than %.3f mm", options_.max_spread_mm);
-    result.status = "inconsistent";
+    result.status = GapFlushStatus::kInconsistent;
     result.reason = text;
   }
 
-  if (result.status == "ok") result.verdict = VerdictFor(result.gap_mm, result.flush_mm, options_);
+  if (result.status == GapFlushStatus::kOk) result.verdict = VerdictFor(result.gap_mm, result.flush_mm, options_);
   return result;
 }
 
@@ -318,14 +318,14 @@ GapFlushResult GapFlushGauge::Measure(const std::vector<cv::Mat>& images, const 
   for (size_t i = 0; i < images.size(); ++i) results.push_back(Measure(images[i], backgrounds.empty() ? cv::Mat() : backgrounds[i]));
   std::vector<double> gaps, flushes;
   for (const GapFlushResult& r : results) {
-    if (r.status != "ok") continue;
+    if (r.status != GapFlushStatus::kOk) continue;
     gaps.push_back(r.gap_mm);
     flushes.push_back(r.flush_mm);
   }
   GapFlushResult combined;
   if (gaps.empty()) {
     // Nothing conforms: report the most common reason.
-    std::map<std::string, int> counts;
+    std::map<GapFlushStatus, int> counts;
     for (const GapFlushResult& r : results) ++counts[r.status];
     const auto most = std::max_element(counts.begin(), counts.end(), [](const auto& a, const auto& b) { return a.second < b.second; });
     for (const GapFlushResult& r : results) {
@@ -335,13 +335,13 @@ GapFlushResult GapFlushGauge::Measure(const std::vector<cv::Mat>& images, const 
       }
     }
     combined.reason = "no image could be measured (" + std::to_string(most->second) + " of " + std::to_string(results.size()) +
-                      " " + most->first + "): " + combined.reason;
+                      " for this reason): " + combined.reason;
   } else {
     const double gap_median = Median(gaps), flush_median = Median(flushes);
     std::vector<double> kept_gaps, kept_flushes;
     const GapFlushResult* first_kept = nullptr;
     for (const GapFlushResult& r : results) {
-      if (r.status != "ok" || std::abs(r.gap_mm - gap_median) > options_.outlier_mm ||
+      if (r.status != GapFlushStatus::kOk || std::abs(r.gap_mm - gap_median) > options_.outlier_mm ||
           std::abs(r.flush_mm - flush_median) > options_.outlier_mm) {
         continue;
       }

@@ -42,7 +42,7 @@ Rendered Render(const Sensor& sensor, const std::string& scene, const std::map<s
 }
 
 void ExpectTruth(const GapFlushResult& result, const Rendered& r, double flush_sign = 1.0) {
-  ASSERT_EQ(result.status, "ok") << result.reason;
+  ASSERT_EQ(result.status, GapFlushStatus::kOk) << result.reason;
   EXPECT_NEAR(result.gap_mm, r.simulation.truth["gap_mm"].get<double>(), kGapToleranceMm);
   EXPECT_NEAR(result.flush_mm, flush_sign * r.simulation.truth["flush_mm"].get<double>(), kFlushToleranceMm);
   int used = 0;
@@ -115,10 +115,10 @@ TEST(GapFlushGauge, VerdictAgainstTolerances) {
   GapFlushOptions options;
   options.gap_tolerance = Tolerance{4.05, 0.1};
   options.flush_tolerance = Tolerance{0.5, 0.1};
-  EXPECT_EQ(GapFlushGauge(sensor, options).Measure(r.frame.image).verdict, "pass");
+  EXPECT_EQ(GapFlushGauge(sensor, options).Measure(r.frame.image).verdict, Verdict::kPass);
   options.flush_tolerance = Tolerance{0.8, 0.1};
-  EXPECT_EQ(GapFlushGauge(sensor, options).Measure(r.frame.image).verdict, "fail");
-  EXPECT_EQ(GapFlushGauge(sensor, {}).Measure(r.frame.image).verdict, "none");
+  EXPECT_EQ(GapFlushGauge(sensor, options).Measure(r.frame.image).verdict, Verdict::kFail);
+  EXPECT_EQ(GapFlushGauge(sensor, {}).Measure(r.frame.image).verdict, Verdict::kNone);
 }
 
 TEST(GapFlushGauge, StatusesWhenTheMeasurementCannotBeTrusted) {
@@ -126,18 +126,18 @@ TEST(GapFlushGauge, StatusesWhenTheMeasurementCannotBeTrusted) {
   const GapFlushGauge gauge(sensor, {});
   sim::RenderOptions dark = Options();
   dark.laser.on = false;
-  EXPECT_EQ(gauge.Measure(Render(sensor, "gapflush", {}, dark).frame.image).status, "no_stripes");
-  EXPECT_EQ(gauge.Measure(Render(sensor, "plane", {{"angle", "5"}}).frame.image).status, "no_joint");
+  EXPECT_EQ(gauge.Measure(Render(sensor, "gapflush", {}, dark).frame.image).status, GapFlushStatus::kNoStripes);
+  EXPECT_EQ(gauge.Measure(Render(sensor, "plane", {{"angle", "5"}}).frame.image).status, GapFlushStatus::kNoJoint);
   const GapFlushResult far = gauge.Measure(Render(sensor, "gapflush", {{"distance", "276"}}).frame.image);
-  EXPECT_EQ(far.status, "out_of_range");
+  EXPECT_EQ(far.status, GapFlushStatus::kOutOfRange);
   EXPECT_NE(far.reason.find("outside its working range 172–268 mm"), std::string::npos) << far.reason;
   sim::RenderOptions one_line = Options();
   one_line.laser.line_power = {0, 0, 1, 0, 0};
-  EXPECT_EQ(gauge.Measure(Render(sensor, "gapflush", {}, one_line).frame.image).status, "too_few_stripes");
+  EXPECT_EQ(gauge.Measure(Render(sensor, "gapflush", {}, one_line).frame.image).status, GapFlushStatus::kTooFewStripes);
   sim::RenderOptions bright = Options();
   bright.laser.power = 4.0;
   bright.camera.gain = 2.0;
-  EXPECT_EQ(gauge.Measure(Render(sensor, "gapflush", {{"albedo", "0.9"}}, bright).frame.image).status, "saturated");
+  EXPECT_EQ(gauge.Measure(Render(sensor, "gapflush", {{"albedo", "0.9"}}, bright).frame.image).status, GapFlushStatus::kSaturated);
 }
 
 // Stripes that disagree: the measured panel's ends moved on three stripes.
@@ -146,7 +146,7 @@ TEST(GapFlushGauge, DisagreeingStripesAreInconsistent) {
   const Rendered r = Render(sensor, "gapflush", {{"gap", "4"}, {"flush", "0.5"}});
   stripe::StripeResult stripes = stripe::StripeExtractor({}, &sensor).Extract(r.frame.image);
   const GapFlushGauge gauge(sensor, {});
-  ASSERT_EQ(gauge.MeasureStripes(stripes).status, "ok");
+  ASSERT_EQ(gauge.MeasureStripes(stripes).status, GapFlushStatus::kOk);
   int moved = 0;
   const double shifts[] = {3.0, -2.0, 5.0};
   for (stripe::StripePiece& p : stripes.pieces) {
@@ -154,7 +154,7 @@ TEST(GapFlushGauge, DisagreeingStripesAreInconsistent) {
   }
   ASSERT_EQ(moved, 3);
   const GapFlushResult result = gauge.MeasureStripes(stripes);
-  EXPECT_EQ(result.status, "inconsistent") << result.reason;
+  EXPECT_EQ(result.status, GapFlushStatus::kInconsistent) << result.reason;
 }
 
 TEST(GapFlushGauge, SeveralImagesDiscardTheNonConformingOnes) {
@@ -165,7 +165,7 @@ TEST(GapFlushGauge, SeveralImagesDiscardTheNonConformingOnes) {
   dark.laser.on = false;
   const Rendered off = Render(sensor, "gapflush", {{"gap", "4"}, {"flush", "0.5"}}, dark, 3);
   const GapFlushResult result = GapFlushGauge(sensor, {}).Measure({a.frame.image, off.frame.image, b.frame.image}, {});
-  EXPECT_EQ(result.status, "ok");
+  EXPECT_EQ(result.status, GapFlushStatus::kOk);
   EXPECT_EQ(result.images_total, 3);
   EXPECT_EQ(result.images_used, 2);
   EXPECT_NEAR(result.gap_mm, 4.0, kGapToleranceMm);

@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "monosl/core/json_values.h"
+#include "monosl/io/status_names.h"
 #include "monosl/io/stripes_output.h"
 
 namespace monosl::io {
@@ -12,13 +13,13 @@ using nlohmann::json;
 
 json GapFlushToJson(const gapflush::GapFlushResult& r) {
   json out;
-  out["status"] = r.status;
+  out["status"] = ToString(r.status);
   if (!r.reason.empty()) out["reason"] = r.reason;
   out["gap_mm"] = JsonNumber(r.gap_mm);
   out["flush_mm"] = JsonNumber(r.flush_mm);
   out["gap_spread_mm"] = r.gap_spread_mm;
   out["flush_spread_mm"] = r.flush_spread_mm;
-  out["verdict"] = r.verdict;
+  out["verdict"] = ToString(r.verdict);
   out["distance_mm"] = JsonNumber(r.distance_mm);
   out["milliseconds"] = r.milliseconds;
   out["stripe_milliseconds"] = r.stripe_result.milliseconds;
@@ -45,15 +46,16 @@ std::string GapFlushSummary(const gapflush::GapFlushResult& r) {
   int used = 0;
   for (const auto& s : r.stripes) used += s.used;
   if (!std::isfinite(r.gap_mm)) {
-    std::snprintf(text, sizeof text, "no measurement: %s — %s", r.status.c_str(), r.reason.c_str());
+    std::snprintf(text, sizeof text, "no measurement: %s — %s", ToString(r.status), r.reason.c_str());
     return text;
   }
   std::snprintf(text, sizeof text, "gap %.3f mm  flush %+.3f mm  (sd %.3f / %.3f mm, %d of %zu stripes%s, %.0f mm away)  %s%s%s",
                 r.gap_mm, r.flush_mm, r.gap_spread_mm, r.flush_spread_mm, used, r.stripes.size(),
                 r.images_total > 1 ? (", " + std::to_string(r.images_used) + " of " + std::to_string(r.images_total) + " images").c_str() : "",
-                r.distance_mm, r.status.c_str(), r.verdict != "none" ? ", " : "", r.verdict != "none" ? r.verdict.c_str() : "");
+                r.distance_mm, ToString(r.status), r.verdict != gapflush::Verdict::kNone ? ", " : "",
+                r.verdict != gapflush::Verdict::kNone ? ToString(r.verdict) : "");
   std::string out = text;
-  if (r.status != "ok") out += " — " + r.reason;
+  if (r.status != gapflush::GapFlushStatus::kOk) out += " — " + r.reason;
   return out;
 }
 
@@ -76,7 +78,7 @@ void DrawGapFlush(cv::Mat* canvas, const gapflush::GapFlushResult& r) {
   const std::string summary = GapFlushSummary(r);
   cv::rectangle(*canvas, cv::Rect(0, 0, canvas->cols, 34 * thickness), cv::Scalar(0, 0, 0), cv::FILLED);
   cv::putText(*canvas, summary.substr(0, 140), cv::Point(8 * thickness, 24 * thickness), cv::FONT_HERSHEY_SIMPLEX, scale * 1.2,
-              r.status == "ok" ? cv::Scalar(255, 255, 255) : cv::Scalar(0, 0, 255), thickness, cv::LINE_AA);
+              r.status == gapflush::GapFlushStatus::kOk ? cv::Scalar(255, 255, 255) : cv::Scalar(0, 0, 255), thickness, cv::LINE_AA);
 }
 
 }  // namespace monosl::io

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "monosl/io/status_names.h"
+
 namespace monosl::io {
 namespace {
 
@@ -18,7 +20,7 @@ cv::Point2f At(const Eigen::Vector2d& p) { return cv::Point2f(static_cast<float>
 }  // namespace
 
 nlohmann::json SlipReadingToJson(const slip::SlipReading& r, const slip::FacePose& pose) {
-  nlohmann::json j = {{"frame", r.frame}, {"status", r.status}};
+  nlohmann::json j = {{"frame", r.frame}, {"status", ToString(r.status)}};
   if (!r.measured) {
     j["reason"] = r.reason;
     return j;
@@ -40,7 +42,7 @@ nlohmann::json SlipReadingToJson(const slip::SlipReading& r, const slip::FacePos
 std::string SlipReadingSummary(const slip::SlipReading& r) {
   char line[256];
   if (!r.measured) {
-    std::snprintf(line, sizeof line, "frame %4d  %s: %s", r.frame, r.status.c_str(), r.reason.c_str());
+    std::snprintf(line, sizeof line, "frame %4d  %s: %s", r.frame, ToString(r.status), r.reason.c_str());
   } else {
     std::snprintf(line, sizeof line, "frame %4d  slip %7.3f mm  increment %6.3f mm  rotation %+6.2f°  normal %+6.3f mm%s", r.frame,
                   r.slip_mm, r.increment_mm, r.rotation_deg, r.normal_mm, r.event ? "  SLIP EVENT" : "");

@@ -3,6 +3,8 @@
 #include <opencv2/imgproc.hpp>
 #include <cmath>
 
+#include "monosl/io/status_names.h"
+
 namespace monosl::io {
 
 using nlohmann::json;
@@ -34,7 +36,7 @@ json StripesToJson(const stripe::StripeResult& result, bool with_points) {
     pieces.push_back(piece);
   }
   json out;
-  out["status"] = result.status;
+  out["status"] = ToString(result.status);
   if (!result.reason.empty()) out["reason"] = result.reason;
   out["direction"] = ToString(result.direction);
   out["roi"] = {result.roi.x, result.roi.y, result.roi.width, result.roi.height};

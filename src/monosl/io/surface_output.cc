@@ -10,6 +10,7 @@
 #include "monosl/core/error.h"
 #include "monosl/core/image_file.h"
 #include "monosl/core/json_values.h"
+#include "monosl/io/status_names.h"
 
 namespace monosl::io {
 namespace {
@@ -103,9 +104,9 @@ void WriteGridPng(const std::string& path, const surface::HeightGrid& grid) {
 
 json PlaneToJson(const surface::PlaneEstimate& p) {
   json out;
-  out["status"] = p.status;
+  out["status"] = ToString(p.status);
   if (!p.reason.empty()) out["reason"] = p.reason;
-  if (p.status == "ok") out["normal"] = {p.plane.normal.x(), p.plane.normal.y(), p.plane.normal.z()};
+  if (p.status == surface::PlaneStatus::kOk) out["normal"] = {p.plane.normal.x(), p.plane.normal.y(), p.plane.normal.z()};
   out["angle_deg"] = JsonNumber(p.angle_deg);
   out["distance_mm"] = JsonNumber(p.distance_mm);
   out["range_mm"] = JsonNumber(p.range_mm);
@@ -118,7 +119,7 @@ json PlaneToJson(const surface::PlaneEstimate& p) {
 }
 
 json LandingToJson(const surface::LandingAssessment& l) {
-  return {{"verdict", l.verdict}, {"reason", l.reason}, {"slope_deg", JsonNumber(l.slope_deg)},
+  return {{"verdict", ToString(l.verdict)}, {"reason", l.reason}, {"slope_deg", JsonNumber(l.slope_deg)},
           {"roughness_mm", JsonNumber(l.roughness_mm)}, {"largest_step_mm", JsonNumber(l.largest_step_mm)}, {"coverage", l.coverage}};
 }
 

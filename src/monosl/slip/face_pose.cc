@@ -126,7 +126,7 @@ FacePose EstimateFacePose(const SlipFeatures& features, const Sensor& sensor, co
   const Eigen::Matrix3d k_inverse = k.inverse();
   const Plane& laser = sensor.laser_planes().at(0);
   auto fail = [&](const std::string& why) {
-    out.status = "inconsistent";
+    out.status = SlipStatus::kInconsistent;
     out.reason = why;
     return out;
   };

@@ -15,7 +15,7 @@ namespace monosl::slip {
 // rectangle and the laser line across it (thesis 4.2.1, 4.2.2).
 struct FacePose {
   bool ok = false;
-  std::string status = "ok";  // ok | inconsistent
+  SlipStatus status = SlipStatus::kOk;
   std::string reason;
   Plane face;                                  // camera frame, normal away from the camera
   std::array<Eigen::Vector3d, 2> corners;      // P1, P2: the visible vertices

@@ -109,7 +109,7 @@ SlipFeatures DetectSlipFeatures(const cv::Mat& image, const Sensor& sensor, cons
   // The laser line first: the edges are sampled clear of it.
   std::optional<LaserLine> laser = FindLaserLine(image, sensor);
   if (!laser) {
-    out.status = "no_laser";
+    out.status = SlipStatus::kNoLaser;
     out.reason = "no laser line in the frame (laser off, or the object out of the working range)";
     return out;
   }
@@ -147,7 +147,7 @@ SlipFeatures DetectSlipFeatures(const cv::Mat& image, const Sensor& sensor, cons
     best_index = i;
   }
   if (best_index < 0) {
-    out.status = uncrossed ? "laser_misses_rectangle" : "no_rectangle";
+    out.status = uncrossed ? SlipStatus::kLaserMissesRectangle : SlipStatus::kNoRectangle;
     out.reason = uncrossed ? "the laser line does not cross the rectangle's sides; move the object or the sensor"
                            : "no dark rectangle with three straight visible edges found";
     return out;
@@ -160,7 +160,7 @@ SlipFeatures DetectSlipFeatures(const cv::Mat& image, const Sensor& sensor, cons
   const double dark_level = cv::mean(f, region)[0], light_level = cv::mean(f, ~region)[0];
   const double contrast = light_level - dark_level;
   if (contrast <= 0) {
-    out.status = "no_rectangle";
+    out.status = SlipStatus::kNoRectangle;
     out.reason = "the rectangle is not darker than the face around it";
     return out;
   }
@@ -187,7 +187,7 @@ SlipFeatures DetectSlipFeatures(const cv::Mat& image, const Sensor& sensor, cons
       out.edge_points[k] = EdgePointsAlong(f, best.v[spans[k].first], best.v[spans[k].second], inside, contrast, sampling, near_laser);
       const std::optional<ImageLine> line = FitImageLine(out.edge_points[k], camera, 3.0, kMinEdgePoints);
       if (!line) {
-        out.status = "no_rectangle";
+        out.status = SlipStatus::kNoRectangle;
         out.reason = std::string("too few sharp points on the rectangle's ") + names[k] + " (blurred, covered or too short)";
         return out;
       }
@@ -219,7 +219,7 @@ SlipFeatures DetectSlipFeatures(const cv::Mat& image, const Sensor& sensor, cons
     const auto corner = Intersect(out.end_edge.homogeneous, out.sides[k].homogeneous);
     const auto crossing = Intersect(out.laser.homogeneous, out.sides[k].homogeneous);
     if (!corner || !crossing) {
-      out.status = "no_rectangle";
+      out.status = SlipStatus::kNoRectangle;
       out.reason = "the rectangle's edges are parallel in the image";
       return out;
     }
@@ -229,7 +229,7 @@ SlipFeatures DetectSlipFeatures(const cv::Mat& image, const Sensor& sensor, cons
     const double reach = (side_far - side_corner).norm();
     const double at = (to_image(*crossing) - side_corner).dot(direction);
     if (at < 0.02 * reach || at > reach + 3.0) {
-      out.status = "laser_misses_rectangle";
+      out.status = SlipStatus::kLaserMissesRectangle;
       out.reason = "the laser line does not cross both sides of the rectangle; move the object or the sensor";
       return out;
     }

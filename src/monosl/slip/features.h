@@ -15,9 +15,13 @@ namespace monosl::slip {
 // The image features of the thesis's slip sensor (Fig. 4-4, 4-5): the
 // rectangle's visible end edge l1, its two sides l2 and l4 (which run on
 // out of view, or to the far edge l3), and the laser line l5 across them.
+// Why a slip frame gives no pose: no rectangle, no laser line, the laser off
+// the rectangle's sides, or lines that do not fit one rectangle.
+enum class SlipStatus { kOk, kNoRectangle, kNoLaser, kLaserMissesRectangle, kInconsistent };
+
 struct SlipFeatures {
   bool found = false;
-  std::string status = "ok";  // ok | no_rectangle | no_laser | laser_misses_rectangle
+  SlipStatus status = SlipStatus::kOk;
   std::string reason;
   ImageLine end_edge;                 // l1, undistorted pixels
   std::array<ImageLine, 2> sides;     // l2 (at P1), l4 (at P2); P1 → P2 runs so that the sides point "down" in a right-handed image frame

@@ -60,7 +60,7 @@ Sequence Render(const Sensor& sensor, std::map<std::string, std::string> paramet
 }
 
 void ExpectPoseMatchesTruth(const FacePose& pose, const nlohmann::json& truth, double label_width) {
-  ASSERT_TRUE(pose.ok) << pose.status << ": " << pose.reason;
+  ASSERT_TRUE(pose.ok) << pose.reason;
   const Eigen::Isometry3d expected = TruthPose(truth);
   const Eigen::Vector3d error = expected.inverse() * pose.reference();  // in the object frame
   EXPECT_LT(error.head<2>().norm(), 0.1) << error.transpose();          // along the face
@@ -145,7 +145,7 @@ TEST(SlipFeatures, FramesWithoutRectangleOrLaserGetAStatus) {
     const Sequence plain = Render(sensor, {{"label_albedo", "0.75"}});
     const SlipFeatures features = DetectSlipFeatures(plain.images[0], sensor);
     EXPECT_FALSE(features.found);
-    EXPECT_EQ(features.status, "no_rectangle");
+    EXPECT_EQ(features.status, SlipStatus::kNoRectangle);
     EXPECT_FALSE(features.reason.empty());
   }
   {
@@ -153,17 +153,17 @@ TEST(SlipFeatures, FramesWithoutRectangleOrLaserGetAStatus) {
     dark.laser.power = 0.0;
     const Sequence off = Render(sensor, {}, dark);
     const SlipFeatures features = DetectSlipFeatures(off.images[0], sensor);
-    EXPECT_EQ(features.status, "no_laser");
+    EXPECT_EQ(features.status, SlipStatus::kNoLaser);
     const FacePose pose = EstimateFacePose(features, sensor);
     EXPECT_FALSE(pose.ok);
-    EXPECT_EQ(pose.status, "no_laser");
+    EXPECT_EQ(pose.status, SlipStatus::kNoLaser);
   }
   {
     // A short label that ends before the laser line reaches it.
     const Sequence short_label = Render(sensor, {{"label_length", "20"}, {"visible", "0.7"}});
     const SlipFeatures features = DetectSlipFeatures(short_label.images[0], sensor);
     EXPECT_FALSE(features.found);
-    EXPECT_EQ(features.status, "laser_misses_rectangle") << features.reason;
+    EXPECT_EQ(features.status, SlipStatus::kLaserMissesRectangle) << features.reason;
   }
 }
 
@@ -200,10 +200,10 @@ TEST(SlipTracker, SeparatesMotionAlongTheFaceFromMotionAlongItsNormal) {
   EXPECT_FALSE(a.event);
   // A frame without a pose: no numbers, and the next increment spans it.
   FacePose lost;
-  lost.status = "no_rectangle";
+  lost.status = SlipStatus::kNoRectangle;
   const SlipReading gap = tracker.Update(lost);
   EXPECT_FALSE(gap.measured);
-  EXPECT_EQ(gap.status, "no_rectangle");
+  EXPECT_EQ(gap.status, SlipStatus::kNoRectangle);
   const SlipReading b = tracker.Update(SyntheticPose({0.9, 0.0, 500.4}, -1.0));
   EXPECT_EQ(b.frame, 3);
   EXPECT_NEAR(b.increment_mm, 0.6, 1e-12);

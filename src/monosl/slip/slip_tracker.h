@@ -10,7 +10,7 @@ namespace monosl::slip {
 // One frame's slip reading (thesis 4.2.2, 4.3.1).
 struct SlipReading {
   int frame = 0;
-  std::string status = "ok";  // ok, or why the frame gave no pose (no_rectangle, no_laser, …)
+  SlipStatus status = SlipStatus::kOk;
   std::string reason;
   bool measured = false;      // false: the numbers below are not set
   // Slip is the reference point's motion along the face (the first

@@ -260,7 +260,7 @@ StripeResult StripeExtractor::Extract(const cv::Mat& image, const cv::Mat& backg
   });
 
   if (result.pieces.empty()) {
-    result.status = "no_stripes";
+    result.status = StripeStatus::kNoStripes;
     char reason[256];
     std::snprintf(reason, sizeof reason,
                   "no laser stripe found: the brightest pixels stand %.1f above the background %.1f (noise σ %.1f); "
@@ -270,7 +270,7 @@ StripeResult StripeExtractor::Extract(const cv::Mat& image, const cv::Mat& backg
   } else if (sensor_) {
     const AssignmentOutcome outcome = AssignPlanes(*sensor_, options_, &result.pieces);
     if (outcome.ambiguous) {
-      result.status = "ambiguous";
+      result.status = StripeStatus::kAmbiguous;
       result.reason = outcome.reason;
     }
   }

@@ -21,7 +21,7 @@ class StripeExtractor {
 
   // Throws monosl::Error for an unusable image (empty, wrong type, not the
   // sensor's size, a background that does not match). A frame without laser
-  // light is a result with status "no_stripes".
+  // light is a result with status kNoStripes.
   StripeResult Extract(const cv::Mat& image, const cv::Mat& background = cv::Mat()) const;
 
   const StripeOptions& options() const { return options_; }

@@ -73,7 +73,7 @@ TEST(StripeExtractor, MatchesSimulatorTruthOnAGapAndFlushSpecimen) {
   options.camera.supersampling = 3;
   const RenderedScene scene = RenderScene(sensor, "gapflush", {{"gap", "5"}, {"flush", "1.0"}}, options);
   const StripeResult result = StripeExtractor({}, &sensor).Extract(scene.frame.image);
-  EXPECT_EQ(result.status, "ok") << result.reason;
+  EXPECT_EQ(result.status, StripeStatus::kOk) << result.reason;
   int panel_pieces = 0;
   double sum2 = 0;
   int n = 0;
@@ -165,7 +165,7 @@ TEST(StripeExtractor, ColourAnd16BitImagesWithABackground) {
     StripeOptions o;
     o.channel = channel;
     const StripeResult result = StripeExtractor(o, &sensor).Extract(scene.frame.image, scene.frame.laser_off);
-    EXPECT_EQ(result.status, "ok");
+    EXPECT_EQ(result.status, StripeStatus::kOk);
     ASSERT_EQ(result.pieces.size(), 5u);
     for (int k = 0; k < 5; ++k) EXPECT_EQ(result.pieces[k].plane, k);
   }

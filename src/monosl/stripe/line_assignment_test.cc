@@ -52,7 +52,7 @@ TEST(LineAssignment, BlackPaintAtHighGain) {
   o.camera.read_noise_electrons = 20.0;
   const RenderedScene scene = RenderScene(sensor, "gapflush", {{"albedo", "0.05"}}, o);
   const StripeResult result = StripeExtractor({}, &sensor).Extract(scene.frame.image);
-  EXPECT_EQ(result.status, "ok") << result.reason;
+  EXPECT_EQ(result.status, StripeStatus::kOk) << result.reason;
   ExpectBothPanelsOnEveryPlane(CheckAssignments(scene, result), 5);
 }
 
@@ -110,7 +110,7 @@ TEST(LineAssignment, FrameWithoutLaserIsAStatusNotAnError) {
   o.laser.on = false;
   const RenderedScene scene = RenderScene(sensor, "gapflush", {{"albedo", "0.3"}}, o);
   const StripeResult result = StripeExtractor({}, &sensor).Extract(scene.frame.image);
-  EXPECT_EQ(result.status, "no_stripes");
+  EXPECT_EQ(result.status, StripeStatus::kNoStripes);
   EXPECT_TRUE(result.pieces.empty());
   EXPECT_NE(result.reason.find("no laser stripe found"), std::string::npos);
 }
@@ -134,7 +134,7 @@ TEST(LineAssignment, LineOrderDecidesWhenBandsOverlap) {
   int multi = 0;
   for (const StripePiece& p : result.pieces) multi += p.candidate_planes.size() > 1;
   EXPECT_GT(multi, 0) << "the test needs a sensor whose bands overlap";
-  EXPECT_EQ(result.status, "ok") << result.reason;
+  EXPECT_EQ(result.status, StripeStatus::kOk) << result.reason;
   ExpectBothPanelsOnEveryPlane(CheckAssignments(scene, result), 5);
 }
 
@@ -149,7 +149,7 @@ TEST(LineAssignment, AmbiguityIsReportedNotGuessed) {
   bool open = false;
   for (const StripePiece& p : result.pieces) open = open || (p.plane < 0 && p.candidate_planes.size() > 1);
   EXPECT_TRUE(open);
-  EXPECT_EQ(result.status, "ambiguous");
+  EXPECT_EQ(result.status, StripeStatus::kAmbiguous);
 }
 
 }  // namespace

@@ -77,8 +77,12 @@ struct StripePiece {
   double saturated_fraction = 0.0;
 };
 
+// What a frame's stripes allow: lines known, no laser light, or lines that
+// more than one assignment explains.
+enum class StripeStatus { kOk, kNoStripes, kAmbiguous };
+
 struct StripeResult {
-  std::string status = "ok";  // ok | no_stripes | ambiguous
+  StripeStatus status = StripeStatus::kOk;
   std::string reason;
   std::vector<StripePiece> pieces;
   StripeDirection direction = StripeDirection::kAcross;

@@ -94,12 +94,12 @@ LandingAssessment AssessLanding(const HeightGrid& grid, const LandingOptions& op
     problems.push_back(text);
   }
   if (problems.empty()) {
-    out.verdict = "safe";
+    out.verdict = LandingVerdict::kSafe;
     std::snprintf(text, sizeof text, "slope %.1f°, roughness %.2f mm, largest step %.1f mm: within limits", out.slope_deg,
                   out.roughness_mm, out.largest_step_mm);
     out.reason = text;
   } else {
-    out.verdict = "unsafe";
+    out.verdict = LandingVerdict::kUnsafe;
     for (size_t k = 0; k < problems.size(); ++k) out.reason += (k ? "; " : "") + problems[k];
   }
   return out;

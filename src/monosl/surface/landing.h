@@ -22,8 +22,10 @@ struct LandingOptions {
   void Check() const;
 };
 
+enum class LandingVerdict { kUnknown, kSafe, kUnsafe };  // unknown: too little data to judge
+
 struct LandingAssessment {
-  std::string verdict = "unknown";  // safe | unsafe | unknown
+  LandingVerdict verdict = LandingVerdict::kUnknown;
   std::string reason;
   double slope_deg = std::numeric_limits<double>::quiet_NaN();
   double roughness_mm = std::numeric_limits<double>::quiet_NaN();

@@ -27,12 +27,12 @@ PlaneEstimate EstimatePlane(const std::vector<CloudPoint>& cloud, const PlaneEst
   for (const CloudPoint& p : cloud) stripes.insert({p.frame, p.plane});
   out.stripes = static_cast<int>(stripes.size());
   if (cloud.empty()) {
-    out.status = "no_stripes";
+    out.status = PlaneStatus::kNoStripes;
     out.reason = "no laser stripe with a known laser line in the image";
     return out;
   }
   if (out.points < options.min_points) {
-    out.status = "too_few_points";
+    out.status = PlaneStatus::kTooFewPoints;
     out.reason = "only " + std::to_string(out.points) + " stripe points, " + std::to_string(options.min_points) + " needed";
     return out;
   }
@@ -41,7 +41,7 @@ PlaneEstimate EstimatePlane(const std::vector<CloudPoint>& cloud, const PlaneEst
   for (const CloudPoint& p : cloud) points.push_back(p.position);
   const PlaneFit first = FitPlane(points);
   if (!first.ok || out.stripes < 2) {
-    out.status = "one_stripe";
+    out.status = PlaneStatus::kOneStripe;
     out.reason = "the points lie on one line (a single stripe): a plane needs two stripes or more";
     return out;
   }
@@ -53,7 +53,7 @@ PlaneEstimate EstimatePlane(const std::vector<CloudPoint>& cloud, const PlaneEst
   }
   const PlaneFit fit = FitPlaneRobust(points, band, options.ransac_iterations, 11);
   if (!fit.ok) {
-    out.status = "too_few_points";
+    out.status = PlaneStatus::kTooFewPoints;
     out.reason = "no plane holds enough of the points";
     return out;
   }

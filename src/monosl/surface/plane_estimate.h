@@ -18,8 +18,15 @@ struct PlaneEstimateOptions {
   void Check() const;
 };
 
+enum class PlaneStatus {
+  kOk,
+  kNoStripes,     // no stripe with a known laser line
+  kTooFewPoints,  // fewer points than options.min_points, or no plane fits them
+  kOneStripe,     // all points on one stripe: the plane's tilt about it is unknown
+};
+
 struct PlaneEstimate {
-  std::string status = "ok";  // ok | no_stripes | too_few_points | one_stripe
+  PlaneStatus status = PlaneStatus::kOk;
   std::string reason;
   Plane plane;                                   // laser (or common) frame, normal towards the sensor
   double angle_deg = std::numeric_limits<double>::quiet_NaN();    // between the surface and the reference direction

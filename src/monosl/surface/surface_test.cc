@@ -54,7 +54,7 @@ TEST(PlaneEstimate, AngleAndDistanceOfTiltedPlanes) {
       SCOPED_TRACE("angle " + angle + " about an axis at " + axis + "°");
       const sim::SimulationCase plane = sim::BuildBuiltinScene("plane", sensor, {{"angle", angle}, {"axis", axis}});
       const PlaneEstimate estimate = EstimatePlane(ScanCloud(sensor, plane));
-      ASSERT_EQ(estimate.status, "ok") << estimate.reason;
+      ASSERT_EQ(estimate.status, PlaneStatus::kOk) << estimate.reason;
       EXPECT_NEAR(estimate.angle_deg, plane.truth["angle_deg"].get<double>(), 0.1);
       EXPECT_NEAR(estimate.distance_mm, plane.truth["distance_mm"].get<double>(), 0.1);
       EXPECT_NEAR(estimate.range_mm, plane.truth["range_mm"].get<double>(), 0.1);
@@ -78,12 +78,12 @@ TEST(PlaneEstimate, AngleFromAnotherReferenceAxis) {
 }
 
 TEST(PlaneEstimate, StatusesInsteadOfGuesses) {
-  EXPECT_EQ(EstimatePlane({}).status, "no_stripes");
+  EXPECT_EQ(EstimatePlane({}).status, PlaneStatus::kNoStripes);
   std::vector<CloudPoint> line;
   for (int i = 0; i < 100; ++i) line.push_back({Eigen::Vector3d(i, 0, 220), 2, 1.0f, 0});
-  EXPECT_EQ(EstimatePlane(line).status, "one_stripe");
+  EXPECT_EQ(EstimatePlane(line).status, PlaneStatus::kOneStripe);
   line.resize(10);
-  EXPECT_EQ(EstimatePlane(line).status, "too_few_points");
+  EXPECT_EQ(EstimatePlane(line).status, PlaneStatus::kTooFewPoints);
 }
 
 // Frames of a scan fused with their poses land on the true steps.
@@ -188,13 +188,13 @@ TEST(Landing, SafeAndUnsafeGround) {
     return AssessLanding(FitHeightGrid(points, grid_options), options);
   };
   const LandingAssessment flat = assess("3", 40);
-  EXPECT_EQ(flat.verdict, "safe") << flat.reason;
+  EXPECT_EQ(flat.verdict, LandingVerdict::kSafe) << flat.reason;
   EXPECT_NEAR(flat.slope_deg, 3.0, 0.3);
   const LandingAssessment steep = assess("25", 40);
-  EXPECT_EQ(steep.verdict, "unsafe");
+  EXPECT_EQ(steep.verdict, LandingVerdict::kUnsafe);
   EXPECT_NE(steep.reason.find("slope"), std::string::npos);
   const LandingAssessment too_big = assess("3", 400);
-  EXPECT_EQ(too_big.verdict, "unknown");
+  EXPECT_EQ(too_big.verdict, LandingVerdict::kUnknown);
 }
 
 TEST(Landing, AStepMakesGroundUnsafe) {
@@ -206,7 +206,7 @@ TEST(Landing, AStepMakesGroundUnsafe) {
   options.footprint_mm = 40;
   options.up = Eigen::Vector3d::UnitZ();
   const LandingAssessment a = AssessLanding(grid, options);
-  EXPECT_EQ(a.verdict, "unsafe");
+  EXPECT_EQ(a.verdict, LandingVerdict::kUnsafe);
   EXPECT_GT(a.largest_step_mm, 25.0);
 }
 
