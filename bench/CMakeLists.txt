@@ -14,3 +14,6 @@ monosl_bench(bench_calibration monosl_calib monosl_gapflush monosl_surface monos
 monosl_bench(bench_slip monosl_slip monosl_io monosl_sim)
 monosl_bench(bench_circles monosl_circles monosl_io monosl_sim monosl_testing opencv::imgcodecs)
 monosl_bench(bench_track monosl_track monosl_sim opencv::video)
+add_executable(bench_conditions bench_conditions.cc condition_sweep.cc)
+target_link_libraries(bench_conditions PRIVATE monosl_gapflush monosl_surface monosl_io monosl_sim)
+target_include_directories(bench_conditions PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

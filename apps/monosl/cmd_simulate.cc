@@ -29,10 +29,10 @@ struct SimulateOptions {
 };
 
 struct DesignOptions {
-  sim::RenderOptions unused;
   SensorDesign design;
   std::string direction = "across";
   std::string distortion;
+  std::string laser_colour;
   std::string output = "sensor.yaml";
 };
 
@@ -167,16 +167,9 @@ void RunDesign(DesignOptions& o) {
   } else {
     throw Error("--direction must be across or down, got '" + o.direction + "'");
   }
-  Sensor sensor = DesignSensor(o.design);
-  if (!o.distortion.empty()) {
-    std::vector<double> coefficients;
-    std::stringstream s(o.distortion);
-    std::string item;
-    while (std::getline(s, item, ',')) coefficients.push_back(ParseNumberList(item, "--distortion", 1)[0]);
-    SensorParts parts = sensor.parts();
-    parts.camera = PinholeCamera(parts.camera.width(), parts.camera.height(), parts.camera.camera_matrix(), coefficients);
-    sensor = Sensor::FromParts(parts);
-  }
+  if (!o.distortion.empty()) o.design.distortion = ParseNumberList(o.distortion, "--distortion");
+  if (!o.laser_colour.empty()) o.design.laser_colour = LaserColourFromString(o.laser_colour);
+  const Sensor sensor = DesignSensor(o.design);
   SaveSensor(sensor, o.output);
   std::cout << "wrote " << o.output << " (monosl sensor show " << o.output << " describes it)\n";
 }
@@ -210,6 +203,7 @@ void AddSimulateCommand(CLI::App& app) {
   sensor->add_option("--fan", d.fan_angle_deg, "fan angle of each line (deg); 0 = covers the image")->capture_default_str();
   sensor->add_option("--direction", design->direction, "stripes run across or down the image")->capture_default_str();
   sensor->add_option("--distortion", design->distortion, "lens distortion k1,k2,p1,p2[,k3…] (OpenCV order)");
+  sensor->add_option("--laser-colour", design->laser_colour, "the laser's colour for colour cameras: red, green, blue or white (default: detected per frame)");
   sensor->add_option("-o,--output", design->output, "sensor file to write")->capture_default_str();
   sensor->callback([design] { RunDesign(*design); });
 

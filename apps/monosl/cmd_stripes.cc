@@ -19,7 +19,8 @@ struct StripesOptions {
   std::string background;
   std::string overlay;
   std::string estimator = "steger";
-  std::string channel = "auto";
+  std::string laser_colour = "auto";
+  std::string bayer;
   std::string direction;
   int polynomial = 0;
   bool json = false;
@@ -30,7 +31,8 @@ void Run(const StripesOptions& o) {
   if (!o.sensor.empty()) sensor = LoadSensorArgument(o.sensor);
   stripe::StripeOptions options;
   options.estimator = stripe::EstimatorFromString(o.estimator);
-  options.channel = stripe::ChannelFromString(o.channel);
+  if (o.laser_colour != "auto") options.laser_colour = LaserColourFromString(o.laser_colour);
+  if (!o.bayer.empty()) options.bayer = BayerPatternFromString(o.bayer);
   options.polynomial_degree = o.polynomial;
   if (o.direction == "across") options.direction = StripeDirection::kAcross;
   else if (o.direction == "down") options.direction = StripeDirection::kDown;
@@ -68,7 +70,9 @@ void AddStripesCommand(CLI::App& app) {
   command->add_option("--background", o->background, "laser-off image to subtract");
   command->add_option("--overlay", o->overlay, "write a PNG with the stripes drawn on the image");
   command->add_option("--estimator", o->estimator, "centre estimator: steger, com (centre of mass) or gauss3")->capture_default_str();
-  command->add_option("--channel", o->channel, "laser channel: auto, mono, red, green or blue")->capture_default_str();
+  command->add_option("--laser-colour,--channel", o->laser_colour,
+                      "the laser's colour in colour and Bayer frames: auto, red, green, blue or white")->capture_default_str();
+  command->add_option("--bayer", o->bayer, "the frame is raw with this colour filter layout: RGGB, GRBG, GBRG or BGGR");
   command->add_option("--direction", o->direction, "across or down (default: from the sensor, else detected)");
   command->add_option("--polynomial", o->polynomial, "smooth each piece by a polynomial of this degree (0 = off)")->capture_default_str();
   command->add_flag("--json", o->json, "print one JSON object");

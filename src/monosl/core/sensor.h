@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "monosl/core/camera.h"
+#include "monosl/core/laser_colour.h"
 #include "monosl/core/laser_fan.h"
 #include "monosl/core/plane.h"
 
@@ -28,6 +29,7 @@ struct SensorParts {
   std::optional<double> pixel_pitch_um;    // for focal length in mm
   std::optional<double> fan_angle_deg;     // opening angle of each laser sheet along X
   std::optional<double> line_spacing_deg;  // nominal angle between adjacent sheets (datasheet)
+  std::optional<LaserColour> laser_colour; // unset: detected from each frame
 };
 
 // Camera + laser fan + the pose between them: everything a measurement needs.
@@ -50,6 +52,7 @@ class Sensor {
   const std::optional<double>& pixel_pitch_um() const { return parts_.pixel_pitch_um; }
   const std::optional<double>& fan_angle_deg() const { return parts_.fan_angle_deg; }
   const std::optional<double>& line_spacing_deg() const { return parts_.line_spacing_deg; }
+  LaserColour laser_colour() const { return parts_.laser_colour.value_or(LaserColour::kAuto); }
   StripeDirection stripe_direction() const { return stripe_direction_; }
   // Angle of each plane about the laser X axis (rad), from Z towards Y.
   const std::vector<double>& plane_angles_rad() const { return plane_angles_rad_; }

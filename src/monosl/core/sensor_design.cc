@@ -70,7 +70,7 @@ Sensor DesignSensor(const SensorDesign& design) {
   const double cx = 0.5 * (design.image_width - 1), cy = 0.5 * (design.image_height - 1);
   Eigen::Matrix3d k;
   k << f, 0, cx, 0, f, cy, 0, 0, 1;
-  const PinholeCamera camera(design.image_width, design.image_height, k);
+  const PinholeCamera camera(design.image_width, design.image_height, k, design.distortion);
 
   // Camera-frame unit vectors: `along` the stripes, `across` them (the way the laser is offset).
   const Eigen::Vector3d along = across ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
@@ -95,6 +95,7 @@ Sensor DesignSensor(const SensorDesign& design) {
     parts.laser_planes.push_back(Plane::ThroughPoint(normal, origin));
   }
   if (n > 1) parts.line_spacing_deg = spacing_rad / kRadPerDeg;
+  parts.laser_colour = design.laser_colour;
   // The fan must cover the image along the stripes at the nearest distance, with 2° to spare.
   const double half_field = std::atan(0.5 * length_px / f);
   parts.fan_angle_deg = design.fan_angle_deg > 0.0 ? design.fan_angle_deg : 2.0 * (half_field / kRadPerDeg + 2.0);

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -24,6 +25,8 @@ struct SensorDesign {
   double working_half_range_mm = 48.0;
   double fan_angle_deg = 0.0;         // opening of each sheet along X; 0 = covers the image with margin
   StripeDirection direction = StripeDirection::kAcross;
+  std::vector<double> distortion;     // lens distortion, OpenCV order k1 k2 p1 p2 [k3 …]; empty = none
+  std::optional<LaserColour> laser_colour;  // written to the sensor file; unset = detected per frame
 
   // Throws monosl::Error naming the field and its allowed range.
   void Check() const;

@@ -14,7 +14,7 @@ namespace {
 const std::set<std::string> kKnownKeys = {
     "image_width", "image_height", "camera_matrix", "distortion_coefficients", "laser_planes",
     "camera_from_laser", "working_range_mm", "pixel_pitch_um", "laser_fan_angle_deg",
-    "laser_line_spacing_deg",
+    "laser_line_spacing_deg", "laser_colour",
     // Written by OpenCV's calibration sample and by `monosl calibrate`; ignored here.
     "calibration_time", "nframes", "nr_of_frames", "board_width", "board_height", "square_size",
     "aspectRatio", "fix_aspect_ratio", "flags", "avg_reprojection_error", "per_view_reprojection_errors",
@@ -66,6 +66,12 @@ class Reader {
     const double value = node.real();
     if (!std::isfinite(value)) throw Error(where_ + ": " + key + " is not a finite number");
     return value;
+  }
+
+  std::string Text(const std::string& key) const {
+    const cv::FileNode node = Required(key);
+    if (!node.isString()) throw Error(where_ + ": " + key + " must be text, got " + TypeName(node));
+    return node.string();
   }
 
   // A matrix of `rows`×`cols` (a value < 0 means any); accepts an
@@ -277,6 +283,13 @@ Sensor LoadSensor(const std::string& path, std::vector<std::string>* warnings) {
   if (reader.Has("pixel_pitch_um")) parts.pixel_pitch_um = reader.Number("pixel_pitch_um");
   if (reader.Has("laser_fan_angle_deg")) parts.fan_angle_deg = reader.Number("laser_fan_angle_deg");
   if (reader.Has("laser_line_spacing_deg")) parts.line_spacing_deg = reader.Number("laser_line_spacing_deg");
+  if (reader.Has("laser_colour")) {
+    try {
+      parts.laser_colour = LaserColourFromString(reader.Text("laser_colour"));
+    } catch (const Error& e) {
+      throw Error(reader.where() + ": laser_colour: " + e.what());
+    }
+  }
   return Sensor::FromParts(std::move(parts), warnings, reader.where());
 }
 
@@ -302,6 +315,7 @@ void SaveSensor(const Sensor& sensor, const std::string& path) {
   if (sensor.pixel_pitch_um()) fs << "pixel_pitch_um" << *sensor.pixel_pitch_um();
   if (sensor.fan_angle_deg()) fs << "laser_fan_angle_deg" << *sensor.fan_angle_deg();
   if (sensor.line_spacing_deg()) fs << "laser_line_spacing_deg" << *sensor.line_spacing_deg();
+  if (sensor.laser_colour() != LaserColour::kAuto) fs << "laser_colour" << ToString(sensor.laser_colour());
 }
 
 }  // namespace monosl

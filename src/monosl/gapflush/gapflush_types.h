@@ -33,8 +33,8 @@ struct GapFlushOptions {
   double surface_window_mm = 12.0;   // width of each panel's surface window, 1…100 mm
   double edge_exclusion_mm = 0.4;    // the edge zone left out of the surface fit (beyond the radius), 0…20 mm
   double min_panel_length_mm = 2.0;  // a stripe must run this far on a panel to be used, 0.1…100 mm
-  int min_stripes = 2;               // fewer usable stripes → too_few_stripes, 1…99
-  double outlier_mm = 0.03;          // a stripe whose gap or flush is this far from the median is not used, > 0
+  int min_stripes = 2;               // fewer usable stripes → too_few_stripes, 1…99 (a one-line sensor needs one)
+  double outlier_mm = 0.03;          // stripes (or images) agree when their gaps and flushes lie this close, > 0
   double max_spread_mm = 0.12;       // used stripes differing more → inconsistent, > 0
   bool check_working_range = true;   // outside the sensor's working range → out_of_range
   double saturation_limit = 0.3;     // share of saturated stripe points that makes the result saturated
@@ -83,6 +83,7 @@ struct GapFlushResult {
   Plane reference_surface, measured_surface;                       // laser frame, normals towards the sensor
   Eigen::Vector3d joint_direction{0, 1, 0};                        // laser frame, unit
   Eigen::Vector3d across_joint{1, 0, 0};                           // t̂: in the reference surface, ⟂ joint, reference → measured
+  bool joint_direction_assumed = false;  // one stripe: the joint is taken to run square to it (the sensor held square to the joint)
   stripe::StripeResult stripe_result;
   int images_total = 1, images_used = 1;
   double milliseconds = 0.0;

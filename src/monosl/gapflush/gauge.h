@@ -23,14 +23,21 @@ class GapFlushGauge {
   GapFlushResult Measure(const cv::Mat& image, const cv::Mat& background = cv::Mat()) const;
 
   // Several images of one point: each is measured, the non-conforming ones
-  // (not ok, or off the others' median) are discarded and the rest combined
-  // (thesis abstract). `backgrounds` is empty or one per image.
+  // (not ok, or off the others) are discarded and the rest combined (thesis
+  // abstract). `backgrounds` is empty or one per image.
   GapFlushResult Measure(const std::vector<cv::Mat>& images, const std::vector<cv::Mat>& backgrounds) const;
+
+  // Combines measurements of one point: the largest set of ok ones that agree
+  // within options.outlier_mm, averaged; inconsistent when fewer than half of
+  // them agree (two that disagree say so rather than one being picked).
+  GapFlushResult Combine(const std::vector<GapFlushResult>& results) const;
 
   // From stripes already extracted.
   GapFlushResult MeasureStripes(const stripe::StripeResult& stripes) const;
 
   const GapFlushOptions& options() const { return options_; }
+  // Stripes that must agree on the joint: options.min_stripes, one with a one-line sensor.
+  int StripesNeeded() const;
 
  private:
   const Sensor& sensor_;

@@ -133,7 +133,10 @@ TEST(GapFlushGauge, StatusesWhenTheMeasurementCannotBeTrusted) {
   EXPECT_NE(far.reason.find("outside its working range 172–268 mm"), std::string::npos) << far.reason;
   sim::RenderOptions one_line = Options();
   one_line.laser.line_power = {0, 0, 1, 0, 0};
-  EXPECT_EQ(gauge.Measure(Render(sensor, "gapflush", {}, one_line).frame.image).status, GapFlushStatus::kTooFewStripes);
+  // One stripe of five lines: its line is not known, and the reason names the alternatives.
+  const GapFlushResult one = gauge.Measure(Render(sensor, "gapflush", {}, one_line).frame.image);
+  EXPECT_EQ(one.status, GapFlushStatus::kAmbiguous);
+  EXPECT_NE(one.reason.find("line 2 at 220 mm"), std::string::npos) << one.reason;
   sim::RenderOptions bright = Options();
   bright.laser.power = 4.0;
   bright.camera.gain = 2.0;

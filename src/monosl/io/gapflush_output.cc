@@ -26,6 +26,7 @@ json GapFlushToJson(const gapflush::GapFlushResult& r) {
   out["images_total"] = r.images_total;
   out["images_used"] = r.images_used;
   out["joint_direction"] = JsonVector(r.joint_direction);
+  out["joint_direction_assumed"] = r.joint_direction_assumed;
   out["reference_normal"] = JsonVector(r.reference_surface.normal);
   out["measured_normal"] = JsonVector(r.measured_surface.normal);
   json stripes = json::array();

@@ -41,6 +41,8 @@ const char* ToString(surface::PlaneStatus status) {
     case surface::PlaneStatus::kNoStripes: return "no_stripes";
     case surface::PlaneStatus::kTooFewPoints: return "too_few_points";
     case surface::PlaneStatus::kOneStripe: return "one_stripe";
+    case surface::PlaneStatus::kAmbiguous: return "ambiguous";
+    case surface::PlaneStatus::kOutOfRange: return "out_of_range";
   }
   return "?";
 }

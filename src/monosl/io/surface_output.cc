@@ -128,4 +128,20 @@ json GridToJson(const surface::HeightGrid& g) {
           {"supported_nodes", cv::countNonZero(g.support)}};
 }
 
+json SurfaceToJson(const surface::SurfaceMeasurement& m, const std::vector<std::string>& images) {
+  json out = PlaneToJson(m.plane);
+  json frames = json::array();
+  for (size_t k = 0; k < m.frames.size(); ++k) {
+    json f{{"image", k < images.size() ? images[k] : std::to_string(k)}, {"stripe_status", ToString(m.frames[k].stripe_status)},
+           {"points", m.frames[k].points}, {"depth_mm", JsonNumber(m.frames[k].depth_mm)}};
+    if (!m.frames[k].stripe_reason.empty()) f["stripe_reason"] = m.frames[k].stripe_reason;
+    frames.push_back(f);
+  }
+  out["frames"] = frames;
+  if (m.grid) out["grid"] = GridToJson(*m.grid);
+  if (m.landing) out["landing"] = LandingToJson(*m.landing);
+  out["milliseconds"] = m.milliseconds;
+  return out;
+}
+
 }  // namespace monosl::io

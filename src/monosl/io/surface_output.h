@@ -8,6 +8,7 @@
 #include "monosl/surface/landing.h"
 #include "monosl/surface/plane_estimate.h"
 #include "monosl/surface/point_cloud.h"
+#include "monosl/surface/surface_measurement.h"
 
 namespace monosl::io {
 
@@ -26,5 +27,8 @@ void WriteGridPng(const std::string& path, const surface::HeightGrid& grid);
 nlohmann::json PlaneToJson(const surface::PlaneEstimate& plane);
 nlohmann::json LandingToJson(const surface::LandingAssessment& landing);
 nlohmann::json GridToJson(const surface::HeightGrid& grid);
+// The whole measurement (docs/formats.md "monosl surface"): the plane, one
+// entry per image (named by `images`), the grid and the landing verdict.
+nlohmann::json SurfaceToJson(const surface::SurfaceMeasurement& m, const std::vector<std::string>& images);
 
 }  // namespace monosl::io

@@ -1,10 +1,12 @@
 #include "monosl/sim/scene_parameters.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
 #include "monosl/core/error.h"
 #include "monosl/core/number_parsing.h"
+#include "monosl/sim/scene.h"
 
 namespace monosl::sim {
 
@@ -71,6 +73,23 @@ bool ParameterValues::Flag(const std::string& name) const {
   if (v == "true" || v == "yes" || v == "on" || v == "1") return true;
   if (v == "false" || v == "no" || v == "off" || v == "0") return false;
   throw Error("scene " + scene_ + ": --" + name + " must be on or off, got '" + v + "'");
+}
+
+std::vector<SceneParameter> WithLighting(std::vector<SceneParameter> own, const std::string& ambient) {
+  own.push_back({"ambient", ambient, "ambient (room) light level on a white surface, 0…1"});
+  own.push_back({"ambient_colour", "1,1,1", "colour of the room light (r,g,b, each 0…1; 1,0.85,0.7 is a warm lamp)"});
+  return own;
+}
+
+void ApplyLighting(const ParameterValues& values, Scene* scene) {
+  const double ambient = values.Number("ambient");
+  if (ambient < 0.0 || ambient > 1.0) throw Error("--ambient must be 0…1, got " + values.Text("ambient"));
+  const std::vector<double> colour = values.Numbers("ambient_colour");
+  if (colour.size() != 3 || *std::min_element(colour.begin(), colour.end()) < 0.0 || *std::max_element(colour.begin(), colour.end()) > 1.0) {
+    throw Error("--ambient_colour must be three numbers r,g,b in 0…1, got '" + values.Text("ambient_colour") + "'");
+  }
+  scene->ambient = ambient;
+  scene->ambient_colour = Eigen::Vector3d(colour[0], colour[1], colour[2]);
 }
 
 }  // namespace monosl::sim

@@ -35,4 +35,11 @@ class ParameterValues {
   std::map<std::string, std::string> values_;
 };
 
+// A scene's own parameters followed by the room light every 3D scene takes:
+// `ambient` (level on a white surface) and `ambient_colour` (r,g,b, e.g.
+// 1,0.85,0.7 for warm lamps); ApplyLighting sets them on the scene.
+std::vector<SceneParameter> WithLighting(std::vector<SceneParameter> own, const std::string& ambient = "0.15");
+struct Scene;
+void ApplyLighting(const ParameterValues& values, Scene* scene);
+
 }  // namespace monosl::sim

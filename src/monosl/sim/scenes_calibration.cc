@@ -87,7 +87,7 @@ SimulationCase BuildRectangle(const Sensor& sensor, const ParameterValues& p) {
     view.name = name;
     view.laser_off_image = true;
     view.scene.frame = Scene::Frame::kCamera;
-    view.scene.ambient = p.Number("ambient");
+    ApplyLighting(p, &view.scene);
     Material white;
     white.albedo = Eigen::Vector3d::Constant(p.Number("albedo"));
     white.texture.kind = Texture::Kind::kRectangle;
@@ -160,7 +160,7 @@ SimulationCase BuildChessboard(const Sensor& sensor, const ParameterValues& p) {
     view.laser_on = laser;
     view.laser_off_image = laser && p.Flag("laser_off");
     view.scene.frame = Scene::Frame::kCamera;
-    view.scene.ambient = p.Number("ambient");
+    ApplyLighting(p, &view.scene);
     Material m;
     m.albedo = Eigen::Vector3d::Constant(p.Number("albedo"));
     m.texture.kind = Texture::Kind::kChecker;
@@ -189,7 +189,7 @@ SimulationCase BuildChessboard(const Sensor& sensor, const ParameterValues& p) {
 std::vector<BuiltinScene> CalibrationScenes() {
   return {
       {"calib_rectangle", "a dark rectangle of known size on a white plane, in laser-on/laser-off pairs at several poses",
-       {{"rectangle", "30x20", "rectangle size WxH (mm)"},
+       WithLighting({{"rectangle", "30x20", "rectangle size WxH (mm)"},
         {"board", "110x90", "size of the white plane around it (mm)"},
         {"poses", "8", "number of poses (pairs of images)"},
         {"tilt", "40", "tilt of every pose from fronto-parallel, about a random axis (deg)"},
@@ -197,11 +197,10 @@ std::vector<BuiltinScene> CalibrationScenes() {
         {"jitter", "10", "random shift of the target centre (mm)"},
         {"albedo", "0.85", "reflectance of the white plane"},
         {"rectangle_albedo", "0.04", "reflectance of the rectangle"},
-        {"ambient", "0.3", "ambient light level"},
-        {"pose_seed", "1", "seed of the random poses"}},
+        {"pose_seed", "1", "seed of the random poses"}}, "0.3"),
        BuildRectangle},
       {"calib_chessboard", "a chessboard at random poses, optionally with the laser stripes on it",
-       {{"board", "9x6", "inner corners COLSxROWS"},
+       WithLighting({{"board", "9x6", "inner corners COLSxROWS"},
         {"square", "4", "square size (mm)"},
         {"poses", "12", "number of views"},
         {"tilt", "40", "largest tilt from fronto-parallel (deg)"},
@@ -209,8 +208,7 @@ std::vector<BuiltinScene> CalibrationScenes() {
         {"albedo", "0.85", "reflectance of the white squares"},
         {"laser", "off", "show the laser stripes on the board"},
         {"laser_off", "off", "with --laser on, also render laser-off images"},
-        {"ambient", "0.35", "ambient light level"},
-        {"pose_seed", "1", "seed of the random poses"}},
+        {"pose_seed", "1", "seed of the random poses"}}, "0.35"),
        BuildChessboard},
   };
 }

@@ -93,12 +93,12 @@ SimulationCase BuildGapFlush(const Sensor& sensor, const ParameterValues& p) {
   }
   const SpecimenPlacement placement = PlacementFrom(p);
   const Eigen::Isometry3d pose = placement.LaserFromSpecimen();
-  const Material paint = Paint(p.Number("albedo"), p.Number("specular"));
+  const Material paint = Paint(p.Number("albedo"), p.Number("specular"), p.Number("texture"));
 
   SimView view;
   view.laser_off_image = p.Flag("laser_off");
   Scene& scene = view.scene;
-  scene.ambient = p.Number("ambient");
+  ApplyLighting(p, &scene);
   FlatFace reference{"reference", -width, 0.0, 0.0, length, 0.0, radius, thickness, paint};
   FlatFace measured{"measured", gap, gap + width, flush, length, radius_measured, 0.0, thickness, paint};
   AddFlatFace(&scene, pose, reference);
@@ -142,7 +142,7 @@ SimulationCase BuildSamplePattern(const Sensor& sensor, const ParameterValues& p
   if (joint < 0) throw Error("scene sample_pattern: --position must be S1, S2, S3 or S4, got '" + position + "'");
   const SpecimenPlacement placement = PlacementFrom(p);
   const Eigen::Isometry3d pose = placement.LaserFromSpecimen();
-  const Material paint = Paint(p.Number("albedo"), p.Number("specular"));
+  const Material paint = Paint(p.Number("albedo"), p.Number("specular"), p.Number("texture"));
   const double length = 120.0, wall = p.Number("floor_depth");
 
   // Faces F1…F5 left to right; heights accumulate the flushes. Place the
@@ -159,7 +159,7 @@ SimulationCase BuildSamplePattern(const Sensor& sensor, const ParameterValues& p
   const double shift_u = faces[joint].u1, shift_w = faces[joint].height;
   SimView view;
   view.laser_off_image = p.Flag("laser_off");
-  view.scene.ambient = p.Number("ambient");
+  ApplyLighting(p, &view.scene);
   const double floor_w = -wall - shift_w;
   for (FlatFace& f : faces) {
     f.u0 -= shift_u;
@@ -187,7 +187,7 @@ SimulationCase BuildSamplePattern(const Sensor& sensor, const ParameterValues& p
 
 std::vector<SceneParameter> WithPlacement(std::vector<SceneParameter> own, const std::string& distance) {
   for (SceneParameter& p : PlacementParameters(distance)) own.push_back(p);
-  return own;
+  return WithLighting(std::move(own));
 }
 
 }  // namespace
@@ -207,7 +207,7 @@ std::vector<BuiltinScene> PanelScenes() {
                       {"floor_albedo", "0.05", "floor reflectance"},
                       {"width", "60", "width of each panel across the joint (mm)"},
                       {"length", "120", "length of the panels along the joint (mm)"},
-                      {"ambient", "0.15", "ambient light level"},
+                      {"texture", "0", "relative albedo variation of a noise texture on the panels (0 = plain)"},
                       {"stray_spots", "0", "number of stray light spots in the image"},
                       {"reflections", "0", "power of faint reflected laser lines between the true ones (0 = none)"},
                       {"laser_off", "on", "also render a laser-off image"}},
@@ -220,7 +220,7 @@ std::vector<BuiltinScene> PanelScenes() {
                       {"specular", "0", "strength of the laser glint"},
                       {"floor_depth", "20", "slot depth below the reference face (mm)"},
                       {"floor_albedo", "0.05", "reflectance of the slot floors"},
-                      {"ambient", "0.15", "ambient light level"},
+                      {"texture", "0", "relative albedo variation of a noise texture on the faces (0 = plain)"},
                       {"laser_off", "on", "also render a laser-off image"}},
                      "220"),
        BuildSamplePattern},

@@ -118,7 +118,7 @@ SimulationCase BuildSlipSequence(const Sensor& sensor, const ParameterValues& p)
     std::snprintf(name, sizeof name, "frame_%04d", k);
     view.name = name;
     view.scene.frame = Scene::Frame::kCamera;
-    view.scene.ambient = p.Number("ambient");
+    ApplyLighting(p, &view.scene);
     const Eigen::Isometry3d face_pose = camera_from_object * Eigen::Translation3d(face_u0 + 0.5 * face_w, face_v0 + 0.5 * face_h, 0.0);
     view.scene.primitives.push_back(Primitive::Rectangle("face", face_pose, face_w, face_h, face));
     Material background;
@@ -150,7 +150,7 @@ std::vector<BuiltinScene> SlipScenes() {
   return {{"slip_sequence",
            "a grasped object's face with a rectangular label, one edge out of view, crossed by one laser line, slipping by "
            "programmed steps (30 frames/s)",
-           {{"distance", "500", "distance of the face (mm)"},
+           WithLighting({{"distance", "500", "distance of the face (mm)"},
             {"label_width", "100", "width of the label, the length of its visible edge (mm); its sides run on out of view"},
             {"visible", "0.6", "where the label's visible edge lies, as a share of the way from the laser line to the image border"},
             {"label_length", "0", "length of the label's sides (mm); 0 = they run on out of view (the thesis's case)"},
@@ -161,13 +161,12 @@ std::vector<BuiltinScene> SlipScenes() {
             {"spin", "4", "rotation of the label in the image (deg)"},
             {"albedo", "0.75", "face reflectance"},
             {"label_albedo", "0.08", "label reflectance"},
-            {"ambient", "0.35", "ambient light level"},
             {"frames", "60", "frames in the sequence"},
             {"event_frames", "10,20,30,40", "frames at which the object slips"},
             {"slips", "0.2,0.6,0.4,1.0", "how far it slips each time (mm)"},
             {"rotations", "1,0,1,0", "how far it turns about its face normal each time (deg)"},
             {"pivot", "10", "the object turns about a point this far from the visible edge, along the label's centre line (mm)"},
-            {"threshold", "0.5", "a step above this is a slip event in the truth (mm)"}},
+            {"threshold", "0.5", "a step above this is a slip event in the truth (mm)"}}, "0.35"),
            BuildSlipSequence}};
 }
 

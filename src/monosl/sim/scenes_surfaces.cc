@@ -37,15 +37,7 @@ void SweepViews(SimulationCase* simulation, const ParameterValues& p) {
   }
 }
 
-Material SurfaceMaterial(const ParameterValues& p) {
-  Material m = Paint(p.Number("albedo"), p.Number("specular"));
-  if (p.Number("texture") > 0.0) {
-    m.texture.kind = Texture::Kind::kNoise;
-    m.texture.amplitude = p.Number("texture");
-    m.texture.scale_mm = 3.0;
-  }
-  return m;
-}
+Material SurfaceMaterial(const ParameterValues& p) { return Paint(p.Number("albedo"), p.Number("specular"), p.Number("texture")); }
 
 // A plane through (0, 0, distance) in the laser frame, turned by `angle`
 // about an axis in the laser XY plane at `axis` degrees from X.
@@ -63,7 +55,7 @@ SimulationCase BuildPlane(const Sensor&, const ParameterValues& p) {
 
   SimView view;
   view.laser_off_image = p.Flag("laser_off");
-  view.scene.ambient = p.Number("ambient");
+  ApplyLighting(p, &view.scene);
   const double size = p.Number("size");
   view.scene.primitives.push_back(Primitive::Rectangle("plane", pose, size, size, SurfaceMaterial(p)));
 
@@ -97,7 +89,7 @@ SimulationCase BuildSteps(const Sensor&, const ParameterValues& p) {
 
   SimView view;
   view.laser_off_image = p.Flag("laser_off");
-  view.scene.ambient = p.Number("ambient");
+  ApplyLighting(p, &view.scene);
   const double u0 = -0.5 * columns * cell, v0 = -0.5 * rows * cell;
   const double margin = 60.0;
   AddSpecimenRectangle(&view.scene, pose, "base", u0 - margin, -u0 + margin, v0 - margin, -v0 + margin, 0.0, material);
@@ -130,13 +122,12 @@ std::vector<SceneParameter> Common() {
           {"albedo", "0.7", "surface reflectance"},
           {"specular", "0", "strength of the laser glint"},
           {"texture", "0", "relative albedo variation of a noise texture (0 = plain)"},
-          {"ambient", "0.15", "ambient light level"},
           {"laser_off", "on", "also render a laser-off image"}};
 }
 
 std::vector<SceneParameter> Join(std::vector<SceneParameter> a, const std::vector<SceneParameter>& b) {
   a.insert(a.end(), b.begin(), b.end());
-  return a;
+  return WithLighting(std::move(a));
 }
 
 }  // namespace

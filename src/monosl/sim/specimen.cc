@@ -56,10 +56,15 @@ void AddFlatFace(Scene* scene, const Eigen::Isometry3d& world_from_specimen, con
   }
 }
 
-Material Paint(double albedo, double specular) {
+Material Paint(double albedo, double specular, double texture) {
   Material m;
   m.albedo = Eigen::Vector3d::Constant(albedo);
   m.specular = specular;
+  if (texture > 0.0) {
+    m.texture.kind = Texture::Kind::kNoise;
+    m.texture.amplitude = texture;
+    m.texture.scale_mm = 3.0;
+  }
   return m;
 }
 

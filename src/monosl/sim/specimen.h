@@ -40,6 +40,8 @@ void AddFlatFace(Scene* scene, const Eigen::Isometry3d& world_from_specimen, con
 void AddSpecimenRectangle(Scene* scene, const Eigen::Isometry3d& world_from_specimen, const std::string& name,
                           double u0, double u1, double v0, double v1, double w, const Material& material);
 
-Material Paint(double albedo, double specular = 0.0);
+// Matte or glossy paint; `texture` > 0 adds a noise texture of that relative
+// albedo variation with 3 mm features (grain, dirt, print).
+Material Paint(double albedo, double specular = 0.0, double texture = 0.0);
 
 }  // namespace monosl::sim

@@ -3,16 +3,17 @@
 #include <opencv2/core.hpp>
 
 #include "monosl/core/sensor.h"
+#include "monosl/stripe/laser_signal.h"
 #include "monosl/stripe/stripe_types.h"
 
 namespace monosl::stripe {
 
-// Laser stripe extraction (thesis 2.3.2, 5.3.1, 5.3.2, 6.2): laser channel
-// and laser-off subtraction → ROI by the moving search window → adaptive
-// threshold and removal of small regions → sub-pixel centre per column (or
-// per row for stripes down the image) → pieces with sub-pixel ends →
-// optional polynomial smoothing → which laser line each piece belongs to
-// (with a sensor).
+// Laser stripe extraction (thesis 2.3.2, 5.3.1, 5.3.2, 6.2): the laser's
+// light (its colour, minus the laser-off image) → ROI by the moving search
+// window → adaptive threshold and removal of small regions → sub-pixel
+// centre per column (or per row for stripes down the image) → pieces with
+// sub-pixel ends → optional polynomial smoothing → chains of pieces across
+// short breaks → which laser line each chain is (with a sensor).
 class StripeExtractor {
  public:
   // Without a sensor there is no line assignment, and the stripe direction
@@ -27,6 +28,9 @@ class StripeExtractor {
   const StripeOptions& options() const { return options_; }
 
  private:
+  // The laser's light in the work image, and the stripes' direction (given, the sensor's, or detected).
+  LaserSignal Prepare(const cv::Mat& image, const cv::Mat& background, StripeDirection* direction) const;
+
   StripeOptions options_;
   const Sensor* sensor_;
 };

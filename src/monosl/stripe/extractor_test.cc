@@ -161,9 +161,9 @@ TEST(StripeExtractor, ColourAnd16BitImagesWithABackground) {
   options.laser.sheet_sigma_mm = 0.15;
   const RenderedScene scene = RenderScene(sensor, "plane", {{"angle", "10"}, {"texture", "0.3"}}, options);
   ASSERT_EQ(scene.frame.image.type(), CV_16UC3);
-  for (Channel channel : {Channel::kAuto, Channel::kRed, Channel::kMono}) {
+  for (LaserColour colour : {LaserColour::kAuto, LaserColour::kRed, LaserColour::kWhite}) {
     StripeOptions o;
-    o.channel = channel;
+    o.laser_colour = colour;
     const StripeResult result = StripeExtractor(o, &sensor).Extract(scene.frame.image, scene.frame.laser_off);
     EXPECT_EQ(result.status, StripeStatus::kOk);
     ASSERT_EQ(result.pieces.size(), 5u);
@@ -171,8 +171,8 @@ TEST(StripeExtractor, ColourAnd16BitImagesWithABackground) {
   }
   // The blue channel holds little of a red laser's light; the automatic choice takes the red.
   StripeOptions red, blue;
-  red.channel = Channel::kRed;
-  blue.channel = Channel::kBlue;
+  red.laser_colour = LaserColour::kRed;
+  blue.laser_colour = LaserColour::kBlue;
   const StripeResult in_red = StripeExtractor(red, &sensor).Extract(scene.frame.image, scene.frame.laser_off);
   const StripeResult in_blue = StripeExtractor(blue, &sensor).Extract(scene.frame.image, scene.frame.laser_off);
   ASSERT_FALSE(in_red.pieces.empty());

@@ -32,14 +32,6 @@ Estimator EstimatorFromString(const std::string& name) {
   throw Error("unknown stripe estimator '" + name + "'; choose com, gauss3 or steger");
 }
 
-Channel ChannelFromString(const std::string& name) {
-  if (name == "auto") return Channel::kAuto;
-  if (name == "mono" || name == "gray" || name == "grey") return Channel::kMono;
-  if (name == "red" || name == "r") return Channel::kRed;
-  if (name == "green" || name == "g") return Channel::kGreen;
-  if (name == "blue" || name == "b") return Channel::kBlue;
-  throw Error("unknown laser channel '" + name + "'; choose auto, mono, red, green or blue");
-}
 
 void StripeOptions::Check() const {
   Require(roi_window_fraction >= 0.1 && roi_window_fraction <= 1.0, "roi_window_fraction", "0.1…1");
@@ -54,6 +46,9 @@ void StripeOptions::Check() const {
   Require(min_piece_length_px >= 2 && min_piece_length_px <= 10000, "min_piece_length_px", "2…10000");
   Require(polynomial_degree >= 0 && polynomial_degree <= 9, "polynomial_degree", "0 (off) … 9");
   Require(range_margin >= 0.0 && range_margin <= 2.0, "range_margin", "0…2");
+  Require(alternative_margin >= range_margin && alternative_margin <= 10.0, "alternative_margin", "range_margin…10");
+  Require(max_break_px >= 0 && max_break_px <= 1000, "max_break_px", "0…1000 px");
+  Require(min_chain_length_px >= 0 && min_chain_length_px <= 100000, "min_chain_length_px", "0 (automatic) … 100000 px");
 }
 
 }  // namespace monosl::stripe

@@ -6,12 +6,12 @@
 #include <string>
 #include <vector>
 
+#include "monosl/core/bayer.h"
+#include "monosl/core/laser_colour.h"
 #include "monosl/core/laser_fan.h"
 
 namespace monosl::stripe {
 
-// Which image channel carries the laser.
-enum class Channel { kAuto, kMono, kRed, kGreen, kBlue };
 // Sub-pixel centre estimators across the stripe.
 enum class Estimator {
   kCentreOfMass,  // thesis 5.3.2: intensity centroid of the profile
@@ -26,10 +26,12 @@ enum class ThresholdRule {
 
 const char* ToString(Estimator estimator);
 Estimator EstimatorFromString(const std::string& name);  // throws monosl::Error
-Channel ChannelFromString(const std::string& name);      // throws monosl::Error
 
 struct StripeOptions {
-  Channel channel = Channel::kAuto;  // auto: mono images as they are, colour: the channel with most stripe contrast
+  // The laser's colour in colour and Bayer images; unset: the sensor's, else
+  // detected from the frame. Mono images are used as they are.
+  std::optional<LaserColour> laser_colour;
+  BayerPattern bayer = BayerPattern::kNone;  // a raw single-channel frame with this colour filter layout
   Estimator estimator = Estimator::kSteger;
   // Stripe direction; unset = from the sensor, or detected from the image.
   std::optional<StripeDirection> direction;
@@ -50,9 +52,21 @@ struct StripeOptions {
   int min_piece_length_px = 12;    // shorter pieces are dropped, 2…10000
   int polynomial_degree = 0;       // thesis smoothing: fit each piece by a polynomial of this degree; 0 = off, ≤ 9
 
-  // Line assignment (with a sensor): how far beyond the working range a
-  // stripe may lie and still belong to a plane, as a fraction of the range.
+  // Chains: pieces of one stripe joined across breaks of at most this many
+  // pixels where the light goes on along the stripe's course (speckle, dark
+  // spots), never across a gap, a step or an occlusion, 0…1000.
+  int max_break_px = 60;
+  // Chains shorter than this are not stripes (noise, texture, glints); 0 = 3 %
+  // of the image along the stripes, at least min_piece_length_px.
+  int min_chain_length_px = 0;
+
+  // Line identity (with a sensor). A plane is a candidate of a piece when the
+  // piece lies within the working range widened by `range_margin` of its
+  // width. Assignments that put the stripes up to `alternative_margin` range
+  // widths beyond the range are alternatives too: a frame that fits one in
+  // range and one beyond is ambiguous unless geometry rules one out.
   double range_margin = 0.15;
+  double alternative_margin = 1.0;
 
   void Check() const;  // throws monosl::Error naming the field and its allowed range
 };
@@ -71,6 +85,7 @@ struct StripePiece {
   Eigen::Vector2d ends[2] = {{0, 0}, {0, 0}};  // sub-pixel ends along the stripe: where its light falls to half
   int plane = -1;                   // laser plane index, or -1 when unassigned or ambiguous
   double confidence = 0.0;          // 0…1 that `plane` is right
+  int chain = -1;                   // the chain it belongs to (StripeResult::chains)
   std::vector<int> candidate_planes;  // planes whose working-range band holds this piece
   double mean_intensity = 0.0;
   double mean_width = 0.0;
@@ -81,10 +96,48 @@ struct StripePiece {
 // more than one assignment explains.
 enum class StripeStatus { kOk, kNoStripes, kAmbiguous };
 
+// The pieces of one stripe on one surface, joined across short breaks.
+struct StripeChain {
+  std::vector<int> pieces;  // indices into StripeResult::pieces, along the stripe
+  int plane = -1;           // decided laser plane, or -1
+  int group = -1;           // the identity group it was decided in (StripeResult::groups), -1: not a stripe
+  double length_px = 0.0;   // extent along the stripes
+  double mean_intensity = 0.0;
+};
+
+// How the laser lines of a group of chains were decided (stripes that share
+// a surface or continue each other across a joint are decided together).
+enum class IdentityBasis {
+  kAllLinesInView,  // as many stripes as laser lines: their order decides
+  kWorkingRange,    // one assignment alone keeps every stripe near the working range
+  kGeometry,        // the others bend a flat surface (docs/line_identity.md)
+  kUndecided,       // more than one assignment fits: ambiguous
+};
+
+// One assignment of laser lines that fits a group's stripes.
+struct IdentityAlternative {
+  std::vector<int> planes;  // per chain of the group, in group order
+  int first_plane = 0, last_plane = 0;
+  double depth_mm = 0.0;    // median distance along laser Z it implies
+  bool in_range = true;     // that distance within the working range
+  double bend_px = 0.0;     // how far the stripes stray from one flat surface under it (RMS, px); NaN: not measurable
+};
+
+struct IdentityGroup {
+  std::vector<int> chains;  // indices into StripeResult::chains
+  IdentityBasis basis = IdentityBasis::kUndecided;
+  std::vector<IdentityAlternative> alternatives;  // the decided one first; several when undecided
+  int points = 0;           // stripe points in its chains
+  std::string description;  // e.g. "lines 1–4 at 268 mm or lines 0–3 at 300 mm (beyond the working range)"
+};
+
 struct StripeResult {
   StripeStatus status = StripeStatus::kOk;
   std::string reason;
   std::vector<StripePiece> pieces;
+  std::vector<StripeChain> chains;
+  std::vector<IdentityGroup> groups;
+  LaserColour laser_colour = LaserColour::kWhite;  // the colour whose light was measured (colour and Bayer frames)
   StripeDirection direction = StripeDirection::kAcross;
   cv::Rect roi;
   double background = 0, noise = 0, threshold = 0, stripe_sigma_px = 0;

@@ -23,6 +23,8 @@ enum class PlaneStatus {
   kNoStripes,     // no stripe with a known laser line
   kTooFewPoints,  // fewer points than options.min_points, or no plane fits them
   kOneStripe,     // all points on one stripe: the plane's tilt about it is unknown
+  kAmbiguous,     // the stripes' laser lines are not decided (surface_measurement)
+  kOutOfRange,    // the surface lies outside the sensor's working range (surface_measurement)
 };
 
 struct PlaneEstimate {

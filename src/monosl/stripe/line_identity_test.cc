@@ -1,7 +1,7 @@
 // Line assignment and robustness: black paint at high gain, saturation,
 // stray light, reflections, missing lines, a frame without laser, and a
 // sensor whose lines' bands overlap.
-#include "monosl/stripe/line_assignment.h"
+#include "monosl/stripe/line_identity.h"
 
 #include <gtest/gtest.h>
 
@@ -45,7 +45,7 @@ void ExpectBothPanelsOnEveryPlane(const std::map<int, int>& on_panels, int plane
   }
 }
 
-TEST(LineAssignment, BlackPaintAtHighGain) {
+TEST(LineIdentity, BlackPaintAtHighGain) {
   const Sensor sensor = testing::SmallTestSensor();
   sim::RenderOptions o = Options();
   o.camera.gain = 6.0;
@@ -56,7 +56,7 @@ TEST(LineAssignment, BlackPaintAtHighGain) {
   ExpectBothPanelsOnEveryPlane(CheckAssignments(scene, result), 5);
 }
 
-TEST(LineAssignment, SaturatedStripes) {
+TEST(LineIdentity, SaturatedStripes) {
   const Sensor sensor = testing::SmallTestSensor();
   sim::RenderOptions o = Options();
   o.laser.power = 3.0;
@@ -85,26 +85,29 @@ TEST(LineAssignment, SaturatedStripes) {
   EXPECT_LT(std::sqrt(sum2 / n), 0.1);
 }
 
-TEST(LineAssignment, StrayLightSpotsAndReflections) {
+TEST(LineIdentity, StrayLightSpotsAndReflections) {
   const Sensor sensor = testing::SmallTestSensor();
   const RenderedScene scene = RenderScene(sensor, "gapflush", {{"stray_spots", "5"}, {"reflections", "0.25"}}, Options());
   const StripeResult result = StripeExtractor({}, &sensor).Extract(scene.frame.image);
   ExpectBothPanelsOnEveryPlane(CheckAssignments(scene, result), 5);
 }
 
-TEST(LineAssignment, MissingLinesKeepTheirNumbers) {
+// Lines 1 and 4 dark: three stripes, which other assignments explain too
+// (one of them beyond the working range). Nothing is guessed; the reason
+// names the assignments that fit, the true one among them.
+TEST(LineIdentity, MissingLinesAreAmbiguousUnlessGeometryDecides) {
   const Sensor sensor = testing::SmallTestSensor();
   sim::RenderOptions o = Options();
   o.laser.line_power = {1, 0, 1, 1, 0};
   const RenderedScene scene = RenderScene(sensor, "gapflush", {}, o);
   const StripeResult result = StripeExtractor({}, &sensor).Extract(scene.frame.image);
-  const auto on_panels = CheckAssignments(scene, result);
-  EXPECT_EQ(on_panels.count(1), 0u);
-  EXPECT_EQ(on_panels.count(4), 0u);
-  for (int p : {0, 2, 3}) EXPECT_EQ(on_panels.at(p), 2) << "plane " << p;
+  CheckAssignments(scene, result);  // anything assigned is right
+  ASSERT_EQ(result.status, StripeStatus::kAmbiguous);
+  EXPECT_NE(result.reason.find("lines 0, 2, 3 at 220 mm"), std::string::npos) << result.reason;
+  EXPECT_NE(result.reason.find("(beyond the working range)"), std::string::npos) << result.reason;
 }
 
-TEST(LineAssignment, FrameWithoutLaserIsAStatusNotAnError) {
+TEST(LineIdentity, FrameWithoutLaserIsAStatusNotAnError) {
   const Sensor sensor = testing::SmallTestSensor();
   sim::RenderOptions o = Options();
   o.laser.on = false;
@@ -127,7 +130,7 @@ Sensor OverlappingBandsSensor() {
   return DesignSensor(design);
 }
 
-TEST(LineAssignment, LineOrderDecidesWhenBandsOverlap) {
+TEST(LineIdentity, LineOrderDecidesWhenBandsOverlap) {
   const Sensor sensor = OverlappingBandsSensor();
   const RenderedScene scene = RenderScene(sensor, "gapflush", {{"distance", "200"}}, Options());
   const StripeResult result = StripeExtractor({}, &sensor).Extract(scene.frame.image);
@@ -138,7 +141,7 @@ TEST(LineAssignment, LineOrderDecidesWhenBandsOverlap) {
   ExpectBothPanelsOnEveryPlane(CheckAssignments(scene, result), 5);
 }
 
-TEST(LineAssignment, AmbiguityIsReportedNotGuessed) {
+TEST(LineIdentity, AmbiguityIsReportedNotGuessed) {
   const Sensor sensor = OverlappingBandsSensor();
   sim::RenderOptions o = Options();
   o.laser.line_power = {0, 0, 0, 1, 0};  // one line, which could be several planes

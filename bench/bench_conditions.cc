@@ -1,0 +1,262 @@
+// The condition sweep: gap & flush joints and planes seen by randomly drawn
+// sensors (1–7 lines, 20–120 mm baselines, 8–25 mm lenses, distortion, mono,
+// 16-bit and colour cameras) under speckle, texture, blur, room light, stray
+// light, poses inside and beyond the working range and stripes leaving the
+// frame. Every frame is scored against its truth; "wrong but ok" is the
+// worst outcome a gauge can have.
+//   build/bench/bench_conditions [--frames DIR] [--cli PROGRAM] [--sensors N] [--gapflush N] [--planes N] [--verbose]
+// --cli measures the same frames with another monosl program's command line
+// (an older build, say) instead of this library, so the two can be compared.
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <string>
+
+#include "condition_sweep.h"
+#include "monosl/core/image_file.h"
+#include "monosl/core/sensor_file.h"
+#include "monosl/core/statistics.h"
+#include "monosl/gapflush/gauge.h"
+#include "monosl/io/gapflush_output.h"
+#include "monosl/io/status_names.h"
+#include "monosl/io/surface_output.h"
+#include "monosl/surface/surface_measurement.h"
+
+using namespace monosl;
+using nlohmann::json;
+
+namespace {
+
+constexpr double kWrongMm = 0.1;    // a value further off than this is wrong
+constexpr double kWrongDeg = 0.1;
+
+struct Arguments {
+  std::string frames = "build/conditions";
+  std::string cli;
+  int sensors = 25, gapflush = 12, planes = 4;
+  bool verbose = false;
+};
+
+Arguments Parse(int argc, char** argv) {
+  Arguments a;
+  for (int i = 1; i < argc; ++i) {
+    const std::string k = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) throw std::runtime_error(k + " needs a value");
+      return argv[++i];
+    };
+    if (k == "--frames") a.frames = value();
+    else if (k == "--cli") a.cli = value();
+    else if (k == "--sensors") a.sensors = std::stoi(value());
+    else if (k == "--gapflush") a.gapflush = std::stoi(value());
+    else if (k == "--planes") a.planes = std::stoi(value());
+    else if (k == "--verbose") a.verbose = true;
+    else throw std::runtime_error("unknown argument " + k);
+  }
+  return a;
+}
+
+std::string Slurp(const std::string& path) {
+  std::ifstream in(path);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+// The frame measured by this library, as the command line would print it.
+json MeasureHere(const std::string& folder, const std::string& kind) {
+  const Sensor sensor = LoadSensor(folder + "/sensor.yaml");
+  const cv::Mat image = ReadImage(folder + "/image.png");
+  const cv::Mat background = std::filesystem::exists(folder + "/image_off.png") ? ReadImage(folder + "/image_off.png") : cv::Mat();
+  if (kind == "gapflush") {
+    const gapflush::GapFlushGauge gauge(sensor, {});
+    return io::GapFlushToJson(gauge.Measure(image, background));
+  }
+  const surface::SurfaceMeasurement m =
+      surface::MeasureSurface(sensor, {image}, background.empty() ? std::vector<cv::Mat>{} : std::vector<cv::Mat>{background}, {}, {});
+  return io::SurfaceToJson(m, {"image.png"});
+}
+
+// The frame measured by another monosl program's command line.
+json MeasureWithCli(const std::string& program, const std::string& folder, const std::string& kind) {
+  std::string command = program + (kind == "gapflush" ? " gapflush" : " surface") + " --json --sensor '" + folder + "/sensor.yaml'";
+  if (std::filesystem::exists(folder + "/image_off.png")) command += " --background '" + folder + "/image_off.png'";
+  command += " '" + folder + "/image.png' 2>/dev/null";
+  std::unique_ptr<FILE, int (*)(FILE*)> pipe(popen(command.c_str(), "r"), pclose);
+  std::string text;
+  char buffer[4096];
+  while (pipe && fgets(buffer, sizeof buffer, pipe.get())) text += buffer;
+  const json out = json::parse(text, nullptr, false);
+  if (out.is_discarded() || !out.is_object()) return {{"status", "error"}, {"reason", "the program printed no JSON"}};
+  return out;
+}
+
+double Value(const json& j, const char* key) { return j.contains(key) && j[key].is_number() ? j[key].get<double>() : NAN; }
+
+struct Tally {
+  int frames = 0;
+  std::map<std::string, int> expected;        // frames per expected outcome
+  int measure_right = 0, measure_total = 0;   // unique, in range: ok and right
+  int range_right = 0, range_total = 0;       // unique, beyond range: out_of_range
+  int undecided_ambiguous = 0, undecided_decided = 0, undecided_total = 0;
+  int no_answer_right = 0, no_answer_total = 0;
+  int wrong_but_ok = 0, ok_when_out_of_range = 0;
+  std::map<std::string, int> not_measured;  // status of unique in-range frames not measured
+  std::vector<double> error_a, error_b;     // gap & flush (µm) or angle (°) & distance (mm) of measured frames
+  std::vector<double> times;
+  std::vector<std::string> notes;           // one line per frame that went wrong
+};
+
+bool Right(const json& truth, const json& result, double* a, double* b) {
+  if (truth["kind"] == "gapflush") {
+    *a = std::abs(Value(result, "gap_mm") - truth["gap_mm"].get<double>());
+    *b = std::abs(Value(result, "flush_mm") - truth["flush_mm"].get<double>());
+    return *a <= kWrongMm && *b <= kWrongMm;
+  }
+  *a = std::abs(Value(result, "angle_deg") - truth["angle_deg"].get<double>());
+  *b = std::abs(Value(result, "distance_mm") - truth["distance_mm"].get<double>());
+  return *a <= kWrongDeg && *b <= kWrongMm;
+}
+
+void Score(const json& truth, const json& result, const std::string& name, Tally* t) {
+  ++t->frames;
+  const std::string expected = truth["expected"];
+  ++t->expected[expected];
+  const std::string status = result.value("status", "error");
+  t->times.push_back(Value(result, "milliseconds"));
+  double a = NAN, b = NAN;
+  const bool ok = status == "ok";
+  const bool right = ok && Right(truth, result, &a, &b);
+  const bool gapflush = truth["kind"] == "gapflush";
+  auto note = [&](const std::string& what) {
+    char text[600];
+    std::snprintf(text, sizeof text, "  %s [%s] expected %s, got %s%s%s — %s | %s", name.c_str(), truth["sensor_summary"].get<std::string>().c_str(),
+                  expected.c_str(), status.c_str(), what.empty() ? "" : ": ", what.c_str(), result.value("reason", "").c_str(),
+                  truth["conditions"].get<std::string>().c_str());
+    t->notes.push_back(text);
+  };
+  char values[120];
+  std::snprintf(values, sizeof values, gapflush ? "errors %.3f / %.3f mm" : "errors %.3f° / %.3f mm", a, b);
+  if (ok && !right) {
+    ++t->wrong_but_ok;
+    note(std::string("WRONG BUT OK, ") + values);
+  }
+  if (expected == "measure") {
+    ++t->measure_total;
+    if (right) {
+      ++t->measure_right;
+      t->error_a.push_back(gapflush ? 1000.0 * a : a);
+      t->error_b.push_back(gapflush ? 1000.0 * b : b);
+    } else if (!ok) {
+      ++t->not_measured[status];
+      note("");
+    }
+  } else if (expected == "out_of_range") {
+    ++t->range_total;
+    if (status == "out_of_range") {
+      ++t->range_right;
+    } else {
+      if (ok) ++t->ok_when_out_of_range;
+      note(ok ? std::string("ok beyond the range, ") + values : "");
+    }
+  } else if (expected == "undecided") {
+    ++t->undecided_total;
+    if (status == "ambiguous") {
+      ++t->undecided_ambiguous;
+    } else if (right || status == "out_of_range") {
+      ++t->undecided_decided;
+    } else if (!ok) {
+      note("");
+    }
+  } else {
+    ++t->no_answer_total;
+    if (!ok) ++t->no_answer_right;
+  }
+}
+
+double Share(int part, int whole) { return whole ? 100.0 * part / whole : 100.0; }
+
+void Report(const char* title, const Tally& t, bool gapflush, bool verbose) {
+  std::printf("\n== %s: %d frames (", title, t.frames);
+  bool first = true;
+  for (const auto& [k, n] : t.expected) {
+    std::printf("%s%d %s", first ? "" : ", ", n, k.c_str());
+    first = false;
+  }
+  std::printf(")\n");
+  std::printf("  measured right, where a unique answer exists   %4d / %-4d  %5.1f %%   target ≥ 98 %%\n", t.measure_right,
+              t.measure_total, Share(t.measure_right, t.measure_total));
+  std::printf("  wrong but ok (error > %.1f %s)                 %4d          target 0\n", gapflush ? kWrongMm : kWrongDeg,
+              gapflush ? "mm" : "° or mm", t.wrong_but_ok);
+  std::printf("  beyond the range: out_of_range                  %4d / %-4d  %5.1f %%   (ok there: %d)\n", t.range_right, t.range_total,
+              Share(t.range_right, t.range_total), t.ok_when_out_of_range);
+  std::printf("  fewer lines than the sensor has: ambiguous      %4d / %-4d, decided right by geometry %d\n", t.undecided_ambiguous,
+              t.undecided_total, t.undecided_decided);
+  std::printf("  right non-ok status where no unique answer      %4d / %-4d  %5.1f %%   target 100 %%\n",
+              t.undecided_ambiguous + t.undecided_decided + t.range_right + t.no_answer_right,
+              t.undecided_total + t.range_total + t.no_answer_total,
+              Share(t.undecided_ambiguous + t.undecided_decided + t.range_right + t.no_answer_right,
+                    t.undecided_total + t.range_total + t.no_answer_total));
+  std::printf("  too few stripes for any answer: not ok          %4d / %-4d\n", t.no_answer_right, t.no_answer_total);
+  if (!t.not_measured.empty()) {
+    std::printf("  not measured, by status:");
+    for (const auto& [status, n] : t.not_measured) std::printf(" %s %d", status.c_str(), n);
+    std::printf("\n");
+  }
+  auto max = [](const std::vector<double>& v) { return v.empty() ? NAN : *std::max_element(v.begin(), v.end()); };
+  if (gapflush) {
+    std::printf("  errors of the measured frames: gap mean %.1f max %.1f µm, flush mean %.1f max %.1f µm   targets 10 / 25 µm\n",
+                Mean(t.error_a), max(t.error_a), Mean(t.error_b), max(t.error_b));
+  } else {
+    std::printf("  errors of the measured frames: angle mean %.4f° max %.4f°, distance mean %.4f max %.4f mm   target angle mean 0.02°\n",
+                Mean(t.error_a), max(t.error_a), Mean(t.error_b), max(t.error_b));
+  }
+  std::vector<double> times = t.times;
+  std::sort(times.begin(), times.end());
+  std::printf("  time per frame: median %.1f ms, 95th percentile %.1f ms\n", Median(times),
+              times.empty() ? NAN : times[static_cast<size_t>(0.95 * (times.size() - 1))]);
+  if (verbose || !t.notes.empty()) {
+    const size_t shown = verbose ? t.notes.size() : std::min<size_t>(t.notes.size(), 40);
+    for (size_t i = 0; i < shown; ++i) std::printf("%s\n", t.notes[i].c_str());
+    if (shown < t.notes.size()) std::printf("  … %zu more (--verbose)\n", t.notes.size() - shown);
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    const Arguments a = Parse(argc, argv);
+    const auto sensors = bench::DrawSensors(a.sensors, 2026);
+    const auto frames = bench::DrawFrames(sensors, a.gapflush, a.planes, 2026);
+    std::printf("condition sweep: %zu sensors, %zu frames in %s, measured by %s\n", sensors.size(), frames.size(),
+                a.frames.c_str(), a.cli.empty() ? "this library" : a.cli.c_str());
+    for (const auto& s : sensors) std::printf("  sensor %2d: %s\n", s.index, s.summary.c_str());
+    Tally gapflush, planes;
+    for (size_t k = 0; k < frames.size(); ++k) {
+      char name[32];
+      std::snprintf(name, sizeof name, "%04zu", k);
+      const std::string folder = a.frames + "/" + name;
+      bench::RenderFrame(sensors[frames[k].sensor], frames[k], folder);
+      const json truth = json::parse(Slurp(folder + "/truth.json"));
+      json result;
+      try {
+        result = a.cli.empty() ? MeasureHere(folder, frames[k].kind) : MeasureWithCli(a.cli, folder, frames[k].kind);
+      } catch (const std::exception& e) {
+        result = {{"status", "error"}, {"reason", e.what()}};
+      }
+      Score(truth, result, std::string(name) + " " + frames[k].kind, frames[k].kind == "gapflush" ? &gapflush : &planes);
+      if ((k + 1) % 50 == 0) {
+        std::fprintf(stderr, "  %zu of %zu frames\n", k + 1, frames.size());
+      }
+    }
+    Report("gap & flush", gapflush, true, a.verbose);
+    Report("planes", planes, false, a.verbose);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "bench_conditions: %s\n", e.what());
+    return 2;
+  }
+  return 0;
+}

@@ -1,0 +1,57 @@
+#pragma once
+
+// The condition sweep of bench_conditions: randomly drawn sensor designs and
+// frames (gap & flush joints and planes) under the conditions plant and lab
+// cameras see, each with what a right answer is.
+#include <map>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "monosl/core/sensor.h"
+#include "monosl/core/sensor_design.h"
+#include "monosl/sim/renderer.h"
+
+namespace monosl::bench {
+
+// A drawn sensor and how its camera delivers frames.
+struct DrawnSensor {
+  int index = 0;
+  SensorDesign design;
+  Sensor sensor;
+  int bits = 8;          // 8, or 12 in a 16-bit image
+  bool colour = false;   // BGR camera, no band-pass filter
+  Eigen::Vector3d laser_rgb{1.0, 0.08, 0.04};
+  std::string summary;   // one line for the report
+};
+
+// What a right answer to a frame is, from its truth.
+enum class Expected {
+  kMeasure,     // every laser line in view and in range: a measurement
+  kOutOfRange,  // every line in view, beyond the working range: out_of_range
+  kUndecided,   // fewer lines in view than the sensor has: ambiguous, unless geometry decides
+  kNoAnswer,    // too few stripes cross the joint (or reach the surface) for any measurement
+};
+const char* ToString(Expected expected);
+
+struct DrawnFrame {
+  std::string kind;  // "gapflush" or "plane"
+  int sensor = 0;
+  uint64_t seed = 0;
+  std::map<std::string, std::string> scene;  // built-in scene parameters
+  sim::RenderOptions render;
+  bool laser_off = false;                    // a laser-off image comes with the frame
+  std::string conditions;                    // a short description for the report
+};
+
+// The drawn sensors (fixed seeds) and frames per sensor of each kind.
+std::vector<DrawnSensor> DrawSensors(int count, uint64_t seed);
+std::vector<DrawnFrame> DrawFrames(const std::vector<DrawnSensor>& sensors, int gapflush_per_sensor, int planes_per_sensor,
+                                   uint64_t seed);
+
+// Renders a frame into `folder` (image.png, image_off.png, sensor.yaml,
+// truth.json with the frame's expected outcome and visible lines); skips
+// the work when the folder already holds this frame.
+void RenderFrame(const DrawnSensor& sensor, const DrawnFrame& frame, const std::string& folder);
+
+}  // namespace monosl::bench

@@ -1,0 +1,189 @@
+#include "monosl/gapflush/panel_surfaces.h"
+
+#include <algorithm>
+#include <cmath>
+#include <optional>
+
+#include "monosl/core/fitting.h"
+#include "monosl/core/geometry.h"
+#include "monosl/core/statistics.h"
+#include "monosl/gapflush/rounded_edge.h"
+
+namespace monosl::gapflush {
+namespace {
+
+constexpr int kRefinements = 3;           // rounds of surface window → edge points
+constexpr double kInlierFloorMm = 0.02;   // surface fit inlier band, at least
+constexpr double kInlierNoiseFactor = 4.0;
+
+// A plane with its normal towards the sensor (the laser origin).
+Plane FacingSensor(Plane p) { return p.offset < 0 ? p.Flipped() : p; }
+
+struct PanelFit {
+  bool ok = false;
+  Plane plane;
+  double rms = 0;
+};
+
+// The profile points between `exclusion` and `exclusion + window` behind an edge point.
+std::vector<Eigen::Vector3d> WindowPoints(const PanelProfile& profile, const Eigen::Vector3d& edge, const Eigen::Vector3d& gapward,
+                                          double exclusion, double window) {
+  std::vector<Eigen::Vector3d> points;
+  for (const ProfilePoint& p : profile.points) {
+    const double behind = (edge - p.laser).dot(gapward);
+    if (behind >= exclusion && behind <= exclusion + window) points.push_back(p.laser);
+  }
+  return points;
+}
+
+// Robust plane through the panel's surface windows on all stripes.
+PanelFit FitPanel(const std::vector<const PanelProfile*>& profiles, const std::vector<Eigen::Vector3d>& edges,
+                  const Eigen::Vector3d& gapward, double exclusion, double window) {
+  std::vector<Eigen::Vector3d> points;
+  for (size_t k = 0; k < profiles.size(); ++k) {
+    const auto w = WindowPoints(*profiles[k], edges[k], gapward, exclusion, window);
+    points.insert(points.end(), w.begin(), w.end());
+  }
+  PanelFit out;
+  if (points.size() < 6) return out;
+  // The inlier band follows the points' own scatter about a first fit.
+  const PlaneFit first = FitPlane(points);  // fails if every point lies on one stripe
+  if (!first.ok) return out;
+  std::vector<double> residuals;
+  for (const Eigen::Vector3d& p : points) residuals.push_back(std::abs(first.plane.SignedDistance(p)));
+  const double band = std::max(kInlierFloorMm, kInlierNoiseFactor * 1.4826 * Median(residuals));
+  const PlaneFit fit = FitPlaneRobust(points, band, 100, 7);
+  if (!fit.ok) return out;
+  out.ok = true;
+  out.plane = FacingSensor(fit.plane);
+  out.rms = fit.rms_mm;
+  return out;
+}
+
+// Single-stripe surface: the plane through the profile line, square to the laser plane.
+PanelFit FitPanelOnOneStripe(const PanelProfile& profile, const Eigen::Vector3d& edge, const Eigen::Vector3d& gapward,
+                             double exclusion, double window, const Plane& laser_plane) {
+  const std::vector<Eigen::Vector3d> points = WindowPoints(profile, edge, gapward, exclusion, window);
+  PanelFit out;
+  const LineFit line = FitLine(points);
+  if (points.size() < 4 || !line.ok) return out;
+  const Eigen::Vector3d normal = line.direction.cross(laser_plane.normal);
+  if (normal.norm() < 1e-9) return out;
+  out.plane = FacingSensor(Plane::ThroughPoint(normal, line.point));
+  out.rms = line.rms_mm;
+  out.ok = true;
+  return out;
+}
+
+// The joint's direction in the reference surface: through the edge points of
+// both panels, or with one stripe square to it.
+Eigen::Vector3d JointDirection(const std::vector<Eigen::Vector3d>& reference_edge, const std::vector<Eigen::Vector3d>& measured_edge,
+                               const Plane& reference, const Plane& laser_plane) {
+  const Eigen::Vector3d n = reference.normal;
+  Eigen::Vector3d d;
+  if (reference_edge.size() >= 2) {
+    const LineFit a = FitLine(reference_edge), b = FitLine(measured_edge);
+    d = a.direction;
+    if (b.ok) d += (b.direction.dot(d) < 0 ? -1.0 : 1.0) * b.direction;
+  } else {
+    d = laser_plane.normal;
+  }
+  return (d - d.dot(n) * n).normalized();
+}
+
+}  // namespace
+
+Eigen::Vector3d RayOnPlane(const Sensor& sensor, const Eigen::Vector2d& pixel, const Plane& plane_laser) {
+  const std::optional<Eigen::Vector3d> point =
+      PixelOnPlane(sensor.camera(), pixel, plane_laser.TransformedBy(sensor.camera_from_laser()));
+  return point ? sensor.laser_from_camera() * *point : Eigen::Vector3d::Constant(NAN);
+}
+
+JointGeometry FitJointGeometry(const Sensor& sensor, const std::vector<JointCrossing>& crossings, const GapFlushOptions& options) {
+  JointGeometry g;
+  const size_t n = crossings.size();
+  const bool radius = options.edge == EdgeModel::kRadius;
+  const double r = radius ? options.edge_radius_mm : 0.0;
+  const double exclusion = options.edge_exclusion_mm + r;
+  const double window = options.surface_window_mm;
+  g.joint_direction_assumed = n == 1;
+
+  std::vector<Plane> laser_planes;
+  for (const JointCrossing& c : crossings) laser_planes.push_back(sensor.PlaneInLaser(c.plane));
+  // First edge guesses: the stripes' image ends on their laser planes.
+  g.reference_edge.resize(n);
+  g.measured_edge.resize(n);
+  g.edge_ok.assign(n, true);
+  for (size_t k = 0; k < n; ++k) {
+    g.reference_edge[k] = RayOnPlane(sensor, crossings[k].reference.joint_end_px, laser_planes[k]);
+    g.measured_edge[k] = RayOnPlane(sensor, crossings[k].measured.joint_end_px, laser_planes[k]);
+    if (!g.reference_edge[k].allFinite() || !g.measured_edge[k].allFinite()) {
+      g.reason = "a stripe end at the joint cannot be triangulated";
+      return g;
+    }
+  }
+  Eigen::Vector3d across = Eigen::Vector3d::Zero();
+  for (size_t k = 0; k < n; ++k) across += g.measured_edge[k] - g.reference_edge[k];
+  across.normalize();
+
+  std::vector<const PanelProfile*> reference_profiles, measured_profiles;
+  std::vector<const std::vector<ProfilePoint>*> reference_points, measured_points;
+  for (const JointCrossing& c : crossings) {
+    reference_profiles.push_back(&c.reference);
+    measured_profiles.push_back(&c.measured);
+    reference_points.push_back(&c.reference.points);
+    measured_points.push_back(&c.measured.points);
+  }
+  for (int round = 0; round < kRefinements; ++round) {
+    PanelFit reference, measured;
+    if (n >= 2) {
+      reference = FitPanel(reference_profiles, g.reference_edge, across, exclusion, window);
+      measured = FitPanel(measured_profiles, g.measured_edge, -across, exclusion, window);
+    } else {
+      reference = FitPanelOnOneStripe(crossings[0].reference, g.reference_edge[0], across, exclusion, window, laser_planes[0]);
+      measured = FitPanelOnOneStripe(crossings[0].measured, g.measured_edge[0], -across, exclusion, window, laser_planes[0]);
+    }
+    if (!reference.ok || !measured.ok) {
+      g.reason = std::string("too few points on the ") + (!reference.ok ? "reference" : "measured") +
+                 " panel's surface window to fit its surface";
+      return g;
+    }
+    g.reference_surface = reference.plane;
+    g.measured_surface = measured.plane;
+    g.joint_direction = JointDirection(g.reference_edge, g.measured_edge, reference.plane, laser_planes[0]);
+    across = g.joint_direction.cross(reference.plane.normal).normalized();
+    double sense = 0;
+    for (size_t k = 0; k < n; ++k) sense += (g.measured_edge[k] - g.reference_edge[k]).dot(across);
+    if (sense < 0) across = -across;
+    g.across_joint = across;
+
+    // Edge points on this round's surfaces.
+    if (!radius) {
+      for (size_t k = 0; k < n; ++k) {
+        g.reference_edge[k] = RayOnPlane(sensor, crossings[k].reference.joint_end_px, reference.plane);
+        g.measured_edge[k] = RayOnPlane(sensor, crossings[k].measured.joint_end_px, measured.plane);
+      }
+      continue;
+    }
+    const RoundedEdgeFit a = FitRoundedEdges(reference_points, reference.plane, across, g.joint_direction, r, g.reference_edge,
+                                             laser_planes, reference.rms);
+    const RoundedEdgeFit b = FitRoundedEdges(measured_points, measured.plane, -across, g.joint_direction, r, g.measured_edge,
+                                             laser_planes, measured.rms);
+    if (!a.ok || !b.ok) {
+      char text[160];
+      std::snprintf(text, sizeof text, "no rounded edge of radius %.2f mm fits the %s panel's profiles; check the edge radius", r,
+                    !a.ok ? "reference" : "measured");
+      g.reason = text;
+      return g;
+    }
+    for (size_t k = 0; k < n; ++k) {
+      g.edge_ok[k] = a.used[k] && b.used[k] && a.outermost[k].allFinite() && b.outermost[k].allFinite();
+      if (a.outermost[k].allFinite()) g.reference_edge[k] = a.outermost[k];
+      if (b.outermost[k].allFinite()) g.measured_edge[k] = b.outermost[k];
+    }
+  }
+  g.ok = true;
+  return g;
+}
+
+}  // namespace monosl::gapflush
