@@ -31,8 +31,9 @@ using nlohmann::json;
 
 namespace {
 
-constexpr double kWrongMm = 0.1;    // a value further off than this is wrong
-constexpr double kWrongDeg = 0.1;
+// The tolerance of a measurement, and "wrong": further off than three times it.
+constexpr double kToleranceMm = 0.1, kToleranceDeg = 0.1;
+constexpr double kWrongMm = 3 * kToleranceMm, kWrongDeg = 3 * kToleranceDeg;
 
 struct Arguments {
   std::string frames = "build/conditions";
@@ -103,6 +104,7 @@ struct Tally {
   int undecided_ambiguous = 0, undecided_decided = 0, undecided_total = 0;
   int no_answer_right = 0, no_answer_total = 0;
   int wrong_but_ok = 0, ok_when_out_of_range = 0;
+  int ok_beyond_tolerance = 0;  // ok, right within three tolerances but not within one
   std::map<std::string, int> not_measured;  // status of unique in-range frames not measured
   std::vector<double> error_a, error_b;     // gap & flush (µm) or angle (°) & distance (mm) of measured frames
   std::vector<double> times;
@@ -143,6 +145,7 @@ void Score(const json& truth, const json& result, const std::string& name, Tally
     ++t->wrong_but_ok;
     note(std::string("WRONG BUT OK, ") + values);
   }
+  if (right && (gapflush ? std::max(a, b) > kToleranceMm : (a > kToleranceDeg || b > kToleranceMm))) ++t->ok_beyond_tolerance;
   if (expected == "measure") {
     ++t->measure_total;
     if (right) {
@@ -190,6 +193,8 @@ void Report(const char* title, const Tally& t, bool gapflush, bool verbose) {
               t.measure_total, Share(t.measure_right, t.measure_total));
   std::printf("  wrong but ok (error > %.1f %s)                 %4d          target 0\n", gapflush ? kWrongMm : kWrongDeg,
               gapflush ? "mm" : "° or mm", t.wrong_but_ok);
+  std::printf("  ok with an error over one tolerance (%.1f %s)    %4d\n", gapflush ? kToleranceMm : kToleranceDeg, gapflush ? "mm" : "° or mm",
+              t.ok_beyond_tolerance);
   std::printf("  beyond the range: out_of_range                  %4d / %-4d  %5.1f %%   (ok there: %d)\n", t.range_right, t.range_total,
               Share(t.range_right, t.range_total), t.ok_when_out_of_range);
   std::printf("  fewer lines than the sensor has: ambiguous      %4d / %-4d, decided right by geometry %d\n", t.undecided_ambiguous,

@@ -22,8 +22,9 @@ namespace {
 using nlohmann::json;
 
 constexpr int kWidth = 1280, kHeight = 960;
-constexpr double kMinVisiblePx = 30.0;  // a line counts as in view when this much of it is seen on the specimen
-constexpr int kFormatVersion = 3;       // bump when the drawing changes, so cached frames are rendered again
+constexpr double kMinVisiblePx = 64.0;  // a line counts as in view when this much of it (5 % of the image) is seen on the specimen
+constexpr int kFormatVersion = 6;
+constexpr double kMinLineSpacingPx = 30.0;       // bump when the drawing changes, so cached frames are rendered again
 
 class Draw {
  public:
@@ -67,8 +68,8 @@ void DrawRendering(const DrawnSensor& s, Draw& d, DrawnFrame* frame, double albe
   o.camera.colour = s.colour;
   o.laser.colour = s.laser_rgb;
   o.laser.sheet_sigma_mm = d.Uniform(0.04, 0.12);
-  // The stripe's peak on the paint at 0.35…0.95 of full scale.
-  o.laser.power = d.Uniform(0.35, 0.95) / std::max(0.1, albedo);
+  // The stripe's peak on the paint at 0.3…0.8 of full scale: an exposure a user would set.
+  o.laser.power = d.Uniform(0.3, 0.8) / std::max(0.1, albedo);
   if (albedo < 0.12) o.camera.gain = d.Uniform(2.0, 5.0);
   frame->laser_off = d.Chance(s.colour ? 0.25 : 0.5);
   char text[200];
@@ -97,9 +98,11 @@ DrawnFrame DrawGapFlush(const DrawnSensor& s, uint64_t seed, uint64_t stream) {
   const double field = FieldWidth(s, distance);
   const double field_height = field * s.design.image_height / s.design.image_width;
   f.scene["distance"] = Number(distance);
-  f.scene["tilt_x"] = Number(d.Uniform(-12, 12));
+  // A one-line gauge is held square to the joint (it cannot see the joint's direction); others at any angle.
+  const bool square = s.design.line_count == 1;
+  f.scene["tilt_x"] = Number(square ? d.Uniform(-1, 1) : d.Uniform(-12, 12));
   f.scene["tilt_y"] = Number(d.Uniform(-12, 12));
-  f.scene["spin"] = Number(d.Uniform(-8, 8));
+  f.scene["spin"] = Number(square ? d.Uniform(-1, 1) : d.Uniform(-8, 8));
   f.scene["offset_x"] = Number(d.Uniform(-0.35, 0.35) * field);
   f.scene["offset_y"] = Number(d.Uniform(-0.12, 0.12) * field_height);
   f.scene["gap"] = Number(d.Uniform(1.0, 5.0));
@@ -185,7 +188,7 @@ std::vector<DrawnSensor> DrawSensors(int count, uint64_t seed) {
     g.pixel_pitch_um = d.Uniform(3.45, 5.5);
     g.focal_length_mm = d.Uniform(8.0, 25.0);
     g.line_count = lines;
-    const double field = d.Uniform(60.0, 160.0);  // along the stripes at the working distance (mm)
+    const double field = d.Uniform(40.0, 110.0);  // along the stripes at the working distance (mm): a gauge's view
     g.working_distance_mm = g.focal_length_mm * field / (g.image_width * g.pixel_pitch_um * 1e-3);
     g.working_half_range_mm = g.working_distance_mm * d.Uniform(0.1, 0.25);
     g.baseline_mm = d.Uniform(20.0, 120.0);
@@ -201,6 +204,9 @@ std::vector<DrawnSensor> DrawSensors(int count, uint64_t seed) {
     } catch (const Error&) {
       continue;  // the lines' bands do not fit the image: draw again
     }
+    // Lines a few pixels apart merge into one band: no one builds a sensor so.
+    const double focal_px = g.focal_length_mm / (g.pixel_pitch_um * 1e-3);
+    if (lines > 1 && focal_px * std::tan(*s.sensor.line_spacing_deg() * kRadPerDeg) < kMinLineSpacingPx) continue;
     char text[240];
     std::snprintf(text, sizeof text, "%d line%s, f %.1f mm, baseline %.0f mm, %.0f±%.0f mm, k1 %+.3f, %s", g.line_count,
                   g.line_count == 1 ? "" : "s", g.focal_length_mm, g.baseline_mm, g.working_distance_mm,
@@ -230,6 +236,7 @@ void RenderFrame(const DrawnSensor& s, const DrawnFrame& frame, const std::strin
     const json cached = json::parse(in, nullptr, false);
     if (!cached.is_discarded() && cached.value("format_version", 0) == kFormatVersion && cached.value("frame_seed", uint64_t{0}) == frame.seed) return;
   }
+  fs::remove_all(folder);  // no file of an earlier frame may stay behind
   fs::create_directories(folder);
   const sim::SimulationCase simulation = sim::BuildBuiltinScene(frame.kind, s.sensor, frame.scene);
   const sim::SimView& view = simulation.views.front();

@@ -34,8 +34,10 @@ struct GapFlushOptions {
   double edge_exclusion_mm = 0.4;    // the edge zone left out of the surface fit (beyond the radius), 0…20 mm
   double min_panel_length_mm = 2.0;  // a stripe must run this far on a panel to be used, 0.1…100 mm
   int min_stripes = 2;               // fewer usable stripes → too_few_stripes, 1…99 (a one-line sensor needs one)
-  double outlier_mm = 0.03;          // stripes (or images) agree when their gaps and flushes lie this close, > 0
-  double max_spread_mm = 0.12;       // used stripes differing more → inconsistent, > 0
+  // Stripes (or images) agree when their gaps and flushes lie this close, or
+  // within what a pixel spans at the edges where that is more, > 0 …
+  double outlier_mm = 0.03;
+  double max_spread_mm = 0.12;       // … and the agreeing ones may differ by this, or four pixels' span, > 0
   bool check_working_range = true;   // outside the sensor's working range → out_of_range
   double saturation_limit = 0.3;     // share of saturated stripe points that makes the result saturated
   std::optional<Tolerance> gap_tolerance, flush_tolerance;

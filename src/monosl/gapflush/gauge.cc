@@ -10,10 +10,14 @@
 #include "monosl/gapflush/consensus.h"
 #include "monosl/gapflush/joint_crossings.h"
 #include "monosl/gapflush/panel_surfaces.h"
+#include "monosl/core/statistics.h"
 #include "monosl/stripe/extractor.h"
 
 namespace monosl::gapflush {
 namespace {
+
+constexpr double kAgreePixels = 2.5;   // stripes agree within what this many pixels span at the edges …
+constexpr double kSpreadPixels = 4.0;  // … and may spread over this many
 
 // pass or fail against the tolerances given, none without any.
 Verdict VerdictFor(double gap, double flush, const GapFlushOptions& o) {
@@ -70,10 +74,30 @@ std::vector<StripeGapFlush> PerStripe(const Sensor& sensor, const std::vector<Jo
   return stripes;
 }
 
+// How far apart two stripes' values may lie and still agree, and how far
+// the agreeing ones may spread: the options' limits, or what a pixel of the
+// image spans at the edges (mm along the stripe), whichever is larger; a
+// coarse camera's stripes scatter by that much.
+struct Limits {
+  double agree_mm, spread_mm;
+};
+
+Limits LimitsFor(const Sensor& sensor, const JointGeometry& g, const GapFlushOptions& o) {
+  const Eigen::Vector2d along = sensor.stripe_direction() == StripeDirection::kAcross ? Eigen::Vector2d(1, 0) : Eigen::Vector2d(0, 1);
+  std::vector<double> spans;
+  for (const Eigen::Vector3d& edge : g.reference_edge) {
+    const Eigen::Vector2d pixel = sensor.camera().Project(sensor.camera_from_laser() * edge);
+    const Eigen::Vector3d next = RayOnPlane(sensor, pixel + along, g.reference_surface);
+    if (next.allFinite()) spans.push_back((next - edge).norm());
+  }
+  const double pixel_mm = spans.empty() ? 0.0 : Median(spans);
+  return {std::max(o.outlier_mm, kAgreePixels * pixel_mm), std::max(o.max_spread_mm, kSpreadPixels * pixel_mm)};
+}
+
 // What the stripes say of the joint: the status and reason, from the most
 // fundamental failure down.
-void Judge(const Sensor& sensor, const GapFlushOptions& o, int needed, const stripe::StripeResult& stripes, const Consensus& c,
-           int measured, GapFlushResult* r) {
+void Judge(const Sensor& sensor, const GapFlushOptions& o, const Limits& limits, int needed, const stripe::StripeResult& stripes,
+           const Consensus& c, int measured, GapFlushResult* r) {
   char text[300];
   const bool ambiguous = stripes.status == stripe::StripeStatus::kAmbiguous;
   if (o.check_working_range && sensor.working_range() && !sensor.working_range()->Contains(r->distance_mm)) {
@@ -86,11 +110,11 @@ void Judge(const Sensor& sensor, const GapFlushOptions& o, int needed, const str
     r->status = ambiguous ? GapFlushStatus::kAmbiguous : GapFlushStatus::kTooFewStripes;
     r->reason = ambiguous ? stripes.reason : text;
   } else if (c.agreeing < needed || c.agreeing < (measured + 1) / 2) {
-    std::snprintf(text, sizeof text, "the stripes disagree: only %d of %d agree within %.3f mm", c.agreeing, measured, o.outlier_mm);
+    std::snprintf(text, sizeof text, "the stripes disagree: only %d of %d agree within %.3f mm", c.agreeing, measured, limits.agree_mm);
     r->status = GapFlushStatus::kInconsistent;
     r->reason = text;
-  } else if (c.gap_range_mm > o.max_spread_mm || c.flush_range_mm > o.max_spread_mm) {
-    std::snprintf(text, sizeof text, "the stripes' values spread more than %.3f mm", o.max_spread_mm);
+  } else if (c.gap_range_mm > limits.spread_mm || c.flush_range_mm > limits.spread_mm) {
+    std::snprintf(text, sizeof text, "the stripes' values spread more than %.3f mm", limits.spread_mm);
     r->status = GapFlushStatus::kInconsistent;
     r->reason = text;
   }
@@ -148,7 +172,8 @@ GapFlushResult GapFlushGauge::MeasureStripes(const stripe::StripeResult& stripes
   if (gaps.empty()) return fail(GapFlushStatus::kNoJoint, "no stripe gives an edge on both panels");
 
   // The stripes that agree give the totals (thesis eq. 5-10, 5-11).
-  const Consensus c = Agree(gaps, flushes, options_.outlier_mm);
+  const Limits limits = LimitsFor(sensor_, geometry, options_);
+  const Consensus c = Agree(gaps, flushes, limits.agree_mm);
   for (size_t i = 0; i < measured.size(); ++i) {
     StripeGapFlush& s = result.stripes[measured[i]];
     s.used = c.used[i] && c.agreeing > 0;
@@ -163,8 +188,12 @@ GapFlushResult GapFlushGauge::MeasureStripes(const stripe::StripeResult& stripes
     result.gap_spread_mm = c.gap_spread_mm;
     result.flush_spread_mm = c.flush_spread_mm;
   }
-  if (!saturation.empty()) return fail(GapFlushStatus::kSaturated, saturation);
-  Judge(sensor_, options_, StripesNeeded(), stripes, c, static_cast<int>(gaps.size()), &result);
+  Judge(sensor_, options_, limits, StripesNeeded(), stripes, c, static_cast<int>(gaps.size()), &result);
+  // Beyond the working range is said first: saturation there is one more reason to move the sensor.
+  if (!saturation.empty() && result.status != GapFlushStatus::kOutOfRange) {
+    result.status = GapFlushStatus::kSaturated;
+    result.reason = saturation;
+  }
   if (result.status == GapFlushStatus::kOk) result.verdict = VerdictFor(result.gap_mm, result.flush_mm, options_);
   return result;
 }

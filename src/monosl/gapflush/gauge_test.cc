@@ -151,7 +151,7 @@ TEST(GapFlushGauge, DisagreeingStripesAreInconsistent) {
   const GapFlushGauge gauge(sensor, {});
   ASSERT_EQ(gauge.MeasureStripes(stripes).status, GapFlushStatus::kOk);
   int moved = 0;
-  const double shifts[] = {3.0, -2.0, 5.0};
+  const double shifts[] = {6.0, -5.0, 9.0};  // pixels: far more than the 2.5 px the stripes may scatter by
   for (stripe::StripePiece& p : stripes.pieces) {
     if (p.plane >= 1 && p.plane <= 3 && p.ends[0].x() > sensor.camera().width() / 2.0) p.ends[0].x() += shifts[moved++ % 3];
   }

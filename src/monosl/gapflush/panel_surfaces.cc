@@ -10,6 +10,13 @@
 #include "monosl/gapflush/rounded_edge.h"
 
 namespace monosl::gapflush {
+
+Eigen::Vector3d RayOnPlane(const Sensor& sensor, const Eigen::Vector2d& pixel, const Plane& plane_laser) {
+  const std::optional<Eigen::Vector3d> point =
+      PixelOnPlane(sensor.camera(), pixel, plane_laser.TransformedBy(sensor.camera_from_laser()));
+  return point ? sensor.laser_from_camera() * *point : Eigen::Vector3d::Constant(NAN);
+}
+
 namespace {
 
 constexpr int kRefinements = 3;           // rounds of surface window → edge points
@@ -92,12 +99,6 @@ Eigen::Vector3d JointDirection(const std::vector<Eigen::Vector3d>& reference_edg
 }
 
 }  // namespace
-
-Eigen::Vector3d RayOnPlane(const Sensor& sensor, const Eigen::Vector2d& pixel, const Plane& plane_laser) {
-  const std::optional<Eigen::Vector3d> point =
-      PixelOnPlane(sensor.camera(), pixel, plane_laser.TransformedBy(sensor.camera_from_laser()));
-  return point ? sensor.laser_from_camera() * *point : Eigen::Vector3d::Constant(NAN);
-}
 
 JointGeometry FitJointGeometry(const Sensor& sensor, const std::vector<JointCrossing>& crossings, const GapFlushOptions& options) {
   JointGeometry g;

@@ -11,6 +11,16 @@ const char* ToString(stripe::StripeStatus status) {
   return "?";
 }
 
+const char* ToString(stripe::IdentityBasis basis) {
+  switch (basis) {
+    case stripe::IdentityBasis::kAllLinesInView: return "all_lines_in_view";
+    case stripe::IdentityBasis::kWorkingRange: return "working_range";
+    case stripe::IdentityBasis::kGeometry: return "geometry";
+    case stripe::IdentityBasis::kUndecided: return "undecided";
+  }
+  return "?";
+}
+
 const char* ToString(gapflush::GapFlushStatus status) {
   using gapflush::GapFlushStatus;
   switch (status) {

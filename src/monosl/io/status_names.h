@@ -11,6 +11,7 @@
 namespace monosl::io {
 
 const char* ToString(stripe::StripeStatus status);
+const char* ToString(stripe::IdentityBasis basis);
 const char* ToString(gapflush::GapFlushStatus status);
 const char* ToString(gapflush::Verdict verdict);
 const char* ToString(surface::PlaneStatus status);

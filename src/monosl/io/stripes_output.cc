@@ -3,6 +3,7 @@
 #include <opencv2/imgproc.hpp>
 #include <cmath>
 
+#include "monosl/core/json_values.h"
 #include "monosl/io/status_names.h"
 
 namespace monosl::io {
@@ -28,6 +29,7 @@ json StripesToJson(const stripe::StripeResult& result, bool with_points) {
     piece["mean_intensity"] = p.mean_intensity;
     piece["mean_width_px"] = p.mean_width;
     piece["saturated_fraction"] = p.saturated_fraction;
+    piece["chain"] = p.chain;
     if (with_points) {
       json points = json::array();
       for (const stripe::StripePoint& s : p.points) points.push_back({s.pixel.x(), s.pixel.y()});
@@ -46,6 +48,24 @@ json StripesToJson(const stripe::StripeResult& result, bool with_points) {
   out["stripe_sigma_px"] = result.stripe_sigma_px;
   out["milliseconds"] = result.milliseconds;
   out["pieces"] = pieces;
+  json chains = json::array();
+  for (const stripe::StripeChain& c : result.chains) {
+    chains.push_back({{"pieces", c.pieces}, {"plane", c.plane >= 0 ? json(c.plane) : json(nullptr)},
+                      {"group", c.group >= 0 ? json(c.group) : json(nullptr)}, {"length_px", c.length_px},
+                      {"mean_intensity", c.mean_intensity}});
+  }
+  out["chains"] = chains;
+  json groups = json::array();
+  for (const stripe::IdentityGroup& g : result.groups) {
+    json alternatives = json::array();
+    for (const stripe::IdentityAlternative& a : g.alternatives) {
+      alternatives.push_back({{"planes", a.planes}, {"depth_mm", a.depth_mm}, {"in_range", a.in_range}, {"bend_px", JsonNumber(a.bend_px)}});
+    }
+    groups.push_back({{"chains", g.chains}, {"decided_by", ToString(g.basis)}, {"points", g.points}, {"description", g.description},
+                      {"alternatives", alternatives}});
+  }
+  out["groups"] = groups;
+  out["laser_colour"] = ToString(result.laser_colour);
   return out;
 }
 

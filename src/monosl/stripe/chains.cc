@@ -12,8 +12,9 @@ namespace {
 constexpr int kCourseFitPx = 40;       // a piece's course at an end: a line through this much of it
 constexpr double kMaxOverlapPx = 40;   // pieces may overlap this much along and still continue each other
 constexpr double kSlopeSlack = 0.08;   // their courses' slopes may differ by this …
-constexpr double kLightShare = 0.2;    // … and the light along the break must reach this share of the stripes'
-constexpr double kLightNoise = 3.0;    // … and this many noise σ
+constexpr double kLightShare = 0.3;    // … and the light along the break must reach this share of the stripes'
+constexpr double kLightNoise = 3.0;    // … and this many noise σ …
+constexpr double kLitShare = 0.6;      // … on this share of the break's columns
 
 struct Course {
   double a = 0, b = 0;  // y = a + b·x
@@ -50,24 +51,36 @@ double Pixel(const cv::Mat& m, int x, int y) {
   return m.ptr<T>(std::clamp(y, 0, m.rows - 1))[std::clamp(x, 0, m.cols - 1)];
 }
 
-// The median over the break's columns of the stripe light on the course
-// from (x_a, y_a) to (x_b, y_b): the brightest pixel near the course less the
-// background a little further out.
+// The share of the break's columns, on the course from (x_a, y_a) to
+// (x_b, y_b), where the stripe's light goes on: the brightest pixel near the
+// course lies on it and stands at least `level` above the background a
+// little further out. A side wall or a floor seen in a gap lights pixels off
+// the course; a speckle dropout dims the stripe but leaves it in place.
 template <typename T>
-double LightAlongBreak(const ChainContext& c, double x_a, double y_a, double x_b, double y_b) {
+double LitShareOfBreak(const ChainContext& c, double x_a, double y_a, double x_b, double y_b, double level) {
   const int reach = static_cast<int>(std::ceil(1.5 * c.sigma_px)) + 1;
   const int beside = reach + 2 + static_cast<int>(std::ceil(c.sigma_px));
-  std::vector<double> light;
+  const double on_course = std::max(1.5, c.sigma_px);
+  int columns = 0, lit = 0;
   for (int x = static_cast<int>(std::ceil(x_a)); x <= static_cast<int>(std::floor(x_b)); ++x) {
     if (x < 0 || x >= c.signal.cols) continue;
     const double t = x_b > x_a ? (x - x_a) / (x_b - x_a) : 0.5;
-    const int y = static_cast<int>(std::lround(y_a + t * (y_b - y_a)));
-    double peak = 0;
-    for (int k = -reach; k <= reach; ++k) peak = std::max(peak, Pixel<T>(c.signal, x, y + k));
+    const double course = y_a + t * (y_b - y_a);
+    const int y = static_cast<int>(std::lround(course));
+    double peak = -1e300;
+    int at = y;
+    for (int k = -reach; k <= reach; ++k) {
+      const double v = Pixel<T>(c.signal, x, y + k);
+      if (v > peak) {
+        peak = v;
+        at = y + k;
+      }
+    }
     const double background = 0.5 * (Pixel<T>(c.signal, x, y - beside) + Pixel<T>(c.signal, x, y + beside));
-    light.push_back(peak - background);
+    ++columns;
+    lit += peak - background >= level && std::abs(at - course) <= on_course;
   }
-  return light.empty() ? 0.0 : Median(std::move(light));
+  return columns ? static_cast<double>(lit) / columns : 1.0;
 }
 
 struct Join {
@@ -99,10 +112,10 @@ double JoinCost(const ChainContext& c, const StripeOptions& o, const StripePiece
   if (offset > tolerance) return -1.0;
   if (gap > 2.0) {
     const double x_a = ea.x1, x_b = eb.x0;
-    const double light = c.signal.depth() == CV_8U ? LightAlongBreak<uint8_t>(c, x_a, ea.tail.At(x_a), x_b, eb.head.At(x_b))
-                                                   : LightAlongBreak<uint16_t>(c, x_a, ea.tail.At(x_a), x_b, eb.head.At(x_b));
-    const double stripes = std::min(a.mean_intensity, b.mean_intensity);
-    if (light < std::max(kLightShare * stripes, kLightNoise * c.noise)) return -1.0;
+    const double level = std::max(kLightShare * std::min(a.mean_intensity, b.mean_intensity), kLightNoise * c.noise);
+    const double lit = c.signal.depth() == CV_8U ? LitShareOfBreak<uint8_t>(c, x_a, ea.tail.At(x_a), x_b, eb.head.At(x_b), level)
+                                                 : LitShareOfBreak<uint16_t>(c, x_a, ea.tail.At(x_a), x_b, eb.head.At(x_b), level);
+    if (lit < kLitShare) return -1.0;
   }
   return offset / tolerance + std::max(0.0, gap) / std::max(1.0, static_cast<double>(o.max_break_px));
 }

@@ -1,6 +1,7 @@
 #include "monosl/stripe/line_identity.h"
 
 #include <algorithm>
+#include <climits>
 #include <cmath>
 #include <cstdio>
 #include <functional>
@@ -17,9 +18,11 @@ namespace {
 constexpr double kAutoChainShare = 0.03;  // chains shorter than this share of the image along the stripes are not stripes
 constexpr double kKnotSpacingPx = 12.0;  // a chain is summed up by one point (its median) per this much along it
 constexpr int kMaxKnots = 32;            // at most this many of them are used
-constexpr double kMinOverlapPx = 12.0;   // chains sharing fewer columns do not constrain each other's order
+constexpr double kMinOverlapPx = 12.0;   // chains sharing fewer columns do not constrain each other's order …
+constexpr double kMinOverlapShare = 0.5; // … nor less than this share of the shorter one
 constexpr double kFaintShare = 0.3;      // chains fainter than this share of their cluster's median are reflections …
-constexpr double kCrowdedFaintShare = 0.6;  // … and this share where a cluster holds more stripes than there are lines
+constexpr double kCrowdedFaintShare = 0.6;  // … and this share where a cluster holds more stripes than there are lines,
+constexpr double kWeakRankShare = 0.25;     // … or this share of the typical rank's points
 constexpr double kPlausibleShare = 0.9;  // share of a chain's knots that must lie within reach of the working range
 constexpr int kCandidateSamples = 16;    // points of a piece tested against each plane's band
 constexpr double kCandidateShare = 0.75;
@@ -28,7 +31,9 @@ constexpr double kFlatNoise = 4.0, kFlatFloorPx = 0.12;
 constexpr double kBendRatio = 3.0, kBendNoise = 10.0, kBendFloorPx = 0.3;
 // Clusters are linked across a joint when one rank offset matches within this share of the line
 // spacing and the next best does not within the second.
-constexpr double kLinkMatch = 0.25, kLinkRival = 0.6;
+constexpr double kLinkMatch = 0.3, kLinkRival = 0.6;
+constexpr double kLinkLightShare = 0.5;  // … when their stripes are alike in brightness …
+constexpr double kLinkStepMm = 3.0;      // … and lie within this of one depth where they meet
 
 struct Knot {
   double along = 0, across = 0;
@@ -199,9 +204,12 @@ class UnionFind {
 
 double Overlap(const Shape& a, const Shape& b) { return std::min(a.along1, b.along1) - std::max(a.along0, b.along0); }
 
+// Chains that share columns over much of the shorter one: stripes of one
+// surface. A chain seen through a gap, or on the far side of a joint that
+// runs aslant, shares only a little with its neighbours and stays apart.
 bool Overlapping(const Shape& a, const Shape& b) {
   const double shorter = std::min(a.along1 - a.along0, b.along1 - b.along0);
-  return Overlap(a, b) >= std::min(kMinOverlapPx, 0.5 * shorter) && Overlap(a, b) > 0;
+  return Overlap(a, b) >= std::max(kMinOverlapPx, kMinOverlapShare * shorter);
 }
 
 // How far b lies below a (positive: further across) where both hold points.
@@ -225,19 +233,38 @@ void FindClusters(std::vector<Shape>& s) {
   for (int a = 0; a < n; ++a) s[a].cluster = s[a].stripe ? clusters.Find(a) : -1;
 }
 
-// Leaves out chains fainter than `share` of their cluster's median light;
-// with `only_crowded`, only in clusters ranked deeper than there are lines.
-void DropFaint(std::vector<Shape>& s, double share, bool only_crowded, int planes) {
+// Leaves out chains fainter than kFaintShare of their cluster's median light.
+void DropFaint(std::vector<Shape>& s) {
   std::map<int, std::vector<double>> light;
-  std::map<int, int> depth;
+  for (const Shape& x : s)
+    if (x.stripe) light[x.cluster].push_back(x.intensity);
+  for (Shape& x : s)
+    if (x.stripe && x.intensity < kFaintShare * Median(light[x.cluster])) x.stripe = false;
+}
+
+// In a cluster ranked deeper than there are lines, leaves out the ranks that
+// are no stripe's: far fainter, or far shorter (a glint, a patch of a wall),
+// than the cluster's typical rank.
+void DropWeakRanks(std::vector<Shape>& s, int planes) {
+  std::map<int, std::map<int, double>> points, light;  // cluster → rank → points, light·points
   for (const Shape& x : s) {
     if (!x.stripe) continue;
-    light[x.cluster].push_back(x.intensity);
-    depth[x.cluster] = std::max(depth[x.cluster], x.rank + 1);
+    points[x.cluster][x.rank] += x.points;
+    light[x.cluster][x.rank] += x.intensity * x.points;
   }
-  for (Shape& x : s) {
-    if (!x.stripe || (only_crowded && depth[x.cluster] <= planes)) continue;
-    if (x.intensity < share * Median(light[x.cluster])) x.stripe = false;
+  for (const auto& [cluster, ranks] : points) {
+    if (static_cast<int>(ranks.size()) <= planes) continue;
+    std::vector<double> counts, levels;
+    for (const auto& [rank, n] : ranks) {
+      counts.push_back(n);
+      levels.push_back(light[cluster][rank] / n);
+    }
+    const double typical_points = Median(counts), typical_light = Median(levels);
+    for (Shape& x : s) {
+      if (!x.stripe || x.cluster != cluster) continue;
+      const double n = ranks.at(x.rank), level = light[cluster][x.rank] / n;
+      if (n < kWeakRankShare * typical_points || level < kCrowdedFaintShare * typical_light) x.stripe = false;
+    }
   }
 }
 
@@ -284,11 +311,11 @@ void Rank(std::vector<Shape>& s, double same_course_px) {
 // Clusters of chains, reflections and glints left out, ranked across the stripes.
 void RankClusters(std::vector<Shape>& s, double same_course_px, int planes) {
   FindClusters(s);
-  DropFaint(s, kFaintShare, false, planes);
+  DropFaint(s);
   FindClusters(s);
   Rank(s, same_course_px);
-  // More stripes in order than lines: the faint ones among them are reflections.
-  DropFaint(s, kCrowdedFaintShare, true, planes);
+  // More stripes in order than lines: the weak ones among them are reflections or glints.
+  DropWeakRanks(s, planes);
   FindClusters(s);
   Rank(s, same_course_px);
 }
@@ -313,14 +340,34 @@ double RankSpacing(const std::vector<Shape>& s, int cluster, double along) {
 
 // A link between two clusters that follow each other along the stripes (a
 // joint between panels), when one rank offset makes their courses meet.
-std::optional<Link> LinkClusters(const std::vector<Shape>& s, int a, int b, double nominal_spacing) {
+// How far apart along laser Z two chains lie where they meet, both on one laser plane (mm).
+double StepAtJunction(const Context& c, const Shape& x, const Shape& y, int plane) {
+  const Knot& end = x.knots.back();
+  const Knot& start = y.knots.front();
+  if (!end.ok || !start.ok) return 1e300;
+  const auto p = OnPlane(end.ray, c.sensor.laser_planes()[plane]), q = OnPlane(start.ray, c.sensor.laser_planes()[plane]);
+  if (!p || !q) return 1e300;
+  return std::abs((c.laser_from_camera * *p).z() - (c.laser_from_camera * *q).z());
+}
+
+std::optional<Link> LinkClusters(const Context& c, const std::vector<Shape>& s, int a, int b, double nominal_spacing) {
   double a1 = -1e300, b0 = 1e300;
+  std::vector<double> light_a, light_b;
   for (const Shape& x : s) {
     if (!x.stripe) continue;
-    if (x.cluster == a) a1 = std::max(a1, x.along1);
-    if (x.cluster == b) b0 = std::min(b0, x.along0);
+    if (x.cluster == a) {
+      a1 = std::max(a1, x.along1);
+      light_a.push_back(x.intensity);
+    }
+    if (x.cluster == b) {
+      b0 = std::min(b0, x.along0);
+      light_b.push_back(x.intensity);
+    }
   }
   if (a1 > b0 + kMinOverlapPx) return std::nullopt;
+  // Panels either side of a joint look alike; what is seen through the gap (a dark floor) does not.
+  const double la = Median(light_a), lb = Median(light_b);
+  if (std::min(la, lb) < kLinkLightShare * std::max(la, lb)) return std::nullopt;
   double spacing = std::min(RankSpacing(s, a, a1), RankSpacing(s, b, b0));
   if (!std::isfinite(spacing)) spacing = std::isfinite(RankSpacing(s, a, a1)) ? RankSpacing(s, a, a1) : RankSpacing(s, b, b0);
   if (!std::isfinite(spacing)) spacing = nominal_spacing;
@@ -347,6 +394,17 @@ std::optional<Link> LinkClusters(const std::vector<Shape>& s, int a, int b, doub
     }
   }
   if (best > kLinkMatch * spacing || rival < kLinkRival * spacing) return std::nullopt;
+  // The panels either side of a joint lie near one depth (the flush apart); a floor seen
+  // through the gap lies far below them.
+  std::vector<double> steps;
+  const int plane = c.sensor.plane_count() / 2;
+  for (const Shape& x : s) {
+    if (!x.stripe || x.cluster != a) continue;
+    for (const Shape& y : s) {
+      if (y.stripe && y.cluster == b && y.rank - x.rank == best_offset) steps.push_back(StepAtJunction(c, x, y, plane));
+    }
+  }
+  if (steps.empty() || Median(steps) > kLinkStepMm) return std::nullopt;
   return Link{a, b, best_offset, best / spacing};
 }
 
@@ -373,7 +431,7 @@ std::vector<Group> GroupClusters(std::vector<Shape>& s, const Context& c) {
   for (int a : cluster_ids)
     for (int b : cluster_ids)
       if (a != b) {
-        if (auto link = LinkClusters(s, a, b, nominal_spacing)) links.push_back(*link);
+        if (auto link = LinkClusters(c, s, a, b, nominal_spacing)) links.push_back(*link);
       }
   std::sort(links.begin(), links.end(), [](const Link& x, const Link& y) { return x.quality < y.quality; });
   // Offsets of clusters within their group (union by links, best first; conflicting links are skipped).
@@ -382,11 +440,28 @@ std::vector<Group> GroupClusters(std::vector<Shape>& s, const Context& c) {
     root[id] = id;
     offset[id] = 0;
   }
+  // Each cluster's ranks, to see how far a merged group would span.
+  std::map<int, std::pair<int, int>> rank_span;  // cluster → lowest, highest rank
+  for (const Shape& x : s) {
+    if (!x.stripe) continue;
+    auto [it, fresh] = rank_span.try_emplace(x.cluster, x.rank, x.rank);
+    if (!fresh) it->second = {std::min(it->second.first, x.rank), std::max(it->second.second, x.rank)};
+  }
   for (const Link& l : links) {
     const int ra = root[l.a], rb = root[l.b];
     if (ra == rb) continue;
     // The same line has rank r in a and r + l.offset in b: b's ranks shift by offset_a − l.offset.
     const int shift = offset[l.a] - l.offset - offset[l.b];
+    // A link that would spread the group over more ranks than there are lines is wrong (a
+    // floor seen through the gap, its stripes shifted by whole line spacings).
+    int low = INT_MAX, high = INT_MIN;
+    for (const auto& [id, r] : root) {
+      if (r != ra && r != rb) continue;
+      const int moved = r == rb ? shift : 0;
+      low = std::min(low, rank_span[id].first + offset[id] + moved);
+      high = std::max(high, rank_span[id].second + offset[id] + moved);
+    }
+    if (high - low + 1 > c.sensor.plane_count()) continue;
     for (auto& [id, r] : root) {
       if (r == rb) {
         r = ra;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include "monosl/core/statistics.h"
 
@@ -12,6 +13,11 @@ constexpr int kFitPoints = 12;     // points of the piece's course fitted near a
 constexpr int kPlateauFrom = 3;    // the plateau is taken this many columns inside …
 constexpr int kPlateauTo = 18;     // … to this many
 constexpr int kSearchOutside = 8;  // columns searched beyond the last point
+// A corner: at most kMaxWallPoints centres at the end fall away from the course fitted over the
+// kCourseFitPoints before them, the first by kOnsetSigma σ, the last by kDepartPx and kDepartSigma σ,
+// turning off by kMinBend in slope at least, with the light on the course gone within kLightGone columns.
+constexpr int kMaxWallPoints = 16, kCourseFitPoints = 24, kLightGone = 4;
+constexpr double kOnsetSigma = 3.0, kDepartPx = 0.5, kDepartSigma = 8.0, kMinBend = 0.15;
 
 template <typename T>
 double Value(const cv::Mat& m, int x, int y) {
@@ -44,9 +50,68 @@ void FitLine(const std::vector<Centre>& p, size_t first, size_t count, double* a
   *a = (sy - *b * sx) / n;
 }
 
+// The corner where the piece's last centres (towards `direction`) bend off
+// its course, or nothing; `wall` gets how many centres lie beyond it.
+template <typename T>
+std::optional<Eigen::Vector2d> Corner(const cv::Mat& m, double sigma, const std::vector<Centre>& points, int direction, size_t* wall) {
+  const size_t n = points.size();
+  if (n < static_cast<size_t>(kMaxWallPoints + kCourseFitPoints)) return std::nullopt;
+  // Centres ordered towards the end, as (x, y).
+  std::vector<Eigen::Vector2d> p(n);
+  for (size_t i = 0; i < n; ++i) {
+    const Centre& c = points[direction > 0 ? i : n - 1 - i];
+    p[i] = Eigen::Vector2d(c.x, c.y);
+  }
+  const size_t course_end = n - kMaxWallPoints, course_begin = course_end - kCourseFitPoints;
+  std::vector<Centre> course_points;
+  for (size_t i = course_begin; i < course_end; ++i) course_points.push_back({true, p[i].x(), p[i].y()});
+  double a, b;
+  FitLine(course_points, 0, course_points.size(), &a, &b);
+  double sum2 = 0;
+  for (const Centre& c : course_points) sum2 += std::pow(c.y - (a + b * c.x), 2);
+  const double sigma_course = std::max(0.02, std::sqrt(sum2 / course_points.size()));
+  std::vector<double> off(n);
+  for (size_t i = 0; i < n; ++i) off[i] = p[i].y() - (a + b * p[i].x());
+  const double sign = off[n - 1] >= 0 ? 1.0 : -1.0;
+  size_t onset = n - 1;
+  while (onset > course_end && sign * off[onset - 1] > kOnsetSigma * sigma_course && sign * off[onset - 1] < sign * off[onset]) --onset;
+  if (n - onset < 2 || onset <= course_end || std::abs(off[onset - 1]) > kOnsetSigma * sigma_course ||
+      sign * off[onset] < kOnsetSigma * sigma_course || sign * off[n - 1] < std::max(kDepartPx, kDepartSigma * sigma_course)) {
+    return std::nullopt;
+  }
+  std::vector<Centre> wall_points;
+  for (size_t i = onset; i < n; ++i) wall_points.push_back({true, p[i].x(), p[i].y()});
+  double wa, wb;
+  FitLine(wall_points, 0, wall_points.size(), &wa, &wb);
+  if (std::abs(wb - b) < kMinBend) return std::nullopt;
+  double x = std::abs(wb - b) > 1e-9 ? (a - wa) / (wb - b) : p[onset].x();
+  x = std::clamp(x, std::min(p[onset - 1].x(), p[onset].x()), std::max(p[onset - 1].x(), p[onset].x()));
+  // The light on the surface's course must end at the corner; a wandering centre (speckle) leaves it on.
+  const int half = std::max(1, static_cast<int>(std::ceil(1.2 * sigma)));
+  std::vector<double> plateau;
+  for (size_t i = course_begin; i < course_end; ++i) {
+    plateau.push_back(Amplitude<T>(m, static_cast<int>(std::lround(p[i].x())), a + b * p[i].x(), half));
+  }
+  const double level = 0.5 * Median(std::move(plateau));
+  const int beyond = static_cast<int>(std::lround(x)) + direction * kLightGone;
+  if (beyond < 0 || beyond >= m.cols || !(Amplitude<T>(m, beyond, a + b * beyond, half) < level)) return std::nullopt;
+  *wall = n - onset;
+  return Eigen::Vector2d(x, a + b * x);
+}
+
 // One end; `direction` is +1 for the end at increasing x, −1 for the other.
 template <typename T>
-Eigen::Vector2d End(const cv::Mat& m, double sigma, const std::vector<Centre>& points, int direction) {
+Eigen::Vector2d End(const cv::Mat& m, double sigma, std::vector<Centre>* track, int direction) {
+  size_t wall = 0;
+  if (const auto corner = Corner<T>(m, sigma, *track, direction, &wall)) {
+    if (direction > 0) {
+      track->erase(track->end() - wall, track->end());
+    } else {
+      track->erase(track->begin(), track->begin() + wall);
+    }
+    return *corner;
+  }
+  const std::vector<Centre>& points = *track;
   const size_t n = points.size();
   // The course near the end, leaving out the last few centres, which the
   // end of the light itself can pull (a 2D filter straddles the end).
@@ -91,8 +156,8 @@ Eigen::Vector2d End(const cv::Mat& m, double sigma, const std::vector<Centre>& p
 
 }  // namespace
 
-void LocateEnds(const cv::Mat& signal, double sigma, const std::vector<Centre>& points, Eigen::Vector2d ends[2]) {
-  if (points.empty()) return;
+void LocateEnds(const cv::Mat& signal, double sigma, std::vector<Centre>* points, Eigen::Vector2d ends[2]) {
+  if (points->empty()) return;
   if (signal.depth() == CV_8U) {
     ends[0] = End<uint8_t>(signal, sigma, points, -1);
     ends[1] = End<uint8_t>(signal, sigma, points, +1);

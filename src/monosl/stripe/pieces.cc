@@ -70,7 +70,7 @@ std::vector<StripePiece> BuildPieces(const cv::Mat& signal, std::vector<std::vec
     piece.mean_width = MeanWidth(track);
     piece.saturated_fraction = saturated / track.size();
     if (piece.mean_width > kWidePiece * median_width + 0.5) continue;
-    LocateEnds(signal, sigma, track, piece.ends);
+    LocateEnds(signal, sigma, &track, piece.ends);
     if (options.estimator == Estimator::kSteger) TrimNearEnds(&track, piece.ends, sigma, signal.cols);
     if (track.size() < 2) continue;
     if (options.polynomial_degree > 0) SmoothPiece(&track, options.polynomial_degree);
