@@ -94,7 +94,8 @@ double JoinCost(const ChainContext& c, const StripeOptions& o, const StripePiece
   const double gap = eb.x0 - ea.x1;
   if (gap > o.max_break_px || gap < -kMaxOverlapPx) return -1.0;
   if (eb.x1 <= ea.x1 || eb.x0 <= ea.x0) return -1.0;  // B must reach on beyond A
-  if (std::abs(ea.tail.b - eb.head.b) > kSlopeSlack + 2.0 / std::max(10.0, std::min(ea.x1 - ea.x0, eb.x1 - eb.x0))) return -1.0;
+  // A short piece's course is uncertain in slope: the slack grows as it shortens.
+  if (std::abs(ea.tail.b - eb.head.b) > kSlopeSlack + 4.0 / std::max(10.0, std::min(ea.x1 - ea.x0, eb.x1 - eb.x0))) return -1.0;
   const double tolerance = std::max(1.5, 1.5 * c.sigma_px) + 0.02 * std::max(0.0, gap);
   double offset;
   if (gap >= 0) {

@@ -32,8 +32,8 @@ constexpr double kBendRatio = 3.0, kBendNoise = 10.0, kBendFloorPx = 0.3;
 // Clusters are linked across a joint when one rank offset matches within this share of the line
 // spacing and the next best does not within the second.
 constexpr double kLinkMatch = 0.3, kLinkRival = 0.6;
-constexpr double kLinkLightShare = 0.5;  // … when their stripes are alike in brightness …
-constexpr double kLinkStepMm = 3.0;      // … and lie within this of one depth where they meet
+constexpr double kLinkLightShare = 0.5;  // … and when their stripes are alike in brightness
+constexpr double kSameLinePx = 4.0;      // a broken stripe's halves meet within this across
 
 struct Knot {
   double along = 0, across = 0;
@@ -48,6 +48,7 @@ struct Shape {
   double along0 = 0, along1 = 0, intensity = 0, noise_px = 0.05;
   int points = 0;
   bool stripe = true;
+  bool deferred = false;  // a stripe whose rank the order leaves open: placed after its neighbours are decided
   int cluster = -1, rank = 0;
 
   // Position across the stripes at `along`, straight on beyond the ends.
@@ -270,6 +271,50 @@ void DropWeakRanks(std::vector<Shape>& s, int planes) {
 
 // Ranks every cluster's chains by the order across the stripes (the longest
 // chain of "above" relations); a cycle (crossing chains) drops its faintest chain.
+// A chain ranked from the top of its cluster may rank differently from the
+// bottom: a stripe broken in two, one half with no stripe above it in its
+// columns. Such a chain takes the rank of a chain of the cluster whose course
+// it continues, or else is deferred: left out of the decision and placed
+// between its decided neighbours afterwards.
+void DeferOpenRanks(std::vector<Shape>& s, const std::vector<std::vector<int>>& below) {
+  const int n = static_cast<int>(s.size());
+  std::vector<int> height(n, -1);
+  std::function<int(int)> height_of = [&](int a) {
+    if (height[a] >= 0) return height[a];
+    int h = 0;
+    for (int b : below[a]) h = std::max(h, height_of(b) + 1);
+    return height[a] = h;
+  };
+  std::map<int, int> depth;
+  for (int a = 0; a < n; ++a)
+    if (s[a].stripe) depth[s[a].cluster] = std::max(depth[s[a].cluster], s[a].rank + 1);
+  std::vector<int> from_bottom(n, 0);
+  for (int a = 0; a < n; ++a)
+    if (s[a].stripe) from_bottom[a] = depth[s[a].cluster] - 1 - height_of(a);
+  for (int a = 0; a < n; ++a) {
+    if (!s[a].stripe || from_bottom[a] == s[a].rank) continue;
+    // The chain whose course this one continues (or is continued by), of a settled rank.
+    int same = -1;
+    double nearest = 1e300;
+    for (int b = 0; b < n; ++b) {
+      if (b == a || !s[b].stripe || s[b].cluster != s[a].cluster || Overlapping(s[a], s[b]) || from_bottom[b] != s[b].rank) continue;
+      const bool after = s[b].along0 >= s[a].along0;
+      const double junction = after ? 0.5 * (s[a].along1 + s[b].along0) : 0.5 * (s[b].along1 + s[a].along0);
+      const double offset = std::abs(s[a].AcrossAt(junction) - s[b].AcrossAt(junction));
+      if (offset < nearest && s[b].rank >= s[a].rank && s[b].rank <= from_bottom[a]) {
+        nearest = offset;
+        same = b;
+      }
+    }
+    if (same >= 0 && nearest <= kSameLinePx) {
+      s[a].rank = s[same].rank;
+    } else {
+      s[a].stripe = false;
+      s[a].deferred = true;
+    }
+  }
+}
+
 void Rank(std::vector<Shape>& s, double same_course_px) {
   const int n = static_cast<int>(s.size());
   for (bool again = true; again;) {
@@ -304,7 +349,9 @@ void Rank(std::vector<Shape>& s, double same_course_px) {
     if (faintest >= 0) {
       s[faintest].stripe = false;
       again = true;
+      continue;
     }
+    DeferOpenRanks(s, below);
   }
 }
 
@@ -340,17 +387,7 @@ double RankSpacing(const std::vector<Shape>& s, int cluster, double along) {
 
 // A link between two clusters that follow each other along the stripes (a
 // joint between panels), when one rank offset makes their courses meet.
-// How far apart along laser Z two chains lie where they meet, both on one laser plane (mm).
-double StepAtJunction(const Context& c, const Shape& x, const Shape& y, int plane) {
-  const Knot& end = x.knots.back();
-  const Knot& start = y.knots.front();
-  if (!end.ok || !start.ok) return 1e300;
-  const auto p = OnPlane(end.ray, c.sensor.laser_planes()[plane]), q = OnPlane(start.ray, c.sensor.laser_planes()[plane]);
-  if (!p || !q) return 1e300;
-  return std::abs((c.laser_from_camera * *p).z() - (c.laser_from_camera * *q).z());
-}
-
-std::optional<Link> LinkClusters(const Context& c, const std::vector<Shape>& s, int a, int b, double nominal_spacing) {
+std::optional<Link> LinkClusters(const std::vector<Shape>& s, int a, int b, double nominal_spacing) {
   double a1 = -1e300, b0 = 1e300;
   std::vector<double> light_a, light_b;
   for (const Shape& x : s) {
@@ -394,17 +431,6 @@ std::optional<Link> LinkClusters(const Context& c, const std::vector<Shape>& s, 
     }
   }
   if (best > kLinkMatch * spacing || rival < kLinkRival * spacing) return std::nullopt;
-  // The panels either side of a joint lie near one depth (the flush apart); a floor seen
-  // through the gap lies far below them.
-  std::vector<double> steps;
-  const int plane = c.sensor.plane_count() / 2;
-  for (const Shape& x : s) {
-    if (!x.stripe || x.cluster != a) continue;
-    for (const Shape& y : s) {
-      if (y.stripe && y.cluster == b && y.rank - x.rank == best_offset) steps.push_back(StepAtJunction(c, x, y, plane));
-    }
-  }
-  if (steps.empty() || Median(steps) > kLinkStepMm) return std::nullopt;
   return Link{a, b, best_offset, best / spacing};
 }
 
@@ -431,7 +457,7 @@ std::vector<Group> GroupClusters(std::vector<Shape>& s, const Context& c) {
   for (int a : cluster_ids)
     for (int b : cluster_ids)
       if (a != b) {
-        if (auto link = LinkClusters(c, s, a, b, nominal_spacing)) links.push_back(*link);
+        if (auto link = LinkClusters(s, a, b, nominal_spacing)) links.push_back(*link);
       }
   std::sort(links.begin(), links.end(), [](const Link& x, const Link& y) { return x.quality < y.quality; });
   // Offsets of clusters within their group (union by links, best first; conflicting links are skipped).
@@ -646,6 +672,59 @@ double Confidence(IdentityBasis basis) {
 
 }  // namespace
 
+// Places each deferred chain (its rank left open by the order) on the one
+// plane its decided neighbours leave it: strictly between the planes of the
+// chains above and below it in its columns, within reach of the working
+// range; or on the plane of a decided chain whose course it continues.
+void PlaceDeferred(const Context& c, const std::vector<Shape>& s, const std::vector<std::vector<Reach>>& reach, StripeResult* result) {
+  for (size_t u = 0; u < s.size(); ++u) {
+    if (!s[u].deferred) continue;
+    int above = -1, below = c.sensor.plane_count(), group = -1, continued = -1;
+    for (size_t v = 0; v < s.size(); ++v) {
+      const StripeChain& chain = result->chains[v];
+      if (v == u || chain.plane < 0 || s[v].cluster != s[u].cluster) continue;
+      if (Overlapping(s[u], s[v])) {
+        if (AcrossDifference(s[v], s[u]) > 0) {
+          above = std::max(above, chain.plane);
+        } else {
+          below = std::min(below, chain.plane);
+        }
+        group = chain.group;
+        continue;
+      }
+      const bool after = s[v].along0 >= s[u].along0;
+      const double junction = after ? 0.5 * (s[u].along1 + s[v].along0) : 0.5 * (s[v].along1 + s[u].along0);
+      if (std::abs(s[u].AcrossAt(junction) - s[v].AcrossAt(junction)) <= kSameLinePx) continued = static_cast<int>(v);
+    }
+    int plane = -1, fits = 0;
+    if (continued >= 0) {
+      plane = result->chains[continued].plane;
+      group = result->chains[continued].group;
+      fits = plane > above && plane < below;
+    } else {
+      for (int p = above + 1; p < below; ++p) {
+        if (reach[u][p].plausible) {
+          plane = p;
+          ++fits;
+        }
+      }
+    }
+    if (fits != 1 || group < 0) continue;
+    IdentityGroup& g = result->groups[group];
+    if (g.basis == IdentityBasis::kUndecided) continue;
+    StripeChain& chain = result->chains[u];
+    chain.plane = plane;
+    chain.group = group;
+    g.chains.push_back(static_cast<int>(u));
+    g.alternatives.front().planes.push_back(plane);
+    g.points += s[u].points;
+    for (int k : chain.pieces) {
+      result->pieces[k].plane = plane;
+      result->pieces[k].confidence = Confidence(g.basis);
+    }
+  }
+}
+
 double MinimumChainLength(int along_extent_px, const StripeOptions& options) {
   if (options.min_chain_length_px > 0) return options.min_chain_length_px;
   return std::max<double>(options.min_piece_length_px, kAutoChainShare * along_extent_px);
@@ -690,6 +769,7 @@ void DecideLaserLines(const Sensor& sensor, const StripeOptions& options, Stripe
     }
     result->groups.push_back(std::move(decided));
   }
+  PlaceDeferred(c, shapes, reach, result);
 }
 
 }  // namespace monosl::stripe
