@@ -24,6 +24,7 @@
 #include "monosl/io/gapflush_output.h"
 #include "monosl/io/status_names.h"
 #include "monosl/io/surface_output.h"
+#include "monosl/stripe/extractor.h"
 #include "monosl/surface/surface_measurement.h"
 
 using namespace monosl;
@@ -38,7 +39,7 @@ constexpr double kWrongMm = 3 * kToleranceMm, kWrongDeg = 3 * kToleranceDeg;
 struct Arguments {
   std::string frames = "build/conditions";
   std::string cli;
-  int sensors = 25, gapflush = 12, planes = 4;
+  int sensors = 25, gapflush = 12, planes = 4, identity = 12;
   bool verbose = false;
 };
 
@@ -55,6 +56,7 @@ Arguments Parse(int argc, char** argv) {
     else if (k == "--sensors") a.sensors = std::stoi(value());
     else if (k == "--gapflush") a.gapflush = std::stoi(value());
     else if (k == "--planes") a.planes = std::stoi(value());
+    else if (k == "--identity") a.identity = std::stoi(value());
     else if (k == "--verbose") a.verbose = true;
     else throw std::runtime_error("unknown argument " + k);
   }
@@ -229,6 +231,75 @@ void Report(const char* title, const Tally& t, bool gapflush, bool verbose) {
   }
 }
 
+// How well geometry tells a plane's true line assignment from the shifted
+// ones when an outer line has left the frame: per frame, the decision and the
+// bends of the true and the least bent other assignment.
+struct IdentityStudy {
+  int frames = 0, unique = 0, decided_right = 0, decided_wrong = 0, ambiguous = 0, other = 0;
+  std::map<std::string, int> basis;  // how the right decisions were made
+  std::vector<double> ratios;  // rival bend / true bend
+  std::vector<std::string> notes;
+};
+
+void StudyIdentity(const std::string& folder, const json& truth, IdentityStudy* study) {
+  const Sensor sensor = LoadSensor(folder + "/sensor.yaml");
+  const cv::Mat image = ReadImage(folder + "/image.png");
+  const cv::Mat background = std::filesystem::exists(folder + "/image_off.png") ? ReadImage(folder + "/image_off.png") : cv::Mat();
+  const stripe::StripeResult r = stripe::StripeExtractor({}, &sensor).Extract(image, background);
+  const std::vector<int> visible = truth["visible_planes"].get<std::vector<int>>();
+  ++study->frames;
+  if (static_cast<int>(visible.size()) == sensor.plane_count() || visible.size() < 3) {
+    ++study->unique;  // every line in view, or too few for geometry: not part of the study
+    return;
+  }
+  const stripe::IdentityGroup* group = nullptr;
+  for (const stripe::IdentityGroup& g : r.groups)
+    if (!group || g.points > group->points) group = &g;
+  if (!group) {
+    ++study->other;
+    return;
+  }
+  // The true assignment: the chains' planes as the truth's visible planes in order.
+  auto is_true = [&](const stripe::IdentityAlternative& a) {
+    std::vector<int> planes = a.planes;
+    std::sort(planes.begin(), planes.end());
+    planes.erase(std::unique(planes.begin(), planes.end()), planes.end());
+    return planes == visible;
+  };
+  double true_bend = NAN, rival_bend = NAN;
+  for (const auto& a : group->alternatives) {
+    if (is_true(a)) true_bend = a.bend_px;
+    else if (!(a.bend_px >= rival_bend)) rival_bend = a.bend_px;
+  }
+  if (group->basis == stripe::IdentityBasis::kUndecided) {
+    ++study->ambiguous;
+  } else if (is_true(group->alternatives.front())) {
+    ++study->decided_right;
+    ++study->basis[io::ToString(group->basis)];
+  } else {
+    ++study->decided_wrong;
+    study->notes.push_back("  " + folder + ": decided " + group->description + " by " + io::ToString(group->basis));
+  }
+  if (std::isfinite(true_bend) && std::isfinite(rival_bend) && true_bend > 0) study->ratios.push_back(rival_bend / true_bend);
+}
+
+void ReportIdentity(const IdentityStudy& t) {
+  std::printf("\n== identity study: %d plane frames beyond the working range (%d with every line in view or under three, left out)\n",
+              t.frames, t.unique);
+  const int n = t.frames - t.unique;
+  std::printf("  decided right %d (", t.decided_right);
+  for (const auto& [basis, count] : t.basis) std::printf(" by %s %d", basis.c_str(), count);
+  std::printf(" ), ambiguous %d, decided wrong %d, other %d (of %d)\n", t.ambiguous, t.decided_wrong, t.other, n);
+  std::vector<double> r = t.ratios;
+  std::sort(r.begin(), r.end());
+  if (!r.empty()) {
+    auto q = [&](double f) { return r[static_cast<size_t>(f * (r.size() - 1))]; };
+    std::printf("  bend of the least bent wrong assignment over the true one: min %.2f, 10%% %.2f, median %.2f, 90%% %.2f\n", r.front(),
+                q(0.1), q(0.5), q(0.9));
+  }
+  for (const auto& line : t.notes) std::printf("%s\n", line.c_str());
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -259,6 +330,16 @@ int main(int argc, char** argv) {
     }
     Report("gap & flush", gapflush, true, a.verbose);
     Report("planes", planes, false, a.verbose);
+    if (a.identity > 0 && a.cli.empty()) {
+      IdentityStudy study;
+      const auto identity_frames = bench::DrawIdentityFrames(sensors, a.identity, 2026);
+      for (size_t k = 0; k < identity_frames.size(); ++k) {
+        const std::string folder = a.frames + "/identity_" + std::to_string(k);
+        bench::RenderFrame(sensors[identity_frames[k].sensor], identity_frames[k], folder);
+        StudyIdentity(folder, json::parse(Slurp(folder + "/truth.json")), &study);
+      }
+      ReportIdentity(study);
+    }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bench_conditions: %s\n", e.what());
     return 2;

@@ -141,6 +141,19 @@ DrawnFrame DrawPlane(const DrawnSensor& s, uint64_t seed, uint64_t stream) {
   return f;
 }
 
+DrawnFrame DrawIdentityPlane(const DrawnSensor& s, uint64_t seed, uint64_t stream) {
+  DrawnFrame f = DrawPlane(s, seed, stream);
+  Draw d(seed, stream + 7777);
+  const WorkingRange& range = *s.sensor.working_range();
+  const double span = range.max_mm - range.min_mm;
+  const double distance = d.Chance(0.5) ? d.Uniform(range.min_mm - 0.9 * span, range.min_mm - 0.05 * span)
+                                        : d.Uniform(range.max_mm + 0.05 * span, range.max_mm + 0.9 * span);
+  f.scene["distance"] = Number(distance);
+  f.scene["size"] = Number(4.0 * FieldWidth(s, distance));
+  f.scene["angle"] = Number(d.Uniform(0.0, 30.0));
+  return f;
+}
+
 // Planes whose stripe is seen over at least kMinVisiblePx on a primitive whose name passes `on`.
 std::set<int> VisiblePlanes(const std::vector<sim::TruthPiece>& truth, const sim::Scene& scene,
                             const std::function<bool(const std::string&)>& on) {
@@ -224,6 +237,15 @@ std::vector<DrawnFrame> DrawFrames(const std::vector<DrawnSensor>& sensors, int 
   for (const DrawnSensor& s : sensors) {
     for (int k = 0; k < gapflush_per_sensor; ++k) frames.push_back(DrawGapFlush(s, seed, 100000 * s.index + k));
     for (int k = 0; k < planes_per_sensor; ++k) frames.push_back(DrawPlane(s, seed, 100000 * s.index + 50000 + k));
+  }
+  return frames;
+}
+
+std::vector<DrawnFrame> DrawIdentityFrames(const std::vector<DrawnSensor>& sensors, int per_sensor, uint64_t seed) {
+  std::vector<DrawnFrame> frames;
+  for (const DrawnSensor& s : sensors) {
+    if (s.design.line_count < 4) continue;
+    for (int k = 0; k < per_sensor; ++k) frames.push_back(DrawIdentityPlane(s, seed, 100000 * s.index + 70000 + k));
   }
   return frames;
 }

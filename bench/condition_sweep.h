@@ -49,6 +49,11 @@ std::vector<DrawnSensor> DrawSensors(int count, uint64_t seed);
 std::vector<DrawnFrame> DrawFrames(const std::vector<DrawnSensor>& sensors, int gapflush_per_sensor, int planes_per_sensor,
                                    uint64_t seed);
 
+// Planes just beyond either end of the working range, where the outer lines
+// leave the frame and shifted assignments fit too: for how well geometry
+// tells them apart. Sensors with four lines or more.
+std::vector<DrawnFrame> DrawIdentityFrames(const std::vector<DrawnSensor>& sensors, int per_sensor, uint64_t seed);
+
 // Renders a frame into `folder` (image.png, image_off.png, sensor.yaml,
 // truth.json with the frame's expected outcome and visible lines); skips
 // the work when the folder already holds this frame.

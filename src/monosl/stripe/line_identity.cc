@@ -23,12 +23,12 @@ constexpr double kMinOverlapShare = 0.5; // … nor less than this share of the 
 constexpr double kFaintShare = 0.3;      // chains fainter than this share of their cluster's median are reflections …
 constexpr double kCrowdedFaintShare = 0.6;  // … and this share where a cluster holds more stripes than there are lines,
 constexpr double kWeakRankShare = 0.25;     // … or this share of the typical rank's points
-constexpr double kPlausibleShare = 0.9;  // share of a chain's knots that must lie within reach of the working range
+constexpr double kPlausibleShare = 0.9;  // share of a chain's knots that must meet the plane in front of the camera
 constexpr int kCandidateSamples = 16;    // points of a piece tested against each plane's band
 constexpr double kCandidateShare = 0.75;
 // Geometry decides only with a flat best fit and a clear margin to every other alternative.
 constexpr double kFlatNoise = 4.0, kFlatFloorPx = 0.12;
-constexpr double kBendRatio = 3.0, kBendNoise = 10.0, kBendFloorPx = 0.3;
+constexpr double kBendRatio = 3.0, kBendNoise = 10.0, kBendFloorPx = 0.15;
 // Clusters are linked across a joint when one rank offset matches within this share of the line
 // spacing and the next best does not within the second.
 constexpr double kLinkMatch = 0.3, kLinkRival = 0.6;
@@ -155,18 +155,15 @@ Reach ReachOf(const Context& c, const Shape& s, int plane) {
   Reach r;
   const Plane& p = c.sensor.laser_planes()[plane];
   std::vector<double> depths;
-  int within = 0;
   for (const Knot& k : s.knots) {
     if (!k.ok) continue;
     const auto q = OnPlane(k.ray, p);
-    if (!q) continue;
-    const double z = (c.laser_from_camera * *q).z();
-    depths.push_back(z);
-    within += z >= c.lo && z <= c.hi;
+    if (q) depths.push_back((c.laser_from_camera * *q).z());
   }
   if (depths.empty()) return r;
+  // A tilted surface takes a stripe through a span of depths: its middle must lie within reach.
   r.depth = Median(depths);
-  r.plausible = within >= kPlausibleShare * s.knots.size();
+  r.plausible = depths.size() >= kPlausibleShare * s.knots.size() && r.depth >= c.lo && r.depth <= c.hi;
   return r;
 }
 

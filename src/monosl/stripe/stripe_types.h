@@ -66,7 +66,7 @@ struct StripeOptions {
   // widths beyond the range are alternatives too: a frame that fits one in
   // range and one beyond is ambiguous unless geometry rules one out.
   double range_margin = 0.15;
-  double alternative_margin = 1.0;
+  double alternative_margin = 2.0;
 
   void Check() const;  // throws monosl::Error naming the field and its allowed range
 };
