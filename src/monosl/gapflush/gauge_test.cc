@@ -121,6 +121,22 @@ TEST(GapFlushGauge, VerdictAgainstTolerances) {
   EXPECT_EQ(GapFlushGauge(sensor, {}).Measure(r.frame.image).verdict, Verdict::kNone);
 }
 
+// A one-line profiler held square to the joint: the joint's direction cannot
+// be seen, so it is taken square to the stripe, and the result says so.
+TEST(GapFlushGauge, OneLineSensorMeasuresAlongItsProfile) {
+  const Sensor sensor = testing::SmallTestSensor(1);
+  const GapFlushGauge gauge(sensor, {});
+  EXPECT_EQ(gauge.StripesNeeded(), 1);
+  const Rendered r = Render(sensor, "gapflush", {{"gap", "3.5"}, {"flush", "0.6"}, {"tilt_y", "6"}});
+  const GapFlushResult result = gauge.Measure(r.frame.image);
+  ASSERT_EQ(result.status, GapFlushStatus::kOk) << result.reason;
+  EXPECT_TRUE(result.joint_direction_assumed);
+  EXPECT_NEAR(result.gap_mm, 3.5, kGapToleranceMm);
+  EXPECT_NEAR(result.flush_mm, 0.6, kFlushToleranceMm);
+  // A multi-line sensor sees the joint's direction.
+  EXPECT_FALSE(GapFlushGauge(testing::SmallTestSensor(), {}).Measure(Render(testing::SmallTestSensor(), "gapflush", {}).frame.image).joint_direction_assumed);
+}
+
 TEST(GapFlushGauge, StatusesWhenTheMeasurementCannotBeTrusted) {
   const Sensor sensor = testing::SmallTestSensor();
   const GapFlushGauge gauge(sensor, {});

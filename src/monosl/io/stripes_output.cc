@@ -59,7 +59,8 @@ json StripesToJson(const stripe::StripeResult& result, bool with_points) {
   for (const stripe::IdentityGroup& g : result.groups) {
     json alternatives = json::array();
     for (const stripe::IdentityAlternative& a : g.alternatives) {
-      alternatives.push_back({{"planes", a.planes}, {"depth_mm", a.depth_mm}, {"in_range", a.in_range}, {"bend_px", JsonNumber(a.bend_px)}});
+      alternatives.push_back({{"planes", a.planes}, {"depth_mm", a.depth_mm}, {"in_range", a.in_range}, {"bend_px", JsonNumber(a.bend_px)},
+                              {"ruled_out", a.ruled_out}});
     }
     groups.push_back({{"chains", g.chains}, {"decided_by", ToString(g.basis)}, {"points", g.points}, {"description", g.description},
                       {"alternatives", alternatives}});

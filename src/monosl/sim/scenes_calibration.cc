@@ -164,7 +164,7 @@ SimulationCase BuildChessboard(const Sensor& sensor, const ParameterValues& p) {
     Material m;
     m.albedo = Eigen::Vector3d::Constant(p.Number("albedo"));
     m.texture.kind = Texture::Kind::kChecker;
-    m.texture.albedo2 = Eigen::Vector3d::Constant(0.04);
+    m.texture.albedo2 = Eigen::Vector3d::Constant(p.Number("black_albedo"));
     m.texture.square_mm = square;
     const double margin = square;  // white border around the squares
     const double x0 = -square - margin, y0 = -square - margin;
@@ -206,6 +206,7 @@ std::vector<BuiltinScene> CalibrationScenes() {
         {"tilt", "40", "largest tilt from fronto-parallel (deg)"},
         {"distance", "220", "typical board distance (mm)"},
         {"albedo", "0.85", "reflectance of the white squares"},
+        {"black_albedo", "0.04", "reflectance of the black squares (printed boards: 0.05…0.15)"},
         {"laser", "off", "show the laser stripes on the board"},
         {"laser_off", "off", "with --laser on, also render laser-off images"},
         {"pose_seed", "1", "seed of the random poses"}}, "0.35"),

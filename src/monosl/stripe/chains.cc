@@ -12,9 +12,21 @@ namespace {
 constexpr int kCourseFitPx = 40;       // a piece's course at an end: a line through this much of it
 constexpr double kMaxOverlapPx = 40;   // pieces may overlap this much along and still continue each other
 constexpr double kSlopeSlack = 0.08;   // their courses' slopes may differ by this …
-constexpr double kLightShare = 0.3;    // … and the light along the break must reach this share of the stripes'
+constexpr double kLightShare = 0.15;   // … and the light along the break must reach this share of the stripes'
 constexpr double kLightNoise = 3.0;    // … and this many noise σ …
 constexpr double kLitShare = 0.6;      // … on this share of the break's columns
+constexpr double kMinAspect = 12.0;    // a stripe is this many times longer than its profile is wide …
+constexpr double kMaxScatterPx = 0.8;  // … and its centres wander less than this about their course
+constexpr int kScatterStep = 4;        // the scatter from second differences of centres this far apart
+
+// RMS of second differences of a piece's centres kScatterStep apart, over √6: the centres' scatter about a local line.
+void AddScatter(const StripePiece& p, double* sum2, int* count) {
+  for (size_t i = kScatterStep; i + kScatterStep < p.points.size(); ++i) {
+    const double d2 = p.points[i - kScatterStep].pixel.y() - 2.0 * p.points[i].pixel.y() + p.points[i + kScatterStep].pixel.y();
+    *sum2 += d2 * d2 / 6.0;
+    ++*count;
+  }
+}
 
 struct Course {
   double a = 0, b = 0;  // y = a + b·x
@@ -157,8 +169,8 @@ std::vector<StripeChain> JoinPiecesIntoChains(const ChainContext& context, const
   for (int i = 0; i < n; ++i) {
     if (previous[i] >= 0) continue;
     StripeChain chain;
-    double x0 = 1e300, x1 = -1e300, light = 0;
-    int points = 0;
+    double x0 = 1e300, x1 = -1e300, light = 0, width = 0, scatter2 = 0;
+    int points = 0, scatter_count = 0;
     for (int k = i; k >= 0; k = next[k]) {
       StripePiece& p = (*pieces)[k];
       p.chain = static_cast<int>(chains.size());
@@ -166,13 +178,21 @@ std::vector<StripeChain> JoinPiecesIntoChains(const ChainContext& context, const
       x0 = std::min(x0, ends[k].x0);
       x1 = std::max(x1, ends[k].x1);
       light += p.mean_intensity * p.points.size();
+      width += p.mean_width * p.points.size();
       points += static_cast<int>(p.points.size());
+      AddScatter(p, &scatter2, &scatter_count);
     }
     chain.length_px = x1 - x0;
     chain.mean_intensity = points ? light / points : 0.0;
+    chain.width_px = points ? width / points : 0.0;
+    chain.scatter_px = scatter_count ? std::sqrt(scatter2 / scatter_count) : 0.0;
     chains.push_back(std::move(chain));
   }
   return chains;
+}
+
+bool LooksLikeStripe(const StripeChain& chain, double min_length_px) {
+  return chain.length_px >= min_length_px && chain.length_px >= kMinAspect * chain.width_px && chain.scatter_px <= kMaxScatterPx;
 }
 
 }  // namespace monosl::stripe

@@ -25,4 +25,9 @@ struct ChainContext {
 std::vector<StripeChain> JoinPiecesIntoChains(const ChainContext& context, const StripeOptions& options,
                                               std::vector<StripePiece>* pieces);
 
+// A chain that can be a laser stripe: at least `min_length_px` long, long
+// and thin (a light spot or a glint is as wide as it is long), and smooth (the
+// bright specks of noise or texture scatter about any course).
+bool LooksLikeStripe(const StripeChain& chain, double min_length_px);
+
 }  // namespace monosl::stripe

@@ -136,6 +136,8 @@ std::vector<Candidate> FindCentres(const cv::Mat& signal, const SegmentSet& segm
   VerticalSumCache cache;
   std::vector<int> peaks;
   const double min_contrast = kMinContrastShare * (d.threshold - d.levels.background);
+  // A stripe cut by the image border has half a profile: its centres would be pulled off the line.
+  const double border = std::max(2.0, 2.0 * sigma);
   for (const ColumnSegment& s : segments.segments) {
     ProfileMaxima(signal, s, sigma, &peaks);
     for (int peak : peaks) {
@@ -143,6 +145,7 @@ std::vector<Candidate> FindCentres(const cv::Mat& signal, const SegmentSet& segm
       // A stripe stands out of its surroundings; a bump on a bright patch (a
       // glint, a lamp) or a blob wider than a stripe does not.
       if (!c.ok || c.width > kWideCandidate * sigma + 1.0 || c.intensity < min_contrast) continue;
+      if (c.y < border || c.y > signal.rows - 1 - border) continue;
       candidates.push_back({s.x, c});
     }
   }
@@ -173,8 +176,12 @@ void SetStatus(const FrameLevels& levels, double min_chain_px, bool with_sensor,
     return;
   }
   double longest = 0;
-  for (const StripeChain& chain : result->chains) longest = std::max(longest, chain.length_px);
-  const bool stripes = with_sensor ? !result->groups.empty() : longest >= min_chain_px;
+  bool stripe_like = false;
+  for (const StripeChain& chain : result->chains) {
+    longest = std::max(longest, chain.length_px);
+    stripe_like = stripe_like || LooksLikeStripe(chain, min_chain_px);
+  }
+  const bool stripes = with_sensor ? !result->groups.empty() : stripe_like;
   if (!stripes) {
     char reason[320];
     std::snprintf(reason, sizeof reason,
@@ -253,7 +260,11 @@ StripeResult StripeExtractor::Extract(const cv::Mat& image, const cv::Mat& backg
   std::vector<std::vector<Centre>> tracks = LinkCentres(FindCentres(signal, segments, detection, sigma, estimator), options_);
   result.pieces = BuildPieces(signal, std::move(tracks), sigma, options_);
   result.chains = JoinPiecesIntoChains({signal, sigma, detection.levels.noise}, options_, &result.pieces);
-  for (StripeChain& chain : result.chains) chain.length_px *= laser.scale;
+  for (StripeChain& chain : result.chains) {
+    chain.length_px *= laser.scale;
+    chain.width_px *= laser.scale;
+    chain.scatter_px *= laser.scale;
+  }
   PiecesToImage(laser, &result.pieces);
 
   const double min_chain_px = MinimumChainLength(result.direction == StripeDirection::kAcross ? image.cols : image.rows, options_);

@@ -180,6 +180,54 @@ TEST(StripeExtractor, ColourAnd16BitImagesWithABackground) {
   EXPECT_LT(blue_light, 0.1 * in_red.pieces[0].mean_intensity);
 }
 
+// Length of the true stripes that the found points lie on (within 0.7 px), px.
+double FoundLength(const StripeResult& result, const std::vector<sim::TruthPiece>& truth) {
+  double found = 0;
+  for (const sim::TruthPiece& t : truth) {
+    for (size_t i = 1; i < t.points.size(); ++i) {
+      const Eigen::Vector2d mid = 0.5 * (t.points[i - 1].pixel + t.points[i].pixel);
+      bool hit = false;
+      for (const StripePiece& p : result.pieces)
+        for (const StripePoint& q : p.points) hit = hit || (q.pixel - mid).norm() < 0.7;
+      if (hit) found += (t.points[i].pixel - t.points[i - 1].pixel).norm();
+    }
+  }
+  return found;
+}
+
+// A red line across a white-and-black chessboard in warm room light, no
+// laser-off image, a colour camera without a filter: the paper is nearly as
+// bright as the line in the red channel. The line's colour, not its
+// brightness, finds it, and the colour is found by itself.
+TEST(StripeExtractor, RedLineOnAChessboardInRoomLight) {
+  const Sensor sensor = testing::SmallTestSensor();
+  sim::RenderOptions o;
+  o.camera.colour = true;
+  o.camera.speckle_contrast = 0.2;
+  o.laser.power = 0.35;
+  const RenderedScene scene = RenderScene(sensor, "calib_chessboard",
+                                          {{"laser", "on"}, {"poses", "1"}, {"ambient", "0.6"}, {"ambient_colour", "1,0.85,0.7"},
+                                           {"black_albedo", "0.12"}},
+                                          o);
+  double truth_length = 0;
+  for (const sim::TruthPiece& t : scene.truth)
+    for (size_t i = 1; i < t.points.size(); ++i) truth_length += (t.points[i].pixel - t.points[i - 1].pixel).norm();
+  ASSERT_GT(truth_length, 500.0);
+  const StripeResult by_colour = StripeExtractor().Extract(scene.frame.image);
+  EXPECT_EQ(by_colour.laser_colour, LaserColour::kRed);
+  EXPECT_EQ(by_colour.status, StripeStatus::kOk) << by_colour.reason;
+  // The white squares hold about half the line; what is found lies on it.
+  const double found = FoundLength(by_colour, scene.truth);
+  EXPECT_GT(found, 0.4 * truth_length);
+  size_t points = 0;
+  for (const StripePiece& p : by_colour.pieces) points += p.points.size();
+  EXPECT_GT(found, 0.9 * points) << "points off the line";
+  // By brightness alone the paper drowns the line.
+  StripeOptions brightness;
+  brightness.laser_colour = LaserColour::kWhite;
+  EXPECT_LT(FoundLength(StripeExtractor(brightness).Extract(scene.frame.image), scene.truth), 0.5 * found);
+}
+
 TEST(StripeExtractor, PolynomialSmoothingReducesNoiseOnAStraightStripe) {
   SyntheticLine line;
   line.y0 = 60.3;

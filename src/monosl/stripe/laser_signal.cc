@@ -18,13 +18,20 @@ std::string Describe(const cv::Mat& m) {
 // How a value of the work image is made from a cell's colours.
 enum class Rule {
   kDifference,  // the laser colour's value minus its laser-off value
-  kChromatic,   // the laser colour's value minus the brighter of the other two
+  kChromatic,   // the laser colour's value minus the brighter of the other two, the room light's colour balanced out
   kWhite,       // the mean of the three, minus their laser-off mean
 };
 
 struct Cell {
   int b = 0, g = 0, r = 0;
   int Of(LaserColour c) const { return c == LaserColour::kRed ? r : c == LaserColour::kGreen ? g : b; }
+};
+
+// Gains (×256) that make the room light grey: lamps are rarely white, and a
+// warm lamp on white paper reads as a red tint everywhere.
+struct Balance {
+  int b = 256, g = 256, r = 256;
+  Cell Apply(const Cell& c) const { return {c.b * b >> 8, c.g * g >> 8, c.r * r >> 8}; }
 };
 
 // The colours of the cells of one work row.
@@ -74,9 +81,10 @@ class MonoRow {
 
 // One work row from the laser-on cells and, for kDifference and kWhite, the laser-off ones.
 template <typename T, typename Row>
-void MakeRow(const Row& on, const std::optional<Row>& off, Rule rule, LaserColour colour, int width, int max_value, T* out) {
+void MakeRow(const Row& on, const std::optional<Row>& off, Rule rule, LaserColour colour, const Balance& balance, int width,
+             int max_value, T* out) {
   for (int i = 0; i < width; ++i) {
-    const Cell c = on.At(i);
+    const Cell c = rule == Rule::kChromatic ? balance.Apply(on.At(i)) : on.At(i);
     int v;
     if (rule == Rule::kWhite) {
       v = (c.b + c.g + c.r) / 3;
@@ -107,6 +115,7 @@ struct Frame {
   const cv::Mat& image;
   const cv::Mat& background;
   BayerPattern bayer;
+  Balance balance;
   int work_width() const { return bayer != BayerPattern::kNone ? image.cols / 2 : image.cols; }
   int work_height() const { return bayer != BayerPattern::kNone ? image.rows / 2 : image.rows; }
   bool colour() const { return image.channels() > 1 || bayer != BayerPattern::kNone; }
@@ -120,10 +129,10 @@ void FrameRow(const Frame& f, int y, Rule rule, LaserColour colour, T* out) {
   const bool with_off = !f.background.empty();
   if (f.bayer != BayerPattern::kNone) {
     const std::optional<BayerRow<T>> off = with_off ? std::optional<BayerRow<T>>(BayerRow<T>(f.background, y, f.bayer)) : std::nullopt;
-    MakeRow<T>(BayerRow<T>(f.image, y, f.bayer), off, rule, colour, width, max_value, out);
+    MakeRow<T>(BayerRow<T>(f.image, y, f.bayer), off, rule, colour, f.balance, width, max_value, out);
   } else if (f.image.channels() > 1) {
     const std::optional<ColourRow<T>> off = with_off ? std::optional<ColourRow<T>>(ColourRow<T>(f.background, y)) : std::nullopt;
-    MakeRow<T>(ColourRow<T>(f.image, y), off, rule, colour, width, max_value, out);
+    MakeRow<T>(ColourRow<T>(f.image, y), off, rule, colour, f.balance, width, max_value, out);
   } else {
     const std::optional<MonoRow<T>> off = with_off ? std::optional<MonoRow<T>>(MonoRow<T>(f.background, y)) : std::nullopt;
     MakeMonoRow<T>(MonoRow<T>(f.image, y), off, width, out);
@@ -162,6 +171,34 @@ Contrast MeasureContrast(const Frame& f, Rule rule, LaserColour colour) {
   return c;
 }
 
+// The room light's balance: gains that bring each channel's upper quartile
+// (the lit surfaces, not the shadows) to the brightest channel's.
+template <typename T>
+Balance MeasureBalance(const Frame& f) {
+  std::vector<int> values[3];
+  const int width = f.work_width(), height = f.work_height();
+  const int step = std::max(1, height / 64);
+  for (int y = step / 2; y < height; y += step) {
+    for (int x = 0; x < width; x += 3) {
+      const Cell c = f.bayer != BayerPattern::kNone ? BayerRow<T>(f.image, y, f.bayer).At(x) : ColourRow<T>(f.image, y).At(x);
+      values[0].push_back(c.b);
+      values[1].push_back(c.g);
+      values[2].push_back(c.r);
+    }
+  }
+  double level[3];
+  for (int k = 0; k < 3; ++k) {
+    if (values[k].empty()) return {};
+    const size_t q = values[k].size() * 3 / 4;
+    std::nth_element(values[k].begin(), values[k].begin() + q, values[k].end());
+    level[k] = std::max(1, values[k][q]);
+  }
+  const double top = std::max({level[0], level[1], level[2]});
+  // Gains beyond 4 are noise on a dark frame, not a lamp's colour.
+  auto gain = [&](double v) { return static_cast<int>(std::lround(256.0 * std::min(4.0, top / v))); };
+  return {gain(level[0]), gain(level[1]), gain(level[2])};
+}
+
 // The laser colour of a colour or Bayer frame: the colour whose light stands
 // out most, white when several hold it alike or none stands out of the noise.
 template <typename T>
@@ -180,8 +217,9 @@ LaserColour DetectColour(const Frame& f, Rule rule) {
 }
 
 template <typename T>
-LaserSignal Prepare(const Frame& f, LaserColour requested, bool transpose) {
+LaserSignal Prepare(Frame f, LaserColour requested, bool transpose) {
   LaserSignal out;
+  if (f.colour() && f.background.empty()) f.balance = MeasureBalance<T>(f);
   out.max_value = f.image.depth() == CV_8U ? 255 : 65535;
   Rule rule = f.background.empty() ? Rule::kChromatic : Rule::kDifference;
   LaserColour colour = requested;
@@ -247,7 +285,7 @@ LaserSignal PrepareLaserSignal(const cv::Mat& image, const cv::Mat& background, 
       throw Error("stripes: a Bayer (raw) frame needs an even width and height, got " + Describe(image));
     }
   }
-  const Frame frame{image, background, bayer};
+  const Frame frame{image, background, bayer, {}};
   return image.depth() == CV_8U ? Prepare<uint8_t>(frame, colour, transpose) : Prepare<uint16_t>(frame, colour, transpose);
 }
 

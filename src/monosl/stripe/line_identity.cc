@@ -11,6 +11,7 @@
 
 #include "monosl/core/fitting.h"
 #include "monosl/core/statistics.h"
+#include "monosl/stripe/chains.h"
 
 namespace monosl::stripe {
 namespace {
@@ -28,7 +29,7 @@ constexpr int kCandidateSamples = 16;    // points of a piece tested against eac
 constexpr double kCandidateShare = 0.75;
 // Geometry decides only with a flat best fit and a clear margin to every other alternative.
 constexpr double kFlatNoise = 4.0, kFlatFloorPx = 0.12;
-constexpr double kBendRatio = 3.0, kBendNoise = 10.0, kBendFloorPx = 0.15;
+constexpr double kBendRatio = 3.0, kBendNoise = 6.0, kBendFloorPx = 0.15;
 // Clusters are linked across a joint when one rank offset matches within this share of the line
 // spacing and the next best does not within the second.
 constexpr double kLinkMatch = 0.3, kLinkRival = 0.6;
@@ -612,10 +613,10 @@ IdentityAlternative MakeAlternative(const Context& c, const std::vector<Shape>& 
   return a;
 }
 
-// Leaves out the alternatives geometry rules out: with the stripes on a flat
+// Marks the alternatives geometry rules out: with the stripes on a flat
 // surface (within the noise) under the best, those that bend it by a clear
-// margin more. Sorts the rest, least bent first.
-void KeepUnbent(const std::vector<Shape>& s, const Group& g, std::vector<IdentityAlternative>* alternatives) {
+// margin more. Sorts them, the live ones first, least bent first; returns how many live.
+size_t RuleOutBent(const std::vector<Shape>& s, const Group& g, std::vector<IdentityAlternative>* alternatives) {
   auto bend = [](const IdentityAlternative& a) { return std::isnan(a.bend_px) ? 1e300 : a.bend_px; };
   std::sort(alternatives->begin(), alternatives->end(),
             [&](const IdentityAlternative& x, const IdentityAlternative& y) { return bend(x) < bend(y); });
@@ -623,11 +624,14 @@ void KeepUnbent(const std::vector<Shape>& s, const Group& g, std::vector<Identit
   for (int i : g.shapes) noise.push_back(s[i].noise_px);
   const double sigma = Median(noise);
   const double best = alternatives->front().bend_px;
-  if (!std::isfinite(best) || best > std::max(kFlatNoise * sigma, kFlatFloorPx)) return;
+  if (!std::isfinite(best) || best > std::max(kFlatNoise * sigma, kFlatFloorPx)) return alternatives->size();
   const double limit = std::max({kBendRatio * best, best + kBendNoise * sigma, kBendFloorPx});
-  alternatives->erase(std::remove_if(alternatives->begin() + 1, alternatives->end(),
-                                     [&](const IdentityAlternative& a) { return std::isfinite(a.bend_px) && a.bend_px >= limit; }),
-                      alternatives->end());
+  size_t live = 0;
+  for (IdentityAlternative& a : *alternatives) {
+    a.ruled_out = std::isfinite(a.bend_px) && a.bend_px >= limit;
+    live += !a.ruled_out;
+  }
+  return live;  // sorted by bend, the ruled-out ones come last
 }
 
 // Decides a group: its alternatives, the basis of the decision, its description.
@@ -649,11 +653,13 @@ IdentityGroup DecideGroup(const Context& c, const std::vector<Shape>& s, const G
   if (out.alternatives.size() == 1) {
     out.basis = g.ranks == planes ? IdentityBasis::kAllLinesInView : IdentityBasis::kWorkingRange;
   } else {
-    KeepUnbent(s, g, &out.alternatives);
-    if (out.alternatives.size() == 1) out.basis = IdentityBasis::kGeometry;
+    if (RuleOutBent(s, g, &out.alternatives) == 1) out.basis = IdentityBasis::kGeometry;
   }
-  out.description = Describe(out.basis == IdentityBasis::kUndecided ? out.alternatives
-                                                                     : std::vector<IdentityAlternative>{out.alternatives.front()});
+  std::vector<IdentityAlternative> live;
+  for (const IdentityAlternative& a : out.alternatives)
+    if (!a.ruled_out) live.push_back(a);
+  if (out.basis != IdentityBasis::kUndecided) live.resize(1);
+  out.description = Describe(live);
   return out;
 }
 
@@ -747,7 +753,7 @@ void DecideLaserLines(const Sensor& sensor, const StripeOptions& options, Stripe
       r[p] = ReachOf(c, shapes.back(), p);
       any = any || r[p].plausible;
     }
-    shapes.back().stripe = any && chain.length_px >= min_length;
+    shapes.back().stripe = any && LooksLikeStripe(chain, min_length);
     reach.push_back(std::move(r));
   }
   RankClusters(shapes, std::max(2.0, 2.0 * result->stripe_sigma_px), planes);

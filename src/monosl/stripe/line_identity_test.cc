@@ -8,6 +8,7 @@
 #include "monosl/core/sensor_design.h"
 #include "monosl/stripe/extractor.h"
 #include "monosl/testing/rendered_scene.h"
+#include "monosl/testing/synthetic_stripes.h"
 
 namespace monosl::stripe {
 namespace {
@@ -118,6 +119,22 @@ TEST(LineIdentity, FrameWithoutLaserIsAStatusNotAnError) {
   EXPECT_NE(result.reason.find("no laser stripe found"), std::string::npos);
 }
 
+// No laser, but a textured, lit scene with stray light spots, and a frame of
+// pure noise: no stripes, and the reason says what was seen.
+TEST(LineIdentity, NoLaserLightIsNoStripesWhateverElseIsBright) {
+  const Sensor sensor = testing::SmallTestSensor();
+  sim::RenderOptions o = Options();
+  o.laser.on = false;
+  const RenderedScene scene = RenderScene(sensor, "gapflush", {{"texture", "0.3"}, {"stray_spots", "4"}, {"ambient", "0.5"}}, o);
+  const StripeResult lit = StripeExtractor({}, &sensor).Extract(scene.frame.image);
+  EXPECT_EQ(lit.status, StripeStatus::kNoStripes) << lit.reason;
+  EXPECT_NE(lit.reason.find("no laser stripe found"), std::string::npos) << lit.reason;
+  const cv::Mat noise = MakeSyntheticStripes(648, 486, {}, 100.0, 30.0, 3, CV_8U);
+  const StripeResult noisy = StripeExtractor({}, &sensor).Extract(noise);
+  EXPECT_EQ(noisy.status, StripeStatus::kNoStripes) << noisy.reason;
+  for (const StripePiece& p : noisy.pieces) EXPECT_LT(p.plane, 0);
+}
+
 // A sensor with a wide baseline: each line's band over the working range
 // overlaps its neighbours', so position alone does not decide.
 Sensor OverlappingBandsSensor() {
@@ -153,6 +170,48 @@ TEST(LineIdentity, AmbiguityIsReportedNotGuessed) {
   for (const StripePiece& p : result.pieces) open = open || (p.plane < 0 && p.candidate_planes.size() > 1);
   EXPECT_TRUE(open);
   EXPECT_EQ(result.status, StripeStatus::kAmbiguous);
+}
+
+// The small five-line sensor with a given baseline (0: the widest unambiguous one).
+Sensor SensorWithBaseline(double baseline_mm) {
+  SensorDesign design;
+  design.image_width = 648;
+  design.image_height = 486;
+  design.pixel_pitch_um = 2.2 * 2590.0 / 648.0;
+  design.baseline_mm = baseline_mm;
+  return DesignSensor(design);
+}
+
+// A plane beyond the working range (172–268 mm) with its bottom line below
+// the frame: the four stripes fit lines 0–3 where it is and lines 1–4 at a
+// distance inside the range. With overlapping bands the bend they would give
+// the plane is within what the stripes' noise allows: both are reported.
+TEST(LineIdentity, AStripeOutOfTheFrameLeavesTwoAssignments) {
+  const Sensor sensor = SensorWithBaseline(45.0);
+  const RenderedScene scene = RenderScene(sensor, "plane", {{"angle", "10"}, {"distance", "285"}}, Options());
+  const StripeResult result = StripeExtractor({}, &sensor).Extract(scene.frame.image);
+  CheckAssignments(scene, result);
+  ASSERT_EQ(result.status, StripeStatus::kAmbiguous);
+  EXPECT_NE(result.reason.find("lines 0–3 at 284 mm (beyond the working range)"), std::string::npos) << result.reason;
+  EXPECT_NE(result.reason.find("lines 1–4 at 230 mm"), std::string::npos) << result.reason;
+}
+
+// The same with a short baseline: shifted by a line, the stripes would bend
+// the plane by several times their noise, so geometry decides.
+TEST(LineIdentity, GeometryRulesOutAnAssignmentThatBendsAFlatSurface) {
+  const Sensor sensor = SensorWithBaseline(14.0);
+  const RenderedScene scene = RenderScene(sensor, "plane", {{"angle", "10"}, {"distance", "320"}}, Options());
+  const StripeResult result = StripeExtractor({}, &sensor).Extract(scene.frame.image);
+  CheckAssignments(scene, result);
+  ASSERT_EQ(result.status, StripeStatus::kOk) << result.reason;
+  ASSERT_EQ(result.groups.size(), 1u);
+  const IdentityGroup& g = result.groups[0];
+  EXPECT_EQ(g.basis, IdentityBasis::kGeometry);
+  EXPECT_EQ(g.alternatives.front().first_plane, 0);
+  EXPECT_EQ(g.alternatives.front().last_plane, 3);
+  ASSERT_GE(g.alternatives.size(), 2u);
+  EXPECT_TRUE(g.alternatives[1].ruled_out);
+  EXPECT_GT(g.alternatives[1].bend_px, 3.0 * g.alternatives[0].bend_px);
 }
 
 }  // namespace

@@ -103,6 +103,8 @@ struct StripeChain {
   int group = -1;           // the identity group it was decided in (StripeResult::groups), -1: not a stripe
   double length_px = 0.0;   // extent along the stripes
   double mean_intensity = 0.0;
+  double width_px = 0.0;    // mean Gaussian σ of its profile
+  double scatter_px = 0.0;  // how far its centres wander about their local course (RMS)
 };
 
 // How the laser lines of a group of chains were decided (stripes that share
@@ -121,12 +123,13 @@ struct IdentityAlternative {
   double depth_mm = 0.0;    // median distance along laser Z it implies
   bool in_range = true;     // that distance within the working range
   double bend_px = 0.0;     // how far the stripes stray from one flat surface under it (RMS, px); NaN: not measurable
+  bool ruled_out = false;   // geometry rules it out: it bends the surface well beyond the least bent one
 };
 
 struct IdentityGroup {
   std::vector<int> chains;  // indices into StripeResult::chains
   IdentityBasis basis = IdentityBasis::kUndecided;
-  std::vector<IdentityAlternative> alternatives;  // the decided one first; several when undecided
+  std::vector<IdentityAlternative> alternatives;  // the decided one (or the live ones) first, then those ruled out
   int points = 0;           // stripe points in its chains
   std::string description;  // e.g. "lines 1–4 at 268 mm or lines 0–3 at 300 mm (beyond the working range)"
 };
