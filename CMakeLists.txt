@@ -20,7 +20,7 @@ if(MONOSL_SANITIZE)
 endif()
 
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
-find_package(OpenCVModules REQUIRED COMPONENTS core imgproc imgcodecs calib3d video videoio)
+find_package(OpenCVModules REQUIRED COMPONENTS core imgproc imgcodecs features2d calib3d video videoio)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Ceres REQUIRED)
 find_package(CLI11 REQUIRED)

@@ -203,8 +203,7 @@ int main(int argc, char** argv) {
     board_names.push_back(boards.views[k].name);
   }
   calib::IntrinsicsOptions intrinsics;
-  intrinsics.board = {11, 8};
-  intrinsics.square_mm = 4;
+  intrinsics.target = calib::CalibrationTarget::Chessboard({11, 8}, 4);
   intrinsics.fix_k3 = calib::FixK3::kYes;
   const calib::IntrinsicsResult camera = calib::CalibrateIntrinsics(board_images, board_names, intrinsics);
   const sim::SimulationCase rectangles = sim::BuildBuiltinScene("calib_rectangle", sensor, {{"poses", "8"}, {"tilt", "40"}});

@@ -21,10 +21,44 @@ namespace fs = std::filesystem;
 
 std::string Stem(const std::string& path) { return fs::path(path).stem().string(); }
 
+// The target options of both commands: a chessboard, or a circle grid.
+struct TargetCli {
+  std::string chessboard, circles, asymmetric;
+  double square = 0, pitch = 0, circle_diameter = 0, extent = 0;
+
+  void Add(CLI::App* command, const std::string& chessboard_flag, const std::string& chessboard_default) {
+    chessboard = chessboard_default;
+    command->add_option(chessboard_flag, chessboard, "a chessboard: inner corners COLSxROWS");
+    command->add_option("--square", square, "chessboard square size (mm)");
+    command->add_option("--circles", circles, "a symmetric grid of dark circles: COLSxROWS circles");
+    command->add_option("--asymmetric-circles", asymmetric, "an asymmetric circle grid (OpenCV's layout): COLSxROWS circles");
+    command->add_option("--pitch", pitch, "circle grid: distance between neighbouring circle centres (mm)");
+    command->add_option("--circle-diameter", circle_diameter, "circle grid: circle diameter (mm; default half the pitch)");
+    command->add_option("--target-extent", extent, "how far the target's flat face reaches beyond its outermost corners or circles (mm; default two pitches)");
+  }
+
+  calib::CalibrationTarget Target() const {
+    const int given = !circles.empty() + !asymmetric.empty();
+    if (given > 1) throw Error("give --circles or --asymmetric-circles, not both");
+    calib::CalibrationTarget t;
+    if (given == 1) {
+      if (!(pitch > 0)) throw Error("give the circle grid's pitch with --pitch (mm between circle centres)");
+      t = calib::CalibrationTarget::Circles(calib::ParseBoardSize(circles.empty() ? asymmetric : circles), pitch, !asymmetric.empty());
+      t.circle_diameter_mm = circle_diameter;
+    } else {
+      if (chessboard.empty()) throw Error("give the target: --chessboard COLSxROWS --square S, or --circles COLSxROWS --pitch P");
+      if (!(square > 0)) throw Error("give the chessboard's square size with --square (mm)");
+      t = calib::CalibrationTarget::Chessboard(calib::ParseBoardSize(chessboard), square);
+    }
+    t.extent_mm = extent;
+    t.Check();
+    return t;
+  }
+};
+
 struct IntrinsicsCli {
   std::vector<std::string> images;
-  std::string board = "9x6";
-  double square = 25.0;
+  TargetCli target;
   std::string output = "camera.yaml";
   std::string overlay;
   std::string fix_k3 = "auto";
@@ -32,8 +66,7 @@ struct IntrinsicsCli {
 
 void RunIntrinsics(const IntrinsicsCli& o) {
   calib::IntrinsicsOptions options;
-  options.board = calib::ParseBoardSize(o.board);
-  options.square_mm = o.square;
+  options.target = o.target.Target();
   if (o.fix_k3 == "auto") options.fix_k3 = calib::FixK3::kAuto;
   else if (o.fix_k3 == "yes") options.fix_k3 = calib::FixK3::kYes;
   else if (o.fix_k3 == "no") options.fix_k3 = calib::FixK3::kNo;
@@ -55,9 +88,9 @@ void RunIntrinsics(const IntrinsicsCli& o) {
   if (!o.overlay.empty()) {
     fs::create_directories(o.overlay);
     for (size_t k = 0; k < images.size(); ++k) {
-      const calib::ChessboardDetection d = calib::DetectChessboard(images[k], options.board);
+      const calib::TargetDetection d = calib::DetectTarget(images[k], options.target);
       cv::Mat canvas = io::OverlayCanvas(images[k]);
-      if (d.found) cv::drawChessboardCorners(canvas, cv::Size(options.board.columns, options.board.rows), d.corners, true);
+      if (d.found) cv::drawChessboardCorners(canvas, cv::Size(options.target.size.columns, options.target.size.rows), d.points, true);
       WriteImage((fs::path(o.overlay) / (Stem(o.images[k]) + "_corners.png")).string(), canvas);
     }
   }
@@ -68,8 +101,7 @@ struct LaserCli {
   std::string camera;
   std::string rectangle;
   std::vector<std::string> pairs;
-  std::string chessboard;
-  double square = 0;
+  TargetCli target;
   std::vector<std::string> images, backgrounds;
   std::string output = "sensor.yaml";
   std::string overlay;
@@ -136,7 +168,9 @@ void RunLaser(const LaserCli& o) {
   std::vector<cv::Mat> shown;  // the image each view's overlay is drawn on
   std::vector<std::string> names;
   if (!o.rectangle.empty()) {
-    if (!o.chessboard.empty()) throw Error("give --rectangle or --chessboard, not both");
+    if (!o.target.chessboard.empty() || !o.target.circles.empty() || !o.target.asymmetric.empty()) {
+      throw Error("give --rectangle, or a chessboard or circle grid, not both");
+    }
     if (o.pairs.empty()) throw Error("give the laser-on/laser-off images as --pair ON OFF, one per target pose");
     std::string text = o.rectangle;
     std::replace(text.begin(), text.end(), 'x', ',');
@@ -148,17 +182,17 @@ void RunLaser(const LaserCli& o) {
       names.push_back(o.pairs[k]);
     }
     result = calib::CalibrateLaserWithRectangle(camera, pairs, names, size[0], size[1], options);
-  } else if (!o.chessboard.empty()) {
-    if (!(o.square > 0)) throw Error("give the chessboard's square size with --square (mm)");
-    if (o.images.empty()) throw Error("give the chessboard images with the laser stripes on them");
+  } else if (!o.target.chessboard.empty() || !o.target.circles.empty() || !o.target.asymmetric.empty()) {
+    const calib::CalibrationTarget target = o.target.Target();
+    if (o.images.empty()) throw Error("give the target's images with the laser stripes on them");
     std::vector<cv::Mat> images, off;
     for (const auto& p : o.images) images.push_back(ReadImage(p));
     for (const auto& p : o.backgrounds) off.push_back(ReadImage(p));
     shown = images;
     names = o.images;
-    result = calib::CalibrateLaserWithChessboard(camera, images, off, names, calib::ParseBoardSize(o.chessboard), o.square, options);
+    result = calib::CalibrateLaserWithTarget(camera, images, off, names, target, options);
   } else {
-    throw Error("give the target: --rectangle WxH with --pair ON OFF …, or --chessboard COLSxROWS --square S with images");
+    throw Error("give the target: --rectangle WxH with --pair ON OFF …, --chessboard COLSxROWS --square S, or --circles COLSxROWS --pitch P, with images");
   }
   SaveSensor(result.sensor, o.output);
   WriteReport(result, o.output);
@@ -184,14 +218,13 @@ void RunLaser(const LaserCli& o) {
 }  // namespace
 
 void AddCalibrateCommand(CLI::App& app) {
-  CLI::App* calibrate = app.add_subcommand("calibrate", "Calibrate the camera (chessboard) and the laser planes (rectangle or chessboard)");
+  CLI::App* calibrate = app.add_subcommand("calibrate", "Calibrate the camera (chessboard or circle grid) and the laser planes (rectangle, chessboard or circle grid)");
   calibrate->require_subcommand(1);
 
   auto i = std::make_shared<IntrinsicsCli>();
-  CLI::App* intrinsics = calibrate->add_subcommand("intrinsics", "Camera intrinsics from chessboard views (writes camera.yaml, OpenCV's keys)");
-  intrinsics->add_option("images", i->images, "chessboard images")->required();
-  intrinsics->add_option("--board", i->board, "inner corners COLSxROWS")->capture_default_str();
-  intrinsics->add_option("--square", i->square, "square size (mm)")->capture_default_str();
+  CLI::App* intrinsics = calibrate->add_subcommand("intrinsics", "Camera intrinsics from views of a chessboard or circle grid (writes camera.yaml, OpenCV's keys)");
+  intrinsics->add_option("images", i->images, "images of the target")->required();
+  i->target.Add(intrinsics, "--board", "");
   intrinsics->add_option("-o,--output", i->output, "camera file to write")->capture_default_str();
   intrinsics->add_option("--fix-k3", i->fix_k3, "auto (when the corners miss the image corners), yes or no")->capture_default_str();
   intrinsics->add_option("--overlay", i->overlay, "folder for images with the detected corners");
@@ -202,10 +235,9 @@ void AddCalibrateCommand(CLI::App& app) {
   laser->add_option("--camera", l->camera, "camera.yaml (from monosl calibrate intrinsics, or OpenCV's)");
   laser->add_option("--rectangle", l->rectangle, "a dark rectangle on a light plane, WxH in mm");
   laser->add_option("--pair", l->pairs, "laser-on and laser-off image of one pose (repeat per pose)")->expected(2)->allow_extra_args(false)->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
-  laser->add_option("--chessboard", l->chessboard, "a chessboard with the stripes on it, inner corners COLSxROWS");
-  laser->add_option("--square", l->square, "chessboard square size (mm)");
-  laser->add_option("images", l->images, "chessboard images (with --chessboard)");
-  laser->add_option("--background", l->backgrounds, "laser-off image per chessboard image, repeated in their order (optional)")
+  l->target.Add(laser, "--chessboard", "");
+  laser->add_option("images", l->images, "images of the chessboard or circle grid with the stripes on it");
+  laser->add_option("--background", l->backgrounds, "laser-off image per image, repeated in their order (optional)")
       ->expected(1)
       ->allow_extra_args(false)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);

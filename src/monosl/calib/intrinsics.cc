@@ -42,8 +42,7 @@ double ViewRms(const std::vector<cv::Point3f>& object, const std::vector<cv::Poi
 }  // namespace
 
 void IntrinsicsOptions::Check() const {
-  if (board.columns < 2 || board.rows < 2) throw Error("intrinsics: the board needs at least 2×2 inner corners");
-  if (!(square_mm > 0)) throw Error("intrinsics: --square must be a positive size in mm");
+  target.Check();
   if (!(max_view_rms_px > 0)) throw Error("intrinsics: max_view_rms_px must be positive");
   if (min_views < 2) throw Error("intrinsics: min_views must be at least 2");
 }
@@ -54,7 +53,7 @@ IntrinsicsResult CalibrateIntrinsics(const std::vector<cv::Mat>& images, const s
   if (images.empty()) throw Error("intrinsics: no images");
   IntrinsicsResult result;
   const cv::Size size = images.front().size();
-  const std::vector<cv::Point3f> board = BoardPoints(options.board, options.square_mm);
+  const std::vector<cv::Point3f> board = options.target.Points();
   std::vector<std::vector<cv::Point2f>> found;
   std::vector<size_t> view_of;  // index into result.views
   for (size_t k = 0; k < images.size(); ++k) {
@@ -63,10 +62,10 @@ IntrinsicsResult CalibrateIntrinsics(const std::vector<cv::Mat>& images, const s
     if (images[k].size() != size) {
       view.reason = "image size differs from the first image";
     } else {
-      const ChessboardDetection d = DetectChessboard(images[k], options.board);
+      const TargetDetection d = DetectTarget(images[k], options.target);
       view.detector = d.detector;
       if (d.found) {
-        found.push_back(d.corners);
+        found.push_back(d.points);
         view_of.push_back(result.views.size());
         view.used = true;
       } else {
@@ -182,7 +181,7 @@ void SaveIntrinsics(const IntrinsicsResult& result, const IntrinsicsOptions& opt
   for (const ViewReport& v : result.views) used += v.used;
   fs << "calibration_time" << "monosl calibrate intrinsics";
   fs << "nframes" << used << "image_width" << result.camera.width() << "image_height" << result.camera.height();
-  fs << "board_width" << options.board.columns << "board_height" << options.board.rows << "square_size" << options.square_mm;
+  fs << "board_width" << options.target.size.columns << "board_height" << options.target.size.rows << "square_size" << options.target.pitch_mm;
   fs << "flags" << (result.k3_fixed ? static_cast<int>(cv::CALIB_FIX_K3) : 0);
   fs << "camera_matrix" << result.camera.CameraMatrixMat();
   fs << "distortion_coefficients" << result.camera.DistortionMat();

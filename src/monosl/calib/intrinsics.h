@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "monosl/calib/chessboard.h"
+#include "monosl/calib/calibration_target.h"
 #include "monosl/core/camera.h"
 
 namespace monosl::calib {
@@ -12,8 +12,7 @@ namespace monosl::calib {
 enum class FixK3 { kAuto, kYes, kNo };
 
 struct IntrinsicsOptions {
-  BoardSize board;
-  double square_mm = 25.0;
+  CalibrationTarget target;  // a chessboard or a circle grid
   // k3 is poorly determined when the corners never reach the image's
   // corners; kAuto fixes it at 0 then (and says so).
   FixK3 fix_k3 = FixK3::kAuto;
@@ -41,7 +40,7 @@ struct IntrinsicsResult {
   std::vector<std::string> warnings;
 };
 
-// Camera calibration from chessboard views (thesis 2.2; OpenCV's calibrateCamera
+// Camera calibration from views of a chessboard or a circle grid (thesis 2.2; OpenCV's calibrateCamera
 // with flags 0, or CALIB_FIX_K3): views where no board is found are
 // reported, views whose reprojection error stands out are rejected and the
 // camera recalibrated without them. Throws monosl::Error when fewer than

@@ -31,8 +31,7 @@ TEST(Intrinsics, MatchesOpenCvOnItsOwnSampleImages) {
   const auto paths = OpenCvSampleViews();
   for (const std::string& p : paths) images.push_back(ReadImage(p));
   IntrinsicsOptions options;
-  options.board = {9, 6};
-  options.square_mm = 25.0;
+  options.target = CalibrationTarget::Chessboard({9, 6}, 25.0);
   options.fix_k3 = FixK3::kNo;  // as the reference: flags 0
   const IntrinsicsResult r = CalibrateIntrinsics(images, paths, options);
   EXPECT_NEAR(r.camera.fx(), 532.81, 0.005 * 532.81);
@@ -71,8 +70,7 @@ TEST(Intrinsics, RecoversASimulatedCameraAndRejectsBadViews) {
   images.push_back(cv::Mat(images[0].size(), images[0].type(), cv::Scalar(90)));  // no board at all
   names.push_back("blank");
   IntrinsicsOptions intrinsics;
-  intrinsics.board = {7, 5};
-  intrinsics.square_mm = 6.0;
+  intrinsics.target = CalibrationTarget::Chessboard({7, 5}, 6.0);
   const IntrinsicsResult r = CalibrateIntrinsics(images, names, intrinsics);
   EXPECT_NEAR(r.camera.fx(), sensor.camera().fx(), 0.002 * sensor.camera().fx());
   EXPECT_NEAR(r.camera.cx(), sensor.camera().cx(), 2.5);
@@ -89,6 +87,49 @@ TEST(Intrinsics, RecoversASimulatedCameraAndRejectsBadViews) {
     EXPECT_NE(std::string(e.what()).find("only 1 of 2 views show the board, 3 needed"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("blank: no 7×5 chessboard found"), std::string::npos);
   }
+}
+
+// A plate of 7×5 dark circles at 6 mm pitch, as machine-vision plates are:
+// the same camera as from a chessboard. Circle centres under perspective are
+// slightly off the centres of their images, so the tolerance is a little wider.
+TEST(Intrinsics, CircleGrid) {
+  SensorDesign design;
+  design.image_width = 648;
+  design.image_height = 486;
+  design.pixel_pitch_um = 8.8;
+  design.focal_length_mm = 6.0;
+  design.working_distance_mm = 150;
+  design.working_half_range_mm = 50;
+  SensorParts parts = DesignSensor(design).parts();
+  parts.camera = PinholeCamera(parts.camera.width(), parts.camera.height(), parts.camera.camera_matrix(), {-0.15, 0.08, 0, 0, 0});
+  const Sensor sensor = Sensor::FromParts(parts);
+  const sim::SimulationCase plates = sim::BuildBuiltinScene(
+      "calib_chessboard", sensor,
+      {{"poses", "16"}, {"square", "6"}, {"board", "7x5"}, {"tilt", "40"}, {"distance", "150"}, {"pattern", "circles"}});
+  sim::RenderOptions options;
+  options.camera.supersampling = 3;
+  options.laser.on = false;
+  std::vector<cv::Mat> images;
+  std::vector<std::string> names;
+  for (size_t k = 0; k < plates.views.size(); ++k) {
+    images.push_back(sim::Renderer(sensor, plates.views[k].scene, options).Render(k + 1).image);
+    names.push_back(plates.views[k].name);
+  }
+  IntrinsicsOptions intrinsics;
+  intrinsics.target = CalibrationTarget::Circles({7, 5}, 6.0);
+  const IntrinsicsResult r = CalibrateIntrinsics(images, names, intrinsics);
+  int used = 0;
+  for (const ViewReport& v : r.views) used += v.used;
+  EXPECT_GE(used, 12);
+  EXPECT_NEAR(r.camera.fx(), sensor.camera().fx(), 0.004 * sensor.camera().fx());
+  EXPECT_NEAR(r.camera.cx(), sensor.camera().cx(), 3.0);
+  EXPECT_NEAR(r.camera.cy(), sensor.camera().cy(), 3.0);
+  EXPECT_NEAR(r.camera.distortion()[0], -0.15, 0.02);
+  // The asymmetric layout's points: rows a pitch apart, every other row shifted half a column spacing.
+  const auto asymmetric = CalibrationTarget::Circles({4, 3}, 10.0, true).Points();
+  EXPECT_FLOAT_EQ(asymmetric[4].x, 10.0f);
+  EXPECT_FLOAT_EQ(asymmetric[4].y, 10.0f);
+  EXPECT_FLOAT_EQ(asymmetric[1].x, 20.0f);
 }
 
 TEST(Intrinsics, ParsesBoardSizes) {

@@ -80,24 +80,48 @@ std::vector<Plane> InitialPlanes(const PinholeCamera& camera, const std::vector<
   return planes;
 }
 
-// Without a laser-off image the squares' own edges bend a stripe's profile
-// where it runs beside them: points within the profile's reach of a square
-// edge (on the board, seen in the image) are left out.
-void DropPointsNearSquareEdges(const PinholeCamera& camera, const Eigen::Isometry3d& camera_from_board, double square_mm,
-                               double stripe_sigma_px, std::vector<LineGroup>* lines) {
-  const Plane board = Plane::ThroughPoint(camera_from_board.linear().col(2), camera_from_board.translation());
-  const Eigen::Isometry3d board_from_camera = camera_from_board.inverse();
+// The stripe points that lie on the target itself: the line runs on over
+// the wall, the floor and whatever holds the target, and only points on the
+// target's plane belong to the fit. Without a laser-off image the target's
+// own marks bend a stripe's profile where it runs beside them, so points
+// within the profile's reach of a square edge or a circle's rim are left out too.
+void KeepPointsOnTarget(const PinholeCamera& camera, const Eigen::Isometry3d& camera_from_target, const CalibrationTarget& target,
+                        bool near_marks_too, double stripe_sigma_px, std::vector<LineGroup>* lines) {
+  const Plane plane = Plane::ThroughPoint(camera_from_target.linear().col(2), camera_from_target.translation());
+  const Eigen::Isometry3d target_from_camera = camera_from_target.inverse();
+  double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
+  for (const cv::Point3f& p : target.Points()) {
+    x0 = std::min<double>(x0, p.x);
+    x1 = std::max<double>(x1, p.x);
+    y0 = std::min<double>(y0, p.y);
+    y1 = std::max<double>(y1, p.y);
+  }
+  const double margin = target.Extent();
   const double reach_px = 3.0 * std::max(1.0, stripe_sigma_px) + 1.0;
+  const double pitch = target.pitch_mm, radius = 0.5 * target.CircleDiameter();
   for (LineGroup& line : *lines) {
     std::vector<Eigen::Vector2d> kept;
     for (const Eigen::Vector2d& pixel : line.pixels) {
-      const Eigen::Vector3d q = OnTarget(camera, pixel, board);
+      const Eigen::Vector3d q = OnTarget(camera, pixel, plane);
       if (!q.allFinite()) continue;
-      const Eigen::Vector3d b = board_from_camera * q;
-      const double mm_per_px = q.z() / camera.fx();
-      const double du = std::abs(b.x() / square_mm - std::round(b.x() / square_mm)) * square_mm;
-      const double dv = std::abs(b.y() / square_mm - std::round(b.y() / square_mm)) * square_mm;
-      if (std::min(du, dv) / mm_per_px > reach_px) kept.push_back(pixel);
+      const Eigen::Vector3d b = target_from_camera * q;
+      if (b.x() < x0 - margin || b.x() > x1 + margin || b.y() < y0 - margin || b.y() > y1 + margin) continue;
+      if (near_marks_too) {
+        const double mm_per_px = q.z() / camera.fx();
+        if (target.kind == CalibrationTarget::Kind::kChessboard) {
+          const double du = std::abs(b.x() / pitch - std::round(b.x() / pitch)) * pitch;
+          const double dv = std::abs(b.y() / pitch - std::round(b.y() / pitch)) * pitch;
+          const double clearance = std::min(du, dv);
+          if (clearance / mm_per_px <= reach_px) continue;
+        } else {
+          // A stripe crosses a circle's rim squarely, so only its points on the disc, or on its
+          // blurred rim, are spoilt: a stripe runs beside a rim for no more than a pixel or two.
+          double from_rim = 1e300;
+          for (const cv::Point3f& c : target.Points()) from_rim = std::min(from_rim, std::hypot(b.x() - c.x, b.y() - c.y) - radius);
+          if (from_rim / mm_per_px <= std::max(1.5, stripe_sigma_px)) continue;
+        }
+      }
+      kept.push_back(pixel);
     }
     line.pixels = std::move(kept);
   }
@@ -308,49 +332,52 @@ LaserCalibrationResult CalibrateLaserWithRectangle(const PinholeCamera& camera,
   return CalibrateLaserFromViews(camera, std::move(views), options);
 }
 
-LaserCalibrationResult CalibrateLaserWithChessboard(const PinholeCamera& camera, const std::vector<cv::Mat>& images,
-                                                    const std::vector<cv::Mat>& laser_off,
-                                                    const std::vector<std::string>& names, BoardSize board,
-                                                    double square_mm, const LaserCalibrationOptions& options) {
+LaserCalibrationResult CalibrateLaserWithTarget(const PinholeCamera& camera, const std::vector<cv::Mat>& images,
+                                                const std::vector<cv::Mat>& laser_off, const std::vector<std::string>& names,
+                                                const CalibrationTarget& target, const LaserCalibrationOptions& options) {
   options.Check();
+  target.Check();
   if (!laser_off.empty() && laser_off.size() != images.size()) throw Error("laser calibration: give one laser-off image per image, or none");
-  if (!(square_mm > 0)) throw Error("laser calibration: --square must be positive (mm)");
-  // Without laser-off images the white squares are bright too: only light
-  // well above them is the laser.
+  // Without laser-off images the target's light parts are bright too: only light well above them is the laser.
   stripe::StripeOptions stripe_options = options.stripes;
   if (laser_off.empty()) stripe_options.contrast_fraction = std::max(stripe_options.contrast_fraction, 0.45);
   const stripe::StripeExtractor extractor(stripe_options);
-  const std::vector<cv::Point3f> board_points = BoardPoints(board, square_mm);
+  const std::vector<cv::Point3f> target_points = target.Points();
   std::vector<TargetView> views;
   for (size_t k = 0; k < images.size(); ++k) {
     TargetView v;
     v.name = k < names.size() ? names[k] : "image " + std::to_string(k);
-    const ChessboardDetection d = DetectChessboard(images[k], board);
     if (images[k].cols != camera.width() || images[k].rows != camera.height()) {
       v.reason = "the image is not the camera's size";
-    } else if (!d.found) {
+      views.push_back(std::move(v));
+      continue;
+    }
+    // The target is found on the laser-off image where there is one: the line crosses it in the other.
+    const TargetDetection d = DetectTarget(laser_off.empty() ? images[k] : laser_off[k], target);
+    if (!d.found) {
       v.reason = d.reason;
+      views.push_back(std::move(v));
+      continue;
+    }
+    cv::Vec3d r, t;
+    cv::solvePnP(target_points, d.points, camera.CameraMatrixMat(), camera.DistortionMat(), r, t);
+    cv::Mat rotation;
+    cv::Rodrigues(r, rotation);
+    for (int i = 0; i < 3; ++i) {
+      for (int j = 0; j < 3; ++j) v.camera_from_target.linear()(i, j) = rotation.at<double>(i, j);
+      v.camera_from_target.translation()[i] = t[i];
+    }
+    for (size_t c = 0; c < d.points.size(); ++c) {
+      v.corners.emplace_back(d.points[c].x, d.points[c].y);
+      v.corner_points.emplace_back(target_points[c].x, target_points[c].y, target_points[c].z);
+    }
+    const stripe::StripeResult stripes = extractor.Extract(images[k], laser_off.empty() ? cv::Mat() : laser_off[k]);
+    v.lines = GroupLaserLines(stripes, camera);
+    KeepPointsOnTarget(camera, v.camera_from_target, target, laser_off.empty(), stripes.stripe_sigma_px, &v.lines);
+    if (v.lines.empty()) {
+      v.reason = "no laser line found on the " + std::string(target.circles() ? "plate" : "board");
     } else {
-      cv::Vec3d r, t;
-      cv::solvePnP(board_points, d.corners, camera.CameraMatrixMat(), camera.DistortionMat(), r, t);
-      cv::Mat rotation;
-      cv::Rodrigues(r, rotation);
-      for (int i = 0; i < 3; ++i) {
-        for (int j = 0; j < 3; ++j) v.camera_from_target.linear()(i, j) = rotation.at<double>(i, j);
-        v.camera_from_target.translation()[i] = t[i];
-      }
-      for (size_t c = 0; c < d.corners.size(); ++c) {
-        v.corners.emplace_back(d.corners[c].x, d.corners[c].y);
-        v.corner_points.emplace_back(board_points[c].x, board_points[c].y, board_points[c].z);
-      }
-      const stripe::StripeResult stripes = extractor.Extract(images[k], laser_off.empty() ? cv::Mat() : laser_off[k]);
-      v.lines = GroupLaserLines(stripes, camera);
-      if (laser_off.empty()) DropPointsNearSquareEdges(camera, v.camera_from_target, square_mm, stripes.stripe_sigma_px, &v.lines);
-      if (v.lines.empty()) {
-        v.reason = "no laser line found on the board";
-      } else {
-        v.used = true;
-      }
+      v.used = true;
     }
     views.push_back(std::move(v));
   }

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "monosl/calib/chessboard.h"
+#include "monosl/calib/calibration_target.h"
 #include "monosl/calib/laser_lines.h"
 #include "monosl/calib/rectangle_target.h"
 #include "monosl/core/sensor.h"
@@ -69,12 +69,13 @@ LaserCalibrationResult CalibrateLaserWithRectangle(const PinholeCamera& camera,
                                                    const std::vector<std::string>& names, double width_mm,
                                                    double height_mm, const LaserCalibrationOptions& options);
 
-// The same with a chessboard: the laser stripes cross the board in the same
-// image (a laser-off image is optional, one per image or none).
-LaserCalibrationResult CalibrateLaserWithChessboard(const PinholeCamera& camera, const std::vector<cv::Mat>& images,
-                                                    const std::vector<cv::Mat>& laser_off,
-                                                    const std::vector<std::string>& names, BoardSize board,
-                                                    double square_mm, const LaserCalibrationOptions& options);
+// The same with a chessboard or a circle grid: the laser stripes cross the
+// target in the same image (a laser-off image is optional, one per image or
+// none; with one, the target is found on it). Stripe points off the target
+// are left out.
+LaserCalibrationResult CalibrateLaserWithTarget(const PinholeCamera& camera, const std::vector<cv::Mat>& images,
+                                                const std::vector<cv::Mat>& laser_off, const std::vector<std::string>& names,
+                                                const CalibrationTarget& target, const LaserCalibrationOptions& options);
 
 // From target views whose poses and laser lines are known.
 LaserCalibrationResult CalibrateLaserFromViews(const PinholeCamera& camera, std::vector<TargetView> views,

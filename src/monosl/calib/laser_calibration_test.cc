@@ -173,11 +173,49 @@ TEST(LaserCalibration, ChessboardVariantWithASingleVerticalLine) {
   for (bool with_off : {true, false}) {
     SCOPED_TRACE(with_off ? "with laser-off images" : "without laser-off images");
     const LaserCalibrationResult r =
-        CalibrateLaserWithChessboard(sensor.camera(), images, with_off ? off : std::vector<cv::Mat>{}, names, {7, 5}, 4.0, options);
+        CalibrateLaserWithTarget(sensor.camera(), images, with_off ? off : std::vector<cv::Mat>{}, names,
+                                 CalibrationTarget::Chessboard({7, 5}, 4.0), options);
     ASSERT_EQ(r.sensor.plane_count(), 1);
     EXPECT_EQ(r.sensor.stripe_direction(), StripeDirection::kDown);
     EXPECT_LT(AngleDeg(r.sensor.laser_planes()[0].normal, sensor.laser_planes()[0].normal), 0.05);
     EXPECT_LT(std::abs(r.sensor.laser_planes()[0].SignedDistance(p)), 0.05);
+  }
+}
+
+// A plate of dark circles with three laser lines across it, with and without
+// laser-off images: the planes as from a chessboard.
+TEST(LaserCalibration, CircleGridVariant) {
+  SensorDesign design;
+  design.image_width = 648;
+  design.image_height = 486;
+  design.pixel_pitch_um = 8.8;
+  design.line_count = 3;
+  design.baseline_mm = 40;
+  design.line_spacing_deg = 2.0;  // all three lines on the plate
+  const Sensor sensor = DesignSensor(design);
+  const sim::SimulationCase plates = sim::BuildBuiltinScene(
+      "calib_chessboard", sensor,
+      {{"poses", "8"}, {"square", "5"}, {"board", "7x5"}, {"tilt", "45"}, {"laser", "on"}, {"pattern", "circles"}});
+  std::vector<cv::Mat> images, off;
+  std::vector<std::string> names;
+  for (size_t k = 0; k < plates.views.size(); ++k) {
+    const sim::RenderedFrame f = sim::Renderer(sensor, plates.views[k].scene, Options()).Render(k + 1, true);
+    images.push_back(f.image);
+    off.push_back(f.laser_off);
+    names.push_back(plates.views[k].name);
+  }
+  LaserCalibrationOptions options;
+  options.min_poses = 3;
+  for (bool with_off : {true, false}) {
+    SCOPED_TRACE(with_off ? "with laser-off images" : "without laser-off images");
+    const LaserCalibrationResult r = CalibrateLaserWithTarget(sensor.camera(), images, with_off ? off : std::vector<cv::Mat>{}, names,
+                                                              CalibrationTarget::Circles({7, 5}, 5.0), options);
+    ASSERT_EQ(r.sensor.plane_count(), 3);
+    for (int i = 0; i < 3; ++i) {
+      EXPECT_LT(AngleDeg(r.sensor.laser_planes()[i].normal, sensor.laser_planes()[i].normal), 0.05) << "plane " << i;
+      const Eigen::Vector3d p = sensor.camera_from_laser() * Eigen::Vector3d(0, 220 * std::tan(sensor.plane_angles_rad()[i]), 220);
+      EXPECT_LT(std::abs(r.sensor.laser_planes()[i].SignedDistance(p)), 0.05) << "plane " << i;
+    }
   }
 }
 
@@ -199,8 +237,7 @@ TEST(LaserCalibration, EndToEndCalibrationMeasuresAsTheTrueSensor) {
     board_names.push_back(boards.views[k].name);
   }
   IntrinsicsOptions intrinsics;
-  intrinsics.board = {7, 5};
-  intrinsics.square_mm = 4.0;
+  intrinsics.target = CalibrationTarget::Chessboard({7, 5}, 4.0);
   intrinsics.fix_k3 = FixK3::kYes;
   const IntrinsicsResult camera = CalibrateIntrinsics(board_images, board_names, intrinsics);
   const Pairs pairs = RenderPairs(truth, {{"poses", "8"}, {"tilt", "40"}});

@@ -108,6 +108,12 @@ Eigen::Vector3d AlbedoAt(const Material& m, const Eigen::Vector2d& uv) {
       const bool inside = q.x() >= 0 && q.y() >= 0 && q.x() < t.size.x() && q.y() < t.size.y();
       return inside ? t.albedo2 : m.albedo;
     }
+    case Texture::Kind::kCircles: {
+      const Eigen::Vector2d q = uv - t.origin;
+      const double i = std::clamp(std::round(q.x() / t.square_mm), 0.0, std::round(t.size.x() / t.square_mm));
+      const double j = std::clamp(std::round(q.y() / t.square_mm), 0.0, std::round(t.size.y() / t.square_mm));
+      return (q - Eigen::Vector2d(i, j) * t.square_mm).norm() <= t.radius_mm ? t.albedo2 : m.albedo;
+    }
     case Texture::Kind::kNoise: {
       const double n = ValueNoise(uv.x() / t.scale_mm, uv.y() / t.scale_mm, t.seed);
       return (m.albedo * (1.0 + t.amplitude * n)).cwiseMax(0.0).cwiseMin(1.0);

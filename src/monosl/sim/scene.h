@@ -10,10 +10,11 @@ namespace monosl::sim {
 
 // Surface pattern in a primitive's own (u, v) coordinates, millimetres.
 struct Texture {
-  enum class Kind { kNone, kChecker, kRectangle, kNoise };
+  enum class Kind { kNone, kChecker, kRectangle, kNoise, kCircles };
   Kind kind = Kind::kNone;
   Eigen::Vector3d albedo2{0.05, 0.05, 0.05};  // the second colour (checker squares, rectangle mark)
-  double square_mm = 10.0;                    // checker
+  double square_mm = 10.0;                    // checker square; circle grid pitch
+  double radius_mm = 2.5;                     // circle grid: the discs' radius (origin: the first centre, size: the last's offset)
   Eigen::Vector2d origin{0.0, 0.0};           // checker phase, rectangle corner (u, v)
   Eigen::Vector2d size{10.0, 10.0};           // rectangle mark size; checker extent (0 = unbounded)
   double amplitude = 0.05;                    // noise: relative albedo variation

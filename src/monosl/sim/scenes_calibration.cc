@@ -118,9 +118,13 @@ SimulationCase BuildChessboard(const Sensor& sensor, const ParameterValues& p) {
   const int columns = static_cast<int>(columns_f), rows = static_cast<int>(rows_f);
   const double square = p.Number("square");
   const int poses = p.Integer("poses");
+  const std::string pattern = p.Text("pattern");
+  if (pattern != "chessboard" && pattern != "circles") throw Error("scene calib_chessboard: --pattern must be chessboard or circles");
+  const bool circles = pattern == "circles";
   if (columns < 2 || rows < 2 || columns != columns_f || rows != rows_f) {
-    throw Error("scene calib_chessboard: --board must be the inner corner count as COLSxROWS, e.g. 9x6");
+    throw Error("scene calib_chessboard: --board must be the inner corner (or circle) count as COLSxROWS, e.g. 9x6");
   }
+  if (!(square > 0)) throw Error("scene calib_chessboard: --square must be positive");
   if (poses < 1 || poses > 100) throw Error("scene calib_chessboard: --poses must be 1…100");
   const double tilt = p.Number("tilt") * kRadPerDeg, distance = p.Number("distance");
   const bool laser = p.Flag("laser");
@@ -163,14 +167,22 @@ SimulationCase BuildChessboard(const Sensor& sensor, const ParameterValues& p) {
     ApplyLighting(p, &view.scene);
     Material m;
     m.albedo = Eigen::Vector3d::Constant(p.Number("albedo"));
-    m.texture.kind = Texture::Kind::kChecker;
     m.texture.albedo2 = Eigen::Vector3d::Constant(p.Number("black_albedo"));
     m.texture.square_mm = square;
-    const double margin = square;  // white border around the squares
+    const double margin = square;  // white border around the squares (or circles)
     const double x0 = -square - margin, y0 = -square - margin;
     const double board_w = (columns + 1) * square + 2 * margin, board_h = (rows + 1) * square + 2 * margin;
-    m.texture.origin = Eigen::Vector2d(margin, margin);
-    m.texture.size = Eigen::Vector2d((columns + 1) * square, (rows + 1) * square);
+    if (circles) {
+      // The texture's coordinates start at the board's corner: the first circle is at (−x0, −y0).
+      m.texture.kind = Texture::Kind::kCircles;
+      m.texture.origin = Eigen::Vector2d(-x0, -y0);
+      m.texture.size = Eigen::Vector2d((columns - 1) * square, (rows - 1) * square);
+      m.texture.radius_mm = 0.5 * p.Number("circle_diameter") * square;
+    } else {
+      m.texture.kind = Texture::Kind::kChecker;
+      m.texture.origin = Eigen::Vector2d(margin, margin);
+      m.texture.size = Eigen::Vector2d((columns + 1) * square, (rows + 1) * square);
+    }
     view.scene.primitives.push_back(Board("board", camera_from_board, x0, y0, board_w, board_h, m));
     view.truth["camera_from_board"] = JsonPose(camera_from_board);
     poses_truth.push_back({{"name", view.name}, {"camera_from_board", JsonPose(camera_from_board)}});
@@ -206,7 +218,9 @@ std::vector<BuiltinScene> CalibrationScenes() {
         {"tilt", "40", "largest tilt from fronto-parallel (deg)"},
         {"distance", "220", "typical board distance (mm)"},
         {"albedo", "0.85", "reflectance of the white squares"},
-        {"black_albedo", "0.04", "reflectance of the black squares (printed boards: 0.05…0.15)"},
+        {"black_albedo", "0.04", "reflectance of the black squares or circles (printed boards: 0.05…0.15)"},
+        {"pattern", "chessboard", "chessboard, or circles: a symmetric grid of dark circles, COLSxROWS of them at --square pitch"},
+        {"circle_diameter", "0.5", "circles: the circles' diameter as a share of the pitch"},
         {"laser", "off", "show the laser stripes on the board"},
         {"laser_off", "off", "with --laser on, also render laser-off images"},
         {"pose_seed", "1", "seed of the random poses"}}, "0.35"),

@@ -28,23 +28,6 @@ constexpr int kSmoothAlong = 7, kSmoothAcross = 3;
 constexpr double kAmbiguousShare = 0.25;   // an undecided group with this share of the stripe points makes the frame ambiguous
 
 template <typename T>
-int TransitionCount(const cv::Mat& m, double threshold, bool along_rows) {
-  const T t = static_cast<T>(std::min(threshold, sizeof(T) == 1 ? 255.0 : 65535.0));
-  int transitions = 0;
-  if (along_rows) {
-    for (int y = 0; y < m.rows; y += 8) {
-      const T* row = m.ptr<T>(y);
-      for (int x = 1; x < m.cols; ++x) transitions += (row[x] > t) != (row[x - 1] > t);
-    }
-  } else {
-    for (int x = 0; x < m.cols; x += 8) {
-      for (int y = 1; y < m.rows; ++y) transitions += (m.ptr<T>(y)[x] > t) != (m.ptr<T>(y - 1)[x] > t);
-    }
-  }
-  return transitions;
-}
-
-template <typename T>
 void ProfileMaximaT(const cv::Mat& m, const ColumnSegment& s, double sigma, std::vector<int>* peaks) {
   peaks->clear();
   const int separation = std::max(3, static_cast<int>(std::ceil(2.5 * sigma)));
@@ -168,6 +151,13 @@ std::string NoLightReason(const FrameLevels& levels) {
   return reason;
 }
 
+// How much stripe a result holds: the length of its chains that look like stripes.
+double StripeLength(const StripeResult& r) {
+  double length = 0;
+  for (const StripeChain& c : r.chains) length += LooksLikeStripe(c, 0.0) ? c.length_px : 0.0;
+  return length;
+}
+
 // The frame's status from its chains and, with a sensor, their line identity.
 void SetStatus(const FrameLevels& levels, double min_chain_px, bool with_sensor, StripeResult* result) {
   if (result->pieces.empty()) {
@@ -207,30 +197,8 @@ void SetStatus(const FrameLevels& levels, double min_chain_px, bool with_sensor,
 
 }  // namespace
 
-StripeDirection DetectStripeDirection(const cv::Mat& signal, double threshold) {
-  // Scanning along a row rarely crosses a horizontal stripe; scanning down a column crosses every one.
-  const bool bytes = signal.depth() == CV_8U;
-  const int along_rows = bytes ? TransitionCount<uint8_t>(signal, threshold, true) : TransitionCount<uint16_t>(signal, threshold, true);
-  const int along_columns = bytes ? TransitionCount<uint8_t>(signal, threshold, false) : TransitionCount<uint16_t>(signal, threshold, false);
-  return along_columns >= along_rows ? StripeDirection::kAcross : StripeDirection::kDown;
-}
-
 StripeExtractor::StripeExtractor(StripeOptions options, const Sensor* sensor) : options_(options), sensor_(sensor) {
   options_.Check();
-}
-
-LaserSignal StripeExtractor::Prepare(const cv::Mat& image, const cv::Mat& background, StripeDirection* direction) const {
-  std::optional<StripeDirection> given = options_.direction;
-  if (!given && sensor_) given = sensor_->stripe_direction();
-  LaserColour colour = options_.laser_colour.value_or(sensor_ ? sensor_->laser_colour() : LaserColour::kAuto);
-  LaserSignal signal = PrepareLaserSignal(image, background, colour, options_.bayer, given == StripeDirection::kDown);
-  if (!given) {
-    const FrameLevels levels = MeasureLevels(signal.signal, cv::Rect(0, 0, signal.signal.cols, signal.signal.rows), options_.bright_fraction);
-    given = DetectStripeDirection(signal.signal, ChooseThreshold(levels, options_));
-    if (given == StripeDirection::kDown) signal = PrepareLaserSignal(image, background, signal.colour, options_.bayer, true);
-  }
-  *direction = *given;
-  return signal;
 }
 
 StripeResult StripeExtractor::Extract(const cv::Mat& image, const cv::Mat& background) const {
@@ -240,8 +208,27 @@ StripeResult StripeExtractor::Extract(const cv::Mat& image, const cv::Mat& backg
                 " but the sensor's camera is " + std::to_string(sensor_->camera().width()) + "×" +
                 std::to_string(sensor_->camera().height()) + "; use the sensor file of the camera that took the image");
   }
+  std::optional<StripeDirection> direction = options_.direction;
+  if (!direction && sensor_) direction = sensor_->stripe_direction();
+  const LaserColour colour = options_.laser_colour.value_or(sensor_ ? sensor_->laser_colour() : LaserColour::kAuto);
   StripeResult result;
-  const LaserSignal laser = Prepare(image, background, &result.direction);
+  if (direction) {
+    result = ExtractAlong(image, background, colour, *direction);
+  } else {
+    // Neither given nor known: the way that shows the longer stripes.
+    StripeResult across = ExtractAlong(image, background, colour, StripeDirection::kAcross);
+    StripeResult down = ExtractAlong(image, background, across.laser_colour, StripeDirection::kDown);
+    result = StripeLength(down) > StripeLength(across) ? std::move(down) : std::move(across);
+  }
+  result.milliseconds = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
+StripeResult StripeExtractor::ExtractAlong(const cv::Mat& image, const cv::Mat& background, LaserColour colour,
+                                           StripeDirection direction) const {
+  StripeResult result;
+  result.direction = direction;
+  const LaserSignal laser = PrepareLaserSignal(image, background, colour, options_.bayer, direction == StripeDirection::kDown);
   result.laser_colour = laser.colour;
   const cv::Mat& signal = laser.signal;
 
@@ -270,7 +257,6 @@ StripeResult StripeExtractor::Extract(const cv::Mat& image, const cv::Mat& backg
   const double min_chain_px = MinimumChainLength(result.direction == StripeDirection::kAcross ? image.cols : image.rows, options_);
   if (sensor_ && !result.pieces.empty()) DecideLaserLines(*sensor_, options_, &result);
   SetStatus(detection.levels, min_chain_px, sensor_ != nullptr, &result);
-  result.milliseconds = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   return result;
 }
 

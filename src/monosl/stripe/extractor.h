@@ -16,8 +16,9 @@ namespace monosl::stripe {
 // short breaks → which laser line each chain is (with a sensor).
 class StripeExtractor {
  public:
-  // Without a sensor there is no line assignment, and the stripe direction
-  // is detected from the image unless `options.direction` is set.
+  // Without a sensor there is no line assignment, and unless
+  // `options.direction` is set the stripes are looked for both ways and the
+  // way with the longer stripes is kept.
   explicit StripeExtractor(StripeOptions options = {}, const Sensor* sensor = nullptr);
 
   // Throws monosl::Error for an unusable image (empty, wrong type, not the
@@ -28,14 +29,11 @@ class StripeExtractor {
   const StripeOptions& options() const { return options_; }
 
  private:
-  // The laser's light in the work image, and the stripes' direction (given, the sensor's, or detected).
-  LaserSignal Prepare(const cv::Mat& image, const cv::Mat& background, StripeDirection* direction) const;
+  // The extraction with the stripes running one way.
+  StripeResult ExtractAlong(const cv::Mat& image, const cv::Mat& background, LaserColour colour, StripeDirection direction) const;
 
   StripeOptions options_;
   const Sensor* sensor_;
 };
-
-// Detects whether the bright structures of an image run across it or down it.
-StripeDirection DetectStripeDirection(const cv::Mat& signal, double threshold);
 
 }  // namespace monosl::stripe

@@ -1,0 +1,117 @@
+#include "monosl/calib/calibration_target.h"
+
+#include <opencv2/calib3d.hpp>
+#include <opencv2/features2d.hpp>
+#include <opencv2/imgproc.hpp>
+#include <cmath>
+#include <cstdio>
+
+#include "monosl/core/dark_regions.h"
+#include "monosl/core/error.h"
+
+namespace monosl::calib {
+namespace {
+
+cv::Mat Grey8(const cv::Mat& image) {
+  cv::Mat grey = image;
+  if (image.channels() == 3) cv::cvtColor(image, grey, cv::COLOR_BGR2GRAY);
+  if (image.channels() == 4) cv::cvtColor(image, grey, cv::COLOR_BGRA2GRAY);
+  if (grey.depth() != CV_8U) {
+    double max_value;
+    cv::minMaxLoc(grey, nullptr, &max_value);
+    grey.convertTo(grey, CV_8U, max_value > 0 ? 255.0 / max_value : 1.0);
+  }
+  return grey;
+}
+
+}  // namespace
+
+CalibrationTarget CalibrationTarget::Chessboard(BoardSize size, double square_mm) {
+  CalibrationTarget t;
+  t.kind = Kind::kChessboard;
+  t.size = size;
+  t.pitch_mm = square_mm;
+  return t;
+}
+
+CalibrationTarget CalibrationTarget::Circles(BoardSize size, double pitch_mm, bool asymmetric) {
+  CalibrationTarget t;
+  t.kind = asymmetric ? Kind::kAsymmetricCircles : Kind::kCircles;
+  t.size = size;
+  t.pitch_mm = pitch_mm;
+  return t;
+}
+
+void CalibrationTarget::Check() const {
+  if (size.columns < 2 || size.rows < 2 || size.columns > 200 || size.rows > 200) {
+    throw Error("calibration target: the size must be 2…200 by 2…200 " + std::string(circles() ? "circles" : "inner corners"));
+  }
+  if (!(pitch_mm > 0.01 && pitch_mm < 10000.0)) throw Error("calibration target: the pitch (square size) must be 0.01…10000 mm");
+  if (!(extent_mm >= 0.0 && extent_mm < 1e5)) throw Error("calibration target: the extent beyond the outermost points must be 0 (two pitches) … 100000 mm");
+  if (!(circle_diameter_mm >= 0.0 && circle_diameter_mm < pitch_mm)) {
+    throw Error("calibration target: the circle diameter must be 0 (half the pitch) or below the pitch");
+  }
+}
+
+std::vector<cv::Point3f> CalibrationTarget::Points() const {
+  if (kind == Kind::kChessboard) return BoardPoints(size, pitch_mm);
+  std::vector<cv::Point3f> points;
+  for (int j = 0; j < size.rows; ++j) {
+    for (int i = 0; i < size.columns; ++i) {
+      // OpenCV's asymmetric grid: rows half a pitch apart, every other row shifted by half the column spacing.
+      const double x = kind == Kind::kAsymmetricCircles ? (2 * i + j % 2) * pitch_mm : i * pitch_mm;
+      const double y = kind == Kind::kAsymmetricCircles ? j * pitch_mm : j * pitch_mm;
+      points.emplace_back(static_cast<float>(x), static_cast<float>(y), 0.0f);
+    }
+  }
+  return points;
+}
+
+std::string CalibrationTarget::Describe() const {
+  char text[120];
+  if (kind == Kind::kChessboard) {
+    std::snprintf(text, sizeof text, "%d×%d chessboard of %g mm squares", size.columns, size.rows, pitch_mm);
+  } else {
+    std::snprintf(text, sizeof text, "%d×%d %scircle grid, %g mm pitch", size.columns, size.rows,
+                  kind == Kind::kAsymmetricCircles ? "asymmetric " : "", pitch_mm);
+  }
+  return text;
+}
+
+TargetDetection DetectTarget(const cv::Mat& image, const CalibrationTarget& target) {
+  TargetDetection out;
+  if (target.kind == CalibrationTarget::Kind::kChessboard) {
+    const ChessboardDetection d = DetectChessboard(image, target.size);
+    out.found = d.found;
+    out.points = d.corners;
+    out.detector = d.detector;
+    out.reason = d.reason;
+    return out;
+  }
+  const cv::Mat grey = Grey8(image);
+  const cv::Size pattern(target.size.columns, target.size.rows);
+  const int flags = target.kind == CalibrationTarget::Kind::kAsymmetricCircles ? cv::CALIB_CB_ASYMMETRIC_GRID : cv::CALIB_CB_SYMMETRIC_GRID;
+  std::vector<cv::Point2f> centres;
+  if (cv::findCirclesGrid(grey, pattern, centres, flags)) {
+    out.found = true;
+    out.points = centres;
+    out.detector = "findCirclesGrid";
+    return out;
+  }
+  // A plate close up: circles larger than the default blob detector keeps.
+  cv::SimpleBlobDetector::Params params;
+  params.minArea = 16;
+  params.maxArea = static_cast<float>(0.25 * grey.total() / (target.size.columns * target.size.rows));
+  params.filterByConvexity = false;
+  if (params.maxArea > params.minArea &&
+      cv::findCirclesGrid(grey, pattern, centres, flags, cv::SimpleBlobDetector::create(params))) {
+    out.found = true;
+    out.points = centres;
+    out.detector = "findCirclesGrid (large circles)";
+    return out;
+  }
+  out.reason = "no " + target.Describe() + " found (partly out of view, occluded, blurred, or another grid size)";
+  return out;
+}
+
+}  // namespace monosl::calib
