@@ -373,7 +373,10 @@ LaserCalibrationResult CalibrateLaserWithTarget(const PinholeCamera& camera, con
     }
     const stripe::StripeResult stripes = extractor.Extract(images[k], laser_off.empty() ? cv::Mat() : laser_off[k]);
     v.lines = GroupLaserLines(stripes, camera);
-    KeepPointsOnTarget(camera, v.camera_from_target, target, laser_off.empty(), stripes.stripe_sigma_px, &v.lines);
+    // The marks' edges bend a stripe's brightness, not its colour: only a brightness signal
+    // without a laser-off image loses the points beside them.
+    const bool by_brightness = laser_off.empty() && stripes.laser_colour == LaserColour::kWhite;
+    KeepPointsOnTarget(camera, v.camera_from_target, target, by_brightness, stripes.stripe_sigma_px, &v.lines);
     if (v.lines.empty()) {
       v.reason = "no laser line found on the " + std::string(target.circles() ? "plate" : "board");
     } else {

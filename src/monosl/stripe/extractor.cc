@@ -151,10 +151,12 @@ std::string NoLightReason(const FrameLevels& levels) {
   return reason;
 }
 
-// How much stripe a result holds: the length of its chains that look like stripes.
-double StripeLength(const StripeResult& r) {
+// How much stripe a result holds: its chains that look like stripes, the
+// long ones counting most (a laser line runs on; noise and texture make
+// many short chains).
+double StripeLength(const StripeResult& r, double min_chain_px) {
   double length = 0;
-  for (const StripeChain& c : r.chains) length += LooksLikeStripe(c, 0.0) ? c.length_px : 0.0;
+  for (const StripeChain& c : r.chains) length += LooksLikeStripe(c, min_chain_px) ? c.length_px * c.length_px : 0.0;
   return length;
 }
 
@@ -211,14 +213,25 @@ StripeResult StripeExtractor::Extract(const cv::Mat& image, const cv::Mat& backg
   std::optional<StripeDirection> direction = options_.direction;
   if (!direction && sensor_) direction = sensor_->stripe_direction();
   const LaserColour colour = options_.laser_colour.value_or(sensor_ ? sensor_->laser_colour() : LaserColour::kAuto);
+  // What is neither given nor known is tried: each colour whose light stands
+  // out (a hand or a red part stands out too), each direction; the result
+  // with the longer stripes is kept.
+  const std::vector<LaserColour> colours =
+      colour == LaserColour::kAuto ? LaserColourCandidates(image, background, options_.bayer) : std::vector<LaserColour>{colour};
+  const std::vector<StripeDirection> directions =
+      direction ? std::vector<StripeDirection>{*direction} : std::vector<StripeDirection>{StripeDirection::kAcross, StripeDirection::kDown};
   StripeResult result;
-  if (direction) {
-    result = ExtractAlong(image, background, colour, *direction);
-  } else {
-    // Neither given nor known: the way that shows the longer stripes.
-    StripeResult across = ExtractAlong(image, background, colour, StripeDirection::kAcross);
-    StripeResult down = ExtractAlong(image, background, across.laser_colour, StripeDirection::kDown);
-    result = StripeLength(down) > StripeLength(across) ? std::move(down) : std::move(across);
+  double best = -1.0;
+  for (LaserColour c : colours) {
+    for (StripeDirection d : directions) {
+      StripeResult r = ExtractAlong(image, background, c, d);
+      const double min_chain_px = MinimumChainLength(d == StripeDirection::kAcross ? image.cols : image.rows, options_);
+      const double length = colours.size() * directions.size() > 1 ? StripeLength(r, min_chain_px) : 0.0;
+      if (length > best) {
+        best = length;
+        result = std::move(r);
+      }
+    }
   }
   result.milliseconds = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   return result;

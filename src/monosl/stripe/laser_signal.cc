@@ -1,5 +1,7 @@
 #include "monosl/stripe/laser_signal.h"
 
+#include <opencv2/imgproc.hpp>
+
 #include <algorithm>
 #include <optional>
 #include <string>
@@ -9,6 +11,10 @@
 
 namespace monosl::stripe {
 namespace {
+
+constexpr double kColourNoise = 6.0;  // a colour's light stands out when it is this many noise σ above the frame …
+constexpr double kRivalColour = 0.2;  // … and a rival colour when also this share of the brightest colour's
+constexpr int kMinCoreClosePx = 5, kCoreCloseDivisor = 100;  // a saturated core this wide (px, or share of the image) is closed
 
 std::string Describe(const cv::Mat& m) {
   return std::to_string(m.cols) + "×" + std::to_string(m.rows) + ", " + std::to_string(m.channels()) + " channel(s), " +
@@ -199,10 +205,11 @@ Balance MeasureBalance(const Frame& f) {
   return {gain(level[0]), gain(level[1]), gain(level[2])};
 }
 
-// The laser colour of a colour or Bayer frame: the colour whose light stands
-// out most, white when several hold it alike or none stands out of the noise.
+// The colours a colour or Bayer frame's laser may be, the likeliest first:
+// those whose light stands out, or white when several hold it alike (with a
+// laser-off image) or none stands out of the noise.
 template <typename T>
-LaserColour DetectColour(const Frame& f, Rule rule) {
+std::vector<LaserColour> CandidateColours(const Frame& f, Rule rule) {
   struct Candidate {
     LaserColour colour;
     Contrast contrast;
@@ -211,9 +218,14 @@ LaserColour DetectColour(const Frame& f, Rule rule) {
   for (LaserColour c : {LaserColour::kRed, LaserColour::kGreen, LaserColour::kBlue}) candidates.push_back({c, MeasureContrast<T>(f, rule, c)});
   std::sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) { return a.contrast.level > b.contrast.level; });
   const Candidate& best = candidates[0];
-  if (best.contrast.level < 6.0 * best.contrast.noise) return LaserColour::kWhite;  // no colour stands out: grey light
-  if (rule == Rule::kDifference && candidates[1].contrast.level > 0.6 * best.contrast.level) return LaserColour::kWhite;
-  return best.colour;
+  if (best.contrast.level < kColourNoise * best.contrast.noise) return {LaserColour::kWhite};  // grey light
+  if (rule == Rule::kDifference && candidates[1].contrast.level > 0.6 * best.contrast.level) return {LaserColour::kWhite};
+  // A coloured object (a hand, a red part) stands out too: every colour that does is a candidate.
+  std::vector<LaserColour> out;
+  for (const Candidate& c : candidates) {
+    if (c.contrast.level >= kColourNoise * c.contrast.noise && c.contrast.level >= kRivalColour * best.contrast.level) out.push_back(c.colour);
+  }
+  return out;
 }
 
 template <typename T>
@@ -226,7 +238,7 @@ LaserSignal Prepare(Frame f, LaserColour requested, bool transpose) {
   if (!f.colour()) {
     colour = LaserColour::kWhite;
   } else if (colour == LaserColour::kAuto) {
-    colour = DetectColour<T>(f, rule);
+    colour = CandidateColours<T>(f, rule).front();
   }
   if (colour == LaserColour::kWhite) rule = Rule::kWhite;
   out.colour = colour;
@@ -252,12 +264,31 @@ LaserSignal Prepare(Frame f, LaserColour requested, bool transpose) {
     cv::transpose(signal, t);
     signal = t;
   }
+  if (rule == Rule::kChromatic) {
+    // A bright laser saturates every channel at the line's core, so its colour
+    // shows only in the fringes either side: close the dip across the stripe
+    // (down the work image's columns), or the centre falls on one fringe.
+    const int span = std::max(kMinCoreClosePx, signal.rows / kCoreCloseDivisor) | 1;
+    cv::morphologyEx(signal, signal, cv::MORPH_CLOSE, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(1, span)));
+  }
   out.signal = signal;
   out.transposed = transpose;
   return out;
 }
 
 }  // namespace
+
+std::vector<LaserColour> LaserColourCandidates(const cv::Mat& image, const cv::Mat& background, BayerPattern bayer) {
+  if (image.empty() || (image.channels() == 1 && bayer == BayerPattern::kNone)) return {LaserColour::kWhite};
+  Frame f{image, background, bayer, {}};
+  const Rule rule = background.empty() ? Rule::kChromatic : Rule::kDifference;
+  if (image.depth() == CV_8U) {
+    if (rule == Rule::kChromatic) f.balance = MeasureBalance<uint8_t>(f);
+    return CandidateColours<uint8_t>(f, rule);
+  }
+  if (rule == Rule::kChromatic) f.balance = MeasureBalance<uint16_t>(f);
+  return CandidateColours<uint16_t>(f, rule);
+}
 
 Eigen::Vector2d LaserSignal::ToImage(double work_x, double work_y) const {
   const Eigen::Vector2d cell = transposed ? Eigen::Vector2d(work_y, work_x) : Eigen::Vector2d(work_x, work_y);

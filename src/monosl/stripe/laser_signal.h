@@ -2,6 +2,7 @@
 
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
+#include <vector>
 
 #include "monosl/core/bayer.h"
 #include "monosl/core/laser_colour.h"
@@ -37,5 +38,10 @@ struct LaserSignal {
 // stands out most; on a frame whose channels hold the same light it takes white.
 LaserSignal PrepareLaserSignal(const cv::Mat& image, const cv::Mat& background, LaserColour colour, BayerPattern bayer,
                                bool transpose);
+
+// The colours a frame's laser may be, the likeliest first (white for mono
+// frames): the colours whose light stands out; PrepareLaserSignal's kAuto
+// takes the first. Expects a frame PrepareLaserSignal accepts.
+std::vector<LaserColour> LaserColourCandidates(const cv::Mat& image, const cv::Mat& background, BayerPattern bayer);
 
 }  // namespace monosl::stripe
