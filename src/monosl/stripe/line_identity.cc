@@ -25,7 +25,7 @@ constexpr double kFaintShare = 0.3;      // chains fainter than this share of th
 constexpr double kCrowdedFaintShare = 0.6;  // … and this share where a cluster holds more stripes than there are lines,
 constexpr double kWeakRankShare = 0.25;     // … or this share of the typical rank's points
 constexpr double kPlausibleShare = 0.9;  // share of a chain's knots that must meet the plane in front of the camera
-constexpr int kCandidateSamples = 16;    // points of a piece tested against each plane's band
+constexpr int kCandidateSamples = 5;     // points of a piece tested against each plane's band
 constexpr double kCandidateShare = 0.75;
 // Geometry decides only with a flat best fit and a clear margin to every other alternative.
 constexpr double kFlatNoise = 4.0, kFlatFloorPx = 0.12;
@@ -34,6 +34,7 @@ constexpr double kBendRatio = 3.0, kBendNoise = 6.0, kBendFloorPx = 0.15;
 // spacing and the next best does not within the second.
 constexpr double kLinkMatch = 0.3, kLinkRival = 0.6;
 constexpr double kLinkLightShare = 0.5;  // … and when their stripes are alike in brightness
+constexpr size_t kLinkReach = 4;         // a cluster is linked to at most this many clusters that follow it
 constexpr double kSameLinePx = 4.0;      // a broken stripe's halves meet within this across
 
 struct Knot {
@@ -99,12 +100,14 @@ Context MakeContext(const Sensor& sensor, const StripeOptions& options) {
 // Knots of a chain: the median of its points in windows along it, with their rays.
 Shape MakeShape(const Context& c, const StripeResult& result, const StripeChain& chain) {
   Shape s;
+  for (int k : chain.pieces) s.points += static_cast<int>(result.pieces[k].points.size());
   std::vector<Eigen::Vector2d> points;
+  points.reserve(s.points);
   for (int k : chain.pieces) {
     for (const StripePoint& p : result.pieces[k].points) points.push_back(p.pixel);
-    s.points += static_cast<int>(result.pieces[k].points.size());
   }
-  std::sort(points.begin(), points.end(), [&](const auto& a, const auto& b) { return Along(a, c.across) < Along(b, c.across); });
+  const auto before = [&](const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return Along(a, c.across) < Along(b, c.across); };
+  if (!std::is_sorted(points.begin(), points.end(), before)) std::sort(points.begin(), points.end(), before);  // overlapping pieces
   s.intensity = chain.mean_intensity;
   s.along0 = Along(points.front(), c.across);
   s.along1 = Along(points.back(), c.across);
@@ -118,8 +121,8 @@ Shape MakeShape(const Context& c, const StripeResult& result, const StripeChain&
     }
     if (along.size() < 3 && !s.knots.empty()) continue;
     Knot k;
-    k.along = Median(along);
-    k.across = Median(across);
+    k.along = Median(std::move(along));
+    k.across = Median(std::move(across));
     k.pixel = c.across ? Eigen::Vector2d(k.along, k.across) : Eigen::Vector2d(k.across, k.along);
     const Eigen::Vector2d step = c.across ? Eigen::Vector2d(0, 1) : Eigen::Vector2d(1, 0);
     const auto ray = c.sensor.camera().PixelToRay(k.pixel);
@@ -156,15 +159,17 @@ Reach ReachOf(const Context& c, const Shape& s, int plane) {
   Reach r;
   const Plane& p = c.sensor.laser_planes()[plane];
   std::vector<double> depths;
+  depths.reserve(s.knots.size());
   for (const Knot& k : s.knots) {
     if (!k.ok) continue;
     const auto q = OnPlane(k.ray, p);
     if (q) depths.push_back((c.laser_from_camera * *q).z());
   }
   if (depths.empty()) return r;
+  const bool enough = depths.size() >= kPlausibleShare * s.knots.size();
   // A tilted surface takes a stripe through a span of depths: its middle must lie within reach.
-  r.depth = Median(depths);
-  r.plausible = depths.size() >= kPlausibleShare * s.knots.size() && r.depth >= c.lo && r.depth <= c.hi;
+  r.depth = Median(std::move(depths));
+  r.plausible = enough && r.depth >= c.lo && r.depth <= c.hi;
   return r;
 }
 
@@ -237,8 +242,10 @@ void DropFaint(std::vector<Shape>& s) {
   std::map<int, std::vector<double>> light;
   for (const Shape& x : s)
     if (x.stripe) light[x.cluster].push_back(x.intensity);
+  std::map<int, double> typical;
+  for (auto& [cluster, levels] : light) typical[cluster] = Median(std::move(levels));
   for (Shape& x : s)
-    if (x.stripe && x.intensity < kFaintShare * Median(light[x.cluster])) x.stripe = false;
+    if (x.stripe && x.intensity < kFaintShare * typical[x.cluster]) x.stripe = false;
 }
 
 // In a cluster ranked deeper than there are lines, leaves out the ranks that
@@ -319,14 +326,18 @@ void Rank(std::vector<Shape>& s, double same_course_px) {
     again = false;
     std::vector<std::vector<int>> below(n);
     std::vector<int> incoming(n, 0);
+    std::map<int, std::vector<int>> members;  // cluster → its stripes
     for (int a = 0; a < n; ++a)
-      for (int b = 0; b < n; ++b) {
-        if (a == b || !s[a].stripe || !s[b].stripe || s[a].cluster != s[b].cluster || !Overlapping(s[a], s[b])) continue;
-        if (AcrossDifference(s[a], s[b]) > same_course_px) {
-          below[a].push_back(b);
-          ++incoming[b];
+      if (s[a].stripe) members[s[a].cluster].push_back(a);
+    for (const auto& [cluster, m] : members)
+      for (int a : m)
+        for (int b : m) {
+          if (a == b || !Overlapping(s[a], s[b])) continue;
+          if (AcrossDifference(s[a], s[b]) > same_course_px) {
+            below[a].push_back(b);
+            ++incoming[b];
+          }
         }
-      }
     std::vector<int> ready;
     for (int a = 0; a < n; ++a) {
       s[a].rank = 0;
@@ -371,11 +382,20 @@ struct Link {
   double quality;  // lower is better
 };
 
+// What linking needs of a cluster, gathered once.
+struct ClusterSummary {
+  int id = -1;
+  std::vector<int> members;  // its stripes' shapes
+  double along0 = 1e300, along1 = -1e300;
+  double light = 0;          // median intensity of its stripes
+  double spacing0 = NAN, spacing1 = NAN;  // typical spacing of adjacent ranks at its start and end
+  int lowest_rank = INT_MAX, highest_rank = INT_MIN;
+};
+
 // The typical spacing across between chains of adjacent ranks in a cluster, at `along`.
-double RankSpacing(const std::vector<Shape>& s, int cluster, double along) {
+double RankSpacing(const std::vector<Shape>& s, const std::vector<int>& members, double along) {
   std::map<int, std::vector<double>> by_rank;
-  for (const Shape& x : s)
-    if (x.stripe && x.cluster == cluster) by_rank[x.rank].push_back(x.AcrossAt(along));
+  for (int i : members) by_rank[s[i].rank].push_back(s[i].AcrossAt(along));
   std::vector<double> gaps;
   for (auto it = by_rank.begin(); it != by_rank.end() && std::next(it) != by_rank.end(); ++it) {
     gaps.push_back(std::abs(Median(std::next(it)->second) - Median(it->second)));
@@ -383,43 +403,59 @@ double RankSpacing(const std::vector<Shape>& s, int cluster, double along) {
   return gaps.empty() ? NAN : Median(gaps);
 }
 
+std::vector<ClusterSummary> SummariseClusters(const std::vector<Shape>& s) {
+  std::map<int, ClusterSummary> by_id;
+  for (size_t i = 0; i < s.size(); ++i) {
+    if (!s[i].stripe) continue;
+    ClusterSummary& c = by_id[s[i].cluster];
+    c.id = s[i].cluster;
+    c.members.push_back(static_cast<int>(i));
+    c.along0 = std::min(c.along0, s[i].along0);
+    c.along1 = std::max(c.along1, s[i].along1);
+    c.lowest_rank = std::min(c.lowest_rank, s[i].rank);
+    c.highest_rank = std::max(c.highest_rank, s[i].rank);
+  }
+  std::vector<ClusterSummary> out;
+  for (auto& [id, c] : by_id) {
+    std::vector<double> light;
+    for (int i : c.members) light.push_back(s[i].intensity);
+    c.light = Median(std::move(light));
+    c.spacing0 = RankSpacing(s, c.members, c.along0);
+    c.spacing1 = RankSpacing(s, c.members, c.along1);
+    out.push_back(std::move(c));
+  }
+  return out;
+}
+
 // A link between two clusters that follow each other along the stripes (a
 // joint between panels), when one rank offset makes their courses meet.
-std::optional<Link> LinkClusters(const std::vector<Shape>& s, int a, int b, double nominal_spacing) {
-  double a1 = -1e300, b0 = 1e300;
-  std::vector<double> light_a, light_b;
-  for (const Shape& x : s) {
-    if (!x.stripe) continue;
-    if (x.cluster == a) {
-      a1 = std::max(a1, x.along1);
-      light_a.push_back(x.intensity);
-    }
-    if (x.cluster == b) {
-      b0 = std::min(b0, x.along0);
-      light_b.push_back(x.intensity);
-    }
-  }
-  if (a1 > b0 + kMinOverlapPx) return std::nullopt;
+std::optional<Link> LinkClusters(const std::vector<Shape>& s, const ClusterSummary& a, const ClusterSummary& b,
+                                 double nominal_spacing) {
+  if (a.along1 > b.along0 + kMinOverlapPx) return std::nullopt;
   // Panels either side of a joint look alike; what is seen through the gap (a dark floor) does not.
-  const double la = Median(light_a), lb = Median(light_b);
-  if (std::min(la, lb) < kLinkLightShare * std::max(la, lb)) return std::nullopt;
-  double spacing = std::min(RankSpacing(s, a, a1), RankSpacing(s, b, b0));
-  if (!std::isfinite(spacing)) spacing = std::isfinite(RankSpacing(s, a, a1)) ? RankSpacing(s, a, a1) : RankSpacing(s, b, b0);
+  if (std::min(a.light, b.light) < kLinkLightShare * std::max(a.light, b.light)) return std::nullopt;
+  double spacing = std::min(a.spacing1, b.spacing0);
+  if (!std::isfinite(spacing)) spacing = std::isfinite(a.spacing1) ? a.spacing1 : b.spacing0;
   if (!std::isfinite(spacing)) spacing = nominal_spacing;
   if (!(spacing > 0)) return std::nullopt;
-  const double junction = 0.5 * (a1 + b0);
-  std::map<int, std::vector<double>> mismatch;  // per offset
-  for (const Shape& x : s) {
-    if (!x.stripe || x.cluster != a) continue;
-    for (const Shape& y : s) {
-      if (!y.stripe || y.cluster != b) continue;
-      mismatch[y.rank - x.rank].push_back(std::abs(y.AcrossAt(junction) - x.AcrossAt(junction)));
+  const double junction = 0.5 * (a.along1 + b.along0);
+  std::vector<double> across_b;
+  for (int j : b.members) across_b.push_back(s[j].AcrossAt(junction));
+  // Per rank offset (from the lowest possible), how far the courses miss each other.
+  const int lowest = b.lowest_rank - a.highest_rank;
+  std::vector<std::vector<double>> mismatch(b.highest_rank - a.lowest_rank - lowest + 1);
+  for (int i : a.members) {
+    const double across = s[i].AcrossAt(junction);
+    for (size_t j = 0; j < b.members.size(); ++j) {
+      mismatch[s[b.members[j]].rank - s[i].rank - lowest].push_back(std::abs(across_b[j] - across));
     }
   }
   double best = 1e300, rival = 1e300;
   int best_offset = 0;
-  for (const auto& [offset, d] : mismatch) {
-    const double m = Median(d);
+  for (int k = 0; k < static_cast<int>(mismatch.size()); ++k) {
+    if (mismatch[k].empty()) continue;
+    const int offset = lowest + k;
+    const double m = Median(std::move(mismatch[k]));
     if (m < best) {
       rival = best;
       best = m;
@@ -429,7 +465,7 @@ std::optional<Link> LinkClusters(const std::vector<Shape>& s, int a, int b, doub
     }
   }
   if (best > kLinkMatch * spacing || rival < kLinkRival * spacing) return std::nullopt;
-  return Link{a, b, best_offset, best / spacing};
+  return Link{a.id, b.id, best_offset, best / spacing};
 }
 
 struct Group {
@@ -441,9 +477,7 @@ struct Group {
 // Groups of clusters joined by links, each shape with its rank in the group.
 std::vector<Group> GroupClusters(std::vector<Shape>& s, const Context& c) {
   const int n = static_cast<int>(s.size());
-  std::vector<int> cluster_ids;
-  for (const Shape& x : s)
-    if (x.stripe && std::find(cluster_ids.begin(), cluster_ids.end(), x.cluster) == cluster_ids.end()) cluster_ids.push_back(x.cluster);
+  const std::vector<ClusterSummary> clusters = SummariseClusters(s);
   // The nominal spacing of adjacent lines in the image at the working distance.
   double nominal_spacing = NAN;
   if (c.sensor.plane_count() > 1) {
@@ -451,26 +485,25 @@ std::vector<Group> GroupClusters(std::vector<Shape>& s, const Context& c) {
     nominal_spacing = std::abs(AcrossOf(c.sensor.StripePixelAt(c.sensor.plane_count() - 1, middle) - c.sensor.StripePixelAt(0, middle), c.across)) /
                       (c.sensor.plane_count() - 1);
   }
+  // Links between clusters, by their place in `clusters`.
+  const int count = static_cast<int>(clusters.size());
   std::vector<Link> links;
-  for (int a : cluster_ids)
-    for (int b : cluster_ids)
-      if (a != b) {
-        if (auto link = LinkClusters(s, a, b, nominal_spacing)) links.push_back(*link);
-      }
+  for (int a = 0; a < count; ++a) {
+    // The clusters that begin where this one ends, nearest first: a joint's far side, or a
+    // piece of wall or floor seen in between.
+    std::vector<int> next;
+    for (int b = 0; b < count; ++b)
+      if (b != a && clusters[a].along1 <= clusters[b].along0 + kMinOverlapPx) next.push_back(b);
+    std::sort(next.begin(), next.end(), [&](int x, int y) { return clusters[x].along0 < clusters[y].along0; });
+    if (next.size() > kLinkReach) next.resize(kLinkReach);
+    for (int b : next) {
+      if (auto link = LinkClusters(s, clusters[a], clusters[b], nominal_spacing)) links.push_back({a, b, link->offset, link->quality});
+    }
+  }
   std::sort(links.begin(), links.end(), [](const Link& x, const Link& y) { return x.quality < y.quality; });
   // Offsets of clusters within their group (union by links, best first; conflicting links are skipped).
-  std::map<int, int> root, offset;  // cluster → group root, rank offset from the root
-  for (int id : cluster_ids) {
-    root[id] = id;
-    offset[id] = 0;
-  }
-  // Each cluster's ranks, to see how far a merged group would span.
-  std::map<int, std::pair<int, int>> rank_span;  // cluster → lowest, highest rank
-  for (const Shape& x : s) {
-    if (!x.stripe) continue;
-    auto [it, fresh] = rank_span.try_emplace(x.cluster, x.rank, x.rank);
-    if (!fresh) it->second = {std::min(it->second.first, x.rank), std::max(it->second.second, x.rank)};
-  }
+  std::vector<int> root(count), offset(count, 0);  // group root, rank offset from the root
+  std::iota(root.begin(), root.end(), 0);
   for (const Link& l : links) {
     const int ra = root[l.a], rb = root[l.b];
     if (ra == rb) continue;
@@ -479,26 +512,29 @@ std::vector<Group> GroupClusters(std::vector<Shape>& s, const Context& c) {
     // A link that would spread the group over more ranks than there are lines is wrong (a
     // floor seen through the gap, its stripes shifted by whole line spacings).
     int low = INT_MAX, high = INT_MIN;
-    for (const auto& [id, r] : root) {
-      if (r != ra && r != rb) continue;
-      const int moved = r == rb ? shift : 0;
-      low = std::min(low, rank_span[id].first + offset[id] + moved);
-      high = std::max(high, rank_span[id].second + offset[id] + moved);
+    for (int k = 0; k < count; ++k) {
+      if (root[k] != ra && root[k] != rb) continue;
+      const int moved = root[k] == rb ? shift : 0;
+      low = std::min(low, clusters[k].lowest_rank + offset[k] + moved);
+      high = std::max(high, clusters[k].highest_rank + offset[k] + moved);
     }
     if (high - low + 1 > c.sensor.plane_count()) continue;
-    for (auto& [id, r] : root) {
-      if (r == rb) {
-        r = ra;
-        offset[id] += shift;
+    for (int k = 0; k < count; ++k) {
+      if (root[k] == rb) {
+        root[k] = ra;
+        offset[k] += shift;
       }
     }
   }
-  std::map<int, Group> groups;
+  std::map<int, int> place;  // cluster id → its place in `clusters`
+  for (int k = 0; k < count; ++k) place[clusters[k].id] = k;
+  std::map<int, Group> groups;  // by root
   for (int i = 0; i < n; ++i) {
     if (!s[i].stripe) continue;
-    Group& g = groups[root[s[i].cluster]];
+    const int k = place[s[i].cluster];
+    Group& g = groups[root[k]];
     g.shapes.push_back(i);
-    g.rank.push_back(s[i].rank + offset[s[i].cluster]);
+    g.rank.push_back(s[i].rank + offset[k]);
   }
   std::vector<Group> out;
   for (auto& [id, g] : groups) {
