@@ -17,6 +17,7 @@
 #include <string>
 
 #include "condition_sweep.h"
+#include "sweep_support.h"
 #include "monosl/core/image_file.h"
 #include "monosl/core/sensor_file.h"
 #include "monosl/core/statistics.h"
@@ -32,9 +33,14 @@ using nlohmann::json;
 
 namespace {
 
+using bench::CommandOutput;
+using bench::Slurp;
+using bench::Value;
+
 // The tolerance of a measurement, and "wrong": further off than three times it.
 constexpr double kToleranceMm = 0.1, kToleranceDeg = 0.1;
 constexpr double kWrongMm = 3 * kToleranceMm, kWrongDeg = 3 * kToleranceDeg;
+constexpr double kFinePixelMm = 0.05;  // designs fine enough for micrometre gap and flush
 
 struct Arguments {
   std::string frames = "build/conditions";
@@ -63,11 +69,6 @@ Arguments Parse(int argc, char** argv) {
   return a;
 }
 
-std::string Slurp(const std::string& path) {
-  std::ifstream in(path);
-  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-}
-
 // The frame measured by this library, as the command line would print it.
 json MeasureHere(const std::string& folder, const std::string& kind) {
   const Sensor sensor = LoadSensor(folder + "/sensor.yaml");
@@ -86,17 +87,12 @@ json MeasureHere(const std::string& folder, const std::string& kind) {
 json MeasureWithCli(const std::string& program, const std::string& folder, const std::string& kind) {
   std::string command = program + (kind == "gapflush" ? " gapflush" : " surface") + " --json --sensor '" + folder + "/sensor.yaml'";
   if (std::filesystem::exists(folder + "/image_off.png")) command += " --background '" + folder + "/image_off.png'";
-  command += " '" + folder + "/image.png' 2>/dev/null";
-  std::unique_ptr<FILE, int (*)(FILE*)> pipe(popen(command.c_str(), "r"), pclose);
-  std::string text;
-  char buffer[4096];
-  while (pipe && fgets(buffer, sizeof buffer, pipe.get())) text += buffer;
-  const json out = json::parse(text, nullptr, false);
+  command += " '" + folder + "/image.png'";
+  const json out = json::parse(CommandOutput(command), nullptr, false);
   if (out.is_discarded() || !out.is_object()) return {{"status", "error"}, {"reason", "the program printed no JSON"}};
   return out;
 }
 
-double Value(const json& j, const char* key) { return j.contains(key) && j[key].is_number() ? j[key].get<double>() : NAN; }
 
 struct Tally {
   int frames = 0;
@@ -109,6 +105,7 @@ struct Tally {
   int ok_beyond_tolerance = 0;  // ok, right within three tolerances but not within one
   std::map<std::string, int> not_measured;  // status of unique in-range frames not measured
   std::vector<double> error_a, error_b;     // gap & flush (µm) or angle (°) & distance (mm) of measured frames
+  std::vector<double> pixel_mm;             // … and what a pixel spans at their depth
   std::vector<double> times;
   std::vector<std::string> notes;           // one line per frame that went wrong
 };
@@ -124,7 +121,8 @@ bool Right(const json& truth, const json& result, double* a, double* b) {
   return *a <= kWrongDeg && *b <= kWrongMm;
 }
 
-void Score(const json& truth, const json& result, const std::string& name, Tally* t) {
+// `pixel_mm`: what one pixel spans at the frame's depth, facing the camera.
+void Score(const json& truth, const json& result, const std::string& name, double pixel_mm, Tally* t) {
   ++t->frames;
   const std::string expected = truth["expected"];
   ++t->expected[expected];
@@ -154,6 +152,7 @@ void Score(const json& truth, const json& result, const std::string& name, Tally
       ++t->measure_right;
       t->error_a.push_back(gapflush ? 1000.0 * a : a);
       t->error_b.push_back(gapflush ? 1000.0 * b : b);
+      t->pixel_mm.push_back(pixel_mm);
     } else if (!ok) {
       ++t->not_measured[status];
       note("");
@@ -216,6 +215,20 @@ void Report(const char* title, const Tally& t, bool gapflush, bool verbose) {
   if (gapflush) {
     std::printf("  errors of the measured frames: gap mean %.1f max %.1f µm, flush mean %.1f max %.1f µm   targets 10 / 25 µm\n",
                 Mean(t.error_a), max(t.error_a), Mean(t.error_b), max(t.error_b));
+    // The same in pixels, and on the designs fine enough for micrometres (the thesis's pixel spans 0.03 mm).
+    std::vector<double> gap_px, flush_px, fine_gap, fine_flush;
+    for (size_t i = 0; i < t.error_a.size(); ++i) {
+      gap_px.push_back(t.error_a[i] / 1000.0 / t.pixel_mm[i]);
+      flush_px.push_back(t.error_b[i] / 1000.0 / t.pixel_mm[i]);
+      if (t.pixel_mm[i] <= kFinePixelMm) {
+        fine_gap.push_back(t.error_a[i]);
+        fine_flush.push_back(t.error_b[i]);
+      }
+    }
+    std::printf("  … in pixels at the joint's depth: gap mean %.3f max %.3f px, flush mean %.3f max %.3f px\n", Mean(gap_px), max(gap_px),
+                Mean(flush_px), max(flush_px));
+    std::printf("  … frames where a pixel spans ≤ %.2f mm (%zu): gap mean %.1f max %.1f µm, flush mean %.1f max %.1f µm\n", kFinePixelMm,
+                fine_gap.size(), Mean(fine_gap), max(fine_gap), Mean(fine_flush), max(fine_flush));
   } else {
     std::printf("  errors of the measured frames: angle mean %.4f° max %.4f°, distance mean %.4f max %.4f mm   target angle mean 0.02°\n",
                 Mean(t.error_a), max(t.error_a), Mean(t.error_b), max(t.error_b));
@@ -323,7 +336,8 @@ int main(int argc, char** argv) {
       } catch (const std::exception& e) {
         result = {{"status", "error"}, {"reason", e.what()}};
       }
-      Score(truth, result, std::string(name) + " " + frames[k].kind, frames[k].kind == "gapflush" ? &gapflush : &planes);
+      const double pixel_mm = truth["depth_mm"].get<double>() / sensors[frames[k].sensor].sensor.camera().fx();
+      Score(truth, result, std::string(name) + " " + frames[k].kind, pixel_mm, frames[k].kind == "gapflush" ? &gapflush : &planes);
       if ((k + 1) % 50 == 0) {
         std::fprintf(stderr, "  %zu of %zu frames\n", k + 1, frames.size());
       }

@@ -1,5 +1,7 @@
 #include "condition_sweep.h"
 
+#include "sweep_support.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -13,7 +15,6 @@
 #include "monosl/core/statistics.h"
 #include "monosl/core/units.h"
 #include "monosl/sim/builtin_scenes.h"
-#include "monosl/sim/random.h"
 #include "monosl/sim/stripe_truth.h"
 
 namespace monosl::bench {
@@ -25,23 +26,6 @@ constexpr int kWidth = 1280, kHeight = 960;
 constexpr double kMinVisiblePx = 64.0;  // a line counts as in view when this much of it (5 % of the image) is seen on the specimen
 constexpr int kFormatVersion = 6;
 constexpr double kMinLineSpacingPx = 30.0;       // bump when the drawing changes, so cached frames are rendered again
-
-class Draw {
- public:
-  Draw(uint64_t seed, uint64_t stream) : random_(seed, stream) {}
-  double Uniform(double low, double high) { return low + (high - low) * random_.Uniform(); }
-  int Integer(int low, int high) { return std::min(high, low + static_cast<int>(random_.Uniform() * (high - low + 1))); }
-  bool Chance(double p) { return random_.Uniform() < p; }
-
- private:
-  sim::Random random_;
-};
-
-std::string Number(double v) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.4g", v);
-  return text;
-}
 
 // Field of view along the image width at a distance (mm).
 double FieldWidth(const DrawnSensor& s, double distance) {
@@ -251,15 +235,8 @@ std::vector<DrawnFrame> DrawIdentityFrames(const std::vector<DrawnSensor>& senso
 }
 
 void RenderFrame(const DrawnSensor& s, const DrawnFrame& frame, const std::string& folder) {
-  namespace fs = std::filesystem;
-  const std::string truth_path = folder + "/truth.json";
-  if (fs::exists(truth_path)) {
-    std::ifstream in(truth_path);
-    const json cached = json::parse(in, nullptr, false);
-    if (!cached.is_discarded() && cached.value("format_version", 0) == kFormatVersion && cached.value("frame_seed", uint64_t{0}) == frame.seed) return;
-  }
-  fs::remove_all(folder);  // no file of an earlier frame may stay behind
-  fs::create_directories(folder);
+  if (IsCached(folder, kFormatVersion, frame.seed)) return;
+  FreshFolder(folder);
   const sim::SimulationCase simulation = sim::BuildBuiltinScene(frame.kind, s.sensor, frame.scene);
   const sim::SimView& view = simulation.views.front();
   const sim::Renderer renderer(s.sensor, view.scene, frame.render);
@@ -326,7 +303,7 @@ void RenderFrame(const DrawnSensor& s, const DrawnFrame& frame, const std::strin
     truth["in_range"] = in_range;
   }
   truth["expected"] = ToString(expected);
-  std::ofstream out(truth_path);
+  std::ofstream out(folder + "/truth.json");
   out << truth.dump(1) << "\n";
 }
 

@@ -1,5 +1,6 @@
 #include "monosl/sim/flat_image.h"
 
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <algorithm>
 #include <cmath>
@@ -31,7 +32,7 @@ Eigen::Vector2d ToShape(const FlatShape& s, const Eigen::Vector2d& p) {
 }
 
 cv::Rect Bounds(const FlatShape& s, const cv::Size& size) {
-  const double r = s.half_size.norm() + 2.0;
+  const double r = s.half_size.norm() + 0.5 * s.motion.norm() + 2.0;
   const int x0 = std::max(0, static_cast<int>(std::floor(s.centre.x() - r)));
   const int y0 = std::max(0, static_cast<int>(std::floor(s.centre.y() - r)));
   const int x1 = std::min(size.width, static_cast<int>(std::ceil(s.centre.x() + r)) + 1);
@@ -52,6 +53,7 @@ cv::Mat RenderFlat(const FlatPicture& picture, const FlatCamera& camera, uint64_
     throw Error("flat picture: width and height must be 8…8192 px");
   }
   if (camera.supersampling < 1 || camera.supersampling > 8) throw Error("flat picture: supersampling must be 1…8");
+  if (camera.jpeg_quality < 0 || camera.jpeg_quality > 100) throw Error("flat picture: the JPEG quality must be 1…100, or 0 for none");
   cv::Mat image(picture.height, picture.width, CV_32FC3);
   for (int y = 0; y < image.rows; ++y) {
     cv::Vec3f* row = image.ptr<cv::Vec3f>(y);
@@ -68,9 +70,15 @@ cv::Mat RenderFlat(const FlatPicture& picture, const FlatCamera& camera, uint64_
     for (int y = box.y; y < box.y + box.height; ++y) {
       cv::Vec3f* row = image.ptr<cv::Vec3f>(y);
       for (int x = box.x; x < box.x + box.width; ++x) {
+        // Each sample also stands for a moment of the exposure (stratified, scrambled by
+        // position so that the times do not line up with the sample grid): motion blur.
         int inside = 0;
         for (int j = 0; j < n; ++j) {
-          for (int i = 0; i < n; ++i) inside += Inside(shape, Eigen::Vector2d(x - 0.5 + (i + 0.5) / n, y - 0.5 + (j + 0.5) / n));
+          for (int i = 0; i < n; ++i) {
+            const int slot = (i * n + j) * 11 % (n * n);  // 11 is prime to every n² here: each moment once
+            const double t = (slot + 0.5) / (n * n) - 0.5;
+            inside += Inside(shape, Eigen::Vector2d(x - 0.5 + (i + 0.5) / n, y - 0.5 + (j + 0.5) / n) - t * shape.motion);
+          }
         }
         if (inside == 0) continue;
         const double coverage = static_cast<double>(inside) / (n * n);
@@ -102,6 +110,11 @@ cv::Mat RenderFlat(const FlatPicture& picture, const FlatCamera& camera, uint64_
         o[x][c] = static_cast<uint8_t>(std::clamp(std::lround(v), 0L, 255L));
       }
     }
+  }
+  if (camera.jpeg_quality > 0) {
+    std::vector<uint8_t> bytes;
+    cv::imencode(".jpg", out, bytes, {cv::IMWRITE_JPEG_QUALITY, camera.jpeg_quality});
+    out = cv::imdecode(bytes, cv::IMREAD_COLOR);
   }
   return out;
 }

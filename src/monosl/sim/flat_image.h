@@ -18,6 +18,7 @@ struct FlatShape {
   double angle_deg = 0.0;           // rotation of the first axis from image x, towards y
   Eigen::Vector3d colour{1, 1, 1};
   double shading = 0.0;             // 0…1: darker towards the rim, like a lit ball
+  Eigen::Vector2d motion{0, 0};     // how far it moves while the shutter is open (px): motion blur, centred on `centre`
 };
 
 struct FlatPicture {
@@ -35,6 +36,7 @@ struct FlatCamera {
   int supersampling = 4;      // n×n samples per pixel for the shapes' coverage
   double blur_sigma_px = 0.7;
   double noise_sigma = 2.0;   // Gaussian noise, grey levels of 255
+  int jpeg_quality = 0;       // 1…100: the frame goes through JPEG compression at this quality; 0 = none
 };
 
 // An 8-bit BGR image of the picture; the same seed gives the same bytes.

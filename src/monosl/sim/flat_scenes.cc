@@ -1,5 +1,6 @@
 #include "monosl/sim/flat_scenes.h"
 
+#include <opencv2/imgproc.hpp>
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -34,7 +35,9 @@ FlatCamera CameraFrom(const ParameterValues& p) {
   FlatCamera camera;
   camera.noise_sigma = p.Number("noise");
   camera.blur_sigma_px = p.Number("blur");
+  camera.jpeg_quality = p.Integer("jpeg");
   if (camera.noise_sigma < 0 || camera.blur_sigma_px < 0) throw Error("flat scenes: --noise and --blur must be ≥ 0");
+  if (camera.jpeg_quality < 0 || camera.jpeg_quality > 100) throw Error("flat scenes: --jpeg must be 1…100, or 0 for none");
   return camera;
 }
 
@@ -94,13 +97,17 @@ FlatSimulation BuildCircles(const ParameterValues& p, uint64_t seed) {
     circles.push_back(picture.shapes.size());
     picture.shapes.push_back(s);
   }
-  // Ellipses that are not circles (axis ratio 0.4–0.75), for the detector to reject.
+  // Ellipses that are not circles, for the detector to reject.
   std::vector<size_t> ellipses;
   const int ellipse_count = p.Integer("ellipses");
+  const std::vector<double> ratios = p.Numbers("ellipse_ratio");
+  if (ratios.size() != 2 || !(ratios[0] > 0.05) || !(ratios[1] >= ratios[0]) || !(ratios[1] < 1.0)) {
+    throw Error("scene circles: --ellipse-ratio must be min,max with 0.05 < min ≤ max < 1");
+  }
   for (int attempt = 0; static_cast<int>(ellipses.size()) < ellipse_count && attempt < 2000; ++attempt) {
     FlatShape s;
     const double a = radii[0] + (radii[1] - radii[0]) * random.Uniform();
-    s.half_size = Eigen::Vector2d(a, a * (0.4 + 0.35 * random.Uniform()));
+    s.half_size = Eigen::Vector2d(a, a * (ratios[0] + (ratios[1] - ratios[0]) * random.Uniform()));
     s.centre = Eigen::Vector2d(a + random.Uniform() * (picture.width - 2 * a), a + random.Uniform() * (picture.height - 2 * a));
     s.angle_deg = 180 * random.Uniform();
     s.colour = ContrastingColour(random, picture.background[0], 0.2);
@@ -113,6 +120,10 @@ FlatSimulation BuildCircles(const ParameterValues& p, uint64_t seed) {
   }
   // Occluders over a share of the circles: a rectangle whose edge cuts the circle.
   const double occluded = p.Number("occluded");
+  const std::vector<double> cover = p.Numbers("cover");
+  if (cover.size() != 2 || !(cover[0] >= 0) || !(cover[1] >= cover[0]) || !(cover[1] <= 1.0)) {
+    throw Error("scene circles: --cover must be min,max with 0 ≤ min ≤ max ≤ 1");
+  }
   for (size_t i : circles) {
     if (random.Uniform() >= occluded) continue;
     const FlatShape& c = picture.shapes[i];
@@ -123,8 +134,8 @@ FlatSimulation BuildCircles(const ParameterValues& p, uint64_t seed) {
     s.kind = FlatShape::Kind::kRectangle;
     s.half_size = Eigen::Vector2d(1.2 * r, 1.5 * r);
     s.angle_deg = direction * kDegPerRad;
-    // The occluder's near edge at 0.2…0.6 r from the centre.
-    s.centre = c.centre + normal * (s.half_size.x() + r * (0.2 + 0.4 * random.Uniform()));
+    // The occluder's near edge at `cover` of r from the centre (0 hides half the rim).
+    s.centre = c.centre + normal * (s.half_size.x() + r * (cover[0] + (cover[1] - cover[0]) * random.Uniform()));
     s.colour = ContrastingColour(random, picture.background[0], 0.15);
     picture.shapes.push_back(s);
   }
@@ -174,6 +185,25 @@ std::vector<std::vector<double>> Events(const ParameterValues& p, const std::str
   return rows;
 }
 
+// A colour of the same family as `bgr`: its hue turned by `hue_deg`, its
+// saturation and value scaled.
+Eigen::Vector3d ColourNear(const Eigen::Vector3d& bgr, double hue_deg, double saturation, double value) {
+  cv::Mat3f pixel(1, 1, cv::Vec3f(static_cast<float>(bgr[0]), static_cast<float>(bgr[1]), static_cast<float>(bgr[2])));
+  cv::cvtColor(pixel, pixel, cv::COLOR_BGR2HSV);
+  cv::Vec3f& hsv = pixel(0, 0);
+  hsv[0] = static_cast<float>(std::fmod(hsv[0] + hue_deg + 360.0, 360.0));
+  hsv[1] = static_cast<float>(std::clamp(hsv[1] * saturation, 0.0, 1.0));
+  hsv[2] = static_cast<float>(std::clamp(hsv[2] * value, 0.0, 1.0));
+  cv::cvtColor(pixel, pixel, cv::COLOR_HSV2BGR);
+  return Eigen::Vector3d(pixel(0, 0)[0], pixel(0, 0)[1], pixel(0, 0)[2]);
+}
+
+// Where a moving disc is at time t (frames × speed): a Lissajous path over the picture.
+Eigen::Vector2d PathAt(const FlatPicture& p, double t, double period_x, double period_y, double phase) {
+  return Eigen::Vector2d(0.5 * p.width + 0.33 * p.width * std::sin(2 * M_PI * t / period_x + phase),
+                         0.5 * p.height + 0.3 * p.height * std::sin(2 * M_PI * t / period_y + 0.7 + phase));
+}
+
 // A smooth 0 → 1 → 0 bump over [start − ramp, start + length + ramp].
 double Bump(double frame, double start, double length, double ramp) {
   if (frame < start - ramp || frame > start + length + ramp) return 0.0;
@@ -191,6 +221,7 @@ FlatSimulation BuildBallSequence(const ParameterValues& p, uint64_t seed) {
   if (colour.size() != 3) throw Error("scene ball_sequence: --colour must be b,g,r (0…1)");
   const Eigen::Vector3d target_colour(colour[0], colour[1], colour[2]);
   // Distractors: circles of other colours (hue at least 60° away), not moving.
+  const size_t first_distractor = base.shapes.size();
   for (int k = 0; k < p.Integer("distractors"); ++k) {
     FlatShape s;
     const double r = radius * (0.6 + 0.8 * random.Uniform());
@@ -209,6 +240,28 @@ FlatSimulation BuildBallSequence(const ParameterValues& p, uint64_t seed) {
   const std::vector<double> tint = p.Numbers("tint");
   if (tint.size() != 3) throw Error("scene ball_sequence: --tint must be b,g,r factors");
   const double speed = p.Number("speed");
+  const double shutter = p.Number("motion_blur");
+  if (!(shutter >= 0.0 && shutter <= 1.0)) throw Error("scene ball_sequence: --motion-blur must be 0…1 (the share of a frame the shutter is open)");
+  // Lookalikes: discs of the target's colour family and size on paths of their own that cross its path.
+  struct Lookalike {
+    FlatShape shape;
+    double period_x, period_y, phase;
+    bool in_front;
+  };
+  std::vector<Lookalike> lookalikes;
+  for (int k = 0; k < p.Integer("lookalikes"); ++k) {
+    Lookalike l;
+    const double r = radius * (0.85 + 0.3 * random.Uniform());
+    l.shape.half_size = Eigen::Vector2d(r, r);
+    l.shape.colour = ColourNear(target_colour, (random.Uniform() < 0.5 ? -1 : 1) * (8 + 12 * random.Uniform()),
+                                0.85 + 0.3 * random.Uniform(), 0.85 + 0.3 * random.Uniform());
+    l.shape.shading = 0.35;
+    l.period_x = 150 + 150 * random.Uniform();
+    l.period_y = 110 + 150 * random.Uniform();
+    l.phase = 2 * M_PI * random.Uniform();
+    l.in_front = random.Uniform() < 0.5;
+    lookalikes.push_back(l);
+  }
 
   FlatSimulation out;
   const FlatCamera camera = CameraFrom(p);
@@ -216,8 +269,22 @@ FlatSimulation BuildBallSequence(const ParameterValues& p, uint64_t seed) {
   for (int k = 0; k < frames; ++k) {
     FlatPicture picture = base;
     const double t = k * speed;
-    const Eigen::Vector2d centre(0.5 * base.width + 0.33 * base.width * std::sin(2 * M_PI * t / 240.0),
-                                 0.5 * base.height + 0.3 * base.height * std::sin(2 * M_PI * t / 170.0 + 0.7));
+    const Eigen::Vector2d centre = PathAt(base, t, 240.0, 170.0, 0.0);
+    // Motion blur: the way travelled while the shutter is open, about the frame's moment.
+    auto blur = [&](auto at) { return Eigen::Vector2d(shutter * (at(t + 0.5 * speed) - at(t - 0.5 * speed))); };
+    json lookalikes_truth = json::array();
+    auto add_lookalikes = [&](bool in_front) {
+      for (const Lookalike& l : lookalikes) {
+        if (l.in_front != in_front) continue;
+        FlatShape s = l.shape;
+        auto at = [&](double time) { return PathAt(base, time, l.period_x, l.period_y, l.phase); };
+        s.centre = at(t);
+        s.motion = blur(at);
+        picture.shapes.push_back(s);
+        lookalikes_truth.push_back({{"x", s.centre.x()}, {"y", s.centre.y()}, {"r", s.half_size.x()}});
+      }
+    };
+    add_lookalikes(false);
     double ratio = 1.0;
     for (const auto& v : views) ratio = std::min(ratio, 1.0 - (1.0 - v[2]) * Bump(k, v[0], v[1], 0.25 * v[1]));
     FlatShape target;
@@ -226,8 +293,10 @@ FlatSimulation BuildBallSequence(const ParameterValues& p, uint64_t seed) {
     target.angle_deg = 20.0;
     target.colour = target_colour;
     target.shading = ratio < 1.0 ? 0.0 : 0.35;  // a disc seen obliquely is flat
+    target.motion = blur([&](double time) { return PathAt(base, time, 240.0, 170.0, 0.0); });
     picture.shapes.push_back(target);
     const size_t target_index = picture.shapes.size() - 1;
+    add_lookalikes(true);
     // Occluder boards slide in from the left, cover the target, slide out to the right.
     for (const auto& o : occlusions) {
       const double ramp = 8.0;
@@ -255,9 +324,14 @@ FlatSimulation BuildBallSequence(const ParameterValues& p, uint64_t seed) {
     out.names.push_back(name);
     const double visible = VisibleRimFraction(picture, target_index);
     frames_truth.push_back({{"frame", k}, {"x", centre.x()}, {"y", centre.y()}, {"r", radius}, {"axis_ratio", ratio},
-                            {"visible", visible}, {"illumination", light}});
+                            {"visible", visible}, {"illumination", light}, {"lookalikes", lookalikes_truth},
+                            {"step_px", (centre - PathAt(base, t - speed, 240.0, 170.0, 0.0)).norm()}});
   }
-  out.truth = {{"frames", frames_truth}, {"target_colour_bgr", colour}, {"frame_rate_hz", 30}};
+  json distractors = json::array();
+  for (size_t i = first_distractor; i < base.shapes.size(); ++i) {
+    distractors.push_back({{"x", base.shapes[i].centre.x()}, {"y", base.shapes[i].centre.y()}, {"r", base.shapes[i].half_size.x()}});
+  }
+  out.truth = {{"frames", frames_truth}, {"target_colour_bgr", colour}, {"frame_rate_hz", 30}, {"distractors", distractors}};
   return out;
 }
 
@@ -268,7 +342,8 @@ std::vector<SceneParameter> CommonParameters() {
           {"texture", "0.15", "background mottling (0…1)"},
           {"clutter", "12", "random rectangles behind the objects"},
           {"noise", "2", "Gaussian noise (grey levels)"},
-          {"blur", "0.7", "optical blur σ (px)"}};
+          {"blur", "0.7", "optical blur σ (px)"},
+          {"jpeg", "0", "JPEG compression quality 1…100 the frames go through; 0 = none"}};
 }
 
 std::vector<SceneParameter> With(std::vector<SceneParameter> own) {
@@ -283,8 +358,10 @@ const std::vector<FlatScene>& FlatScenes() {
       {"circles", "a still image of known circles among clutter, ellipses that are not circles, and occluders (2D)",
        With({{"count", "8", "circles"},
              {"radius", "8,60", "radius range min,max (px)"},
-             {"ellipses", "3", "ellipses (axis ratio 0.4–0.75) that must not be taken for circles"},
-             {"occluded", "0.3", "share of circles partly covered by a board"}}),
+             {"ellipses", "3", "ellipses that must not be taken for circles"},
+             {"ellipse_ratio", "0.4,0.75", "the ellipses' axis ratio range min,max"},
+             {"occluded", "0.3", "share of circles partly covered by a board"},
+             {"cover", "0.2,0.6", "where a board's edge lies from the covered circle's centre, as a share of its radius, min,max (0 hides half the rim)"}}),
        BuildCircles},
       {"ball_sequence",
        "a coloured disc moving over clutter and distractor circles, with full occlusions, a drastic illumination change "
@@ -294,6 +371,8 @@ const std::vector<FlatScene>& FlatScenes() {
              {"colour", "0.1,0.8,0.95", "target colour b,g,r (0…1); the default is yellow"},
              {"distractors", "5", "circles of other colours"},
              {"speed", "1", "path speed factor (1 ≈ 5 px/frame at most)"},
+             {"lookalikes", "0", "moving discs of the target's colour family and size whose paths cross its path"},
+             {"motion_blur", "0", "share of a frame the shutter is open, 0…1: moving discs smear over that share of their step"},
              {"occlusions", "60:15,200:12", "full occlusions start:frames, comma-separated"},
              {"illumination", "110:45:0.35", "light changes start:frames:level"},
              {"tint", "1.6,0.8,0.55", "colour of the changed light b,g,r"},

@@ -89,7 +89,9 @@ double ValueNoise(double x, double y, uint64_t seed) {
 
 }  // namespace
 
-Eigen::Vector3d AlbedoAt(const Material& m, const Eigen::Vector2d& uv) {
+namespace {
+
+Eigen::Vector3d PatternAt(const Material& m, const Eigen::Vector2d& uv) {
   const Texture& t = m.texture;
   switch (t.kind) {
     case Texture::Kind::kNone:
@@ -120,6 +122,17 @@ Eigen::Vector3d AlbedoAt(const Material& m, const Eigen::Vector2d& uv) {
     }
   }
   return m.albedo;
+}
+
+}  // namespace
+
+Eigen::Vector3d AlbedoAt(const Material& m, const Eigen::Vector2d& uv) {
+  const Eigen::Vector3d albedo = PatternAt(m, uv);
+  const Texture& t = m.texture;
+  if (t.grain <= 0.0) return albedo;
+  // An independent noise field (seed offset) so that grain over a noise texture is not the same noise.
+  const double n = ValueNoise(uv.x() / t.scale_mm, uv.y() / t.scale_mm, t.seed + 7919);
+  return (albedo * (1.0 + t.grain * n)).cwiseMax(0.0).cwiseMin(1.0);
 }
 
 }  // namespace monosl::sim

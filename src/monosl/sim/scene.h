@@ -20,6 +20,7 @@ struct Texture {
   double amplitude = 0.05;                    // noise: relative albedo variation
   double scale_mm = 2.0;                      // noise: feature size
   uint64_t seed = 1;
+  double grain = 0.0;  // relative albedo variation laid over any pattern (noise of feature size scale_mm); 0 = none
 };
 
 struct Material {

@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 #include <optional>
+#include <string>
+#include <vector>
 
 #include "monosl/core/error.h"
 #include "monosl/core/json_values.h"
@@ -25,33 +27,43 @@ SimulationCase BuildSlipSequence(const Sensor& sensor, const ParameterValues& p)
   if (event_frames.size() != slips.size() || slips.size() != turns.size()) {
     throw Error("scene slip_sequence: --event-frames, --slips and --rotations must list as many values each");
   }
+  // The label's sides must cross the laser line, so its hidden edge lies
+  // beyond one of the image borders the line runs along.
+  const bool across = sensor.stripe_direction() == StripeDirection::kAcross;
   const std::string hidden = p.Text("hidden");
-  if (hidden != "bottom" && hidden != "top") throw Error("scene slip_sequence: --hidden must be bottom or top");
-  const double sign = hidden == "bottom" ? 1.0 : -1.0;
+  const std::vector<std::string> sides = across ? std::vector<std::string>{"bottom", "top"} : std::vector<std::string>{"right", "left"};
+  if (hidden != sides[0] && hidden != sides[1]) {
+    throw Error("scene slip_sequence: --hidden must be " + sides[0] + " or " + sides[1] + " for a sensor whose laser line runs " +
+                (across ? "across" : "down") + " the image");
+  }
+  const double sign = hidden == sides[0] ? 1.0 : -1.0;
 
   // The label's visible end edge lies between the laser line and the image
   // border on the visible side, at `visible` of the way to the border; its
-  // sides run on past the other border.
-  const double laser_row = sensor.StripePixelAt(0, distance).y();
-  if (laser_row < 0.1 * camera.height() || laser_row > 0.9 * camera.height()) {
+  // sides run on past the other border. Positions are across the laser line
+  // (image rows for a line across the image, columns for one down it).
+  const double laser_at = across ? sensor.StripePixelAt(0, distance).y() : sensor.StripePixelAt(0, distance).x();
+  const double extent = across ? camera.height() : camera.width();
+  if (laser_at < 0.1 * extent || laser_at > 0.9 * extent) {
     throw Error("scene slip_sequence: at this distance the laser line is near the image border; choose a --distance inside the working range");
   }
-  const double mm_per_px = distance / camera.fy();
-  const double room_px = sign > 0 ? laser_row : camera.height() - laser_row;
+  const double mm_per_px = distance / (across ? camera.fy() : camera.fx());
+  const double room_px = sign > 0 ? laser_at : extent - laser_at;
   const double visible = p.Number("visible");
-  if (visible < 0.1 || visible > 0.9) throw Error("scene slip_sequence: --visible must be 0.1…0.9");
-  const double edge_row = laser_row - sign * visible * room_px;
+  if (visible < 0.1 || visible > 0.95) throw Error("scene slip_sequence: --visible must be 0.1…0.95");
+  const double edge_at = laser_at - sign * visible * room_px;
   // Face frame: x along the label's visible edge, y along its sides towards
-  // the hidden edge, z into the face (away from the camera).
+  // the hidden edge, z into the face (away from the camera). Unturned, y
+  // points down the image for a hidden bottom edge, up for top, right, left.
+  const double towards_hidden = hidden == "bottom" ? 0.0 : hidden == "top" ? M_PI : hidden == "right" ? -0.5 * M_PI : 0.5 * M_PI;
   Eigen::Isometry3d camera_from_face = Eigen::Isometry3d::Identity();
   camera_from_face.linear() = (Eigen::AngleAxisd(p.Number("tilt_x") * kRadPerDeg, Eigen::Vector3d::UnitX()) *
                                Eigen::AngleAxisd(p.Number("tilt_y") * kRadPerDeg, Eigen::Vector3d::UnitY()) *
-                               Eigen::AngleAxisd(p.Number("spin") * kRadPerDeg, Eigen::Vector3d::UnitZ()))
+                               Eigen::AngleAxisd(p.Number("spin") * kRadPerDeg + towards_hidden, Eigen::Vector3d::UnitZ()))
                                   .toRotationMatrix();
-  if (sign < 0) camera_from_face.linear() = camera_from_face.linear() * Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  // The label's visible edge centred across the image at `edge_row`.
-  const Eigen::Vector3d edge_centre(0.0, (edge_row - camera.cy()) * mm_per_px, distance);
-  camera_from_face.translation() = edge_centre;
+  // The label's visible edge centred along the laser line, at `edge_at` across it.
+  const double offset_mm = (edge_at - (across ? camera.cy() : camera.cx())) * mm_per_px;
+  camera_from_face.translation() = across ? Eigen::Vector3d(0.0, offset_mm, distance) : Eigen::Vector3d(offset_mm, 0.0, distance);
 
   // The label runs on past the hidden image border (its far edge must stay
   // out of view even after the object has slipped), so its length follows
@@ -75,7 +87,8 @@ SimulationCase BuildSlipSequence(const Sensor& sensor, const ParameterValues& p)
   // Both ends of the visible edge must be in the image, clear of its borders.
   for (double u : {-0.5 * label_w, 0.5 * label_w}) {
     const Eigen::Vector2d corner = camera.Project(camera_from_face * Eigen::Vector3d(u, 0, 0));
-    if (corner.x() < 0.05 * camera.width() || corner.x() > 0.95 * camera.width()) {
+    const double along = across ? corner.x() : corner.y(), length = across ? camera.width() : camera.height();
+    if (!(along >= 0.03 * length && along <= 0.97 * length)) {
       throw Error("scene slip_sequence: the label's visible corners fall outside the image; use a narrower --label-width or a larger --distance");
     }
   }
@@ -89,6 +102,13 @@ SimulationCase BuildSlipSequence(const Sensor& sensor, const ParameterValues& p)
   face.albedo = Eigen::Vector3d::Constant(p.Number("albedo"));
   face.texture.kind = Texture::Kind::kRectangle;
   face.texture.albedo2 = Eigen::Vector3d::Constant(p.Number("label_albedo"));
+  face.texture.grain = p.Number("texture");
+  face.texture.scale_mm = 4.0;
+  Material background;
+  background.albedo = Eigen::Vector3d::Constant(p.Number("background_albedo"));
+  background.texture.kind = Texture::Kind::kNoise;
+  background.texture.amplitude = p.Number("background_texture");
+  background.texture.scale_mm = 20.0;
   // The face rectangle's (u, v) runs from its corner: put the label's visible edge at the face frame's origin.
   const double face_u0 = -0.5 * face_w, face_v0 = -0.5 * face_h + 0.5 * label_h - 30.0;
   face.texture.origin = Eigen::Vector2d(-0.5 * label_w - face_u0, 0.0 - face_v0);
@@ -121,8 +141,6 @@ SimulationCase BuildSlipSequence(const Sensor& sensor, const ParameterValues& p)
     ApplyLighting(p, &view.scene);
     const Eigen::Isometry3d face_pose = camera_from_object * Eigen::Translation3d(face_u0 + 0.5 * face_w, face_v0 + 0.5 * face_h, 0.0);
     view.scene.primitives.push_back(Primitive::Rectangle("face", face_pose, face_w, face_h, face));
-    Material background;
-    background.albedo = Eigen::Vector3d::Constant(0.04);
     view.scene.primitives.push_back(Primitive::Rectangle(
         "background", Eigen::Isometry3d(Eigen::Translation3d(0, 0, distance + 400.0)), 4000, 4000, background));
     // The reference point: the middle of the label's visible edge.
@@ -152,15 +170,18 @@ std::vector<BuiltinScene> SlipScenes() {
            "programmed steps (30 frames/s)",
            WithLighting({{"distance", "500", "distance of the face (mm)"},
             {"label_width", "100", "width of the label, the length of its visible edge (mm); its sides run on out of view"},
-            {"visible", "0.6", "where the label's visible edge lies, as a share of the way from the laser line to the image border"},
+            {"visible", "0.6", "where the label's visible edge lies, as a share of the way from the laser line to the image border, 0.1…0.95"},
             {"label_length", "0", "length of the label's sides (mm); 0 = they run on out of view (the thesis's case)"},
-            {"hidden", "bottom", "which label edge is out of view: bottom or top"},
+            {"hidden", "bottom", "which label edge is out of view: bottom or top (right or left for a laser line down the image)"},
             {"face_width", "0", "width of the object's face (mm); 0 = it fills the view"},
             {"tilt_x", "8", "tilt of the face about camera X (deg)"},
             {"tilt_y", "-6", "tilt of the face about camera Y (deg)"},
             {"spin", "4", "rotation of the label in the image (deg)"},
             {"albedo", "0.75", "face reflectance"},
             {"label_albedo", "0.08", "label reflectance"},
+            {"texture", "0", "relative albedo variation over the face and label (a printed or grainy surface; 0 = plain)"},
+            {"background_albedo", "0.04", "reflectance of what lies behind the object (seen when --face-width is given)"},
+            {"background_texture", "0", "relative albedo variation of the background"},
             {"frames", "60", "frames in the sequence"},
             {"event_frames", "10,20,30,40", "frames at which the object slips"},
             {"slips", "0.2,0.6,0.4,1.0", "how far it slips each time (mm)"},

@@ -1,4 +1,4 @@
 monosl_module(slip
-  SOURCES laser_line.cc features.cc face_pose.cc slip_tracker.cc
+  SOURCES laser_line.cc rectangle_outline.cc features.cc face_pose.cc slip_tracker.cc
   DEPS monosl_core monosl_stripe opencv::imgproc Ceres::ceres
   TEST_DEPS monosl_testing monosl_sim)

@@ -3,98 +3,27 @@
 #include <opencv2/imgproc.hpp>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "monosl/core/dark_regions.h"
 #include "monosl/core/error.h"
 #include "monosl/slip/laser_line.h"
+#include "monosl/slip/rectangle_outline.h"
 
 namespace monosl::slip {
 namespace {
 
 constexpr int kMinEdgePoints = 10;
+constexpr int kOutlinesTried = 3;     // the best outlines tried for sub-pixel edges, in order
+constexpr int kFirstProfilePx = 6;    // the first edge search reaches this far across the outline's course
+constexpr double kStepShare = 0.4;    // a fitted edge steps by at least this share of the label's contrast …
+constexpr double kMinCoverage = 0.75; // … along at least this share of it
 
 double Cross2d(const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return a.x() * b.y() - a.y() * b.x(); }
-Eigen::Vector2d ToEigen(const cv::Point& p) { return Eigen::Vector2d(p.x, p.y); }
 
-// The outline of a dark region as the thesis's three visible edges:
-// v[0] → v[1] a side (from where it leaves the view or the far vertex to
-// the corner), v[1] → v[2] the end edge, v[2] → v[3] the other side.
-struct Outline {
-  std::array<Eigen::Vector2d, 4> v;
-  bool whole = false;
-  double area = 0;
-};
+const char* kEdgeNames[3] = {"end edge", "first side", "second side"};
 
-bool AtBorder(const cv::Point& p, const cv::Size& size) {
-  return p.x <= 1 || p.y <= 1 || p.x >= size.width - 2 || p.y >= size.height - 2;
-}
-
-// The polyline of the contour's one stretch inside the view, simplified to
-// three segments; false when the region is not a partly visible rectangle.
-bool PartialOutline(const std::vector<cv::Point>& contour, const cv::Size& size, Outline* out) {
-  const int n = static_cast<int>(contour.size());
-  int start = -1;  // first point inside the view after a border point
-  int runs = 0;
-  for (int i = 0; i < n; ++i) {
-    const bool here = AtBorder(contour[i], size), before = AtBorder(contour[(i + n - 1) % n], size);
-    if (!here && before) {
-      start = i;
-      ++runs;
-    }
-  }
-  if (runs != 1) return false;
-  std::vector<cv::Point> chain;
-  for (int k = 0; k < n && !AtBorder(contour[(start + k) % n], size); ++k) chain.push_back(contour[(start + k) % n]);
-  if (chain.size() < 4) return false;
-  const double length = cv::arcLength(chain, false);
-  for (double share : {0.01, 0.02, 0.035}) {
-    std::vector<cv::Point> poly;
-    cv::approxPolyDP(chain, poly, std::max(2.0, share * length), false);
-    if (poly.size() != 4) continue;
-    for (int k = 0; k < 4; ++k) out->v[k] = ToEigen(poly[k]);
-    out->whole = false;
-    return true;
-  }
-  return false;
-}
-
-enum class WholeFit { kOk, kNotARectangle, kNotCrossed };
-
-// A rectangle wholly in view: its sides are the opposite pair the laser
-// crosses, l1 the end nearer the laser.
-WholeFit WholeOutline(const std::vector<cv::Point>& contour, const ImageLine& laser_undistorted, const PinholeCamera& camera,
-                  Outline* out) {
-  std::vector<cv::Point> quad;
-  cv::approxPolyDP(contour, quad, 0.02 * cv::arcLength(contour, true), true);
-  if (quad.size() != 4 || !cv::isContourConvex(quad)) return WholeFit::kNotARectangle;
-  auto side_of_laser = [&](const cv::Point& p) {
-    const auto u = camera.UndistortPixel(ToEigen(p));
-    return u ? laser_undistorted.homogeneous.dot(Eigen::Vector3d(u->x(), u->y(), 1)) : 0.0;
-  };
-  std::array<double, 4> s;
-  for (int k = 0; k < 4; ++k) s[k] = side_of_laser(quad[k]);
-  // The laser crosses edge k when its two vertices lie on opposite sides of it.
-  auto crosses = [&](int k) { return s[k] * s[(k + 1) % 4] < 0; };
-  int first_side = -1;
-  if (crosses(0) && crosses(2)) first_side = 0;
-  if (crosses(1) && crosses(3)) first_side = 1;
-  if (first_side < 0) return WholeFit::kNotCrossed;
-  // Ends: edges first_side+1 and first_side+3; l1 is the one nearer the laser.
-  const int end_a = (first_side + 1) % 4, end_b = (first_side + 3) % 4;
-  auto end_distance = [&](int k) { return std::abs(s[k]) + std::abs(s[(k + 1) % 4]); };
-  const int end = end_distance(end_a) <= end_distance(end_b) ? end_a : end_b;
-  out->v[1] = ToEigen(quad[end]);
-  out->v[2] = ToEigen(quad[(end + 1) % 4]);
-  out->v[3] = ToEigen(quad[(end + 2) % 4]);
-  out->v[0] = ToEigen(quad[(end + 3) % 4]);
-  out->whole = true;
-  return WholeFit::kOk;
-}
-
-}  // namespace
-
-SlipFeatures DetectSlipFeatures(const cv::Mat& image, const Sensor& sensor, const FeatureOptions& options) {
-  const PinholeCamera& camera = sensor.camera();
+void CheckFrame(const cv::Mat& image, const PinholeCamera& camera) {
   if (image.empty()) throw Error("slip: the image is empty");
   if (image.cols != camera.width() || image.rows != camera.height()) {
     throw Error("slip: the image is " + std::to_string(image.cols) + "×" + std::to_string(image.rows) +
@@ -104,6 +33,133 @@ SlipFeatures DetectSlipFeatures(const cv::Mat& image, const Sensor& sensor, cons
   if ((image.depth() != CV_8U && image.depth() != CV_16U) || (image.channels() != 1 && image.channels() != 3)) {
     throw Error("slip: images must be 8- or 16-bit, mono or colour (BGR)");
   }
+}
+
+// The sub-pixel edges of one outline: l1, l2, l4 (in outline order) and
+// their points, or the reason the outline's edges cannot be measured.
+struct EdgeFit {
+  bool ok = false;
+  std::string reason;
+  std::array<ImageLine, 3> lines;
+  std::array<std::vector<Eigen::Vector2d>, 3> points;
+  Outline outline;  // its vertices moved onto the fitted edges
+};
+
+EdgeFit FitEdges(const cv::Mat& smooth, Outline outline, const ImageLine& laser, const PinholeCamera& camera, const FeatureOptions& options) {
+  EdgeFit fit;
+  auto to_image = [&](const Eigen::Vector2d& undistorted) {
+    return camera.NormalisedToPixel(camera.Distort(camera.PixelToNormalised(undistorted)));
+  };
+  EdgeSampling sampling;
+  const double clearance = options.laser_band_px + kFirstProfilePx;
+  auto near_laser = [&](const Eigen::Vector2d& pixel) {
+    const auto u = camera.UndistortPixel(pixel);
+    return !u || std::abs(laser.homogeneous.dot(Eigen::Vector3d(u->x(), u->y(), 1))) < clearance;
+  };
+  // Edge points: l1 = v1 → v2, l2 = v1 → v0, l4 = v2 → v3 (corner first).
+  // The outline's vertices are only good to a few pixels, so the edges are
+  // sampled again along the first fit's lines, from its corners.
+  const std::array<std::pair<int, int>, 3> spans = {{{1, 2}, {1, 0}, {2, 3}}};
+  for (int round = 0; round < 2; ++round) {
+    sampling.profile_half_px = round == 0 ? kFirstProfilePx : EdgeSampling().profile_half_px;
+    const Eigen::Vector2d inside = 0.25 * (outline.v[0] + outline.v[1] + outline.v[2] + outline.v[3]);
+    for (int k = 0; k < 3; ++k) {
+      fit.points[k] = EdgePointsAlong(smooth, outline.v[spans[k].first], outline.v[spans[k].second], inside, outline.contrast[k], sampling,
+                                      near_laser);
+      const std::optional<ImageLine> line = FitImageLine(fit.points[k], camera, 3.0, kMinEdgePoints);
+      if (!line) {
+        char text[200];
+        std::snprintf(text, sizeof text, "only %zu sharp points on the rectangle's %s, %d needed (blurred, covered or too short; its step %.1f grey levels)",
+                      fit.points[k].size(), kEdgeNames[k], kMinEdgePoints, outline.contrast[k]);
+        fit.reason = text;
+        return fit;
+      }
+      fit.lines[k] = *line;
+    }
+    if (round == 1) break;
+    const auto c1 = Intersect(fit.lines[0].homogeneous, fit.lines[1].homogeneous), c2 = Intersect(fit.lines[0].homogeneous, fit.lines[2].homogeneous);
+    if (!c1 || !c2) break;
+    // Far ends: the outline's ends moved onto the fitted sides.
+    auto onto = [&](const ImageLine& line, const Eigen::Vector2d& pixel) {
+      const Eigen::Vector2d u = camera.UndistortPixel(pixel).value_or(pixel);
+      return to_image(line.centroid + (u - line.centroid).dot(line.direction) * line.direction);
+    };
+    outline.v[0] = onto(fit.lines[1], outline.v[0]);
+    outline.v[3] = onto(fit.lines[2], outline.v[3]);
+    outline.v[1] = to_image(*c1);
+    outline.v[2] = to_image(*c2);
+  }
+  // Each fitted edge must be a step all along: a line that strays off the
+  // label's edge (onto grain, into the face) steps only in part.
+  const double typical = std::max({outline.contrast[0], outline.contrast[1], outline.contrast[2]});
+  const Eigen::Vector2d inside = 0.25 * (outline.v[0] + outline.v[1] + outline.v[2] + outline.v[3]);
+  for (int k = 0; k < 3; ++k) {
+    const double coverage =
+        StepCoverage(smooth, outline.v[spans[k].first], outline.v[spans[k].second], inside, kStepShare * typical);
+    if (coverage < kMinCoverage) {
+      char text[200];
+      std::snprintf(text, sizeof text, "the rectangle's %s is not one straight edge: the image steps across it along only %.0f %% of it",
+                    kEdgeNames[k], 100.0 * coverage);
+      fit.reason = text;
+      return fit;
+    }
+  }
+  fit.outline = outline;
+  fit.ok = true;
+  return fit;
+}
+
+// Orders the edges (P1 → P2 so that the end edge and the sides make a
+// right-handed pair in the image), finds the corners and the laser's
+// crossings with the sides; false with a status when the laser does not
+// cross both sides beyond their corners.
+bool PlaceCorners(const EdgeFit& fit, const PinholeCamera& camera, SlipFeatures* out) {
+  auto to_image = [&](const Eigen::Vector2d& undistorted) {
+    return camera.NormalisedToPixel(camera.Distort(camera.PixelToNormalised(undistorted)));
+  };
+  const Outline& o = fit.outline;
+  const bool swap = Cross2d(o.v[2] - o.v[1], o.v[0] - o.v[1]) < 0;
+  out->end_edge = fit.lines[0];
+  out->sides = swap ? std::array<ImageLine, 2>{fit.lines[2], fit.lines[1]} : std::array<ImageLine, 2>{fit.lines[1], fit.lines[2]};
+  out->edge_points = fit.points;
+  if (swap) std::swap(out->edge_points[1], out->edge_points[2]);
+  for (int k = 0; k < 2; ++k) {
+    const auto corner = Intersect(out->end_edge.homogeneous, out->sides[k].homogeneous);
+    const auto crossing = Intersect(out->laser.homogeneous, out->sides[k].homogeneous);
+    if (!corner || !crossing) {
+      out->status = SlipStatus::kNoRectangle;
+      out->reason = "the rectangle's end edge and a side are parallel in the image";
+      return false;
+    }
+    const Eigen::Vector2d side_far = swap == (k == 0) ? o.v[3] : o.v[0];
+    const Eigen::Vector2d side_corner = swap == (k == 0) ? o.v[2] : o.v[1];
+    const Eigen::Vector2d direction = (side_far - side_corner).normalized();
+    const double reach = (side_far - side_corner).norm();
+    const double at = (to_image(*crossing) - side_corner).dot(direction);
+    if (at < 0.02 * reach || at > reach + 3.0) {
+      out->status = SlipStatus::kLaserMissesRectangle;
+      out->reason = std::string("the laser line does not cross the rectangle's ") + (k == 0 ? "first" : "second") +
+                    " side beyond its corner; move the object or the sensor";
+      return false;
+    }
+    out->corners[k] = to_image(*corner);
+    out->crossings[k] = to_image(*crossing);
+  }
+  return true;
+}
+
+}  // namespace
+
+void FeatureOptions::Check() const {
+  if (!(blur_sigma_px >= 0 && blur_sigma_px <= 10)) throw Error("slip features: blur_sigma_px must be 0…10 px");
+  if (!(min_area_fraction > 0 && min_area_fraction < 0.9)) throw Error("slip features: min_area_fraction must be in (0, 0.9)");
+  if (laser_band_px < 0 || laser_band_px > 100) throw Error("slip features: laser_band_px must be 0…100 px");
+}
+
+SlipFeatures DetectSlipFeatures(const cv::Mat& image, const Sensor& sensor, const FeatureOptions& options) {
+  options.Check();
+  const PinholeCamera& camera = sensor.camera();
+  CheckFrame(image, camera);
   SlipFeatures out;
 
   // The laser line first: the edges are sampled clear of it.
@@ -116,127 +172,37 @@ SlipFeatures DetectSlipFeatures(const cv::Mat& image, const Sensor& sensor, cons
   out.laser = laser->line;
   out.laser_points = std::move(laser->pixels);
 
-  // Dark regions: blur, Otsu threshold, the laser's light across a dark
-  // region closed over, small regions dropped.
-  const cv::Mat f = GreyFloat(image);
-  cv::Mat dark = DarkMask(f, options.blur_sigma_px);
-  const bool across = sensor.stripe_direction() == StripeDirection::kAcross;
-  const int band = 2 * options.laser_band_px + 1;
-  cv::morphologyEx(dark, dark, cv::MORPH_CLOSE, cv::getStructuringElement(cv::MORPH_RECT, across ? cv::Size(1, band) : cv::Size(band, 1)));
-
-  const std::vector<std::vector<cv::Point>> contours = RegionContours(dark, options.min_area_fraction * image.total(), true);
-  Outline best;
-  int best_index = -1;
-  bool uncrossed = false;  // a rectangle in view that the laser does not cross
-  for (int i = 0; i < static_cast<int>(contours.size()); ++i) {
-    const double area = cv::contourArea(contours[i]);
-    if (area <= best.area) continue;
-    Outline candidate;
-    const bool touches = std::any_of(contours[i].begin(), contours[i].end(), [&](const cv::Point& p) { return AtBorder(p, image.size()); });
-    bool ok = false;
-    if (touches) {
-      ok = PartialOutline(contours[i], image.size(), &candidate);
-    } else {
-      const WholeFit fit = WholeOutline(contours[i], out.laser, camera, &candidate);
-      ok = fit == WholeFit::kOk;
-      uncrossed = uncrossed || fit == WholeFit::kNotCrossed;
-    }
-    if (!ok) continue;
-    candidate.area = area;
-    best = candidate;
-    best_index = i;
-  }
-  if (best_index < 0) {
+  cv::Mat smooth = GreyFloat(image);
+  if (options.blur_sigma_px > 0) cv::GaussianBlur(smooth, smooth, cv::Size(0, 0), options.blur_sigma_px);
+  bool uncrossed = false;
+  const std::vector<Outline> outlines =
+      FindRectangleOutlines(smooth, out.laser, camera, {options.min_area_fraction, options.laser_band_px, sensor.stripe_direction() == StripeDirection::kAcross},
+                            &uncrossed);
+  if (outlines.empty()) {
     out.status = uncrossed ? SlipStatus::kLaserMissesRectangle : SlipStatus::kNoRectangle;
     out.reason = uncrossed ? "the laser line does not cross the rectangle's sides; move the object or the sensor"
-                           : "no dark rectangle with three straight visible edges found";
+                           : "no dark region with three straight visible edges found (a rectangle partly out of view, or wholly in it)";
     return out;
   }
-  out.whole_rectangle = best.whole;
-
-  // Levels for the edge contrast test.
-  cv::Mat region = cv::Mat::zeros(image.size(), CV_8U);
-  cv::drawContours(region, contours, best_index, cv::Scalar(255), cv::FILLED);
-  const double dark_level = cv::mean(f, region)[0], light_level = cv::mean(f, ~region)[0];
-  const double contrast = light_level - dark_level;
-  if (contrast <= 0) {
-    out.status = SlipStatus::kNoRectangle;
-    out.reason = "the rectangle is not darker than the face around it";
-    return out;
-  }
-
-  auto to_image = [&](const Eigen::Vector2d& undistorted) {
-    return camera.NormalisedToPixel(camera.Distort(camera.PixelToNormalised(undistorted)));
-  };
-  // Sub-pixel edge points, clear of the laser band, and a line per edge.
-  const Eigen::Vector2d inside = 0.25 * (best.v[0] + best.v[1] + best.v[2] + best.v[3]);
-  EdgeSampling sampling;
-  const double clearance = options.laser_band_px + sampling.profile_half_px;
-  auto near_laser = [&](const Eigen::Vector2d& pixel) {
-    const auto u = camera.UndistortPixel(pixel);
-    return !u || std::abs(out.laser.homogeneous.dot(Eigen::Vector3d(u->x(), u->y(), 1))) < clearance;
-  };
-  // Edge points: l1 = v1 → v2, l2 = v1 → v0, l4 = v2 → v3 (corner first).
-  // The outline's vertices are only good to a few pixels, so the edges are
-  // sampled again along the first fit's lines, from its corners.
-  const std::array<std::pair<int, int>, 3> spans = {{{1, 2}, {1, 0}, {2, 3}}};
-  std::array<ImageLine, 3> lines;
-  const char* names[3] = {"end edge", "first side", "second side"};
-  for (int round = 0; round < 2; ++round) {
-    for (int k = 0; k < 3; ++k) {
-      out.edge_points[k] = EdgePointsAlong(f, best.v[spans[k].first], best.v[spans[k].second], inside, contrast, sampling, near_laser);
-      const std::optional<ImageLine> line = FitImageLine(out.edge_points[k], camera, 3.0, kMinEdgePoints);
-      if (!line) {
-        out.status = SlipStatus::kNoRectangle;
-        out.reason = std::string("too few sharp points on the rectangle's ") + names[k] + " (blurred, covered or too short)";
-        return out;
-      }
-      lines[k] = *line;
+  // The best outlines in turn: the first whose edges are all sharp is the rectangle.
+  std::string first_reason;
+  for (size_t i = 0; i < outlines.size() && i < kOutlinesTried; ++i) {
+    const EdgeFit fit = FitEdges(smooth, outlines[i], out.laser, camera, options);
+    if (!fit.ok) {
+      if (first_reason.empty()) first_reason = fit.reason;
+      continue;
     }
-    if (round == 1) break;
-    const auto c1 = Intersect(lines[0].homogeneous, lines[1].homogeneous), c2 = Intersect(lines[0].homogeneous, lines[2].homogeneous);
-    if (!c1 || !c2) break;
-    // Far ends: the outline's ends moved onto the fitted sides.
-    auto onto = [&](const ImageLine& line, const Eigen::Vector2d& pixel) {
-      const Eigen::Vector2d u = camera.UndistortPixel(pixel).value_or(pixel);
-      return to_image(line.centroid + (u - line.centroid).dot(line.direction) * line.direction);
-    };
-    best.v[0] = onto(lines[1], best.v[0]);
-    best.v[3] = onto(lines[2], best.v[3]);
-    best.v[1] = to_image(*c1);
-    best.v[2] = to_image(*c2);
-  }
-  // Order P1 → P2 so that (P1P2, side direction) is right-handed in the image.
-  const Eigen::Vector2d along_end = best.v[2] - best.v[1], along_side = best.v[0] - best.v[1];
-  const bool swap = Cross2d(along_end, along_side) < 0;
-  out.end_edge = lines[0];
-  out.sides = swap ? std::array<ImageLine, 2>{lines[2], lines[1]} : std::array<ImageLine, 2>{lines[1], lines[2]};
-  if (swap) std::swap(out.edge_points[1], out.edge_points[2]);
-
-  // Corners and the laser's crossings with the sides; the laser must cross
-  // each side beyond its corner.
-  for (int k = 0; k < 2; ++k) {
-    const auto corner = Intersect(out.end_edge.homogeneous, out.sides[k].homogeneous);
-    const auto crossing = Intersect(out.laser.homogeneous, out.sides[k].homogeneous);
-    if (!corner || !crossing) {
-      out.status = SlipStatus::kNoRectangle;
-      out.reason = "the rectangle's edges are parallel in the image";
+    out.whole_rectangle = fit.outline.whole;
+    out.status = SlipStatus::kOk;
+    out.reason.clear();
+    if (PlaceCorners(fit, camera, &out)) {
+      out.found = true;
       return out;
     }
-    const Eigen::Vector2d side_far = swap == (k == 0) ? best.v[3] : best.v[0];
-    const Eigen::Vector2d side_corner = swap == (k == 0) ? best.v[2] : best.v[1];
-    const Eigen::Vector2d direction = (side_far - side_corner).normalized();
-    const double reach = (side_far - side_corner).norm();
-    const double at = (to_image(*crossing) - side_corner).dot(direction);
-    if (at < 0.02 * reach || at > reach + 3.0) {
-      out.status = SlipStatus::kLaserMissesRectangle;
-      out.reason = "the laser line does not cross both sides of the rectangle; move the object or the sensor";
-      return out;
-    }
-    out.corners[k] = to_image(*corner);
-    out.crossings[k] = to_image(*crossing);
+    if (first_reason.empty()) first_reason = out.reason;
   }
-  out.found = true;
+  out.status = out.status == SlipStatus::kLaserMissesRectangle ? SlipStatus::kLaserMissesRectangle : SlipStatus::kNoRectangle;
+  out.reason = first_reason;
   return out;
 }
 

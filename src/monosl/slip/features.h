@@ -34,14 +34,18 @@ struct SlipFeatures {
 };
 
 struct FeatureOptions {
-  double blur_sigma_px = 1.0;       // Gaussian filter before the threshold
-  double min_area_fraction = 0.01;  // smaller dark regions are not the rectangle (thesis: small-region removal)
-  int laser_band_px = 7;            // half-height of the band about the laser line left out of edge sampling
+  double blur_sigma_px = 1.0;       // Gaussian filter before the region search and the edges, 0…10
+  double min_area_fraction = 0.01;  // smaller dark regions are not the rectangle (thesis: small-region removal), (0, 0.9)
+  int laser_band_px = 7;            // half-height of the band about the laser line left out of edge sampling, 0…100
+  void Check() const;               // throws monosl::Error naming the field and its range
 };
 
 // Finds l1, l2, l4 and l5 in one frame (8- or 16-bit, mono or colour).
-// Throws monosl::Error for an image that is not the sensor's size or type;
-// a frame without the features is a result with a status and reason.
+// The rectangle may be seen at any tilt (its sides converge), with its
+// hidden edge beyond any image border, on a grainy face or beside a darker
+// background. Throws monosl::Error for an image that is not the sensor's
+// size or type; a frame without the features is a result with a status and
+// a reason naming the edge that failed and why.
 SlipFeatures DetectSlipFeatures(const cv::Mat& image, const Sensor& sensor, const FeatureOptions& options = {});
 
 }  // namespace monosl::slip
