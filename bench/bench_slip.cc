@@ -4,7 +4,7 @@
 // every frame; distances 300–1000 mm, label sizes and face tilts varied,
 // the hidden edge on either side. Then the time per 640×480 frame on one
 // thread against the thesis's feature steps done with stock OpenCV calls.
-//   build/bench/bench_slip [frames=40]
+//   build/bench/bench_slip [frames=40]   (0: the speed only)
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
 #include <cmath>
@@ -121,7 +121,7 @@ int main(int argc, char** argv) {
   std::printf("%-42s |                      | (eq. 4-24)           |          |       |\n", "");
   std::printf("%-42s |   rms     max mm     |   rms     max mm     |  max °   | max mm| missed false\n", "");
   int total_missed = 0, total_false = 0;
-  for (size_t i = 0; i < cases.size(); ++i) {
+  for (size_t i = 0; i < cases.size() && frames > 0; ++i) {
     Case c = cases[i];
     c.parameters["event_frames"] = events;
     Errors full, plane;

@@ -15,6 +15,8 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Core>
+
 #include "monosl/core/error.h"
 #include "monosl/core/image_file.h"
 #include "monosl/core/sensor_design.h"
@@ -215,23 +217,35 @@ struct Tally {
   std::vector<std::string> notes;
 };
 
+Eigen::Vector3d ReferencePoint(const json& view) {
+  const json& r = view["reference_mm"];
+  return Eigen::Vector3d(r[0].get<double>(), r[1].get<double>(), r[2].get<double>());
+}
+
+// The tracker measures from the first frame it could measure, and each increment from the last one it measured:
+// the truth is taken the same way, so a frame it could not measure does not count against the ones after it.
 void Score(const json& truth, const std::vector<json>& readings, const std::string& name, Tally* t) {
+  int first = -1, last = -1;
   for (int k = 0; k < kFrames; ++k) {
-    const json& want = truth["frames"][k];
     const json& got = readings[k];
     ++t->frames;
-    const bool event = want["event"].get<bool>();
-    t->events += event;
     const std::string status = got.value("status", "error");
-    if (status != "ok") {
+    const bool measured = status == "ok";
+    const Eigen::Vector3d here = ReferencePoint(truth["views"][k]);
+    const bool event = last >= 0 && (here - ReferencePoint(truth["views"][last])).norm() > kThreshold;
+    if (!measured) {
       ++t->statuses[status];
-      t->missed_events += event;
       t->notes.push_back("  " + name + " frame " + std::to_string(k) + ": " + status + " — " + got.value("reason", "") + " | " +
                          truth["conditions"].get<std::string>());
       continue;
     }
+    if (first < 0) first = k;
+    t->events += event;
     ++t->ok;
-    const double e = bench::Value(got, "slip_mm") - want["slip_mm"].get<double>();
+    const double want_slip = (here - ReferencePoint(truth["views"][first])).norm();
+    const double want_rotation =
+        truth["views"][k]["rotation_deg"].get<double>() - truth["views"][first]["rotation_deg"].get<double>();
+    const double e = bench::Value(got, "slip_mm") - want_slip;
     if (std::abs(e) > kSlipTolerance) {
       char text[120];
       std::snprintf(text, sizeof text, ": ok, but the slip is %+.3f mm off", e);
@@ -239,10 +253,11 @@ void Score(const json& truth, const std::vector<json>& readings, const std::stri
     }
     t->sum_sq += e * e;
     t->max_slip = std::max(t->max_slip, std::abs(e));
-    t->max_rotation = std::max(t->max_rotation, std::abs(bench::Value(got, "rotation_deg") - want["rotation_deg"].get<double>()));
+    t->max_rotation = std::max(t->max_rotation, std::abs(bench::Value(got, "rotation_deg") - want_rotation));
     const bool said = got.value("event", false);
     t->missed_events += event && !said;
     t->false_events += !event && said;
+    last = k;
   }
 }
 

@@ -174,35 +174,42 @@ SlipFeatures DetectSlipFeatures(const cv::Mat& image, const Sensor& sensor, cons
 
   cv::Mat smooth = GreyFloat(image);
   if (options.blur_sigma_px > 0) cv::GaussianBlur(smooth, smooth, cv::Size(0, 0), options.blur_sigma_px);
+  // The search passes in turn, cheapest first, and in each the best outlines:
+  // the first whose edges are all sharp is the rectangle.
+  const OutlineSearch search{options.min_area_fraction, options.laser_band_px, sensor.stripe_direction() == StripeDirection::kAcross};
   bool uncrossed = false;
-  const std::vector<Outline> outlines =
-      FindRectangleOutlines(smooth, out.laser, camera, {options.min_area_fraction, options.laser_band_px, sensor.stripe_direction() == StripeDirection::kAcross},
-                            &uncrossed);
-  if (outlines.empty()) {
+  std::string first_reason;
+  SlipStatus first_status = SlipStatus::kNoRectangle;
+  for (int pass = 0; pass < OutlinePasses(); ++pass) {
+    std::vector<Outline> outlines = FindRectangleOutlines(smooth, out.laser, camera, search, pass, &uncrossed);
+    for (size_t i = 0; i < outlines.size() && i < kOutlinesTried; ++i) {
+      AlignOutline(smooth, &outlines[i]);
+      const EdgeFit fit = FitEdges(smooth, outlines[i], out.laser, camera, options);
+      if (!fit.ok) {
+        if (first_reason.empty()) first_reason = fit.reason;
+        continue;
+      }
+      out.whole_rectangle = fit.outline.whole;
+      if (PlaceCorners(fit, camera, &out)) {
+        out.status = SlipStatus::kOk;
+        out.reason.clear();
+        out.found = true;
+        return out;
+      }
+      if (first_reason.empty()) {
+        first_reason = out.reason;
+        first_status = out.status;
+      }
+    }
+  }
+  if (!first_reason.empty()) {
+    out.status = first_status;
+    out.reason = first_reason;
+  } else {
     out.status = uncrossed ? SlipStatus::kLaserMissesRectangle : SlipStatus::kNoRectangle;
     out.reason = uncrossed ? "the laser line does not cross the rectangle's sides; move the object or the sensor"
                            : "no dark region with three straight visible edges found (a rectangle partly out of view, or wholly in it)";
-    return out;
   }
-  // The best outlines in turn: the first whose edges are all sharp is the rectangle.
-  std::string first_reason;
-  for (size_t i = 0; i < outlines.size() && i < kOutlinesTried; ++i) {
-    const EdgeFit fit = FitEdges(smooth, outlines[i], out.laser, camera, options);
-    if (!fit.ok) {
-      if (first_reason.empty()) first_reason = fit.reason;
-      continue;
-    }
-    out.whole_rectangle = fit.outline.whole;
-    out.status = SlipStatus::kOk;
-    out.reason.clear();
-    if (PlaceCorners(fit, camera, &out)) {
-      out.found = true;
-      return out;
-    }
-    if (first_reason.empty()) first_reason = out.reason;
-  }
-  out.status = out.status == SlipStatus::kLaserMissesRectangle ? SlipStatus::kLaserMissesRectangle : SlipStatus::kNoRectangle;
-  out.reason = first_reason;
   return out;
 }
 

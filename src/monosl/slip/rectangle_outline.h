@@ -32,12 +32,20 @@ struct OutlineSearch {
 };
 
 // The outlines of dark rectangles in a smoothed grey image (CV_32F) that the
-// laser line crosses on both sides, best first. The image is thresholded at
-// a ladder of grey levels, so a faint label on a grainy face, or a dark
+// laser line crosses on both sides, best first and not yet aligned, from one search pass (0 …
+// OutlinePasses() − 1, cheapest first; later passes look at other scales and
+// smoothings, for a faint label on a coarse grain). The image is thresholded
+// at a ladder of grey levels, so a faint label on a grainy face, or a dark
 // label beside a darker background, still stands out at one of them.
 // `uncrossed` is set when a rectangle was found that the laser misses.
 std::vector<Outline> FindRectangleOutlines(const cv::Mat& smooth, const ImageLine& laser, const PinholeCamera& camera,
-                                           const OutlineSearch& search, bool* uncrossed);
+                                           const OutlineSearch& search, int pass, bool* uncrossed);
+int OutlinePasses();
+
+// Moves each of the outline's edges to the line nearby across which the image
+// steps the most (a region's outline follows grain and noise; the step
+// integrated along a line does not), and measures its steps again.
+void AlignOutline(const cv::Mat& smooth, Outline* outline);
 
 // The share of the edge a → b (its middle 80 %) across which the image steps
 // by at least `level` grey levels, light side away from `inside`.

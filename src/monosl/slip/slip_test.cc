@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <opencv2/imgproc.hpp>
+
 #include "monosl/core/error.h"
 #include "monosl/core/geometry.h"
 #include "monosl/core/sensor_design.h"
@@ -139,6 +141,38 @@ TEST(SlipSequence, SlipsTurnsAndEventsFollowTheTruth) {
   }
 }
 
+// Under a strong tilt the label is a trapezoid; its hidden edge may be
+// beyond any border; a grainy face and a faint label. Each frame's slip must
+// follow the truth and the event be found.
+TEST(SlipSequence, TiltedGrainyFaceWithTheHiddenEdgeAtTheTopOrTheSide) {
+  struct Case {
+    std::string hidden;
+    StripeDirection direction;
+  };
+  for (const Case& c : {Case{"top", StripeDirection::kAcross}, Case{"right", StripeDirection::kDown}}) {
+    SCOPED_TRACE("hidden " + c.hidden);
+    SensorDesign design = BuiltinDesign("slip");
+    design.image_width = 640;
+    design.image_height = 480;
+    design.pixel_pitch_um *= 2.0;
+    design.direction = c.direction;
+    const Sensor sensor = DesignSensor(design);
+    std::map<std::string, std::string> p = Frames(4, "2", "0.8", "0");
+    p.merge(std::map<std::string, std::string>{{"hidden", c.hidden}, {"tilt_x", "22"}, {"tilt_y", "-26"}, {"spin", "6"},
+                                               {"label_width", "110"}, {"visible", "0.6"}, {"albedo", "0.7"},
+                                               {"label_albedo", "0.52"}, {"texture", "0.1"}, {"distance", "520"}});
+    const Sequence s = Render(sensor, p);
+    SlipTracker tracker(0.5);
+    for (size_t k = 0; k < s.images.size(); ++k) {
+      SCOPED_TRACE("frame " + std::to_string(k));
+      const SlipReading reading = tracker.Update(EstimateFacePose(DetectSlipFeatures(s.images[k], sensor), sensor));
+      ASSERT_TRUE(reading.measured) << reading.reason;
+      EXPECT_NEAR(reading.slip_mm, s.simulation.truth["frames"][k]["slip_mm"].get<double>(), 0.05);
+      EXPECT_EQ(reading.event, k == 2);
+    }
+  }
+}
+
 TEST(SlipFeatures, FramesWithoutRectangleOrLaserGetAStatus) {
   const Sensor sensor = SmallSlipSensor();
   {
@@ -164,6 +198,25 @@ TEST(SlipFeatures, FramesWithoutRectangleOrLaserGetAStatus) {
     const SlipFeatures features = DetectSlipFeatures(short_label.images[0], sensor);
     EXPECT_FALSE(features.found);
     EXPECT_EQ(features.status, SlipStatus::kLaserMissesRectangle) << features.reason;
+  }
+  {
+    // The end edge smeared out (defocus, a smudge): the reason names it.
+    const Sequence s = Render(sensor, {{"tilt_x", "15"}});
+    ASSERT_EQ(s.images[0].type(), CV_8UC1);
+    const SlipFeatures sharp = DetectSlipFeatures(s.images[0], sensor);
+    ASSERT_TRUE(sharp.found) << sharp.reason;
+    cv::Mat blurred;
+    cv::GaussianBlur(s.images[0], blurred, cv::Size(0, 0), 12.0);
+    cv::Mat smeared = s.images[0].clone();
+    for (int y = 0; y < smeared.rows; ++y) {
+      for (int x = 0; x < smeared.cols; ++x) {
+        if (std::abs(sharp.end_edge.homogeneous.dot(Eigen::Vector3d(x, y, 1))) < 25.0) smeared.at<uint8_t>(y, x) = blurred.at<uint8_t>(y, x);
+      }
+    }
+    const SlipFeatures features = DetectSlipFeatures(smeared, sensor);
+    EXPECT_FALSE(features.found);
+    EXPECT_EQ(features.status, SlipStatus::kNoRectangle);
+    EXPECT_NE(features.reason.find("end edge"), std::string::npos) << features.reason;
   }
 }
 
@@ -191,9 +244,11 @@ FacePose SyntheticPose(const Eigen::Vector3d& reference, double turn_deg) {
 TEST(SlipTracker, SeparatesMotionAlongTheFaceFromMotionAlongItsNormal) {
   SlipTracker tracker(0.5);
   tracker.Update(SyntheticPose({0, 0, 500}, 0));
-  // 0.3 mm along the face, 0.4 mm away from the camera, a 2° turn.
+  // 0.3 mm along the face, 0.4 mm away from the camera, a 2° turn. The slip
+  // is read where the point's ray meets the first face (z = 500).
+  const double on_face = 500.0 / 500.4;
   const SlipReading a = tracker.Update(SyntheticPose({0.3, 0, 500.4}, 2.0));
-  EXPECT_NEAR(a.slip_mm, 0.3, 1e-12);
+  EXPECT_NEAR(a.slip_mm, 0.3 * on_face, 1e-12);
   EXPECT_NEAR(a.normal_mm, 0.4, 1e-12);
   EXPECT_NEAR(a.displacement_mm, 0.5, 1e-12);
   EXPECT_NEAR(a.rotation_deg, 2.0, 1e-9);
@@ -206,11 +261,15 @@ TEST(SlipTracker, SeparatesMotionAlongTheFaceFromMotionAlongItsNormal) {
   EXPECT_EQ(gap.status, SlipStatus::kNoRectangle);
   const SlipReading b = tracker.Update(SyntheticPose({0.9, 0.0, 500.4}, -1.0));
   EXPECT_EQ(b.frame, 3);
-  EXPECT_NEAR(b.increment_mm, 0.6, 1e-12);
+  EXPECT_NEAR(b.increment_mm, 0.6 * on_face, 1e-12);
   EXPECT_TRUE(b.event);
   EXPECT_NEAR(b.rotation_deg, -1.0, 1e-9);
   tracker.Reset();
   EXPECT_NEAR(tracker.Update(SyntheticPose({5, 5, 600}, 0)).slip_mm, 0.0, 1e-12);
+  // A point misplaced along its own viewing ray (a depth error) has not slipped.
+  const SlipReading deeper = tracker.Update(SyntheticPose(Eigen::Vector3d(5, 5, 600) * 1.002, 0));
+  EXPECT_NEAR(deeper.slip_mm, 0.0, 1e-9);
+  EXPECT_NEAR(deeper.displacement_mm, 0.002 * Eigen::Vector3d(5, 5, 600).norm(), 1e-9);
   EXPECT_THROW(SlipTracker(0.0), Error);
   EXPECT_THROW(SlipTracker(-1.0), Error);
 }

@@ -16,7 +16,6 @@ SlipTracker::SlipTracker(double threshold_mm) : threshold_mm_(threshold_mm) {
 void SlipTracker::Reset() {
   frame_ = 0;
   first_.reset();
-  previous_.reset();
 }
 
 SlipReading SlipTracker::Update(const FacePose& pose) {
@@ -26,13 +25,17 @@ SlipReading SlipTracker::Update(const FacePose& pose) {
   reading.reason = pose.reason;
   if (!pose.ok) return reading;
   const Eigen::Isometry3d& now = pose.camera_from_object;
-  if (!first_) first_ = previous_ = now;
+  if (!first_) {
+    first_ = now;
+    previous_on_face_ = now.translation();
+  }
   const Eigen::Vector3d normal = first_->linear().col(2);
   auto along_face = [&](const Eigen::Vector3d& v) { return (v - v.dot(normal) * normal).norm(); };
+  const Eigen::Vector3d on_face = OnFirstFace(now.translation());
   const Eigen::Vector3d moved = now.translation() - first_->translation();
   reading.measured = true;
-  reading.slip_mm = along_face(moved);
-  reading.increment_mm = along_face(now.translation() - previous_->translation());
+  reading.slip_mm = along_face(on_face - first_->translation());
+  reading.increment_mm = along_face(on_face - previous_on_face_);
   reading.displacement_mm = moved.norm();
   reading.normal_mm = moved.dot(normal);
   // The edge direction now, in the first frame's face plane, against the first edge direction.
@@ -40,8 +43,16 @@ SlipReading SlipTracker::Update(const FacePose& pose) {
   reading.rotation_deg = std::atan2(x0.cross(x).dot(normal), x0.dot(x)) * kDegPerRad;
   reading.edge_length_mm = pose.edge_length_mm;
   reading.event = reading.increment_mm > threshold_mm_;
-  previous_ = now;
+  previous_on_face_ = on_face;
   return reading;
+}
+
+Eigen::Vector3d SlipTracker::OnFirstFace(const Eigen::Vector3d& point) const {
+  const Eigen::Vector3d normal = first_->linear().col(2);
+  const double along_ray = normal.dot(point);
+  // A ray grazing the plane (cannot happen with a face the laser and camera both see) keeps the point.
+  if (std::abs(along_ray) < 1e-9 * point.norm()) return point;
+  return point * (normal.dot(first_->translation()) / along_ray);
 }
 
 }  // namespace monosl::slip

@@ -15,8 +15,11 @@ struct SlipReading {
   bool measured = false;      // false: the numbers below are not set
   // Slip is the reference point's motion along the face (the first
   // frame's face plane): an object slipping in a gripper slides along its
-  // contact faces. The motion along the normal is reported apart, as it is
-  // measured through triangulation alone and is far noisier at long range.
+  // contact faces. The point is taken where its viewing ray meets that
+  // plane: the image places it along the face far better than a single
+  // frame's pose places it in depth (the face's tilt comes from the sides'
+  // perspective alone). The motion along the normal is reported apart, from
+  // each frame's own pose, as it is far noisier at long range.
   double slip_mm = 0.0;          // along the face since the first frame
   double increment_mm = 0.0;     // along the face since the last measured frame
   double displacement_mm = 0.0;  // the whole 3D displacement since the first frame (thesis eq. 4-24)
@@ -37,9 +40,13 @@ class SlipTracker {
   double threshold_mm() const { return threshold_mm_; }
 
  private:
+  // The reference point where its viewing ray meets the first frame's face plane.
+  Eigen::Vector3d OnFirstFace(const Eigen::Vector3d& point) const;
+
   double threshold_mm_;
   int frame_ = 0;
-  std::optional<Eigen::Isometry3d> first_, previous_;
+  std::optional<Eigen::Isometry3d> first_;
+  Eigen::Vector3d previous_on_face_ = Eigen::Vector3d::Zero();
 };
 
 }  // namespace monosl::slip
