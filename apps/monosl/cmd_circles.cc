@@ -65,6 +65,9 @@ void AddCirclesCommand(CLI::App& app) {
   command->add_option("--min-radius", o->detector.min_radius_px, "smallest radius (px)")->capture_default_str();
   command->add_option("--max-radius", o->detector.max_radius_px, "largest radius (px); 0 = half the shorter image side")->capture_default_str();
   command->add_option("--min-score", o->detector.min_score, "share of the rim that must show an edge (0…1)")->capture_default_str();
+  command->add_option("--min-axis-ratio", o->detector.min_axis_ratio,
+                      "flatter rims are ellipses, not circles (minor/major axis, 0…1; lower it for round objects seen at a slant)")
+      ->capture_default_str();
   command->add_option("--canny", o->detector.canny_high, "Canny's upper threshold; the lower is 0.4× it")->capture_default_str()
       ->each([o](const std::string&) { o->detector.canny_low = 0.4 * o->detector.canny_high; });
   command->add_option("--overlay", o->overlay, "write a PNG with the circles drawn");

@@ -136,6 +136,7 @@ void CircleOptions::Check() const {
   need(min_candidate_support >= 0 && min_candidate_support <= 1, "min_candidate_support must be 0…1");
   need(min_score >= 0 && min_score <= 1, "min_score must be 0…1");
   need(min_arc_share >= 0 && min_arc_share <= 1, "min_arc_share must be 0…1");
+  need(min_axis_ratio >= 0 && min_axis_ratio <= 1, "min_axis_ratio must be 0…1");
 }
 
 CircleDetector::CircleDetector(CircleOptions options) : options_(options) { options_.Check(); }
@@ -247,7 +248,10 @@ std::vector<Circle> CircleDetector::Detect(const cv::Mat& image, cv::Rect roi) c
       // A candidate on a circle already refined would only find it again.
       if (std::any_of(found.begin(), found.end(), [&](const Circle& f) { return SameCircle(f, c); })) continue;
       const std::optional<Circle> refined = RefineOnRadialEdges(grey_float, c, 0.6 * o.min_score);
-      if (!refined || !full_radius_ok(refined->radius) || refined->score < o.min_score || refined->longest_arc < o.min_arc_share) continue;
+      if (!refined || !full_radius_ok(refined->radius) || refined->score < o.min_score || refined->longest_arc < o.min_arc_share ||
+          refined->axis_ratio < o.min_axis_ratio) {
+        continue;
+      }
       result = *refined;
       result.complete = c.complete;
     } else {

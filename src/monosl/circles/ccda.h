@@ -22,13 +22,19 @@ struct CircleOptions {
   int min_arc_points = 12;           // shorter contour pieces are noise
   double max_arc_rms_px = 1.0;       // an arc farther than this (or 4 % of its radius) from its circle is not circular
   double min_candidate_support = 0.4;  // eq. 3-18 on the edge map, before refinement
-  double min_score = 0.45;           // share of the rim with a sub-pixel edge on the refined circle
+  double min_score = 0.4;            // share of the rim with a sub-pixel edge on the refined circle
   // … and the longest unbroken stretch of it: a partly hidden circle keeps
   // its rim in one or two long arcs, a circle that merely grazes an ellipse
   // or meets clutter edges here and there does not.
   double min_arc_share = 0.25;
+  // Minor over major axis of the ellipse through the refined rim's edge
+  // points below which it is an ellipse, not a circle. Rendered and real
+  // circles measure 0.97–1 even with blur, noise and JPEG.
+  double min_axis_ratio = 0.96;
   bool refine = true;                // sub-pixel centre and radius from radial edge profiles
-  bool half_size_candidates = true;  // look for candidates in a half-size copy (faster; needs refine)
+  // Look for candidates in a half-size copy: a third faster, but circles
+  // under ~12 px radius that are partly hidden or noisy are missed more often.
+  bool half_size_candidates = false;
   void Check() const;                // throws monosl::Error naming the field
 };
 

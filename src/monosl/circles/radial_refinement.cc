@@ -4,6 +4,9 @@
 #include <cmath>
 #include <vector>
 
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+
 #include "monosl/circles/circle_geometry.h"
 #include "monosl/core/statistics.h"
 #include "monosl/core/units.h"
@@ -17,6 +20,8 @@ constexpr double kMinEdgeGradient = 3.0;  // grey levels per pixel for an edge t
 constexpr double kOnRimPx = 0.6;          // an edge this close to the circle supports it (sub-pixel edges scatter ~0.1 px) …
 constexpr double kOnRimShare = 0.05;      // … or this share of the radius (real round objects are not perfect circles)
 constexpr int kMaxGapRays = 2;            // an unbroken arc may skip this many rays
+constexpr double kFlatteningNoise = 3.0;  // standard errors a rim's flattening must exceed to count …
+constexpr double kMinFlatteningPx = 0.35; // … and pixels (a small rim's pixel grid, blur and JPEG blocks flatten it that much)
 // A rim point's gradient must point along its ray within this angle: the
 // sides of a small square or an ellipse meet some rays at the right
 // distance, but not square-on.
@@ -111,6 +116,50 @@ int LongestRun(const std::vector<bool>& supported) {
   return best;
 }
 
+// Minor over major axis of the ellipse through the rim points: their
+// distance from the circle's centre fitted, to first order, as an ellipse's
+// r(θ) = R + a₁cos θ + b₁sin θ + A cos 2(θ − φ) (the first harmonic is a
+// shifted centre); the half-axes are then R ± A. On part of a rim the
+// circle fit absorbs some of an ellipse's flattening; the joint fit does not.
+// A flattening within kFlatteningNoise standard errors of zero (a small or
+// half-hidden rim on a noisy image) is not told from a circle: 1 then.
+double AxisRatio(std::vector<Eigen::Vector2d> points, const Circle& c) {
+  Eigen::Matrix<double, 5, 1> x = Eigen::Matrix<double, 5, 1>::Zero();
+  double flattening_se = 0;
+  // Twice: the second time without points far off the first fit (other edges in the band).
+  for (int round = 0; round < 2; ++round) {
+    const int n = static_cast<int>(points.size());
+    if (n < 8) return 1.0;
+    Eigen::MatrixXd design(n, 5);
+    Eigen::VectorXd residual(n);
+    for (int i = 0; i < n; ++i) {
+      const Eigen::Vector2d d = points[i] - c.centre;
+      const double theta = std::atan2(d.y(), d.x());
+      design.row(i) << 1.0, std::cos(theta), std::sin(theta), std::cos(2 * theta), std::sin(2 * theta);
+      residual(i) = d.norm() - c.radius;
+    }
+    const Eigen::LDLT<Eigen::Matrix<double, 5, 5>> solver(design.transpose() * design);
+    x = solver.solve(design.transpose() * residual);
+    if (!x.allFinite()) return 1.0;
+    const Eigen::VectorXd off = residual - design * x;
+    const double sigma2 = off.squaredNorm() / std::max(1, n - 5);
+    const Eigen::Matrix<double, 5, 5> covariance = sigma2 * solver.solve(Eigen::Matrix<double, 5, 5>::Identity());
+    flattening_se = std::sqrt(std::max(0.0, 0.5 * (covariance(3, 3) + covariance(4, 4))));
+    if (round == 1) break;
+    std::vector<double> spread(n);
+    for (int i = 0; i < n; ++i) spread[i] = std::abs(off(i));
+    const double limit = std::max(0.5, 3.0 * 1.4826 * Median(spread));
+    std::vector<Eigen::Vector2d> kept;
+    for (int i = 0; i < n; ++i) {
+      if (std::abs(off(i)) <= limit) kept.push_back(points[i]);
+    }
+    points = std::move(kept);
+  }
+  const double radius = c.radius + x(0), flattening = std::hypot(x(3), x(4));
+  if (flattening <= kFlatteningNoise * flattening_se || flattening < kMinFlatteningPx) return 1.0;
+  return radius > flattening ? (radius - flattening) / (radius + flattening) : 0.0;
+}
+
 }  // namespace
 
 std::optional<Circle> RefineOnRadialEdges(const cv::Mat& grey, const Circle& start, double early_reject) {
@@ -163,11 +212,14 @@ std::optional<Circle> RefineOnRadialEdges(const cv::Mat& grey, const Circle& sta
   }
   const int dominant = positive >= negative ? 1 : -1;
   std::vector<bool> supported(rays.size());
+  std::vector<Eigen::Vector2d> rim;
   int count = 0;
   for (size_t k = 0; k < rays.size(); ++k) {
     supported[k] = on_rim[k] && rays[k].polarity == dominant && rays[k].radial;
     count += supported[k];
+    if (supported[k]) rim.push_back(rays[k].point);
   }
+  c.axis_ratio = AxisRatio(rim, c);
   c.support = count;
   c.score = static_cast<double>(count) / rays.size();
   c.longest_arc = static_cast<double>(LongestRun(supported)) / rays.size();

@@ -12,8 +12,8 @@ namespace monosl::circles {
 // edge within a band about the rim (the gradient peak, interpolated), then
 // a least-squares circle through those points with far ones dropped;
 // twice, re-casting the rays. Sets `score` (share of the rays whose edge
-// lies on the circle with the dominant polarity), `longest_arc` and
-// `support`. `grey` is CV_32F. Empty when the fit wanders off, or when
+// lies on the circle with the dominant polarity), `longest_arc`, `support`
+// and `axis_ratio` (of the ellipse through the supporting edge points). `grey` is CV_32F. Empty when the fit wanders off, or when
 // fewer than `early_reject` of the first rays find an edge near the start.
 std::optional<Circle> RefineOnRadialEdges(const cv::Mat& grey, const Circle& start, double early_reject = 0.0);
 
