@@ -256,9 +256,15 @@ FlatSimulation BuildBallSequence(const ParameterValues& p, uint64_t seed) {
     l.shape.colour = ColourNear(target_colour, (random.Uniform() < 0.5 ? -1 : 1) * (8 + 12 * random.Uniform()),
                                 0.85 + 0.3 * random.Uniform(), 0.85 + 0.3 * random.Uniform());
     l.shape.shading = 0.35;
-    l.period_x = 150 + 150 * random.Uniform();
-    l.period_y = 110 + 150 * random.Uniform();
-    l.phase = 2 * M_PI * random.Uniform();
+    // Periods at least a quarter off the target's (240, 170 frames), so the
+    // paths cross rather than run together, and a start well clear of it.
+    auto away = [&](double period) { return period * (random.Uniform() < 0.5 ? 0.55 + 0.2 * random.Uniform() : 1.25 + 0.3 * random.Uniform()); };
+    for (int attempt = 0; attempt < 50; ++attempt) {
+      l.period_x = away(240.0);
+      l.period_y = away(170.0);
+      l.phase = 2 * M_PI * random.Uniform();
+      if ((PathAt(base, 0.0, l.period_x, l.period_y, l.phase) - PathAt(base, 0.0, 240.0, 170.0, 0.0)).norm() > 4 * radius) break;
+    }
     l.in_front = random.Uniform() < 0.5;
     lookalikes.push_back(l);
   }

@@ -9,7 +9,7 @@ namespace monosl::track {
 // HSV) over the pixels of a region that are coloured enough to have a hue
 // (saturation and value above small floors, as in OpenCV's CamShift demo).
 struct HueOptions {
-  int bins = 16;
+  int bins = 45;
   int min_saturation = 30;  // of 255
   int min_value = 10;       // of 255
 };

@@ -40,6 +40,27 @@ cv::Mat StretchedGrey(const cv::Mat& bgr) {
   return grey;
 }
 
+// Per-channel gains that bring the frame's mean colour to grey: a colour
+// cast of the light (thesis 3.3.4's illumination change) multiplies every
+// pixel's channels alike, and so cancels (the grey-world assumption).
+cv::Vec3f GreyWorldGains(const cv::Mat& bgr) {
+  cv::Mat sample;  // every fourth pixel of every fourth row is plenty for a mean
+  cv::resize(bgr, sample, cv::Size(std::max(1, bgr.cols / 4), std::max(1, bgr.rows / 4)), 0, 0, cv::INTER_NEAREST);
+  const cv::Scalar mean = cv::mean(sample);
+  const double grey = (mean[0] + mean[1] + mean[2]) / 3.0;
+  cv::Vec3f gains;
+  for (int c = 0; c < 3; ++c) gains[c] = static_cast<float>(mean[c] > 1.0 ? grey / mean[c] : 1.0);
+  return gains;
+}
+
+// HSV of a region after the grey-world gains.
+cv::Mat BalancedHsv(const cv::Mat& bgr, const cv::Vec3f& gains) {
+  cv::Mat balanced, hsv;
+  cv::multiply(bgr, cv::Scalar(gains[0], gains[1], gains[2]), balanced);
+  cv::cvtColor(balanced, hsv, cv::COLOR_BGR2HSV);
+  return hsv;
+}
+
 cv::Mat BlurredGreyFloat(const cv::Mat& bgr) {
   cv::Mat grey = StretchedGrey(bgr), f;
   cv::GaussianBlur(grey, grey, cv::Size(0, 0), 1.0);
@@ -71,8 +92,8 @@ CircleTracker::CircleTracker(TrackerOptions options) : options_(options), detect
 double CircleTracker::ColourRho(const cv::Mat& frame, const Eigen::Vector2d& centre, double radius, HueHistogram* histogram) const {
   const cv::Rect box = Around(centre, 2 * radius, 2 * radius) & cv::Rect(0, 0, frame.cols, frame.rows);
   if (box.area() < 4) return 0.0;
-  cv::Mat hsv, mask = cv::Mat::zeros(box.size(), CV_8U);
-  cv::cvtColor(frame(box), hsv, cv::COLOR_BGR2HSV);
+  const cv::Mat hsv = BalancedHsv(frame(box), gains_);
+  cv::Mat mask = cv::Mat::zeros(box.size(), CV_8U);
   cv::circle(mask, cv::Point(static_cast<int>(std::lround(centre.x() - box.x)), static_cast<int>(std::lround(centre.y() - box.y))),
              std::max(1, static_cast<int>(0.9 * radius)), cv::Scalar(255), cv::FILLED);
   const HueHistogram h = HueHistogram::FromHsv(hsv, mask, options_.hue);
@@ -103,6 +124,7 @@ void CircleTracker::Initialise(const cv::Mat& frame, const circles::Circle& targ
                 " frame");
   }
   size_ = frame.size();
+  gains_ = GreyWorldGains(frame);
   colour_model_ = HueHistogram(options_.hue.bins);
   shape_model_.sectors.assign(options_.sectors, 1.0 / options_.sectors);
   shape_model_.radius = target.radius;
@@ -203,9 +225,7 @@ TrackState CircleTracker::Track(const cv::Mat& frame) {
   Estimate colour, shape;
   if (search.width >= 8 && search.height >= 8) {
     if (options_.use_colour) {
-      cv::Mat hsv;
-      cv::cvtColor(frame(search), hsv, cv::COLOR_BGR2HSV);
-      colour = ColourEstimate(frame, search, hsv);
+      colour = ColourEstimate(frame, search, BalancedHsv(frame(search), gains_));
     }
     if (options_.use_shape) shape = ShapeEstimate(frame, search, predicted);
   }
@@ -231,7 +251,20 @@ TrackState CircleTracker::Track(const cv::Mat& frame) {
     return s;
   }
   const double wc = s.rho_colour, ws = s.rho_shape;
-  s.centre = FuseEstimates({colour.valid, colour.centre, colour.radius, wc}, {shape.valid, shape.centre, shape.radius, ws});
+  // Cues that disagree are two hypotheses (a colour centroid dragged
+  // towards a lookalike beside the target, or the lookalike's circle): each
+  // is weighed by its ρ and by how well it continues the target's course.
+  const bool disagree = colour.valid && shape.valid && (colour.centre - shape.centre).norm() > 0.5 * std::max(shape.radius, 4.0);
+  if (disagree) {
+    const double course = std::max(radius_, velocity_.norm());
+    auto on_course = [&](const Eigen::Vector2d& p) {
+      const double d = (p - predicted).norm() / course;
+      return std::exp(-0.5 * d * d);
+    };
+    s.centre = ws * on_course(shape.centre) >= wc * on_course(colour.centre) ? shape.centre : colour.centre;
+  } else {
+    s.centre = FuseEstimates({colour.valid, colour.centre, colour.radius, wc}, {shape.valid, shape.centre, shape.radius, ws});
+  }
   s.radius = shape.valid && ws >= options_.low_threshold ? shape.radius : colour.radius;
   const Estimate& leader = ws >= wc ? shape : colour;
   s.window = Around(s.centre, leader.window.width, leader.window.height);
@@ -355,6 +388,7 @@ TrackState CircleTracker::Update(const cv::Mat& frame) {
                 std::to_string(frame.cols) + "×" + std::to_string(frame.rows));
   }
   TrackState s;
+  gains_ = GreyWorldGains(frame);
   if (!initialised_) {
     // No target given: the frame's best circle (highest score, then largest) becomes it.
     std::vector<circles::Circle> found = detector_.Detect(frame);

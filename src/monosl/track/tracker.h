@@ -110,6 +110,7 @@ class CircleTracker {
   int frame_ = 0, frames_since_check_ = 0, frames_lost_ = 0, frames_without_shape_ = 0;
   Mode mode_ = Mode::kDetect;
   cv::Size size_;
+  cv::Vec3f gains_{1, 1, 1};  // this frame's grey-world colour balance
   HueHistogram colour_model_;
   ShapeModel shape_model_;
   Eigen::Vector2d centre_{0, 0}, velocity_{0, 0};

@@ -125,17 +125,10 @@ TEST(CircleTracker, DeclaresTheLossInAFullOcclusionAndRecoversAfterIt) {
   EXPECT_GE(r.HitRate(s, reacquired, 60, 5.0), 0.95);
 }
 
-TEST(CircleTracker, FusionHoldsWhereEachCueAloneFails) {
+TEST(CircleTracker, FusionHoldsWhereOneCueFailsAndTheHueSurvivesAColourCast) {
   TrackerOptions colour_only, shape_only;
   colour_only.use_shape = false;
   shape_only.use_colour = false;
-  {
-    // A drastic change of light (dim, bluish): the hue model no longer fits.
-    const sim::FlatSimulation s = Sequence({{"illumination", "15:30:0.3"}}, 50);
-    const double fusion = Track(s).HitRate(s, 15, 45, 5.0), colour = Track(s, colour_only).HitRate(s, 15, 45, 5.0);
-    EXPECT_GE(fusion, 0.9);
-    EXPECT_GT(fusion, colour + 0.2);
-  }
   {
     // The disc turned away to an ellipse: no circle to detect.
     const sim::FlatSimulation s = Sequence({{"viewpoint", "15:25:0.45"}}, 50);
@@ -143,6 +136,42 @@ TEST(CircleTracker, FusionHoldsWhereEachCueAloneFails) {
     EXPECT_GE(fusion, 0.9);
     EXPECT_GT(fusion, shape + 0.2);
   }
+  {
+    // A drastic change of light, dim and bluish: the grey-world balance
+    // takes the cast out, so the hue model still fits and colour alone holds.
+    const sim::FlatSimulation s = Sequence({{"illumination", "15:30:0.3"}}, 50);
+    EXPECT_GE(Track(s, colour_only).HitRate(s, 15, 45, 5.0), 0.9);
+    EXPECT_GE(Track(s).HitRate(s, 15, 45, 5.0), 0.95);
+  }
+}
+
+// Discs of the target's colour family and size cross its path: the tracker
+// stays on the target, or says it is lost, but never follows a lookalike.
+TEST(CircleTracker, ALookalikeCrossingTheTargetDoesNotStealTheTrack) {
+  const int frames = 120;
+  const sim::FlatSimulation s = Sequence({{"lookalikes", "2"}, {"speed", "2"}}, frames, 1);
+  const TrackRun r = Track(s);
+  int closest_frame = 0, run = 0, longest = 0;
+  double closest = 1e9;
+  for (int k = 1; k < frames; ++k) {
+    bool on_lookalike = false;
+    for (const nlohmann::json& l : s.truth["frames"][k]["lookalikes"]) {
+      const Eigen::Vector2d lookalike(l["x"].get<double>(), l["y"].get<double>());
+      const double apart = (lookalike - TruthCircle(s, k).centre).norm();
+      if (apart < closest) {
+        closest = apart;
+        closest_frame = k;
+      }
+      on_lookalike = on_lookalike || (r.states[k].found && (r.states[k].centre - lookalike).norm() < 14.0 && r.errors[k] > 10.0);
+    }
+    run = on_lookalike ? run + 1 : 0;
+    longest = std::max(longest, run);
+  }
+  ASSERT_LT(closest, 14.0) << "a lookalike must cross the target in this sequence";
+  ASSERT_LT(closest_frame, frames - 20) << "… early enough to see the tracker after it";
+  EXPECT_EQ(longest, 0);
+  EXPECT_GE(r.HitRate(s, 1, frames, 5.0), 0.9);
+  EXPECT_GE(r.HitRate(s, closest_frame + 10, frames, 5.0), 0.95);  // and back on it after the crossing
 }
 
 // Frames of a disc whose hue drifts by 36° (three bins) towards red. The
