@@ -218,6 +218,7 @@ void Report(const char* title, const Tally& t, bool gapflush, bool verbose) {
     // The same in pixels, and on the designs fine enough for micrometres (the thesis's pixel spans 0.03 mm).
     std::vector<double> gap_px, flush_px, fine_gap, fine_flush;
     for (size_t i = 0; i < t.error_a.size(); ++i) {
+      if (!std::isfinite(t.pixel_mm[i])) continue;  // a frame whose truth has no depth at the joint
       gap_px.push_back(t.error_a[i] / 1000.0 / t.pixel_mm[i]);
       flush_px.push_back(t.error_b[i] / 1000.0 / t.pixel_mm[i]);
       if (t.pixel_mm[i] <= kFinePixelMm) {
@@ -336,7 +337,7 @@ int main(int argc, char** argv) {
       } catch (const std::exception& e) {
         result = {{"status", "error"}, {"reason", e.what()}};
       }
-      const double pixel_mm = truth["depth_mm"].get<double>() / sensors[frames[k].sensor].sensor.camera().fx();
+      const double pixel_mm = bench::Value(truth, "depth_mm") / sensors[frames[k].sensor].sensor.camera().fx();
       Score(truth, result, std::string(name) + " " + frames[k].kind, pixel_mm, frames[k].kind == "gapflush" ? &gapflush : &planes);
       if ((k + 1) % 50 == 0) {
         std::fprintf(stderr, "  %zu of %zu frames\n", k + 1, frames.size());

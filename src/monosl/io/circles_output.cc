@@ -18,7 +18,8 @@ nlohmann::json CirclesToJson(const std::vector<circles::Circle>& found) {
   nlohmann::json list = nlohmann::json::array();
   for (const circles::Circle& c : found) {
     list.push_back({{"x", Round(c.centre.x(), 3)}, {"y", Round(c.centre.y(), 3)}, {"r", Round(c.radius, 3)},
-                    {"score", Round(c.score, 3)}, {"complete", c.complete}});
+                    {"score", Round(c.score, 3)}, {"axis_ratio", Round(c.axis_ratio, 3)},
+                    {"complete", c.complete}});
   }
   return {{"circles", list}};
 }
