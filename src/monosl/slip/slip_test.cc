@@ -86,6 +86,20 @@ TEST(SlipPose, MatchesTruthWithTheHiddenEdgeEitherSide) {
   }
 }
 
+// The label's end edge slants out of the view: one of its corners lies
+// beyond the image border, where the end edge and that side meet.
+TEST(SlipPose, EndEdgeRunningOutOfView) {
+  const Sensor sensor = SmallSlipSensor();
+  const Sequence s = Render(sensor, {{"distance", "544"}, {"tilt_x", "4.8"}, {"tilt_y", "6.9"}, {"spin", "2.6"},
+                                     {"label_width", "186"}, {"visible", "0.94"}, {"hidden", "top"}});
+  const SlipFeatures features = DetectSlipFeatures(s.images[0], sensor);
+  ASSERT_TRUE(features.found) << features.reason;
+  auto in_view = [&](const Eigen::Vector2d& p) { return p.x() >= 0 && p.y() >= 0 && p.x() < s.images[0].cols && p.y() < s.images[0].rows; };
+  EXPECT_NE(in_view(features.corners[0]), in_view(features.corners[1])) << features.corners[0].transpose() << " | "
+                                                                        << features.corners[1].transpose();
+  ExpectPoseMatchesTruth(EstimateFacePose(features, sensor), s.simulation.views[0].truth, 186.0);
+}
+
 TEST(SlipPose, SizeEstimateAcrossDistancesAndLabelWidths) {
   const Sensor sensor = SmallSlipSensor();
   for (const auto& [distance, width] : std::vector<std::pair<std::string, double>>{{"350", 60.0}, {"800", 140.0}}) {
