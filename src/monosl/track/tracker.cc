@@ -215,6 +215,31 @@ void CircleTracker::Finish(TrackState* s, const cv::Size& size) const {
   }
 }
 
+// The models moved towards the current view (thesis 3.2.3), each where its ρ
+// lies in [T_l, T_h]: close enough to be the target, changed enough to learn.
+void CircleTracker::UpdateModels(const cv::Mat& frame, const Estimate& colour, const Estimate& shape, const TrackState& s) {
+  if (colour.valid && s.rho_colour >= options_.low_threshold && s.rho_colour <= options_.high_threshold) {
+    HueHistogram now;
+    ColourRho(frame, s.centre, s.radius, &now);
+    colour_model_.BlendTowards(now, options_.update_rate);
+  }
+  if (shape.valid && s.rho_shape >= options_.low_threshold && s.rho_shape <= options_.high_threshold) {
+    std::vector<double> sectors;
+    circles::Circle c;
+    c.centre = shape.centre;
+    c.radius = shape.radius;
+    ShapeRho(frame, c, &sectors);
+    double total = 0;
+    for (double v : sectors) total += v;
+    for (size_t u = 0; total > 0 && u < sectors.size(); ++u) {
+      shape_model_.sectors[u] = (1 - options_.update_rate) * shape_model_.sectors[u] + options_.update_rate * sectors[u] / total;
+    }
+  }
+  if (shape.valid && s.rho_shape >= options_.low_threshold) {
+    shape_model_.radius = (1 - options_.update_rate) * shape_model_.radius + options_.update_rate * shape.radius;
+  }
+}
+
 TrackState CircleTracker::Track(const cv::Mat& frame) {
   TrackState s;
   s.mode = Mode::kTrack;
@@ -273,26 +298,7 @@ TrackState CircleTracker::Track(const cv::Mat& frame) {
   // Model update every `update_period` frames, where ρ ∈ [T_l, T_h].
   if (++frames_since_check_ >= options_.update_period) {
     frames_since_check_ = 0;
-    if (colour.valid && wc >= options_.low_threshold && wc <= options_.high_threshold) {
-      HueHistogram now;
-      ColourRho(frame, s.centre, s.radius, &now);
-      colour_model_.BlendTowards(now, options_.update_rate);
-    }
-    if (shape.valid && ws >= options_.low_threshold && ws <= options_.high_threshold) {
-      std::vector<double> sectors;
-      circles::Circle c;
-      c.centre = shape.centre;
-      c.radius = shape.radius;
-      ShapeRho(frame, c, &sectors);
-      double total = 0;
-      for (double v : sectors) total += v;
-      for (size_t u = 0; total > 0 && u < sectors.size(); ++u) {
-        shape_model_.sectors[u] = (1 - options_.update_rate) * shape_model_.sectors[u] + options_.update_rate * sectors[u] / total;
-      }
-    }
-    if (shape.valid && ws >= options_.low_threshold) {
-      shape_model_.radius = (1 - options_.update_rate) * shape_model_.radius + options_.update_rate * shape.radius;
-    }
+    UpdateModels(frame, colour, shape, s);
   }
   velocity_ = s.centre - centre_;
   centre_ = s.centre;

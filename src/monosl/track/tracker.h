@@ -101,6 +101,7 @@ class CircleTracker {
   Candidate FindTarget(const cv::Mat& frame, bool allow_shape_only) const;
   TrackState Acquire(const Candidate& target, Mode mode);
   TrackState Track(const cv::Mat& frame);
+  void UpdateModels(const cv::Mat& frame, const Estimate& colour, const Estimate& shape, const TrackState& state);
   TrackState Detect(const cv::Mat& frame);
   void Finish(TrackState* state, const cv::Size& size) const;
 
