@@ -141,6 +141,83 @@ void CircleOptions::Check() const {
 
 CircleDetector::CircleDetector(CircleOptions options) : options_(options) { options_.Check(); }
 
+namespace {
+
+// The candidates from each edge contour (Algorithms 1–2): a whole circle by
+// the isoperimetric quotient, else the circles of its arcs.
+template <typename RadiusOk>
+std::vector<Candidate> ContourCandidates(const std::vector<std::vector<cv::Point>>& contours, const CircleOptions& o,
+                                         const RadiusOk& radius_ok) {
+  std::vector<Candidate> candidates;
+  std::vector<Eigen::Vector2d> points, arc;
+  for (const auto& contour : contours) {
+    if (static_cast<int>(contour.size()) < o.min_arc_points) continue;
+    // Whole circles: the isoperimetric quotient (Algorithm 2). R = 2S/P
+    // for a circle; the thesis's eq. 3-10, R = √(2S/P), is not a length.
+    const double area = std::abs(cv::contourArea(contour)), perimeter = cv::arcLength(contour, true);
+    if (perimeter > 0 && 4 * M_PI * area / (perimeter * perimeter) >= o.complete_quotient) {
+      // The contour's pixel perimeter runs long, so 2S/P comes out a few per
+      // cent short; the least-squares circle through the contour does not.
+      points.clear();
+      for (const cv::Point& p : contour) points.emplace_back(p.x, p.y);
+      std::optional<Circle> c = FitCircle(points, nullptr, false);
+      if (c && radius_ok(c->radius)) {
+        c->complete = true;
+        candidates.push_back({*c, 0, points});
+      }
+      continue;
+    }
+    // Arcs between high-curvature points, each fitted by a circle.
+    points.clear();
+    for (const cv::Point& p : contour) points.emplace_back(p.x, p.y);
+    const std::vector<int> vertices = DouglasPeuckerClosed(points, o.corner_epsilon_px);
+    for (const auto& [first, last] : Arcs(points, vertices, o.max_arc_turn_deg / kDegPerRad)) {
+      arc.clear();
+      for (int i = first; i <= last && i < first + static_cast<int>(points.size()); ++i) arc.push_back(points[i % points.size()]);
+      AddArcCandidates(arc, 0, static_cast<int>(arc.size()), 0, o, radius_ok, &candidates);
+    }
+  }
+  return candidates;
+}
+
+// Candidates validated against the edge map (eq. 3-17, 3-18) and those of one
+// object joined into one circle through all their contour points.
+template <typename RadiusOk>
+std::vector<Circle> JoinedCandidates(std::vector<Candidate> candidates, const cv::Mat& edges_near, const CircleOptions& o,
+                                     const RadiusOk& radius_ok) {
+  // Validation against the edge map, then duplicates merged (best first).
+  for (Candidate& c : candidates) c.alpha = Reinforcement(c.circle, edges_near);
+  std::sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) { return a.alpha > b.alpha; });
+  // Join the candidates of one object (Algorithm 1, step 3): one circle
+  // through all their contour points, checked against the edge map again.
+  std::vector<Candidate> joined;
+  for (Candidate& c : candidates) {
+    if (c.alpha < o.min_candidate_support) break;
+    const auto same = std::find_if(joined.begin(), joined.end(), [&](const Candidate& j) { return SameObject(j.circle, c.circle); });
+    if (same == joined.end()) {
+      joined.push_back(std::move(c));
+    } else {
+      same->points.insert(same->points.end(), c.points.begin(), c.points.end());
+      same->circle.complete = same->circle.complete || c.circle.complete;
+    }
+  }
+  std::vector<Circle> unique;
+  for (Candidate& j : joined) {
+    if (const std::optional<Circle> fit = FitCircle(j.points, nullptr, false)) {
+      Circle c = *fit;
+      c.complete = j.circle.complete;
+      if (radius_ok(c.radius) && Reinforcement(c, edges_near) >= o.min_candidate_support) {
+        unique.push_back(c);
+        continue;
+      }
+    }
+    unique.push_back(j.circle);
+  }
+  return unique;
+}
+
+}  // namespace
+
 std::vector<Circle> CircleDetector::Detect(const cv::Mat& image, cv::Rect roi) const {
   if (image.empty()) throw Error("circles: the image is empty");
   if ((image.depth() != CV_8U && image.depth() != CV_16U) || (image.channels() != 1 && image.channels() != 3 && image.channels() != 4)) {
@@ -178,64 +255,7 @@ std::vector<Circle> CircleDetector::Detect(const cv::Mat& image, cv::Rect roi) c
   auto radius_ok = [&](double r) { return r >= min_radius && r <= max_radius; };
   auto full_radius_ok = [&](double r) { return r >= o.min_radius_px && r <= max_radius * scale; };
 
-  std::vector<Candidate> candidates;
-  std::vector<Eigen::Vector2d> points, arc;
-  for (const auto& contour : contours) {
-    if (static_cast<int>(contour.size()) < o.min_arc_points) continue;
-    // Whole circles: the isoperimetric quotient (Algorithm 2). R = 2S/P
-    // for a circle; the thesis's eq. 3-10, R = √(2S/P), is not a length.
-    const double area = std::abs(cv::contourArea(contour)), perimeter = cv::arcLength(contour, true);
-    if (perimeter > 0 && 4 * M_PI * area / (perimeter * perimeter) >= o.complete_quotient) {
-      // The contour's pixel perimeter runs long, so 2S/P comes out a few per
-      // cent short; the least-squares circle through the contour does not.
-      points.clear();
-      for (const cv::Point& p : contour) points.emplace_back(p.x, p.y);
-      std::optional<Circle> c = FitCircle(points, nullptr, false);
-      if (c && radius_ok(c->radius)) {
-        c->complete = true;
-        candidates.push_back({*c, 0, points});
-      }
-      continue;
-    }
-    // Arcs between high-curvature points, each fitted by a circle.
-    points.clear();
-    for (const cv::Point& p : contour) points.emplace_back(p.x, p.y);
-    const std::vector<int> vertices = DouglasPeuckerClosed(points, o.corner_epsilon_px);
-    for (const auto& [first, last] : Arcs(points, vertices, o.max_arc_turn_deg / kDegPerRad)) {
-      arc.clear();
-      for (int i = first; i <= last && i < first + static_cast<int>(points.size()); ++i) arc.push_back(points[i % points.size()]);
-      AddArcCandidates(arc, 0, static_cast<int>(arc.size()), 0, o, radius_ok, &candidates);
-    }
-  }
-
-  // Validation against the edge map, then duplicates merged (best first).
-  for (Candidate& c : candidates) c.alpha = Reinforcement(c.circle, edges_near);
-  std::sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) { return a.alpha > b.alpha; });
-  // Join the candidates of one object (Algorithm 1, step 3): one circle
-  // through all their contour points, checked against the edge map again.
-  std::vector<Candidate> joined;
-  for (Candidate& c : candidates) {
-    if (c.alpha < o.min_candidate_support) break;
-    const auto same = std::find_if(joined.begin(), joined.end(), [&](const Candidate& j) { return SameObject(j.circle, c.circle); });
-    if (same == joined.end()) {
-      joined.push_back(std::move(c));
-    } else {
-      same->points.insert(same->points.end(), c.points.begin(), c.points.end());
-      same->circle.complete = same->circle.complete || c.circle.complete;
-    }
-  }
-  std::vector<Circle> unique;
-  for (Candidate& j : joined) {
-    if (const std::optional<Circle> fit = FitCircle(j.points, nullptr, false)) {
-      Circle c = *fit;
-      c.complete = j.circle.complete;
-      if (radius_ok(c.radius) && Reinforcement(c, edges_near) >= o.min_candidate_support) {
-        unique.push_back(c);
-        continue;
-      }
-    }
-    unique.push_back(j.circle);
-  }
+  std::vector<Circle> unique = JoinedCandidates(ContourCandidates(contours, o, radius_ok), edges_near, o, radius_ok);
 
   std::vector<Circle> found;
   cv::Mat grey_float;
