@@ -112,6 +112,37 @@ double LineDistancePx(const LineSummary& s, const Eigen::Vector2d& p, const Eige
   return std::sqrt(0.5 * (std::pow(normal.dot(s.a - p), 2) + std::pow(normal.dot(s.b - p), 2)));
 }
 
+// Refines the corner's pose and the visible edge's width by least squares on
+// the four image lines (Ceres); false when it does not converge.
+bool RefineCorner(const CornerModel& model, double turn[3], double origin[3], double* width, Eigen::Matrix3d* r) {
+  ceres::Problem problem;
+  problem.AddResidualBlock(new ceres::AutoDiffCostFunction<CornerModel, 8, 3, 3, 1>(new CornerModel(model)), nullptr, turn, origin, width);
+  ceres::Solver::Options solver;
+  solver.linear_solver_type = ceres::DENSE_QR;
+  solver.max_num_iterations = 20;
+  solver.logging_type = ceres::SILENT;
+  ceres::Solver::Summary summary;
+  ceres::Solve(solver, &problem, &summary);
+  if (!std::isfinite(summary.final_cost) || *width <= 0) return false;
+  Eigen::Matrix3d delta;
+  ceres::AngleAxisToRotationMatrix(turn, ceres::ColumnMajorAdapter3x3(delta.data()));
+  *r = *r * delta;
+  return true;
+}
+
+// How well the corner reproduces the four image lines: RMS of their
+// distances (px) from the projected edges and laser crossings.
+double ReprojectionRms(const CornerModel& model, const std::array<Eigen::Vector3d, 2>& corners,
+                       const std::array<Eigen::Vector3d, 2>& crossings, const Eigen::Vector3d& side) {
+  auto project = [&](const Eigen::Vector3d& x) { return CornerModel::Project<double>(model.k, x); };
+  double sum = 0;
+  sum += std::pow(LineDistancePx(model.lines[0], project(corners[0]), project(corners[1])), 2);
+  sum += std::pow(LineDistancePx(model.lines[1], project(corners[0]), project(corners[0] + 10.0 * side)), 2);
+  sum += std::pow(LineDistancePx(model.lines[2], project(corners[1]), project(corners[1] + 10.0 * side)), 2);
+  sum += std::pow(LineDistancePx(model.lines[3], project(crossings[0]), project(crossings[1])), 2);
+  return std::sqrt(sum / 4.0);
+}
+
 }  // namespace
 
 FacePose EstimateFacePose(const SlipFeatures& features, const Sensor& sensor, const PoseOptions& options) {
@@ -163,20 +194,7 @@ FacePose EstimateFacePose(const SlipFeatures& features, const Sensor& sensor, co
   const CornerModel model{k, r, laser.Coefficients(),
                           {Summarise(features.end_edge), Summarise(features.sides[0]), Summarise(features.sides[1]),
                            Summarise(features.laser)}};
-  if (options.refine) {
-    ceres::Problem problem;
-    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<CornerModel, 8, 3, 3, 1>(new CornerModel(model)), nullptr, turn, origin, &width);
-    ceres::Solver::Options solver;
-    solver.linear_solver_type = ceres::DENSE_QR;
-    solver.max_num_iterations = 20;
-    solver.logging_type = ceres::SILENT;
-    ceres::Solver::Summary summary;
-    ceres::Solve(solver, &problem, &summary);
-    if (!std::isfinite(summary.final_cost) || width <= 0) return fail("the rectangle fit did not converge");
-    Eigen::Matrix3d delta;
-    ceres::AngleAxisToRotationMatrix(turn, ceres::ColumnMajorAdapter3x3(delta.data()));
-    r = r * delta;
-  }
+  if (options.refine && !RefineCorner(model, turn, origin, &width, &r)) return fail("the rectangle fit did not converge");
 
   // Result, and how well the (refined) corner reproduces the four lines.
   const Eigen::Vector3d corner1(origin[0], origin[1], origin[2]);
@@ -186,20 +204,14 @@ FacePose EstimateFacePose(const SlipFeatures& features, const Sensor& sensor, co
   out.edge_length_mm = width;
   out.camera_from_object.linear() = r;
   out.camera_from_object.translation() = 0.5 * (corner1 + corner2);
-  auto project = [&](const Eigen::Vector3d& x) { return CornerModel::Project<double>(k, x); };
-  double sum = 0;
   const Eigen::Vector3d y = r.col(1);
-  sum += std::pow(LineDistancePx(model.lines[0], project(corner1), project(corner2)), 2);
-  sum += std::pow(LineDistancePx(model.lines[1], project(corner1), project(corner1 + 10.0 * y)), 2);
-  sum += std::pow(LineDistancePx(model.lines[2], project(corner2), project(corner2 + 10.0 * y)), 2);
   for (int s = 0; s < 2; ++s) {
     const Eigen::Vector3d& c = out.corners[s];
     // P5, P6: the sides met with the laser plane.
     const double along = -(laser.SignedDistance(c)) / laser.normal.dot(y);
     out.crossings[s] = c + along * y;
   }
-  sum += std::pow(LineDistancePx(model.lines[3], project(out.crossings[0]), project(out.crossings[1])), 2);
-  out.rms_px = std::sqrt(sum / 4.0);
+  out.rms_px = ReprojectionRms(model, out.corners, out.crossings, y);
   if (out.rms_px > options.max_rms_px) {
     return fail("the edges and the laser line do not fit one flat rectangle (" + std::to_string(out.rms_px) +
                 " px off); the face may be curved or an edge misdetected");
