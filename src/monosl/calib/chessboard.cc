@@ -5,6 +5,7 @@
 #include <algorithm>
 
 #include "monosl/core/error.h"
+#include "monosl/core/grey_image.h"
 
 namespace monosl::calib {
 
@@ -30,14 +31,7 @@ std::vector<cv::Point3f> BoardPoints(BoardSize board, double square_mm) {
 
 ChessboardDetection DetectChessboard(const cv::Mat& image, BoardSize board) {
   ChessboardDetection out;
-  cv::Mat grey = image;
-  if (image.channels() == 3) cv::cvtColor(image, grey, cv::COLOR_BGR2GRAY);
-  if (image.channels() == 4) cv::cvtColor(image, grey, cv::COLOR_BGRA2GRAY);
-  if (grey.depth() != CV_8U) {
-    double max_value;
-    cv::minMaxLoc(grey, nullptr, &max_value);
-    grey.convertTo(grey, CV_8U, max_value > 0 ? 255.0 / max_value : 1.0);
-  }
+  const cv::Mat grey = Grey8(image);
   const cv::Size pattern(board.columns, board.rows);
   std::vector<cv::Point2f> corners;
   if (cv::findChessboardCorners(grey, pattern, corners, cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE)) {

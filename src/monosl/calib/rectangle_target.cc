@@ -11,6 +11,7 @@
 #include "monosl/core/dark_regions.h"
 #include "monosl/core/edge_points.h"
 #include "monosl/core/fitting.h"
+#include "monosl/core/grey_image.h"
 #include "monosl/core/statistics.h"
 
 namespace monosl::calib {

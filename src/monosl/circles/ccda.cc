@@ -8,6 +8,7 @@
 #include "monosl/circles/radial_refinement.h"
 #include "monosl/core/edge_points.h"
 #include "monosl/core/error.h"
+#include "monosl/core/grey_image.h"
 #include "monosl/core/units.h"
 
 namespace monosl::circles {
@@ -31,18 +32,6 @@ bool SameObject(const Circle& a, const Circle& b) {
 bool SameCircle(const Circle& a, const Circle& b) {
   const double tolerance = std::max(2.0, 0.15 * std::min(a.radius, b.radius));
   return (a.centre - b.centre).norm() < tolerance && std::abs(a.radius - b.radius) < tolerance;
-}
-
-cv::Mat Grey8(const cv::Mat& image) {
-  cv::Mat grey = image;
-  if (image.channels() == 3) cv::cvtColor(image, grey, cv::COLOR_BGR2GRAY);
-  if (image.channels() == 4) cv::cvtColor(image, grey, cv::COLOR_BGRA2GRAY);
-  if (grey.depth() == CV_16U) {
-    double high;
-    cv::minMaxLoc(grey, nullptr, &high);
-    grey.convertTo(grey, CV_8U, high > 0 ? 255.0 / high : 1.0);
-  }
-  return grey;
 }
 
 // Thesis eq. 3-17, 3-18: the share of the candidate's midpoint-circle

@@ -4,15 +4,6 @@
 
 namespace monosl {
 
-cv::Mat GreyFloat(const cv::Mat& image) {
-  cv::Mat grey = image;
-  if (image.channels() == 3) cv::cvtColor(image, grey, cv::COLOR_BGR2GRAY);
-  if (image.channels() == 4) cv::cvtColor(image, grey, cv::COLOR_BGRA2GRAY);
-  cv::Mat f;
-  grey.convertTo(f, CV_32F);
-  return f;
-}
-
 cv::Mat DarkMask(const cv::Mat& grey_float, double blur_sigma_px) {
   double low, high;
   cv::minMaxLoc(grey_float, &low, &high);

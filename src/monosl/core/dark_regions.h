@@ -5,9 +5,6 @@
 
 namespace monosl {
 
-// An 8- or 16-bit, mono or colour (BGR, BGRA) image as single-channel float grey levels.
-cv::Mat GreyFloat(const cv::Mat& image);
-
 // The dark regions of an image of dark marks on a light surface: the grey
 // levels stretched to their range, smoothed by a Gaussian of `blur_sigma_px`,
 // split by Otsu's threshold. CV_8U, 255 where dark.

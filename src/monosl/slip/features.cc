@@ -5,7 +5,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "monosl/core/dark_regions.h"
+#include "monosl/core/grey_image.h"
 #include "monosl/core/error.h"
 #include "monosl/slip/laser_line.h"
 #include "monosl/slip/rectangle_outline.h"
