@@ -44,8 +44,8 @@ TEST(Intrinsics, MatchesOpenCvOnItsOwnSampleImages) {
   EXPECT_GE(used, 12);
 }
 
-TEST(Intrinsics, RecoversASimulatedCameraAndRejectsBadViews) {
-  // A wide lens (6 mm, ±25°) with distortion, so every parameter is well determined.
+// A wide lens (6 mm, ±25°) with distortion, so every parameter is well determined.
+Sensor WideLensSensor() {
   SensorDesign design;
   design.image_width = 648;
   design.image_height = 486;
@@ -55,7 +55,11 @@ TEST(Intrinsics, RecoversASimulatedCameraAndRejectsBadViews) {
   design.working_half_range_mm = 50;
   SensorParts parts = DesignSensor(design).parts();
   parts.camera = PinholeCamera(parts.camera.width(), parts.camera.height(), parts.camera.camera_matrix(), {-0.15, 0.08, 0, 0, 0});
-  const Sensor sensor = Sensor::FromParts(parts);
+  return Sensor::FromParts(parts);
+}
+
+TEST(Intrinsics, RecoversASimulatedCameraAndRejectsBadViews) {
+  const Sensor sensor = WideLensSensor();
   const sim::SimulationCase boards =
       sim::BuildBuiltinScene("calib_chessboard", sensor, {{"poses", "16"}, {"square", "6"}, {"board", "7x5"}, {"tilt", "50"}, {"distance", "150"}});
   sim::RenderOptions options;
@@ -93,16 +97,7 @@ TEST(Intrinsics, RecoversASimulatedCameraAndRejectsBadViews) {
 // the same camera as from a chessboard. Circle centres under perspective are
 // slightly off the centres of their images, so the tolerance is a little wider.
 TEST(Intrinsics, CircleGrid) {
-  SensorDesign design;
-  design.image_width = 648;
-  design.image_height = 486;
-  design.pixel_pitch_um = 8.8;
-  design.focal_length_mm = 6.0;
-  design.working_distance_mm = 150;
-  design.working_half_range_mm = 50;
-  SensorParts parts = DesignSensor(design).parts();
-  parts.camera = PinholeCamera(parts.camera.width(), parts.camera.height(), parts.camera.camera_matrix(), {-0.15, 0.08, 0, 0, 0});
-  const Sensor sensor = Sensor::FromParts(parts);
+  const Sensor sensor = WideLensSensor();
   const sim::SimulationCase plates = sim::BuildBuiltinScene(
       "calib_chessboard", sensor,
       {{"poses", "16"}, {"square", "6"}, {"board", "7x5"}, {"tilt", "40"}, {"distance", "150"}, {"pattern", "circles"}});

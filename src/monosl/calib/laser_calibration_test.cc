@@ -28,6 +28,26 @@ sim::RenderOptions Options() {
   return o;
 }
 
+// A built-in calibration scene's views, each with the laser on and off.
+struct Views {
+  sim::SimulationCase simulation;
+  std::vector<cv::Mat> images, off;
+  std::vector<std::string> names;
+};
+
+Views RenderViews(const Sensor& sensor, const std::string& scene, const std::map<std::string, std::string>& parameters) {
+  Views v;
+  v.simulation = sim::BuildBuiltinScene(scene, sensor, parameters);
+  for (size_t k = 0; k < v.simulation.views.size(); ++k) {
+    const sim::RenderedFrame f = sim::Renderer(sensor, v.simulation.views[k].scene, Options()).Render(k + 1, true);
+    v.images.push_back(f.image);
+    v.off.push_back(f.laser_off);
+    v.names.push_back(v.simulation.views[k].name);
+  }
+  return v;
+}
+
+// The thesis's rectangle views as laser-on/off pairs.
 struct Pairs {
   sim::SimulationCase simulation;
   std::vector<std::pair<cv::Mat, cv::Mat>> images;
@@ -35,13 +55,9 @@ struct Pairs {
 };
 
 Pairs RenderPairs(const Sensor& sensor, const std::map<std::string, std::string>& parameters) {
-  Pairs p;
-  p.simulation = sim::BuildBuiltinScene("calib_rectangle", sensor, parameters);
-  for (size_t k = 0; k < p.simulation.views.size(); ++k) {
-    const sim::RenderedFrame f = sim::Renderer(sensor, p.simulation.views[k].scene, Options()).Render(k + 1, true);
-    p.images.push_back({f.image, f.laser_off});
-    p.names.push_back(p.simulation.views[k].name);
-  }
+  Views v = RenderViews(sensor, "calib_rectangle", parameters);
+  Pairs p{std::move(v.simulation), {}, std::move(v.names)};
+  for (size_t k = 0; k < v.images.size(); ++k) p.images.push_back({v.images[k], v.off[k]});
   return p;
 }
 
@@ -156,16 +172,8 @@ TEST(LaserCalibration, ChessboardVariantWithASingleVerticalLine) {
   design.direction = StripeDirection::kDown;
   design.baseline_mm = 40;
   const Sensor sensor = DesignSensor(design);
-  const sim::SimulationCase boards = sim::BuildBuiltinScene(
-      "calib_chessboard", sensor, {{"poses", "8"}, {"square", "4"}, {"board", "7x5"}, {"tilt", "45"}, {"laser", "on"}});
-  std::vector<cv::Mat> images, off;
-  std::vector<std::string> names;
-  for (size_t k = 0; k < boards.views.size(); ++k) {
-    const sim::RenderedFrame f = sim::Renderer(sensor, boards.views[k].scene, Options()).Render(k + 1, true);
-    images.push_back(f.image);
-    off.push_back(f.laser_off);
-    names.push_back(boards.views[k].name);
-  }
+  const Views boards =
+      RenderViews(sensor, "calib_chessboard", {{"poses", "8"}, {"square", "4"}, {"board", "7x5"}, {"tilt", "45"}, {"laser", "on"}});
   LaserCalibrationOptions options;
   options.min_poses = 3;
   const Eigen::Vector3d p = sensor.camera_from_laser() * Eigen::Vector3d(0, 0, 220);
@@ -173,7 +181,7 @@ TEST(LaserCalibration, ChessboardVariantWithASingleVerticalLine) {
   for (bool with_off : {true, false}) {
     SCOPED_TRACE(with_off ? "with laser-off images" : "without laser-off images");
     const LaserCalibrationResult r =
-        CalibrateLaserWithTarget(sensor.camera(), images, with_off ? off : std::vector<cv::Mat>{}, names,
+        CalibrateLaserWithTarget(sensor.camera(), boards.images, with_off ? boards.off : std::vector<cv::Mat>{}, boards.names,
                                  CalibrationTarget::Chessboard({7, 5}, 4.0), options);
     ASSERT_EQ(r.sensor.plane_count(), 1);
     EXPECT_EQ(r.sensor.stripe_direction(), StripeDirection::kDown);
@@ -193,23 +201,15 @@ TEST(LaserCalibration, CircleGridVariant) {
   design.baseline_mm = 40;
   design.line_spacing_deg = 2.0;  // all three lines on the plate
   const Sensor sensor = DesignSensor(design);
-  const sim::SimulationCase plates = sim::BuildBuiltinScene(
-      "calib_chessboard", sensor,
-      {{"poses", "8"}, {"square", "5"}, {"board", "7x5"}, {"tilt", "45"}, {"laser", "on"}, {"pattern", "circles"}});
-  std::vector<cv::Mat> images, off;
-  std::vector<std::string> names;
-  for (size_t k = 0; k < plates.views.size(); ++k) {
-    const sim::RenderedFrame f = sim::Renderer(sensor, plates.views[k].scene, Options()).Render(k + 1, true);
-    images.push_back(f.image);
-    off.push_back(f.laser_off);
-    names.push_back(plates.views[k].name);
-  }
+  const Views plates = RenderViews(sensor, "calib_chessboard",
+                                   {{"poses", "8"}, {"square", "5"}, {"board", "7x5"}, {"tilt", "45"}, {"laser", "on"}, {"pattern", "circles"}});
   LaserCalibrationOptions options;
   options.min_poses = 3;
   for (bool with_off : {true, false}) {
     SCOPED_TRACE(with_off ? "with laser-off images" : "without laser-off images");
-    const LaserCalibrationResult r = CalibrateLaserWithTarget(sensor.camera(), images, with_off ? off : std::vector<cv::Mat>{}, names,
-                                                              CalibrationTarget::Circles({7, 5}, 5.0), options);
+    const LaserCalibrationResult r =
+        CalibrateLaserWithTarget(sensor.camera(), plates.images, with_off ? plates.off : std::vector<cv::Mat>{}, plates.names,
+                                 CalibrationTarget::Circles({7, 5}, 5.0), options);
     ASSERT_EQ(r.sensor.plane_count(), 3);
     for (int i = 0; i < 3; ++i) {
       EXPECT_LT(AngleDeg(r.sensor.laser_planes()[i].normal, sensor.laser_planes()[i].normal), 0.05) << "plane " << i;
