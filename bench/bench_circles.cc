@@ -14,6 +14,7 @@
 #include "monosl/circles/ccda.h"
 #include "monosl/testing/circle_truth.h"
 #include "monosl/sim/flat_scenes.h"
+#include "hough_baseline.h"
 #include "timing.h"
 
 using namespace monosl;
@@ -22,26 +23,8 @@ namespace {
 
 using Detector = std::function<std::vector<circles::Circle>(const cv::Mat& grey_or_colour)>;
 
-std::vector<circles::Circle> FromHough(const std::vector<cv::Vec3f>& found) {
-  std::vector<circles::Circle> out;
-  for (const cv::Vec3f& c : found) {
-    circles::Circle circle;
-    circle.centre = Eigen::Vector2d(c[0], c[1]);
-    circle.radius = c[2];
-    out.push_back(circle);
-  }
-  return out;
-}
-
 Detector Hough(int method, double param1, double param2) {
-  return [=](const cv::Mat& image) {
-    cv::Mat grey;
-    cv::cvtColor(image, grey, cv::COLOR_BGR2GRAY);
-    cv::GaussianBlur(grey, grey, cv::Size(5, 5), 1.0);  // the blur CCDA uses
-    std::vector<cv::Vec3f> found;
-    cv::HoughCircles(grey, found, method, method == cv::HOUGH_GRADIENT_ALT ? 1.5 : 1.0, 12, param1, param2, 6, 70);
-    return FromHough(found);
-  };
+  return [=](const cv::Mat& image) { return bench::HoughCirclesOf(image, {method, param1, param2, 6, 70}); };
 }
 
 struct Result {

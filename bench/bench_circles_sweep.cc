@@ -24,6 +24,7 @@
 #include "monosl/core/error.h"
 #include "monosl/sim/flat_scenes.h"
 #include "monosl/testing/circle_truth.h"
+#include "hough_baseline.h"
 #include "sweep_support.h"
 #include "timing.h"
 
@@ -44,10 +45,7 @@ Arguments Parse(int argc, char** argv) {
   Arguments a;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) throw Error(arg + " needs a value");
-      return argv[++i];
-    };
+    auto value = [&] { return bench::OptionValue(argc, argv, &i); };
     if (arg == "--images") {
       a.images = std::stoi(value());
     } else if (arg == "--cli") {
@@ -91,26 +89,8 @@ DrawnImage DrawImage(int index) {
   return out;
 }
 
-std::vector<circles::Circle> FromHough(const std::vector<cv::Vec3f>& found) {
-  std::vector<circles::Circle> out;
-  for (const cv::Vec3f& c : found) {
-    circles::Circle circle;
-    circle.centre = Eigen::Vector2d(c[0], c[1]);
-    circle.radius = c[2];
-    out.push_back(circle);
-  }
-  return out;
-}
-
 Detector Hough(double param2) {
-  return [=](const cv::Mat& image, int) {
-    cv::Mat grey;
-    cv::cvtColor(image, grey, cv::COLOR_BGR2GRAY);
-    cv::GaussianBlur(grey, grey, cv::Size(5, 5), 1.0);
-    std::vector<cv::Vec3f> found;
-    cv::HoughCircles(grey, found, cv::HOUGH_GRADIENT, 1.0, 12, 100, param2, 5, 85);
-    return FromHough(found);
-  };
+  return [=](const cv::Mat& image, int) { return bench::HoughCirclesOf(image, {cv::HOUGH_GRADIENT, 100, param2, 5, 85}); };
 }
 
 std::string ImagePath(const Arguments& a, int index) {

@@ -54,10 +54,7 @@ Arguments Parse(int argc, char** argv) {
   Arguments a;
   for (int i = 1; i < argc; ++i) {
     const std::string k = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) throw Error(k + " needs a value");
-      return argv[++i];
-    };
+    auto value = [&] { return bench::OptionValue(argc, argv, &i); };
     if (k == "--frames") a.frames = value();
     else if (k == "--cli") a.cli = value();
     else if (k == "--sequences") a.sequences = std::stoi(value());

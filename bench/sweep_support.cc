@@ -7,6 +7,8 @@
 #include <iterator>
 #include <memory>
 
+#include "monosl/core/error.h"
+
 namespace monosl::bench {
 
 std::string Number(double v) {
@@ -43,6 +45,11 @@ std::string CommandOutput(const std::string& command) {
 
 double Value(const nlohmann::json& j, const char* key) {
   return j.contains(key) && j[key].is_number() ? j[key].get<double>() : NAN;
+}
+
+std::string OptionValue(int argc, char** argv, int* i) {
+  if (*i + 1 >= argc) throw Error(std::string(argv[*i]) + " needs a value");
+  return argv[++*i];
 }
 
 }  // namespace monosl::bench

@@ -38,6 +38,10 @@ void FreshFolder(const std::string& folder);
 // What a shell command prints on stdout (its stderr is dropped).
 std::string CommandOutput(const std::string& command);
 
+// The value after the option argv[*i] (and *i moved onto it); throws
+// monosl::Error when the command line ends first.
+std::string OptionValue(int argc, char** argv, int* i);
+
 // A JSON value as a number, NaN when missing or not a number.
 double Value(const nlohmann::json& j, const char* key);
 
