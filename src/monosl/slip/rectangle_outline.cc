@@ -94,12 +94,16 @@ bool PartialOutline(const std::vector<cv::Point>& contour, const cv::Size& size,
   }
   // The stretches by length; `order` keeps where each lies along the contour.
   std::vector<int> order(stretches.size());
-  for (size_t k = 0; k < order.size(); ++k) order[k] = static_cast<int>(k);
-  std::sort(order.begin(), order.end(), [&](int a, int b) { return Length(stretches[a]) > Length(stretches[b]); });
+  std::vector<double> length(stretches.size());
+  for (size_t k = 0; k < order.size(); ++k) {
+    order[k] = static_cast<int>(k);
+    length[k] = Length(stretches[k]);
+  }
+  std::sort(order.begin(), order.end(), [&](int a, int b) { return length[a] > length[b]; });
   if (order.empty() || stretches[order[0]].size() < 4) return false;
-  const double longest = Length(stretches[order[0]]);
+  const double longest = length[order[0]];
   double others = 0;
-  for (size_t k = 1; k < order.size(); ++k) others += Length(stretches[order[k]]);
+  for (size_t k = 1; k < order.size(); ++k) others += length[order[k]];
   // The three edges in one stretch: the region leaves the view across both sides.
   if (others <= kNotchShare * longest) {
     const std::optional<std::vector<Eigen::Vector2d>> poly = Simplified(stretches[order[0]], 4, longest, scale);
@@ -110,7 +114,7 @@ bool PartialOutline(const std::vector<cv::Point>& contour, const cv::Size& size,
   }
   // Two stretches: the end edge too runs out of view, so one corner lies
   // beyond the border, where the end edge and the other side meet.
-  const double second = Length(stretches[order[1]]);
+  const double second = length[order[1]];
   if (stretches[order[1]].size() < 2 || others - second > kNotchShare * longest) return false;
   // The corner lies in the border run from where one stretch leaves the view
   // to where the other comes back: whichever way round puts it nearest.
@@ -395,7 +399,6 @@ void CollectOutlines(const cv::Mat& smooth, const cv::Mat& region, int scale, co
         *uncrossed = *uncrossed || fit == WholeFit::kNotCrossed;
         if (fit != WholeFit::kOk) continue;
       }
-      o.area = scale * scale * cv::contourArea(contour);
       MeasureSteps(smooth, &o);
       if (o.score > 0) found->push_back(o);
     }

@@ -18,7 +18,6 @@ namespace monosl::slip {
 struct Outline {
   std::array<Eigen::Vector2d, 4> v;  // image pixels
   bool whole = false;                // all four edges in view
-  double area = 0;                   // px²
   // Grey-level step across the end edge and the two sides (light side − dark
   // side, a few pixels either side, median along the edge).
   std::array<double, 3> contrast{0, 0, 0};
@@ -47,8 +46,9 @@ int OutlinePasses();
 // integrated along a line does not), and measures its steps again.
 void AlignOutline(const cv::Mat& smooth, Outline* outline);
 
-// The share of the edge a → b (its middle 80 %) across which the image steps
-// by at least `level` grey levels, light side away from `inside`.
+// The share of the edge a → b (its middle 80 %, in ten parts, each part's
+// step averaged along it) across which the image steps by at least `level`
+// grey levels, light side away from `inside`.
 double StepCoverage(const cv::Mat& smooth, const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& inside,
                     double level);
 
