@@ -8,6 +8,8 @@
 #include <vector>
 
 #include "monosl/core/error.h"
+#include "monosl/stripe/signal_rows.h"
+#include "monosl/stripe/statistics.h"
 
 namespace monosl::stripe {
 namespace {
@@ -15,6 +17,8 @@ namespace {
 constexpr double kColourNoise = 6.0;  // a colour's light stands out when it is this many noise σ above the frame …
 constexpr double kRivalColour = 0.2;  // … and a rival colour when also this share of the brightest colour's
 constexpr int kMinCoreClosePx = 5, kCoreCloseDivisor = 100;  // a saturated core this wide (px, or share of the image) is closed
+constexpr double kNearSaturation = 0.95;  // share of full scale from which the laser's colour counts as saturated
+constexpr int kSaturationChunk = 128;     // work columns per saturation mark
 
 std::string Describe(const cv::Mat& m) {
   return std::to_string(m.cols) + "×" + std::to_string(m.rows) + ", " + std::to_string(m.channels()) + " channel(s), " +
@@ -28,94 +32,12 @@ enum class Rule {
   kWhite,       // the mean of the three, minus their laser-off mean
 };
 
-struct Cell {
-  int b = 0, g = 0, r = 0;
-  int Of(LaserColour c) const { return c == LaserColour::kRed ? r : c == LaserColour::kGreen ? g : b; }
-};
-
-// Gains (×256) that make the room light grey: lamps are rarely white, and a
-// warm lamp on white paper reads as a red tint everywhere.
+// Gains that make the room light grey: lamps are rarely white, and a warm
+// lamp on white paper reads as a red tint everywhere.
 struct Balance {
-  int b = 256, g = 256, r = 256;
-  Cell Apply(const Cell& c) const { return {c.b * b >> 8, c.g * g >> 8, c.r * r >> 8}; }
+  double b = 1, g = 1, r = 1;
+  double Of(LaserColour c) const { return c == LaserColour::kRed ? r : c == LaserColour::kGreen ? g : b; }
 };
-
-// The colours of the cells of one work row.
-template <typename T>
-class ColourRow {
- public:
-  ColourRow(const cv::Mat& m, int y) : row_(m.ptr<T>(y)), channels_(m.channels()) {}
-  Cell At(int i) const {
-    const T* p = row_ + static_cast<size_t>(i) * channels_;
-    return {p[0], p[1], p[2]};
-  }
-
- private:
-  const T* row_;
-  int channels_;
-};
-
-template <typename T>
-class BayerRow {
- public:
-  BayerRow(const cv::Mat& m, int y, BayerPattern pattern)
-      : rows_{m.ptr<T>(2 * y), m.ptr<T>(2 * y + 1)},
-        r_(BayerSite(pattern, LaserColour::kRed)),
-        g_(BayerSite(pattern, LaserColour::kGreen)),
-        b_(BayerSite(pattern, LaserColour::kBlue)) {}
-  Cell At(int i) const {
-    const int x = 2 * i;
-    const int g = (Site(x, g_.x(), g_.y()) + Site(x, 1 - g_.x(), 1 - g_.y()) + 1) / 2;
-    return {Site(x, b_.x(), b_.y()), g, Site(x, r_.x(), r_.y())};
-  }
-
- private:
-  int Site(int x, int dx, int dy) const { return rows_[dy][x + dx]; }
-  const T* rows_[2];
-  Eigen::Vector2i r_, g_, b_;
-};
-
-template <typename T>
-class MonoRow {
- public:
-  MonoRow(const cv::Mat& m, int y) : row_(m.ptr<T>(y)) {}
-  int At(int i) const { return row_[i]; }
-
- private:
-  const T* row_;
-};
-
-// One work row from the laser-on cells and, for kDifference and kWhite, the laser-off ones.
-template <typename T, typename Row>
-void MakeRow(const Row& on, const std::optional<Row>& off, Rule rule, LaserColour colour, const Balance& balance, int width,
-             int max_value, T* out) {
-  for (int i = 0; i < width; ++i) {
-    const Cell c = rule == Rule::kChromatic ? balance.Apply(on.At(i)) : on.At(i);
-    int v;
-    if (rule == Rule::kWhite) {
-      v = (c.b + c.g + c.r) / 3;
-      if (off) {
-        const Cell d = off->At(i);
-        v -= (d.b + d.g + d.r) / 3;
-      }
-    } else if (rule == Rule::kDifference) {
-      v = c.Of(colour) - (off ? off->At(i).Of(colour) : 0);
-    } else {
-      const int others = colour == LaserColour::kRed ? std::max(c.g, c.b) : colour == LaserColour::kGreen ? std::max(c.r, c.b) : std::max(c.r, c.g);
-      v = c.Of(colour) - others;
-    }
-    out[i] = static_cast<T>(std::clamp(v, 0, max_value));
-  }
-}
-
-template <typename T>
-void MakeMonoRow(const MonoRow<T>& on, const std::optional<MonoRow<T>>& off, int width, T* out) {
-  if (!off) {
-    for (int i = 0; i < width; ++i) out[i] = static_cast<T>(on.At(i));
-    return;
-  }
-  for (int i = 0; i < width; ++i) out[i] = static_cast<T>(std::max(0, on.At(i) - off->At(i)));
-}
 
 struct Frame {
   const cv::Mat& image;
@@ -125,25 +47,89 @@ struct Frame {
   int work_width() const { return bayer != BayerPattern::kNone ? image.cols / 2 : image.cols; }
   int work_height() const { return bayer != BayerPattern::kNone ? image.rows / 2 : image.rows; }
   bool colour() const { return image.channels() > 1 || bayer != BayerPattern::kNone; }
+  int max_value() const { return image.depth() == CV_8U ? 255 : 65535; }
 };
 
-// Work row y of the frame under a rule and colour.
-template <typename T>
-void FrameRow(const Frame& f, int y, Rule rule, LaserColour colour, T* out) {
-  const int width = f.work_width();
-  const int max_value = f.image.depth() == CV_8U ? 255 : 65535;
-  const bool with_off = !f.background.empty();
-  if (f.bayer != BayerPattern::kNone) {
-    const std::optional<BayerRow<T>> off = with_off ? std::optional<BayerRow<T>>(BayerRow<T>(f.background, y, f.bayer)) : std::nullopt;
-    MakeRow<T>(BayerRow<T>(f.image, y, f.bayer), off, rule, colour, f.balance, width, max_value, out);
-  } else if (f.image.channels() > 1) {
-    const std::optional<ColourRow<T>> off = with_off ? std::optional<ColourRow<T>>(ColourRow<T>(f.background, y)) : std::nullopt;
-    MakeRow<T>(ColourRow<T>(f.image, y), off, rule, colour, f.balance, width, max_value, out);
-  } else {
-    const std::optional<MonoRow<T>> off = with_off ? std::optional<MonoRow<T>>(MonoRow<T>(f.background, y)) : std::nullopt;
-    MakeMonoRow<T>(MonoRow<T>(f.image, y), off, width, out);
-  }
+// The two colours other than the laser's.
+std::pair<LaserColour, LaserColour> Others(LaserColour c) {
+  if (c == LaserColour::kRed) return {LaserColour::kGreen, LaserColour::kBlue};
+  if (c == LaserColour::kGreen) return {LaserColour::kRed, LaserColour::kBlue};
+  return {LaserColour::kRed, LaserColour::kGreen};
 }
+
+// Work rows of a frame under a rule and colour. A laser-off frame is
+// subtracted from the raw rows first (stride 1, every channel or site),
+// then the rule picks or combines the colours.
+template <typename T>
+class RowMaker {
+ public:
+  RowMaker(const Frame& f, Rule rule, LaserColour colour)
+      : f_(f),
+        rule_(rule),
+        colour_(colour),
+        width_(f.work_width()),
+        raw_width_(f.image.cols * f.image.channels()),
+        planes_(3 * static_cast<size_t>(width_)),
+        raw_(f.background.empty() ? 0 : 2 * static_cast<size_t>(raw_width_)) {}
+
+  // Work row y into `out`. Under the chromatic rule, `saturated` gets one
+  // mark per kSaturationChunk work columns: whether the laser's colour nears
+  // full scale there.
+  void Make(int y, T* out, uint8_t* saturated = nullptr) {
+    if (!f_.colour()) {
+      if (f_.background.empty()) std::copy_n(f_.image.ptr<T>(y), width_, out);
+      else rows::Difference(f_.image.ptr<T>(y), f_.background.ptr<T>(y), width_, out);
+      return;
+    }
+    const rows::SourceRows<T> source = Source(y);
+    if (rule_ == Rule::kDifference) {
+      rows::GatherColour(source, colour_, width_, out);
+      return;
+    }
+    T* planes[3] = {Plane(0), Plane(1), Plane(2)};  // B, G, R
+    rows::GatherColours(source, width_, planes[0], planes[1], planes[2]);
+    if (rule_ == Rule::kWhite) {
+      rows::WhiteMean(planes[0], planes[1], planes[2], width_, out);
+      return;
+    }
+    const auto [first, second] = Others(colour_);
+    const T* laser = planes[rows::BgrIndex(colour_)];
+    using Gain = rows::GainFormat<T>;
+    const typename Gain::Wide gains[3] = {Gain::Of(f_.balance.Of(colour_)), Gain::Of(f_.balance.Of(first)),
+                                          Gain::Of(f_.balance.Of(second))};
+    rows::Chromatic(laser, planes[rows::BgrIndex(first)], planes[rows::BgrIndex(second)], gains, width_, f_.max_value(), out);
+    if (saturated) {
+      const T level = static_cast<T>(kNearSaturation * f_.max_value());
+      rows::MarkChunksReaching(laser, width_, kSaturationChunk, level, saturated);
+    }
+  }
+
+ private:
+  T* Plane(int k) { return planes_.data() + static_cast<size_t>(k) * width_; }
+
+  // The frame rows behind work row y, less the laser-off rows when there are any.
+  rows::SourceRows<T> Source(int y) {
+    rows::SourceRows<T> s;
+    s.channels = f_.image.channels();
+    s.bayer = f_.bayer;
+    const int count = f_.bayer != BayerPattern::kNone ? 2 : 1;
+    for (int k = 0; k < count; ++k) {
+      const int row = count * y + k;
+      s.rows[k] = f_.image.ptr<T>(row);
+      if (f_.background.empty()) continue;
+      T* difference = raw_.data() + static_cast<size_t>(k) * raw_width_;
+      rows::Difference(s.rows[k], f_.background.ptr<T>(row), raw_width_, difference);
+      s.rows[k] = difference;
+    }
+    return s;
+  }
+
+  const Frame& f_;
+  Rule rule_;
+  LaserColour colour_;
+  int width_, raw_width_;
+  std::vector<T> planes_, raw_;
+};
 
 struct Contrast {
   double level = 0;  // a high percentile over the median: how far the brightest light stands out
@@ -156,24 +142,19 @@ Contrast MeasureContrast(const Frame& f, Rule rule, LaserColour colour) {
   const int width = f.work_width(), height = f.work_height();
   const int step = std::max(1, height / 96);
   std::vector<T> row(width);
-  std::vector<int> values, differences;
+  ValueHistogram values(f.max_value()), differences(f.max_value());
+  RowMaker<T> maker(f, rule, colour);
   for (int y = step / 2; y < height; y += step) {
-    FrameRow<T>(f, y, rule, colour, row.data());
+    maker.Make(y, row.data());
     for (int x = 0; x + 1 < width; x += 2) {
-      values.push_back(row[x]);
-      differences.push_back(std::abs(static_cast<int>(row[x + 1]) - static_cast<int>(row[x])));
+      values.Add(row[x]);
+      differences.Add(std::abs(static_cast<int>(row[x + 1]) - static_cast<int>(row[x])));
     }
   }
   Contrast c;
-  if (values.empty()) return c;
-  auto quantile = [](std::vector<int>& v, double q) {
-    const size_t k = static_cast<size_t>(q * (v.size() - 1));
-    std::nth_element(v.begin(), v.begin() + k, v.end());
-    return static_cast<double>(v[k]);
-  };
-  const double median = quantile(values, 0.5);
-  c.level = quantile(values, 0.999) - median;
-  c.noise = std::max(0.5, quantile(differences, 0.5) / 0.954);
+  if (values.total() == 0) return c;
+  c.level = values.Quantile(0.999) - values.Quantile(0.5);
+  c.noise = std::max(0.5, differences.Quantile(0.5) / 0.954);
   return c;
 }
 
@@ -181,27 +162,30 @@ Contrast MeasureContrast(const Frame& f, Rule rule, LaserColour colour) {
 // (the lit surfaces, not the shadows) to the brightest channel's.
 template <typename T>
 Balance MeasureBalance(const Frame& f) {
-  std::vector<int> values[3];
+  std::vector<ValueHistogram> values(3, ValueHistogram(f.max_value()));
   const int width = f.work_width(), height = f.work_height();
   const int step = std::max(1, height / 64);
+  std::vector<T> planes(3 * static_cast<size_t>(width));
+  T* bgr[3] = {planes.data(), planes.data() + width, planes.data() + 2 * width};
   for (int y = step / 2; y < height; y += step) {
-    for (int x = 0; x < width; x += 3) {
-      const Cell c = f.bayer != BayerPattern::kNone ? BayerRow<T>(f.image, y, f.bayer).At(x) : ColourRow<T>(f.image, y).At(x);
-      values[0].push_back(c.b);
-      values[1].push_back(c.g);
-      values[2].push_back(c.r);
+    rows::SourceRows<T> source;
+    source.channels = f.image.channels();
+    source.bayer = f.bayer;
+    source.rows[0] = f.image.ptr<T>(f.bayer != BayerPattern::kNone ? 2 * y : y);
+    if (f.bayer != BayerPattern::kNone) source.rows[1] = f.image.ptr<T>(2 * y + 1);
+    rows::GatherColours(source, width, bgr[0], bgr[1], bgr[2]);
+    for (int k = 0; k < 3; ++k) {
+      for (int x = 0; x < width; x += 3) values[k].Add(bgr[k][x]);
     }
   }
   double level[3];
   for (int k = 0; k < 3; ++k) {
-    if (values[k].empty()) return {};
-    const size_t q = values[k].size() * 3 / 4;
-    std::nth_element(values[k].begin(), values[k].begin() + q, values[k].end());
-    level[k] = std::max(1, values[k][q]);
+    if (values[k].total() == 0) return {};
+    level[k] = std::max(1.0, values[k].Quantile(0.75));
   }
   const double top = std::max({level[0], level[1], level[2]});
   // Gains beyond 4 are noise on a dark frame, not a lamp's colour.
-  auto gain = [&](double v) { return static_cast<int>(std::lround(256.0 * std::min(4.0, top / v))); };
+  auto gain = [&](double v) { return std::min(4.0, top / v); };
   return {gain(level[0]), gain(level[1]), gain(level[2])};
 }
 
@@ -228,11 +212,43 @@ std::vector<LaserColour> CandidateColours(const Frame& f, Rule rule) {
   return out;
 }
 
+// A bright laser saturates every channel at the line's core, so its colour
+// shows only in the fringes either side: the chromatic signal's dip across
+// the stripe is closed, or the centre falls on one fringe. The closing runs
+// across the stripes (down the image, or along its rows for stripes down the
+// image) and only where `marks` (one per kSaturationChunk columns of each
+// row) say the laser's colour saturates, and as far as the closing reaches.
+void CloseSaturatedCores(const std::vector<uint8_t>& marks, int chunks, bool along_rows, cv::Mat* signal) {
+  const int span = std::max(kMinCoreClosePx, (along_rows ? signal->cols : signal->rows) / kCoreCloseDivisor) | 1;
+  const cv::Mat element = cv::getStructuringElement(cv::MORPH_RECT, along_rows ? cv::Size(span, 1) : cv::Size(1, span));
+  const cv::Rect all(0, 0, signal->cols, signal->rows);
+  auto close = [&](int chunk, int y0, int y1) {
+    cv::Rect r(chunk * kSaturationChunk, y0, kSaturationChunk, y1 - y0 + 1);
+    r = along_rows ? cv::Rect(r.x - span, r.y, r.width + 2 * span, r.height) : cv::Rect(r.x, r.y - span, r.width, r.height + 2 * span);
+    cv::Mat view = (*signal)(r & all), closed;
+    cv::morphologyEx(view, closed, cv::MORPH_CLOSE, element);
+    closed.copyTo(view);
+  };
+  for (int c = 0; c < chunks; ++c) {
+    int first = -1, last = -1;  // the current run of marked rows; runs closer than a span are one
+    for (int y = 0; y < signal->rows; ++y) {
+      if (!marks[static_cast<size_t>(y) * chunks + c]) continue;
+      if (first >= 0 && y - last > span) {
+        close(c, first, last);
+        first = -1;
+      }
+      if (first < 0) first = y;
+      last = y;
+    }
+    if (first >= 0) close(c, first, last);
+  }
+}
+
 template <typename T>
 LaserSignal Prepare(Frame f, LaserColour requested, bool transpose) {
   LaserSignal out;
   if (f.colour() && f.background.empty()) f.balance = MeasureBalance<T>(f);
-  out.max_value = f.image.depth() == CV_8U ? 255 : 65535;
+  out.max_value = f.max_value();
   Rule rule = f.background.empty() ? Rule::kChromatic : Rule::kDifference;
   LaserColour colour = requested;
   if (!f.colour()) {
@@ -249,7 +265,13 @@ LaserSignal Prepare(Frame f, LaserColour requested, bool transpose) {
     signal = f.image;  // nothing to compute: never written into
   } else {
     signal.create(height, width, CV_MAKETYPE(cv::DataType<T>::depth, 1));
-    for (int y = 0; y < height; ++y) FrameRow<T>(f, y, rule, colour, signal.ptr<T>(y));
+    RowMaker<T> maker(f, rule, colour);
+    const int chunks = (width + kSaturationChunk - 1) / kSaturationChunk;
+    std::vector<uint8_t> saturated(rule == Rule::kChromatic ? static_cast<size_t>(height) * chunks : 0);
+    for (int y = 0; y < height; ++y) {
+      maker.Make(y, signal.ptr<T>(y), saturated.empty() ? nullptr : &saturated[static_cast<size_t>(y) * chunks]);
+    }
+    if (!saturated.empty()) CloseSaturatedCores(saturated, chunks, transpose, &signal);
   }
   if (f.bayer != BayerPattern::kNone) {
     out.scale = 2;
@@ -263,13 +285,6 @@ LaserSignal Prepare(Frame f, LaserColour requested, bool transpose) {
     cv::Mat t;
     cv::transpose(signal, t);
     signal = t;
-  }
-  if (rule == Rule::kChromatic) {
-    // A bright laser saturates every channel at the line's core, so its colour
-    // shows only in the fringes either side: close the dip across the stripe
-    // (down the work image's columns), or the centre falls on one fringe.
-    const int span = std::max(kMinCoreClosePx, signal.rows / kCoreCloseDivisor) | 1;
-    cv::morphologyEx(signal, signal, cv::MORPH_CLOSE, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(1, span)));
   }
   out.signal = signal;
   out.transposed = transpose;

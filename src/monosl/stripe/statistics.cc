@@ -7,46 +7,42 @@
 namespace monosl::stripe {
 namespace {
 
-// Value below which a share q of a histogram's counts lie.
-double Quantile(const std::vector<int>& histogram, size_t total, double q) {
-  const double target = q * total;
-  double running = 0;
-  for (size_t v = 0; v < histogram.size(); ++v) {
-    running += histogram[v];
-    if (running >= target) return static_cast<double>(v);
-  }
-  return static_cast<double>(histogram.size() - 1);
-}
-
 template <typename T>
 FrameLevels Measure(const cv::Mat& signal, const cv::Rect& region, double bright_fraction) {
-  const int levels = sizeof(T) == 1 ? 256 : 65536;
-  std::vector<int> values(levels, 0), differences(levels, 0);
+  const int max_value = sizeof(T) == 1 ? 255 : 65535;
+  ValueHistogram values(max_value), differences(max_value);
   // About 150 000 samples whatever the size; rows every `step`, pairs of neighbours every `step` columns.
   const double area = static_cast<double>(region.area());
   const int step = std::max(1, static_cast<int>(std::sqrt(area / 150000.0)));
-  size_t count = 0, pairs = 0;
   for (int y = region.y; y < region.y + region.height; y += step) {
     const T* row = signal.ptr<T>(y);
     for (int x = region.x; x + 1 < region.x + region.width; x += step) {
-      ++values[row[x]];
-      ++count;
-      ++differences[std::abs(static_cast<int>(row[x + 1]) - static_cast<int>(row[x]))];
-      ++pairs;
+      values.Add(row[x]);
+      differences.Add(std::abs(static_cast<int>(row[x + 1]) - static_cast<int>(row[x])));
     }
   }
   FrameLevels out;
-  if (count == 0) return out;
-  out.background = Quantile(values, count, 0.5);
-  out.peak = Quantile(values, count, 0.9995);
-  out.bright_level = Quantile(values, count, 1.0 - bright_fraction);
+  if (values.total() == 0) return out;
+  out.background = values.Quantile(0.5);
+  out.peak = values.Quantile(0.9995);
+  out.bright_level = values.Quantile(1.0 - bright_fraction);
   // |a − b| of two pixels with noise σ has median 0.954 σ (half-normal of σ√2).
-  const double median_difference = Quantile(differences, pairs, 0.5);
+  const double median_difference = differences.Quantile(0.5);
   out.noise = std::max(0.5, median_difference / 0.954);
   return out;
 }
 
 }  // namespace
+
+double ValueHistogram::Quantile(double q) const {
+  const double target = q * total_;
+  double running = 0;
+  for (size_t v = 0; v < counts_.size(); ++v) {
+    running += counts_[v];
+    if (running >= target && running > 0) return static_cast<double>(v);
+  }
+  return 0.0;
+}
 
 FrameLevels MeasureLevels(const cv::Mat& signal, const cv::Rect& region, double bright_fraction) {
   return signal.depth() == CV_8U ? Measure<uint8_t>(signal, region, bright_fraction)

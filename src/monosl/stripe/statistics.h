@@ -2,9 +2,30 @@
 
 #include <opencv2/core.hpp>
 
+#include <cstddef>
+#include <vector>
+
 #include "monosl/stripe/stripe_types.h"
 
 namespace monosl::stripe {
+
+// Counts of the integer values 0…max_value of a sample: its quantiles in
+// linear time, for samples of pixel values and their differences.
+class ValueHistogram {
+ public:
+  explicit ValueHistogram(int max_value) : counts_(static_cast<size_t>(max_value) + 1, 0) {}
+  void Add(int value) {
+    ++counts_[value];
+    ++total_;
+  }
+  size_t total() const { return total_; }
+  // The smallest value at or below which a share q of the sample lies; 0 for an empty sample.
+  double Quantile(double q) const;
+
+ private:
+  std::vector<int> counts_;
+  size_t total_ = 0;
+};
 
 // Levels of a frame from a sparse sample (every few rows and columns).
 struct FrameLevels {

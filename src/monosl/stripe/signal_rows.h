@@ -1,0 +1,155 @@
+#pragma once
+
+// The row kernels of the laser signal: one work row from a frame's rows, in
+// two steps that each run at memory speed. First the colours a rule needs
+// are gathered into stride-1 rows (from interleaved BGR/BGRA pixels or from
+// a Bayer mosaic's sites); then the rule combines those rows. Every loop has
+// a fixed stride and no branch, so the compiler vectorises it.
+#include <opencv2/core.hpp>
+
+#include <algorithm>
+#include <cstdint>
+#include <type_traits>
+
+#include "monosl/core/bayer.h"
+#include "monosl/core/laser_colour.h"
+
+// Each kernel is built twice on x86-64, for AVX2 and for the baseline, and
+// the CPU picks at load time: strided gathers and 32-bit products are several
+// times faster with AVX2.
+#if defined(__x86_64__) && (defined(__clang__) ? __clang_major__ >= 14 : defined(__GNUC__))
+#define MONOSL_ROW_KERNEL __attribute__((target_clones("avx2", "default")))
+#else
+#define MONOSL_ROW_KERNEL
+#endif
+
+namespace monosl::stripe::rows {
+
+// Channel index of a colour in OpenCV's BGR order.
+inline int BgrIndex(LaserColour c) { return c == LaserColour::kRed ? 2 : c == LaserColour::kGreen ? 1 : 0; }
+
+template <typename T, int kChannels>
+MONOSL_ROW_KERNEL void GatherInterleaved(const T* row, int channel, int width, T* out) {
+  const T* p = row + channel;
+  for (int i = 0; i < width; ++i) out[i] = p[static_cast<ptrdiff_t>(i) * kChannels];
+}
+
+// One site per 2×2 cell: every second value of a mosaic row from `first`.
+template <typename T>
+MONOSL_ROW_KERNEL void GatherSites(const T* row, int first, int width, T* out) {
+  const T* p = row + first;
+  for (int i = 0; i < width; ++i) out[i] = p[2 * i];
+}
+
+// Green's two sites of each cell, averaged (rounded).
+template <typename T>
+MONOSL_ROW_KERNEL void GatherTwoSites(const T* row_a, int first_a, const T* row_b, int first_b, int width, T* out) {
+  const T* a = row_a + first_a;
+  const T* b = row_b + first_b;
+  for (int i = 0; i < width; ++i) out[i] = static_cast<T>((a[2 * i] + b[2 * i] + 1) >> 1);
+}
+
+// All three colours of interleaved BGR or BGRA pixels, in one pass.
+template <typename T, int kChannels>
+MONOSL_ROW_KERNEL void Deinterleave(const T* row, int width, T* b, T* g, T* r) {
+  for (int i = 0; i < width; ++i) {
+    const T* p = row + static_cast<ptrdiff_t>(i) * kChannels;
+    b[i] = p[0];
+    g[i] = p[1];
+    r[i] = p[2];
+  }
+}
+
+// The frame rows behind one work row: one interleaved colour row, or the
+// two mosaic rows of a row of Bayer cells.
+template <typename T>
+struct SourceRows {
+  const T* rows[2] = {nullptr, nullptr};
+  int channels = 1;                       // of interleaved pixels
+  BayerPattern bayer = BayerPattern::kNone;
+};
+
+// One colour of a work row (work pixels): the channel of interleaved
+// pixels, or the colour's sites in the Bayer cells.
+template <typename T>
+void GatherColour(const SourceRows<T>& s, LaserColour colour, int width, T* out) {
+  if (s.bayer == BayerPattern::kNone) {
+    if (s.channels == 4) {
+      GatherInterleaved<T, 4>(s.rows[0], BgrIndex(colour), width, out);
+    } else {
+      GatherInterleaved<T, 3>(s.rows[0], BgrIndex(colour), width, out);
+    }
+    return;
+  }
+  const Eigen::Vector2i site = BayerSite(s.bayer, colour);
+  if (colour == LaserColour::kGreen) {
+    GatherTwoSites(s.rows[site.y()], site.x(), s.rows[1 - site.y()], 1 - site.x(), width, out);
+  } else {
+    GatherSites(s.rows[site.y()], site.x(), width, out);
+  }
+}
+
+// All three colours of a work row.
+template <typename T>
+void GatherColours(const SourceRows<T>& s, int width, T* b, T* g, T* r) {
+  if (s.bayer != BayerPattern::kNone) {
+    GatherColour(s, LaserColour::kBlue, width, b);
+    GatherColour(s, LaserColour::kGreen, width, g);
+    GatherColour(s, LaserColour::kRed, width, r);
+  } else if (s.channels == 4) {
+    Deinterleave<T, 4>(s.rows[0], width, b, g, r);
+  } else {
+    Deinterleave<T, 3>(s.rows[0], width, b, g, r);
+  }
+}
+
+// Marks each chunk of `chunk` values of a row that holds one at or above `level`.
+template <typename T>
+void MarkChunksReaching(const T* row, int width, int chunk, T level, uint8_t* marks) {
+  for (int start = 0, c = 0; start < width; start += chunk, ++c) {
+    const T* p = row + start;
+    const int n = std::min(chunk, width - start);
+    T top = 0;
+    for (int i = 0; i < n; ++i) top = std::max(top, p[i]);
+    marks[c] = top >= level;
+  }
+}
+
+// max(0, a − b).
+template <typename T>
+MONOSL_ROW_KERNEL void Difference(const T* a, const T* b, int width, T* out) {
+  for (int i = 0; i < width; ++i) out[i] = static_cast<T>(a[i] > b[i] ? a[i] - b[i] : 0);
+}
+
+// Fixed-point gains of the chromatic rule: products of 8-bit values stay in
+// 16 bits (gains up to 4 in units of 1/64), those of 16-bit values in 32.
+template <typename T>
+struct GainFormat {
+  using Wide = std::conditional_t<sizeof(T) == 1, uint16_t, uint32_t>;
+  static constexpr int kShift = sizeof(T) == 1 ? 6 : 8;
+  static Wide Of(double gain) { return static_cast<Wide>(gain * (1 << kShift) + 0.5); }
+};
+
+// The laser's colour minus the brighter of the other two, each scaled by its
+// gain (GainFormat), clamped to [0, max_value].
+template <typename T>
+MONOSL_ROW_KERNEL void Chromatic(const T* laser, const T* other1, const T* other2, const typename GainFormat<T>::Wide gains[3],
+                                int width, int max_value, T* out) {
+  using Wide = typename GainFormat<T>::Wide;
+  constexpr int shift = GainFormat<T>::kShift;
+  const Wide g0 = gains[0], g1 = gains[1], g2 = gains[2], top = static_cast<Wide>(max_value);
+  for (int i = 0; i < width; ++i) {
+    const Wide l = static_cast<Wide>(static_cast<Wide>(laser[i] * g0) >> shift);
+    const Wide o = std::max(static_cast<Wide>(static_cast<Wide>(other1[i] * g1) >> shift),
+                            static_cast<Wide>(static_cast<Wide>(other2[i] * g2) >> shift));
+    out[i] = static_cast<T>(std::min<Wide>(l > o ? l - o : 0, top));
+  }
+}
+
+// The mean of three colours.
+template <typename T>
+MONOSL_ROW_KERNEL void WhiteMean(const T* b, const T* g, const T* r, int width, T* out) {
+  for (int i = 0; i < width; ++i) out[i] = static_cast<T>((b[i] + g[i] + r[i]) / 3);
+}
+
+}  // namespace monosl::stripe::rows
