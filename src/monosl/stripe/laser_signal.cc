@@ -16,9 +16,10 @@ namespace {
 
 constexpr double kColourNoise = 6.0;  // a colour's light stands out when it is this many noise σ above the frame …
 constexpr double kRivalColour = 0.2;  // … and a rival colour when also this share of the brightest colour's
-constexpr int kMinCoreClosePx = 5, kCoreCloseDivisor = 100;  // a saturated core this wide (px, or share of the image) is closed
-constexpr double kNearSaturation = 0.95;  // share of full scale from which the laser's colour counts as saturated
-constexpr int kSaturationChunk = 128;     // work columns per saturation mark
+constexpr int kMinCoreClosePx = 5, kCoreCloseDivisor = 100;  // dips this wide (px, or share of the image) in a profile are closed
+constexpr int kCloseChunk = 128;       // work columns per chunk whose stripe profiles are closed or left
+constexpr double kCloseLevel = 0.1;    // a chunk holds a stripe when its largest value stands this share of the way
+                                       // from the chunks' median to their top
 
 std::string Describe(const cv::Mat& m) {
   return std::to_string(m.cols) + "×" + std::to_string(m.rows) + ", " + std::to_string(m.channels()) + " channel(s), " +
@@ -72,10 +73,9 @@ class RowMaker {
         planes_(3 * static_cast<size_t>(width_)),
         raw_(f.background.empty() ? 0 : 2 * static_cast<size_t>(raw_width_)) {}
 
-  // Work row y into `out`. Under the chromatic rule, `saturated` gets one
-  // mark per kSaturationChunk work columns: whether the laser's colour nears
-  // full scale there.
-  void Make(int y, T* out, uint8_t* saturated = nullptr) {
+  // Work row y into `out`; `chunk_maxima`, when given, gets the largest
+  // value of each kCloseChunk work columns of it.
+  void Make(int y, T* out, T* chunk_maxima = nullptr) {
     if (!f_.colour()) {
       if (f_.background.empty()) std::copy_n(f_.image.ptr<T>(y), width_, out);
       else rows::Difference(f_.image.ptr<T>(y), f_.background.ptr<T>(y), width_, out);
@@ -98,10 +98,7 @@ class RowMaker {
     const typename Gain::Wide gains[3] = {Gain::Of(f_.balance.Of(colour_)), Gain::Of(f_.balance.Of(first)),
                                           Gain::Of(f_.balance.Of(second))};
     rows::Chromatic(laser, planes[rows::BgrIndex(first)], planes[rows::BgrIndex(second)], gains, width_, f_.max_value(), out);
-    if (saturated) {
-      const T level = static_cast<T>(kNearSaturation * f_.max_value());
-      rows::MarkChunksReaching(laser, width_, kSaturationChunk, level, saturated);
-    }
+    if (chunk_maxima) rows::ChunkMaxima(out, width_, kCloseChunk, chunk_maxima);
   }
 
  private:
@@ -213,26 +210,33 @@ std::vector<LaserColour> CandidateColours(const Frame& f, Rule rule) {
 }
 
 // A bright laser saturates every channel at the line's core, so its colour
-// shows only in the fringes either side: the chromatic signal's dip across
-// the stripe is closed, or the centre falls on one fringe. The closing runs
-// across the stripes (down the image, or along its rows for stripes down the
-// image) and only where `marks` (one per kSaturationChunk columns of each
-// row) say the laser's colour saturates, and as far as the closing reaches.
-void CloseSaturatedCores(const std::vector<uint8_t>& marks, int chunks, bool along_rows, cv::Mat* signal) {
+// shows only in the fringes either side, and speckle's dark grains cut into
+// the chromatic profile: the profile's dips across the stripe are closed, or
+// the centre falls on one fringe or grain. The closing runs across the
+// stripes (down the image, or along its rows for stripes down the image) and
+// only where the stripes are: in the chunks of kCloseChunk columns of a row
+// whose largest value (`maxima`) stands out of the frame's, and as far as
+// the closing reaches from them.
+template <typename T>
+void CloseStripeProfiles(const std::vector<T>& maxima, int chunks, int max_value, bool along_rows, cv::Mat* signal) {
+  ValueHistogram histogram(max_value);
+  for (T m : maxima) histogram.Add(m);
+  const double floor = histogram.Quantile(0.5), top = histogram.Quantile(0.995);
+  const T level = static_cast<T>(std::ceil(floor + kCloseLevel * (top - floor)));
   const int span = std::max(kMinCoreClosePx, (along_rows ? signal->cols : signal->rows) / kCoreCloseDivisor) | 1;
   const cv::Mat element = cv::getStructuringElement(cv::MORPH_RECT, along_rows ? cv::Size(span, 1) : cv::Size(1, span));
   const cv::Rect all(0, 0, signal->cols, signal->rows);
   auto close = [&](int chunk, int y0, int y1) {
-    cv::Rect r(chunk * kSaturationChunk, y0, kSaturationChunk, y1 - y0 + 1);
+    cv::Rect r(chunk * kCloseChunk, y0, kCloseChunk, y1 - y0 + 1);
     r = along_rows ? cv::Rect(r.x - span, r.y, r.width + 2 * span, r.height) : cv::Rect(r.x, r.y - span, r.width, r.height + 2 * span);
     cv::Mat view = (*signal)(r & all), closed;
     cv::morphologyEx(view, closed, cv::MORPH_CLOSE, element);
     closed.copyTo(view);
   };
   for (int c = 0; c < chunks; ++c) {
-    int first = -1, last = -1;  // the current run of marked rows; runs closer than a span are one
+    int first = -1, last = -1;  // the current run of rows that stand out; runs closer than a span are one
     for (int y = 0; y < signal->rows; ++y) {
-      if (!marks[static_cast<size_t>(y) * chunks + c]) continue;
+      if (maxima[static_cast<size_t>(y) * chunks + c] < level) continue;
       if (first >= 0 && y - last > span) {
         close(c, first, last);
         first = -1;
@@ -266,12 +270,12 @@ LaserSignal Prepare(Frame f, LaserColour requested, bool transpose) {
   } else {
     signal.create(height, width, CV_MAKETYPE(cv::DataType<T>::depth, 1));
     RowMaker<T> maker(f, rule, colour);
-    const int chunks = (width + kSaturationChunk - 1) / kSaturationChunk;
-    std::vector<uint8_t> saturated(rule == Rule::kChromatic ? static_cast<size_t>(height) * chunks : 0);
+    const int chunks = (width + kCloseChunk - 1) / kCloseChunk;
+    std::vector<T> maxima(rule == Rule::kChromatic ? static_cast<size_t>(height) * chunks : 0);
     for (int y = 0; y < height; ++y) {
-      maker.Make(y, signal.ptr<T>(y), saturated.empty() ? nullptr : &saturated[static_cast<size_t>(y) * chunks]);
+      maker.Make(y, signal.ptr<T>(y), maxima.empty() ? nullptr : &maxima[static_cast<size_t>(y) * chunks]);
     }
-    if (!saturated.empty()) CloseSaturatedCores(saturated, chunks, transpose, &signal);
+    if (!maxima.empty()) CloseStripeProfiles(maxima, chunks, f.max_value(), transpose, &signal);
   }
   if (f.bayer != BayerPattern::kNone) {
     out.scale = 2;

@@ -55,7 +55,10 @@ std::vector<Point> Centres(const StripeResult& r, Map to_mono) {
 
 // Every format that carries the same light as an 8-bit mono frame gives its
 // stripe centres: an RGB(A) or Bayer frame whose laser sites hold the mono
-// values, a 16-bit frame holding them ×256, each with and without a laser-off frame.
+// values, a 16-bit frame holding them ×256. Without a laser-off frame a
+// colour frame's light is its chromatic contrast, whose profiles are closed
+// across the stripes (LaserSignal): there the colour formats give one
+// another's centres, and the mono frame's within the closing's effect.
 TEST(LaserSignal, EveryFormatGivesTheCentresOfTheMonoFrame) {
   const Sensor sensor = SmallTestSensor();
   sim::RenderOptions options;
@@ -75,6 +78,11 @@ TEST(LaserSignal, EveryFormatGivesTheCentresOfTheMonoFrame) {
   StripeOptions bayer = red;
   bayer.bayer = BayerPattern::kRGGB;
   auto same = [](const Eigen::Vector2d& p) { return Point{p.x(), p.y()}; };
+  auto worst_difference = [](const std::vector<Point>& a, const std::vector<Point>& b) {
+    double worst = 0;
+    for (size_t i = 0; i < a.size(); ++i) worst = std::max({worst, std::abs(a[i].x - b[i].x), std::abs(a[i].y - b[i].y)});
+    return worst;
+  };
   auto from_sites = [](const Eigen::Vector2d& p) { return Point{p.x() / 2, p.y() / 2}; };  // red sites at even pixels
 
   struct Case {
@@ -98,14 +106,16 @@ TEST(LaserSignal, EveryFormatGivesTheCentresOfTheMonoFrame) {
         {"Bayer RGGB 8-bit", RedSites(on), maybe(RedSites(off)), &bayer, true},
         {"Bayer RGGB 16-bit", Wide(RedSites(on)), maybe(Wide(RedSites(off))), &bayer, true},
     };
+    std::vector<Point> first_colour;  // the BGR frame's centres
     for (const Case& c : cases) {
       SCOPED_TRACE(c.name + (with_off ? ", with a laser-off frame" : ""));
       const StripeResult r = StripeExtractor(*c.options).Extract(c.image, c.background);
       const std::vector<Point> got = c.mosaic ? Centres(r, from_sites) : Centres(r, same);
       ASSERT_EQ(got.size(), expected.size());
-      double worst = 0;
-      for (size_t i = 0; i < got.size(); ++i) worst = std::max({worst, std::abs(got[i].x - expected[i].x), std::abs(got[i].y - expected[i].y)});
-      EXPECT_LT(worst, 0.01);
+      const bool chromatic = !with_off && c.options != &o;
+      if (chromatic && first_colour.empty()) first_colour = got;
+      EXPECT_LT(worst_difference(got, chromatic ? first_colour : expected), 0.01);
+      EXPECT_LT(worst_difference(got, expected), chromatic ? 0.1 : 0.01);
     }
   }
 }

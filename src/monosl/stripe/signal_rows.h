@@ -103,15 +103,15 @@ void GatherColours(const SourceRows<T>& s, int width, T* b, T* g, T* r) {
   }
 }
 
-// Marks each chunk of `chunk` values of a row that holds one at or above `level`.
+// The largest value of each chunk of `chunk` values of a row.
 template <typename T>
-void MarkChunksReaching(const T* row, int width, int chunk, T level, uint8_t* marks) {
+void ChunkMaxima(const T* row, int width, int chunk, T* maxima) {
   for (int start = 0, c = 0; start < width; start += chunk, ++c) {
     const T* p = row + start;
     const int n = std::min(chunk, width - start);
     T top = 0;
     for (int i = 0; i < n; ++i) top = std::max(top, p[i]);
-    marks[c] = top >= level;
+    maxima[c] = top;
   }
 }
 
