@@ -5,6 +5,7 @@
 #include <memory>
 
 #include "cli_util.h"
+#include "frame_stream.h"
 #include "monosl/core/image_file.h"
 #include "monosl/gapflush/gauge.h"
 #include "monosl/io/gapflush_output.h"
@@ -25,6 +26,8 @@ struct GapFlushCliOptions {
   std::optional<double> nominal_gap, tol_gap, nominal_flush, tol_flush;
   bool no_range_check = false;
   bool json = false;
+  bool each = false;
+  int threads = 0;
 };
 
 gapflush::GapFlushOptions ToOptions(const GapFlushCliOptions& o) {
@@ -64,9 +67,24 @@ void PrintAgainstTruth(const gapflush::GapFlushResult& r, const std::string& pat
   }
 }
 
+// Every image or video frame measured on its own, on several threads.
+void RunStream(const GapFlushCliOptions& o, const gapflush::GapFlushGauge& gauge) {
+  if (!o.overlay.empty() || !o.truth.empty()) {
+    throw Error("--overlay and --truth are for one joint's measurement; leave them out when measuring every frame");
+  }
+  MeasureStream({o.images, o.backgrounds, o.threads, o.json}, [&](const StreamFrame& frame) {
+    const gapflush::GapFlushResult r = gauge.Measure(frame.image, frame.background);
+    return StreamResult{io::GapFlushToJson(r), io::GapFlushSummary(r)};
+  });
+}
+
 void Run(const GapFlushCliOptions& o) {
   const Sensor sensor = LoadSensorArgument(o.sensor);
   const gapflush::GapFlushGauge gauge(sensor, ToOptions(o));
+  if (IsStream(o.images, o.each)) {
+    RunStream(o, gauge);
+    return;
+  }
   if (!o.backgrounds.empty() && o.backgrounds.size() != o.images.size()) {
     throw Error("give one --background per image (" + std::to_string(o.images.size()) + " images, " +
                 std::to_string(o.backgrounds.size()) + " backgrounds)");
@@ -94,7 +112,9 @@ void Run(const GapFlushCliOptions& o) {
 void AddGapFlushCommand(CLI::App& app) {
   auto o = std::make_shared<GapFlushCliOptions>();
   CLI::App* command = app.add_subcommand("gapflush", "Measure the gap and flush between two panels");
-  command->add_option("images", o->images, "image(s) of one joint; several are combined, outliers discarded")->required();
+  command->add_option("images", o->images, "image(s) of one joint, several combined with outliers discarded; or a video")->required();
+  command->add_flag("--each", o->each, "measure every image on its own (a video always is): one result per frame");
+  AddThreadsOption(command, &o->threads);
   command->add_option("--sensor", o->sensor, "sensor.yaml or a built-in sensor")->capture_default_str();
   command->add_option("--background", o->backgrounds, "laser-off image to subtract (repeat once per image)")
       ->expected(1)

@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "cli_util.h"
+#include "frame_stream.h"
 #include "monosl/core/image_file.h"
 #include "monosl/io/overlay.h"
 #include "monosl/io/status_names.h"
@@ -14,7 +15,7 @@ namespace monosl::cli {
 namespace {
 
 struct StripesOptions {
-  std::string image;
+  std::vector<std::string> images;
   std::string sensor;
   std::string background;
   std::string overlay;
@@ -24,7 +25,15 @@ struct StripesOptions {
   std::string direction;
   int polynomial = 0;
   bool json = false;
+  int threads = 0;
 };
+
+std::string Summary(const stripe::StripeResult& r) {
+  char text[160];
+  std::snprintf(text, sizeof text, "%zu stripe piece(s), %s the image, status %s (%.1f ms)", r.pieces.size(), ToString(r.direction),
+                io::ToString(r.status), r.milliseconds);
+  return text;
+}
 
 void Run(const StripesOptions& o) {
   std::optional<Sensor> sensor;
@@ -37,9 +46,18 @@ void Run(const StripesOptions& o) {
   if (o.direction == "across") options.direction = StripeDirection::kAcross;
   else if (o.direction == "down") options.direction = StripeDirection::kDown;
   else if (!o.direction.empty()) throw Error("--direction must be across or down, got '" + o.direction + "'");
-  const cv::Mat image = ReadImage(o.image);
-  const cv::Mat background = o.background.empty() ? cv::Mat() : ReadImage(o.background);
   const stripe::StripeExtractor extractor(options, sensor ? &*sensor : nullptr);
+  if (IsStream(o.images, o.images.size() > 1)) {
+    if (!o.overlay.empty()) throw Error("--overlay is for one image; leave it out when measuring several");
+    const std::vector<std::string> backgrounds = o.background.empty() ? std::vector<std::string>{} : std::vector<std::string>{o.background};
+    MeasureStream({o.images, backgrounds, o.threads, o.json}, [&](const StreamFrame& frame) {
+      const stripe::StripeResult r = extractor.Extract(frame.image, frame.background);
+      return StreamResult{io::StripesToJson(r), Summary(r)};
+    });
+    return;
+  }
+  const cv::Mat image = ReadImage(o.images[0]);
+  const cv::Mat background = o.background.empty() ? cv::Mat() : ReadImage(o.background);
   const stripe::StripeResult result = extractor.Extract(image, background);
   if (!o.overlay.empty()) {
     cv::Mat canvas = io::OverlayCanvas(image);
@@ -50,8 +68,7 @@ void Run(const StripesOptions& o) {
     PrintJson(io::StripesToJson(result));
     return;
   }
-  std::printf("%s: %zu stripe piece(s), %s the image, status %s (%.1f ms)\n", o.image.c_str(), result.pieces.size(),
-              ToString(result.direction), io::ToString(result.status), result.milliseconds);
+  std::printf("%s: %s\n", o.images[0].c_str(), Summary(result).c_str());
   if (!result.reason.empty()) std::printf("  %s\n", result.reason.c_str());
   for (const stripe::StripePiece& p : result.pieces) {
     std::printf("  plane %-2s  %5zu points  ends (%.2f, %.2f) – (%.2f, %.2f)  confidence %.2f\n",
@@ -65,9 +82,11 @@ void Run(const StripesOptions& o) {
 void AddStripesCommand(CLI::App& app) {
   auto o = std::make_shared<StripesOptions>();
   CLI::App* command = app.add_subcommand("stripes", "Find the laser stripes in an image: sub-pixel centres, ends, laser line");
-  command->add_option("image", o->image, "image (PNG, TIFF …), 8 or 16 bit, mono or colour")->required();
+  command->add_option("images", o->images, "image(s) (PNG, TIFF …), 8 or 16 bit, mono or colour, each measured on its own; or a video")
+      ->required();
   command->add_option("--sensor", o->sensor, "sensor.yaml or a built-in sensor: gives the stripe direction and the laser line of each piece");
-  command->add_option("--background", o->background, "laser-off image to subtract");
+  command->add_option("--background", o->background, "laser-off image to subtract (from every frame)");
+  AddThreadsOption(command, &o->threads);
   command->add_option("--overlay", o->overlay, "write a PNG with the stripes drawn on the image");
   command->add_option("--estimator", o->estimator, "centre estimator: steger, com (centre of mass) or gauss3")->capture_default_str();
   command->add_option("--laser-colour,--channel", o->laser_colour,

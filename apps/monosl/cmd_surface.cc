@@ -3,6 +3,7 @@
 #include <memory>
 
 #include "cli_util.h"
+#include "frame_stream.h"
 #include "monosl/core/image_file.h"
 #include "monosl/io/status_names.h"
 #include "monosl/io/surface_output.h"
@@ -23,6 +24,8 @@ struct SurfaceCliOptions {
   double max_slope = 10.0, max_roughness = 5.0, max_step = 20.0;
   bool no_range_check = false;
   bool json = false;
+  bool each = false;
+  int threads = 0;
 };
 
 surface::SurfaceOptions ToOptions(const SurfaceCliOptions& o) {
@@ -60,9 +63,32 @@ void PrintSummary(const surface::SurfaceMeasurement& m, size_t images) {
   if (m.landing) std::printf("landing site: %s — %s\n", io::ToString(m.landing->verdict), m.landing->reason.c_str());
 }
 
+// The plane (and landing site) of every image or video frame on its own, on several threads.
+void RunStream(const SurfaceCliOptions& o, const Sensor& sensor, const surface::SurfaceOptions& options) {
+  if (!o.poses.empty() || !o.ply.empty() || !o.grid_tiff.empty() || !o.grid_png.empty() || !o.grid_mesh.empty()) {
+    throw Error("--poses, --ply and the grid files are for one measurement; leave them out when measuring every frame");
+  }
+  MeasureStream({o.images, o.backgrounds, o.threads, o.json}, [&](const StreamFrame& frame) {
+    const std::vector<cv::Mat> backgrounds = frame.background.empty() ? std::vector<cv::Mat>{} : std::vector<cv::Mat>{frame.background};
+    const surface::SurfaceMeasurement m = surface::MeasureSurface(sensor, {frame.image}, backgrounds, {}, options);
+    const surface::PlaneEstimate& plane = m.plane;
+    char text[256];
+    if (plane.status == surface::PlaneStatus::kOk) {
+      std::snprintf(text, sizeof text, "plane at %.3f°, %.3f mm away, flatness rms %.3f mm", plane.angle_deg, plane.distance_mm, plane.rms_mm);
+    } else {
+      std::snprintf(text, sizeof text, "no plane: %s — %s", io::ToString(plane.status), plane.reason.c_str());
+    }
+    return StreamResult{io::SurfaceToJson(m, {frame.name}), text};
+  });
+}
+
 void Run(const SurfaceCliOptions& o) {
   const Sensor sensor = LoadSensorArgument(o.sensor);
   const surface::SurfaceOptions options = ToOptions(o);
+  if (IsStream(o.images, o.each)) {
+    RunStream(o, sensor, options);
+    return;
+  }
   if (!o.backgrounds.empty() && o.backgrounds.size() != o.images.size()) throw Error("give one --background per image");
   const std::vector<Eigen::Isometry3d> poses =
       o.poses.empty() ? std::vector<Eigen::Isometry3d>{} : surface::PosesForImages(surface::ReadPoses(o.poses), o.images);
@@ -88,7 +114,9 @@ void Run(const SurfaceCliOptions& o) {
 void AddSurfaceCommand(CLI::App& app) {
   auto o = std::make_shared<SurfaceCliOptions>();
   CLI::App* command = app.add_subcommand("surface", "Measure a surface: plane angle and distance, height grid, landing site");
-  command->add_option("images", o->images, "image(s); several are fused with --poses")->required();
+  command->add_option("images", o->images, "image(s), several fused with --poses; or a video")->required();
+  command->add_flag("--each", o->each, "measure every image on its own (a video always is): one result per frame");
+  AddThreadsOption(command, &o->threads);
   command->add_option("--sensor", o->sensor, "sensor.yaml or a built-in sensor")->capture_default_str();
   command->add_option("--background", o->backgrounds, "laser-off image to subtract (repeat once per image)")
       ->expected(1)

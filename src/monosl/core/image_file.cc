@@ -2,23 +2,34 @@
 
 #include <opencv2/imgcodecs.hpp>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 
 #include "monosl/core/error.h"
 
 namespace monosl {
 
-cv::Mat ReadImage(const std::string& path) {
+std::vector<uint8_t> ReadImageBytes(const std::string& path) {
   if (!std::filesystem::exists(path)) throw Error(path + ": cannot read the image: the file does not exist");
   if (std::filesystem::is_directory(path)) throw Error(path + ": is a folder, not an image");
+  std::ifstream file(path, std::ios::binary);
+  std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
+  if (!file.good() && !file.eof()) throw Error(path + ": cannot read the image file");
+  return bytes;
+}
+
+cv::Mat DecodeImage(const std::vector<uint8_t>& bytes, const std::string& path) {
   cv::Mat image;
   try {
-    image = cv::imread(path, cv::IMREAD_UNCHANGED);
+    if (!bytes.empty()) image = cv::imdecode(bytes, cv::IMREAD_UNCHANGED);
   } catch (const cv::Exception& e) {
     throw Error(path + ": cannot read the image (" + e.err + ")");
   }
   if (image.empty()) throw Error(path + ": not an image OpenCV can read (PNG, TIFF, JPEG, BMP …)");
   return image;
 }
+
+cv::Mat ReadImage(const std::string& path) { return DecodeImage(ReadImageBytes(path), path); }
 
 void WriteImage(const std::string& path, const cv::Mat& image) {
   bool ok = false;
