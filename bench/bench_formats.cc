@@ -73,6 +73,23 @@ std::vector<Format> Formats(const sim::RenderedFrame& mono, const sim::RenderedF
   };
 }
 
+// One row of the table: a format with or without its laser-off frame.
+void Row(const Sensor& sensor, const Format& f, bool with_off, const gapflush::GapFlushOptions& options, int repeats) {
+  const gapflush::GapFlushGauge gauge(sensor, options);
+  const stripe::StripeExtractor extractor(options.stripes, &sensor);
+  const cv::Mat background = with_off ? f.background : cv::Mat();
+  const LaserColour colour = options.stripes.laser_colour.value_or(LaserColour::kAuto);
+  cv::Mat copy;
+  const double floor = bench::MedianMs([&] { f.image.copyTo(copy); }, repeats);
+  const double signal = bench::MedianMs([&] { bench::KeepAlive(stripe::PrepareLaserSignal(f.image, background, colour, f.bayer, false)); }, repeats);
+  const double stripes = bench::MedianMs([&] { bench::KeepAlive(extractor.Extract(f.image, background)); }, repeats);
+  gapflush::GapFlushResult result;
+  const double whole = bench::MedianMs([&] { result = gauge.Measure(f.image, background); }, repeats);
+  std::printf("%-20s %-9s | %8.2f | %8.2f | %8.2f %6.1f | %8.2f %6.1f | %9.4f %9.4f | %s\n", f.name.c_str(), with_off ? "yes" : "no",
+              floor, signal, stripes, stripes / floor, whole, whole / floor, result.gap_mm, result.flush_mm, io::ToString(result.status));
+  std::fflush(stdout);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -93,28 +110,22 @@ int main(int argc, char** argv) {
               static_cast<double>(s1.truth["gap_mm"]), static_cast<double>(s1.truth["flush_mm"]));
   std::printf("%-20s %-9s | %8s | %8s | %8s %6s | %8s %6s | %9s %9s | %s\n", "format", "laser-off", "copy ms", "signal", "stripes", "×copy",
               "gap&fl.", "×copy", "gap mm", "flush mm", "status");
-  for (const Format& f : Formats(mono, colour)) {
+  const std::vector<Format> formats = Formats(mono, colour);
+  for (const Format& f : formats) {
     if (f.name.find(only) == std::string::npos) continue;
     for (bool with_off : {false, true}) {
       gapflush::GapFlushOptions options;
       options.stripes.bayer = f.bayer;
       options.stripes.laser_colour = f.colour ? LaserColour::kRed : LaserColour::kWhite;
-      const gapflush::GapFlushGauge gauge(sensor, options);
-      const stripe::StripeExtractor extractor(options.stripes, &sensor);
-      const cv::Mat background = with_off ? f.background : cv::Mat();
-      cv::Mat copy;
-      const double floor = bench::MedianMs([&] { f.image.copyTo(copy); }, repeats);
-      const double signal = bench::MedianMs([&] {
-        bench::KeepAlive(stripe::PrepareLaserSignal(f.image, background, *options.stripes.laser_colour, f.bayer, false));
-      }, repeats);
-      const double stripes = bench::MedianMs([&] { bench::KeepAlive(extractor.Extract(f.image, background)); }, repeats);
-      gapflush::GapFlushResult result;
-      const double whole = bench::MedianMs([&] { result = gauge.Measure(f.image, background); }, repeats);
-      std::printf("%-20s %-9s | %8.2f | %8.2f | %8.2f %6.1f | %8.2f %6.1f | %9.4f %9.4f | %s\n", f.name.c_str(),
-                  with_off ? "yes" : "no", floor, signal, stripes, stripes / floor, whole, whole / floor, result.gap_mm, result.flush_mm,
-                  io::ToString(result.status));
-      std::fflush(stdout);
+      Row(sensor, f, with_off, options, repeats);
     }
+  }
+  std::printf("colour frames whose laser colour is not given (found per frame):\n");
+  for (const Format& f : formats) {
+    if (!f.colour || f.name.find(only) == std::string::npos) continue;
+    gapflush::GapFlushOptions options;
+    options.stripes.bayer = f.bayer;
+    Row(sensor, f, false, options, repeats);
   }
   return 0;
 }

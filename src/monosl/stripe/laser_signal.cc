@@ -94,9 +94,8 @@ class RowMaker {
     }
     const auto [first, second] = Others(colour_);
     const T* laser = planes[rows::BgrIndex(colour_)];
-    using Gain = rows::GainFormat<T>;
-    const typename Gain::Wide gains[3] = {Gain::Of(f_.balance.Of(colour_)), Gain::Of(f_.balance.Of(first)),
-                                          Gain::Of(f_.balance.Of(second))};
+    const uint32_t gains[3] = {rows::FixedGain(f_.balance.Of(colour_)), rows::FixedGain(f_.balance.Of(first)),
+                               rows::FixedGain(f_.balance.Of(second))};
     rows::Chromatic(laser, planes[rows::BgrIndex(first)], planes[rows::BgrIndex(second)], gains, width_, f_.max_value(), out);
     if (chunk_maxima) rows::ChunkMaxima(out, width_, kCloseChunk, chunk_maxima);
   }

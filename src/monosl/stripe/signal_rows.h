@@ -9,7 +9,6 @@
 
 #include <algorithm>
 #include <cstdint>
-#include <type_traits>
 
 #include "monosl/core/bayer.h"
 #include "monosl/core/laser_colour.h"
@@ -121,28 +120,27 @@ MONOSL_ROW_KERNEL void Difference(const T* a, const T* b, int width, T* out) {
   for (int i = 0; i < width; ++i) out[i] = static_cast<T>(a[i] > b[i] ? a[i] - b[i] : 0);
 }
 
-// Fixed-point gains of the chromatic rule: products of 8-bit values stay in
-// 16 bits (gains up to 4 in units of 1/64), those of 16-bit values in 32.
-template <typename T>
-struct GainFormat {
-  using Wide = std::conditional_t<sizeof(T) == 1, uint16_t, uint32_t>;
-  static constexpr int kShift = sizeof(T) == 1 ? 6 : 8;
-  static Wide Of(double gain) { return static_cast<Wide>(gain * (1 << kShift) + 0.5); }
-};
+// A gain of the chromatic rule in fixed point, in units of 1/256.
+inline uint32_t FixedGain(double gain) { return static_cast<uint32_t>(gain * 256.0 + 0.5); }
+
+// A value times a FixedGain, in units of the value: (value · gain) >> 8.
+// For 8-bit values this is the high half of a 16-bit product, (value · 256 ·
+// gain) >> 16, exact and twice as wide per vector as 32-bit products.
+inline uint32_t Scaled(uint8_t value, uint32_t gain) {
+  return (static_cast<uint32_t>(static_cast<uint16_t>(value << 8)) * static_cast<uint16_t>(gain)) >> 16;
+}
+inline uint32_t Scaled(uint16_t value, uint32_t gain) { return (value * gain) >> 8; }
 
 // The laser's colour minus the brighter of the other two, each scaled by its
-// gain (GainFormat), clamped to [0, max_value].
+// gain (FixedGain, at most 4), clamped to [0, max_value].
 template <typename T>
-MONOSL_ROW_KERNEL void Chromatic(const T* laser, const T* other1, const T* other2, const typename GainFormat<T>::Wide gains[3],
-                                int width, int max_value, T* out) {
-  using Wide = typename GainFormat<T>::Wide;
-  constexpr int shift = GainFormat<T>::kShift;
-  const Wide g0 = gains[0], g1 = gains[1], g2 = gains[2], top = static_cast<Wide>(max_value);
+MONOSL_ROW_KERNEL void Chromatic(const T* laser, const T* other1, const T* other2, const uint32_t gains[3], int width,
+                                 int max_value, T* out) {
+  const uint32_t g0 = gains[0], g1 = gains[1], g2 = gains[2], top = static_cast<uint32_t>(max_value);
   for (int i = 0; i < width; ++i) {
-    const Wide l = static_cast<Wide>(static_cast<Wide>(laser[i] * g0) >> shift);
-    const Wide o = std::max(static_cast<Wide>(static_cast<Wide>(other1[i] * g1) >> shift),
-                            static_cast<Wide>(static_cast<Wide>(other2[i] * g2) >> shift));
-    out[i] = static_cast<T>(std::min<Wide>(l > o ? l - o : 0, top));
+    const uint32_t l = Scaled(laser[i], g0);
+    const uint32_t o = std::max(Scaled(other1[i], g1), Scaled(other2[i], g2));
+    out[i] = static_cast<T>(std::min<uint32_t>(l > o ? l - o : 0, top));
   }
 }
 
