@@ -76,6 +76,23 @@ std::vector<RenderedView> RenderSimulation(const Sensor& sensor, const Simulatio
   return out;
 }
 
+json SimulationTruth(const SimulationCase& simulation, const std::vector<RenderedView>& views, const RenderOptions& options,
+                     uint64_t seed) {
+  json truth = simulation.truth;
+  truth["render"] = OptionsJson(options, seed);
+  truth["views"] = json::array();
+  for (size_t k = 0; k < views.size(); ++k) {
+    const RenderedView& v = views[k];
+    json view_truth = simulation.views[k].truth;
+    view_truth["name"] = v.name;
+    view_truth["image"] = v.name + ".png";
+    if (!v.frame.laser_off.empty()) view_truth["laser_off_image"] = v.name + "_off.png";
+    view_truth["stripes"] = StripesJson(v.stripes, simulation.views[k].scene);
+    truth["views"].push_back(view_truth);
+  }
+  return truth;
+}
+
 std::vector<std::string> WriteSimulation(const std::string& folder, const Sensor& sensor,
                                          const SimulationCase& simulation, const std::vector<RenderedView>& views,
                                          const RenderOptions& options, uint64_t seed) {
@@ -84,25 +101,16 @@ std::vector<std::string> WriteSimulation(const std::string& folder, const Sensor
   fs::create_directories(folder, error);
   if (error) throw Error(folder + ": cannot create the output folder (" + error.message() + ")");
   std::vector<std::string> written;
-  json truth = simulation.truth;
-  truth["render"] = OptionsJson(options, seed);
-  truth["views"] = json::array();
-  for (size_t k = 0; k < views.size(); ++k) {
-    const RenderedView& v = views[k];
+  const json truth = SimulationTruth(simulation, views, options, seed);
+  for (const RenderedView& v : views) {
     const std::string image = (fs::path(folder) / (v.name + ".png")).string();
     WriteImage(image, v.frame.image);
     written.push_back(image);
-    json view_truth = simulation.views[k].truth;
-    view_truth["name"] = v.name;
-    view_truth["image"] = v.name + ".png";
     if (!v.frame.laser_off.empty()) {
       const std::string off = (fs::path(folder) / (v.name + "_off.png")).string();
       WriteImage(off, v.frame.laser_off);
       written.push_back(off);
-      view_truth["laser_off_image"] = v.name + "_off.png";
     }
-    view_truth["stripes"] = StripesJson(v.stripes, simulation.views[k].scene);
-    truth["views"].push_back(view_truth);
   }
   // A scan's sensor poses, in the CSV that `monosl surface --poses` reads.
   if (!simulation.views.empty() && simulation.views.front().truth.contains("world_from_laser")) {

@@ -27,6 +27,11 @@ std::vector<RenderedView> RenderSimulation(const Sensor& sensor, const Simulatio
                                            const RenderOptions& options, uint64_t seed,
                                            const std::function<void(int done, int total)>& progress = {});
 
+// truth.json's content: the simulation's truth, the render options and seed,
+// and per view its truth, image file names and true stripes.
+nlohmann::json SimulationTruth(const SimulationCase& simulation, const std::vector<RenderedView>& views,
+                               const RenderOptions& options, uint64_t seed);
+
 // Writes a rendered simulation to a folder: <view>.png (and <view>_off.png),
 // truth.json and the sensor.yaml it was rendered with. Returns the files written.
 std::vector<std::string> WriteSimulation(const std::string& folder, const Sensor& sensor,

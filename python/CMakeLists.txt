@@ -1,0 +1,34 @@
+# The monosl Python package: the C++ extension _monosl and the Python files,
+# laid out under build/python/monosl so that PYTHONPATH=build/python imports it.
+find_package(Python3 REQUIRED COMPONENTS Interpreter Development.Module)
+find_package(pybind11 CONFIG REQUIRED)
+
+set(package_dir ${CMAKE_BINARY_DIR}/python/monosl)
+pybind11_add_module(_monosl
+  src/module.cc src/convert.cc src/option_tables.cc src/bind_sensor.cc src/bind_measure.cc src/bind_objects.cc
+  src/bind_calibrate.cc src/bind_simulate.cc)
+target_link_libraries(_monosl PRIVATE monosl_core monosl_triangulate monosl_stripe monosl_gapflush monosl_surface monosl_slip
+  monosl_circles monosl_track monosl_calib monosl_sim monosl_io nlohmann_json::nlohmann_json)
+set_target_properties(_monosl PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${package_dir})
+
+file(GLOB python_files CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/monosl/*.py ${CMAKE_CURRENT_SOURCE_DIR}/monosl/*.pyi
+     ${CMAKE_CURRENT_SOURCE_DIR}/monosl/py.typed)
+foreach(file IN LISTS python_files)
+  get_filename_component(name ${file} NAME)
+  configure_file(${file} ${package_dir}/${name} COPYONLY)
+endforeach()
+
+# Where Debian's python3 finds packages under the install prefix.
+set(MONOSL_PYTHON_INSTALL_DIR "lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/dist-packages"
+    CACHE STRING "install folder of the monosl Python package, relative to the prefix")
+install(DIRECTORY ${package_dir} DESTINATION ${MONOSL_PYTHON_INSTALL_DIR} PATTERN "__pycache__" EXCLUDE)
+
+if(MONOSL_TESTS)
+  file(GLOB python_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_*.py)
+  foreach(test IN LISTS python_tests)
+    get_filename_component(name ${test} NAME_WE)
+    add_test(NAME python_${name} COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${test})
+    set_tests_properties(python_${name} PROPERTIES TIMEOUT 600
+      ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;MONOSL_CLI=$<TARGET_FILE:monosl>")
+  endforeach()
+endif()
