@@ -1,5 +1,10 @@
 # The monosl Python package: the C++ extension _monosl and the Python files,
 # laid out under build/python/monosl so that PYTHONPATH=build/python imports it.
+# Debian's python3, whose numpy, pytest and pybind11 scripts/install-deps installs
+# (not another python3 that happens to come first on the PATH).
+if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3)
+endif()
 find_package(Python3 REQUIRED COMPONENTS Interpreter Development.Module)
 find_package(pybind11 CONFIG REQUIRED)
 
@@ -30,5 +35,8 @@ if(MONOSL_TESTS)
     add_test(NAME python_${name} COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${test})
     set_tests_properties(python_${name} PROPERTIES TIMEOUT 600
       ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;MONOSL_CLI=$<TARGET_FILE:monosl>")
+    if(name STREQUAL "test_threads")
+      set_tests_properties(python_${name} PROPERTIES RUN_SERIAL TRUE)  # it times two cores
+    endif()
   endforeach()
 endif()

@@ -6,6 +6,7 @@
 
 #include "bindings.h"
 #include "convert.h"
+#include "monosl/core/image_file.h"
 #include "monosl/core/sensor_design.h"
 #include "monosl/core/sensor_file.h"
 #include "monosl/core/sensor_report.h"
@@ -93,6 +94,12 @@ void BindSensor(py::module_& m) {
                std::to_string(s.plane_count()) + " laser plane(s)>";
       });
 
+  m.def(
+      "read_image", [](const std::string& path) { return ImageArray(ReadImage(path)); }, py::arg("path"),
+      "An image file as stored (8 or 16 bit, mono or BGR) → numpy array; raises monosl.Error naming the file.");
+  m.def(
+      "write_image", [](const std::string& path, const py::handle& image) { WriteImage(path, ImageView(image, "write_image")); },
+      py::arg("path"), py::arg("image"), "Writes a numpy image (PNG, TIFF …); raises monosl.Error if it cannot.");
   m.def(
       "triangulate",
       [](const Sensor& sensor, const py::handle& pixels, int plane, const std::string& frame) {

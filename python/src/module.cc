@@ -4,6 +4,7 @@
 #include <opencv2/core.hpp>
 
 #include "bindings.h"
+#include "convert.h"
 #include "monosl/core/error.h"
 #include "monosl/core/version.h"
 
@@ -22,6 +23,10 @@ PYBIND11_MODULE(_monosl, m) {
     } catch (const cv::Exception& e) {
       PyErr_SetString(error.ptr(), ("OpenCV: " + e.err).c_str());
     }
+  });
+  // For the tests: where the image a numpy array is read as lies (its own buffer when no copy is made).
+  m.def("_image_view_address", [](const py::handle& array) {
+    return reinterpret_cast<uintptr_t>(monosl::python::ImageView(array, "image").data);
   });
   monosl::python::BindSensor(m);
   monosl::python::BindMeasurements(m);
