@@ -11,8 +11,8 @@ line's one-line message. Long calls release the GIL.
     result = monosl.gapflush.measure(sim.sensor, sim.images[0], sim.laser_off[0])
     print(result.gap_mm, result.flush_mm, result.status)
 """
-from ._monosl import (Error, Sensor, __version__, calibrate, circles, gapflush, read_image, simulate, slip, stripes, surface,
-                      track, triangulate, write_image)
+from ._monosl import Error, Sensor, __version__, read_image, triangulate, write_image
+from . import calibrate, circles, gapflush, simulate, slip, stripes, surface, track
 
 __all__ = ["Error", "Sensor", "__version__", "calibrate", "circles", "gapflush", "read_image", "simulate", "slip", "stripes",
            "surface", "track", "triangulate", "write_image"]

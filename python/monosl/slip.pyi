@@ -1,0 +1,9 @@
+import numpy as np
+
+from . import Sensor
+from ._result import SlipReading
+
+class SlipTracker:
+    def __init__(self, sensor: Sensor, threshold_mm: float = 0.5) -> None: ...
+    def update(self, image: np.ndarray) -> SlipReading: ...
+    def reset(self) -> None: ...
