@@ -7,12 +7,13 @@
 
 #include "monosl/core/error.h"
 #include "monosl/core/sensor_design.h"
+#include "monosl/core/file_checks.h"
 #include "monosl/core/sensor_file.h"
 
 namespace monosl::cli {
 
 Sensor LoadSensorArgument(const std::string& path_or_name) {
-  if (!std::filesystem::exists(path_or_name) && IsBuiltinSensor(path_or_name)) return BuiltinSensor(path_or_name);
+  if (!std::filesystem::is_regular_file(path_or_name) && IsBuiltinSensor(path_or_name)) return BuiltinSensor(path_or_name);
   std::vector<std::string> warnings;
   Sensor sensor = LoadSensor(path_or_name, &warnings);
   PrintWarnings(warnings);
@@ -26,6 +27,7 @@ void PrintWarnings(const std::vector<std::string>& warnings) {
 void PrintJson(const nlohmann::json& value) { std::cout << value.dump() << std::endl; }
 
 nlohmann::json ReadTruthFile(const std::string& path) {
+  RequireInputFile(path, "truth file", kMaxStructuredBytes);
   std::ifstream in(path);
   if (!in) throw Error(path + ": cannot read the truth file");
   try {

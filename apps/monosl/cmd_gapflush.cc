@@ -22,7 +22,7 @@ struct GapFlushCliOptions {
   std::string edge = "sharp";
   std::string overlay;
   std::string truth;
-  double window = 0;
+  std::optional<double> window;
   std::optional<double> nominal_gap, tol_gap, nominal_flush, tol_flush;
   bool no_range_check = false;
   bool json = false;
@@ -47,7 +47,7 @@ gapflush::GapFlushOptions ToOptions(const GapFlushCliOptions& o) {
   } else {
     throw Error("--edge must be sharp or radius=R (R in mm, e.g. radius=2), got '" + o.edge + "'");
   }
-  if (o.window > 0) g.surface_window_mm = o.window;
+  if (o.window) g.surface_window_mm = *o.window;
   if (o.nominal_gap.has_value() != o.tol_gap.has_value()) throw Error("give --nominal-gap and --tol-gap together");
   if (o.nominal_flush.has_value() != o.tol_flush.has_value()) throw Error("give --nominal-flush and --tol-flush together");
   if (o.nominal_gap) g.gap_tolerance = gapflush::Tolerance{*o.nominal_gap, *o.tol_gap};
@@ -122,7 +122,7 @@ void AddGapFlushCommand(CLI::App& app) {
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   command->add_option("--reference", o->reference, "reference panel: left or right (of the image)")->capture_default_str();
   command->add_option("--edge", o->edge, "edge shape: sharp, or radius=R for rounded edges of radius R mm")->capture_default_str();
-  command->add_option("--window", o->window, "surface window on each panel (mm, default 12)");
+  command->add_option("--window", o->window, "surface window on each panel, 1…100 mm (default 12)");
   command->add_option("--nominal-gap", o->nominal_gap, "nominal gap (mm), with --tol-gap: a pass/fail verdict");
   command->add_option("--tol-gap", o->tol_gap, "gap tolerance (mm)");
   command->add_option("--nominal-flush", o->nominal_flush, "nominal flush (mm), with --tol-flush");

@@ -1,4 +1,5 @@
 // monosl simulate — the virtual sensor: renders scenes with their ground truth.
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -144,7 +145,9 @@ void RunSimulate(SimulateOptions& o, const std::vector<std::string>& extras) {
   const Sensor sensor = LoadSensorArgument(o.sensor);
   sim::SimulationCase simulation;
   const std::map<std::string, std::string> parameters = SceneParameters(extras);
-  if (std::filesystem::exists(o.scene)) {
+  const auto& builtins = sim::BuiltinScenes();
+  const bool builtin = std::any_of(builtins.begin(), builtins.end(), [&](const sim::BuiltinScene& s) { return s.name == o.scene; });
+  if (!builtin || std::filesystem::is_regular_file(o.scene)) {
     if (!parameters.empty()) throw Error("simulate: scene parameters (--" + parameters.begin()->first + ") apply to built-in scenes only");
     sim::SimView view;
     view.scene = sim::LoadSceneFile(o.scene, &simulation.truth);
@@ -182,7 +185,13 @@ void AddSimulateCommand(CLI::App& app) {
   command->add_option("scene", options->scene, "a built-in scene (see --list) or a scene file (.yaml, .json)");
   command->add_option("-o,--output", options->output, "output folder: images, truth.json, sensor.yaml");
   command->add_option("--sensor", options->sensor, "sensor.yaml or a built-in sensor")->capture_default_str();
-  command->add_option("--seed", options->seed, "random seed: the same seed gives the same bytes")->capture_default_str();
+  command->add_option("--seed", options->seed, "random seed 0…2^63: the same seed gives the same bytes")
+      ->capture_default_str()
+      ->check([](const std::string& text) {
+        return !text.empty() && text.find_first_not_of("0123456789") == std::string::npos && text.size() <= 18
+                   ? std::string()
+                   : "--seed must be a whole number 0…999999999999999999, got '" + text + "'";
+      });
   command->add_flag("--list", options->list, "list the built-in scenes and their parameters");
   AddRenderOptions(command, options.get());
   command->allow_extras();

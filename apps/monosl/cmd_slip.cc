@@ -36,7 +36,8 @@ nlohmann::json LoadTruthFrames(const std::string& path) {
 void Run(const SlipCliOptions& o) {
   const Sensor sensor = LoadSensorArgument(o.sensor);
   if (sensor.plane_count() != 1) {
-    std::cerr << "monosl: warning: the sensor has " << sensor.plane_count() << " laser planes; slip sensing uses the first\n";
+    throw Error("slip sensing needs a one-line sensor; " + o.sensor + " has " + std::to_string(sensor.plane_count()) +
+                " laser planes (render slip frames with --sensor slip, or give the gripper's sensor file)");
   }
   slip::SlipTracker tracker(o.threshold);
   std::vector<std::unique_ptr<io::LineSink>> sinks;

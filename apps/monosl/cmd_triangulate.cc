@@ -1,4 +1,5 @@
 // monosl triangulate — one stripe pixel to a 3D point.
+#include <optional>
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -14,7 +15,7 @@ namespace {
 struct TriangulateOptions {
   std::string sensor = "thesis";
   std::string pixel;
-  int plane = -1;
+  std::optional<int> plane;
   bool json = false;
 };
 
@@ -37,8 +38,12 @@ void AddTriangulateCommand(CLI::App& app) {
                   std::to_string(sensor.camera().height()) + " image");
     }
     const Triangulator triangulator(sensor);
-    const int first = options->plane >= 0 ? options->plane : 0;
-    const int last = options->plane >= 0 ? options->plane : sensor.plane_count() - 1;
+    if (options->plane && (*options->plane < 0 || *options->plane >= sensor.plane_count())) {
+      throw Error("--plane " + std::to_string(*options->plane) + " does not exist; the sensor's planes are 0…" +
+                  std::to_string(sensor.plane_count() - 1));
+    }
+    const int first = options->plane.value_or(0);
+    const int last = options->plane.value_or(sensor.plane_count() - 1);
     for (int plane = first; plane <= last; ++plane) {
       const TriangulatedPoint p = triangulator.Triangulate(pixel, plane);
       if (options->json) {

@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "monosl/core/error.h"
+#include "monosl/core/file_checks.h"
 #include "monosl/core/image_file.h"
 
 namespace monosl::cli {
@@ -16,7 +17,7 @@ bool IsVideo(const std::string& path) {
 
 FrameSource::FrameSource(const std::vector<std::string>& inputs) : inputs_(inputs) {
   if (inputs.size() == 1 && IsVideo(inputs[0])) {
-    if (!std::filesystem::exists(inputs[0])) throw Error(inputs[0] + ": no such file");
+    RequireInputFile(inputs[0], "video", kMaxImageBytes * 64);
     video_.open(inputs[0]);
     if (!video_.isOpened()) throw Error(inputs[0] + ": cannot open the video (unsupported codec?); extract its frames as PNG instead");
   }

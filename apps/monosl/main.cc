@@ -1,7 +1,13 @@
 // monosl: one command line program, a table of subcommands.
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 #include <opencv2/core/utility.hpp>
+#include <opencv2/core/utils/logger.hpp>
+
+#include <filesystem>
 #include <iostream>
+#include <new>
+#include <string>
 
 #include "cli_util.h"
 #include "monosl/core/error.h"
@@ -29,6 +35,36 @@ const CommandEntry kCommands[] = {
 
 constexpr int kBadInput = 2;
 
+int BadInput(const std::string& message) {
+  std::cerr << "monosl: error: " << message << "\n";
+  return kBadInput;
+}
+
+// The first word that should have been a (sub)command but is none, or "".
+std::string UnknownCommand(const CLI::App& app, int argc, char** argv) {
+  const CLI::App* level = &app;
+  for (int i = 1; i < argc; ++i) {
+    const std::string word = argv[i];
+    if (word.empty() || word[0] == '-') return "";
+    const auto subcommands = level->get_subcommands([](const CLI::App*) { return true; });
+    if (subcommands.empty()) return "";
+    const CLI::App* next = nullptr;
+    for (const CLI::App* s : subcommands) next = s->get_name() == word ? s : next;
+    if (!next) return word;
+    level = next;
+  }
+  return "";
+}
+
+std::string CommandList(const CLI::App& app, const std::string& word) {
+  // The level the unknown word stands at: the top, or the subcommand before it.
+  std::string names;
+  for (const CLI::App* s : app.get_subcommands([](const CLI::App*) { return true; })) {
+    names += (names.empty() ? "" : ", ") + s->get_name();
+  }
+  return "unknown command '" + word + "'; the commands are " + names + " (monosl --help)";
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -37,19 +73,30 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   for (const CommandEntry& command : kCommands) command.add(app);
 
+  // One line on stderr for the user: the libraries' own logging stays quiet.
+  cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    app.exit(e);
-    return kBadInput;
+    const std::string unknown = UnknownCommand(app, argc, argv);
+    if (!unknown.empty()) {
+      const CLI::App* parent = &app;
+      for (int i = 1; i < argc && std::string(argv[i]) != unknown; ++i) parent = parent->get_subcommand(argv[i]);
+      return BadInput(CommandList(*parent, unknown));
+    }
+    return BadInput(e.what());
   } catch (const monosl::Error& e) {
-    std::cerr << "monosl: error: " << e.what() << "\n";
-    return kBadInput;
+    return BadInput(e.what());
   } catch (const cv::Exception& e) {
-    std::cerr << "monosl: error: " << e.err << "\n";
-    return kBadInput;
+    return BadInput(e.err);
+  } catch (const std::filesystem::filesystem_error& e) {
+    return BadInput(e.path1().string() + ": " + e.code().message());
+  } catch (const nlohmann::json::exception& e) {
+    return BadInput(std::string("a JSON file holds a value of the wrong kind (") + e.what() + ")");
+  } catch (const std::bad_alloc&) {
+    return BadInput("out of memory: the input asks for more than this machine has");
   } catch (const std::exception& e) {
     std::cerr << "monosl: internal error: " << e.what() << "\n";
     return 1;

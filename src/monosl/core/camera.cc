@@ -1,5 +1,6 @@
 #include "monosl/core/camera.h"
 
+#include <algorithm>
 #include <Eigen/LU>
 #include <cmath>
 #include <limits>
@@ -49,8 +50,24 @@ PinholeCamera::PinholeCamera(int width, int height, const Eigen::Matrix3d& camer
     throw Error("camera: image size must be positive, got " + std::to_string(width) + "×" +
                 std::to_string(height));
   }
+  if (width > 1000000 || height > 1000000) throw Error("camera: the image size must be at most 1000000 px a side");
+  if (!k_.allFinite()) throw Error("camera: the camera matrix must hold finite numbers");
+  // A lens that sees one pixel as more than about 1° (fx < 50 px), or its
+  // whole image as less than 0.06° (fx over 1000 image widths), is no
+  // camera a measurement can be made with: such values are typing errors.
+  const double largest = std::max(width, height);
   if (!(k_(0, 0) > 0.0) || !(k_(1, 1) > 0.0)) {
     throw Error("camera: focal lengths fx, fy must be positive");
+  }
+  if (k_(0, 0) < 50.0 || k_(1, 1) < 50.0 || k_(0, 0) > 1000.0 * largest || k_(1, 1) > 1000.0 * largest) {
+    throw Error("camera: focal lengths fx, fy must be 50…" + std::to_string(static_cast<long long>(1000.0 * largest)) +
+                " px for this image size");
+  }
+  if (std::abs(k_(0, 2) - 0.5 * width) > width || std::abs(k_(1, 2) - 0.5 * height) > height) {
+    throw Error("camera: the principal point (cx, cy) must lie within an image size of the image centre");
+  }
+  for (double c : distortion_) {
+    if (!std::isfinite(c) || std::abs(c) > 1000.0) throw Error("camera: distortion coefficients must be finite and within ±1000");
   }
   if (!AllowedCoefficientCount(distortion_.size())) {
     throw Error("camera: distortion must have 0, 4, 5, 8 or 12 coefficients (OpenCV order), got " +

@@ -107,3 +107,32 @@ TEST(PinholeCamera, RejectsInvalidParameters) {
 
 }  // namespace
 }  // namespace monosl
+
+namespace monosl {
+namespace {
+
+// Values no lens has are typing errors, refused with the parameter named.
+TEST(PinholeCamera, RefusesImplausibleParameters) {
+  auto camera = [](double fx, double cx, std::vector<double> distortion) {
+    Eigen::Matrix3d k;
+    k << fx, 0, cx, 0, fx, 243, 0, 0, 1;
+    return PinholeCamera(648, 486, k, std::move(distortion));
+  };
+  EXPECT_NO_THROW(camera(1800, 324, {-0.1, 0.05, 0, 0, 0}));
+  auto message = [&](double fx, double cx, std::vector<double> d) {
+    try {
+      camera(fx, cx, d);
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(message(1800, 1e300, {}).find("principal point"), std::string::npos);
+  EXPECT_NE(message(1e-300, 324, {}).find("focal lengths"), std::string::npos);
+  EXPECT_NE(message(1e9, 324, {}).find("focal lengths"), std::string::npos);
+  EXPECT_NE(message(1800, 324, {1e9, 0, 0, 0, 0}).find("distortion"), std::string::npos);
+  EXPECT_NE(message(1800, 324, {NAN, 0, 0, 0, 0}).find("distortion"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace monosl

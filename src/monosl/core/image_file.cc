@@ -6,12 +6,12 @@
 #include <iterator>
 
 #include "monosl/core/error.h"
+#include "monosl/core/file_checks.h"
 
 namespace monosl {
 
 std::vector<uint8_t> ReadImageBytes(const std::string& path) {
-  if (!std::filesystem::exists(path)) throw Error(path + ": cannot read the image: the file does not exist");
-  if (std::filesystem::is_directory(path)) throw Error(path + ": is a folder, not an image");
+  RequireInputFile(path, "image", kMaxImageBytes);
   std::ifstream file(path, std::ios::binary);
   std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
   if (!file.good() && !file.eof()) throw Error(path + ": cannot read the image file");

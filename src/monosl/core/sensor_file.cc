@@ -1,11 +1,15 @@
 #include "monosl/core/sensor_file.h"
 
+#include <algorithm>
 #include <opencv2/core.hpp>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <set>
 
 #include "monosl/core/error.h"
+#include "monosl/core/file_checks.h"
 
 namespace monosl {
 namespace {
@@ -23,10 +27,12 @@ const std::set<std::string> kKnownKeys = {
 class Reader {
  public:
   Reader(const std::string& path) : where_(std::filesystem::path(path).filename().string()) {
-    if (!std::filesystem::exists(path)) throw Error(where_ + ": cannot open the file: it does not exist");
-    if (std::filesystem::is_directory(path)) throw Error(where_ + ": is a folder, not a sensor file");
+    RequireInputFile(path, "sensor file", kMaxStructuredBytes);
+    std::ifstream in(path, std::ios::binary);
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    RequireShallowText(text, where_);
     try {
-      storage_.open(path, cv::FileStorage::READ);
+      storage_.open(text, cv::FileStorage::READ | cv::FileStorage::MEMORY);
     } catch (const cv::Exception& e) {
       throw Error(where_ + ": not a valid OpenCV YAML or JSON file (" + Trim(e.err) +
                   "); see docs/formats.md for the layout");
@@ -34,6 +40,13 @@ class Reader {
     if (!storage_.isOpened()) throw Error(where_ + ": cannot read the file as OpenCV YAML or JSON");
     if (storage_.root().empty() || !storage_.root().isMap()) {
       throw Error(where_ + ": the file holds no keys; see docs/formats.md for the layout");
+    }
+    std::vector<std::string> keys;
+    for (const cv::FileNode& node : storage_.root()) {
+      if (std::find(keys.begin(), keys.end(), node.name()) != keys.end()) {
+        throw Error(where_ + ": the key " + node.name() + " appears twice; keep one");
+      }
+      keys.push_back(node.name());
     }
   }
 
@@ -54,8 +67,9 @@ class Reader {
   int PositiveInt(const std::string& key) const {
     const cv::FileNode node = Required(key);
     if (!node.isInt()) {
-      if (node.isReal() && std::floor(node.real()) == node.real()) return CheckPositive(key, static_cast<int>(node.real()));
-      throw Error(where_ + ": " + key + " must be an integer, got " + TypeName(node));
+      const double v = node.isReal() ? node.real() : NAN;
+      if (std::floor(v) == v && v >= 1 && v <= 1e6) return CheckPositive(key, static_cast<int>(v));
+      throw Error(where_ + ": " + key + " must be an integer 1…1000000, got " + (node.isReal() ? std::to_string(v) : TypeName(node)));
     }
     return CheckPositive(key, static_cast<int>(node));
   }

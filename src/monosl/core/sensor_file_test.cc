@@ -163,7 +163,8 @@ TEST(SensorFile, MalformedFilesAreRejectedWithTheKeyAndTheProblem) {
   const std::vector<MalformedCase> cases = {
       {"missing_width", [](auto& k) { k.erase("image_width"); }, "missing key image_width"},
       {"zero_width", [](auto& k) { k["image_width"] = "0"; }, "image_width must be positive, got 0"},
-      {"text_height", [](auto& k) { k["image_height"] = "tall"; }, "image_height must be an integer, got the text 'tall'"},
+      {"text_height", [](auto& k) { k["image_height"] = "tall"; }, "image_height must be an integer 1…1000000, got the text 'tall'"},
+      {"huge_width", [](auto& k) { k["image_width"] = "1e20"; }, "image_width must be an integer 1…1000000"},
       {"missing_matrix", [](auto& k) { k.erase("camera_matrix"); }, "missing key camera_matrix"},
       {"matrix_3x4", [](auto& k) { k["camera_matrix"] = MatrixText(3, 4, {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0}); },
        "camera_matrix must be 3×3, got 3×4"},

@@ -26,7 +26,11 @@ void GapFlushOptions::Check() const {
   Require(max_spread_mm > 0.0, "max_spread_mm", "positive");
   Require(saturation_limit > 0.0 && saturation_limit <= 1.0, "saturation_limit", "in (0, 1]");
   for (const auto* t : {&gap_tolerance, &flush_tolerance}) {
-    if (*t) Require(std::isfinite((*t)->nominal_mm) && (*t)->tolerance_mm > 0.0, "tolerance", "a finite nominal and a positive tolerance");
+    if (*t) {
+      Require(std::isfinite((*t)->nominal_mm) && std::abs((*t)->nominal_mm) <= 1000.0 && (*t)->tolerance_mm > 0.0 &&
+                  (*t)->tolerance_mm <= 1000.0,
+              "tolerance", "a nominal within ±1000 mm and a tolerance in (0, 1000] mm");
+    }
   }
   stripes.Check();
 }

@@ -85,6 +85,10 @@ std::unique_ptr<LineSink> OpenUdpSink(const std::string& address) {
   }
   std::string host = address.substr(0, colon);
   const std::string port = address.substr(colon + 1);
+  const bool digits = !port.empty() && port.size() <= 5 && port.find_first_not_of("0123456789") == std::string::npos;
+  if (!digits || std::stoi(port) < 1 || std::stoi(port) > 65535) {
+    throw Error("udp: the port in '" + address + "' must be 1…65535");
+  }
   if (host.size() > 2 && host.front() == '[' && host.back() == ']') host = host.substr(1, host.size() - 2);
   addrinfo hints{};
   hints.ai_socktype = SOCK_DGRAM;

@@ -217,7 +217,7 @@ FlatSimulation BuildBallSequence(const ParameterValues& p, uint64_t seed) {
   FlatPicture base = Background(p, seed);
   AddClutter(&base, random, p.Integer("clutter"));
   const double radius = p.Number("radius");
-  const std::vector<double> colour = p.Numbers("colour");
+  const std::vector<double> colour = p.Numbers("target-colour");
   if (colour.size() != 3) throw Error("scene ball_sequence: --colour must be b,g,r (0…1)");
   const Eigen::Vector3d target_colour(colour[0], colour[1], colour[2]);
   // Distractors: circles of other colours (hue at least 60° away), not moving.
@@ -374,7 +374,7 @@ const std::vector<FlatScene>& FlatScenes() {
        "and a viewpoint change that flattens it to an ellipse (2D, 30 frames/s)",
        With({{"frames", "300", "frames in the sequence"},
              {"radius", "26", "target radius (px)"},
-             {"colour", "0.1,0.8,0.95", "target colour b,g,r (0…1); the default is yellow"},
+             {"target-colour", "0.1,0.8,0.95", "target colour b,g,r (0…1); the default is yellow"},
              {"distractors", "5", "circles of other colours"},
              {"speed", "1", "path speed factor (1 ≈ 5 px/frame at most)"},
              {"lookalikes", "0", "moving discs of the target's colour family and size whose paths cross its path"},

@@ -4,8 +4,10 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 
 #include "monosl/core/error.h"
+#include "monosl/core/file_checks.h"
 #include "monosl/core/number_parsing.h"
 #include "monosl/core/units.h"
 
@@ -14,7 +16,12 @@ namespace {
 
 using nlohmann::json;
 
-json YamlToJson(const YAML::Node& node) {
+// YAML aliases can make a small file expand without bound ("billion laughs"):
+// the conversion stops at this many values.
+constexpr size_t kMaxYamlValues = 1000000;
+
+json YamlToJson(const YAML::Node& node, const std::string& where, size_t* budget) {
+  if ((*budget)-- == 0) throw Error(where + ": expands to more than a million values (YAML aliases?)");
   switch (node.Type()) {
     case YAML::NodeType::Null:
       return nullptr;
@@ -28,12 +35,16 @@ json YamlToJson(const YAML::Node& node) {
     }
     case YAML::NodeType::Sequence: {
       json a = json::array();
-      for (const auto& item : node) a.push_back(YamlToJson(item));
+      for (const auto& item : node) a.push_back(YamlToJson(item, where, budget));
       return a;
     }
     case YAML::NodeType::Map: {
       json o = json::object();
-      for (const auto& item : node) o[item.first.as<std::string>()] = YamlToJson(item.second);
+      for (const auto& item : node) {
+        const std::string key = item.first.as<std::string>();
+        if (o.contains(key)) throw Error(where + ": the key '" + key + "' appears twice in one map");
+        o[key] = YamlToJson(item.second, where, budget);
+      }
       return o;
     }
     default:
@@ -216,13 +227,14 @@ Primitive ReadPrimitive(const Entry& e, int index) {
 
 json LoadYamlOrJson(const std::string& path) {
   const std::string where = std::filesystem::path(path).filename().string();
-  if (!std::filesystem::exists(path)) throw Error(where + ": cannot open the file: it does not exist");
+  RequireInputFile(path, "scene file", kMaxStructuredBytes);
+  std::ifstream in(path, std::ios::binary);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  RequireShallowText(text, where);
   try {
-    if (std::filesystem::path(path).extension() == ".json") {
-      std::ifstream in(path);
-      return json::parse(in);
-    }
-    return YamlToJson(YAML::LoadFile(path));
+    if (std::filesystem::path(path).extension() == ".json") return json::parse(text);
+    size_t budget = kMaxYamlValues;
+    return YamlToJson(YAML::Load(text), where, &budget);
   } catch (const json::exception& e) {
     throw Error(where + ": not valid JSON (" + std::string(e.what()) + ")");
   } catch (const YAML::Exception& e) {

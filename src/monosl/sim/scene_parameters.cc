@@ -10,6 +10,8 @@
 
 namespace monosl::sim {
 
+constexpr double kLargestParameter = 1e6;
+
 ParameterValues::ParameterValues(const std::string& scene, const std::vector<SceneParameter>& table,
                                  const std::map<std::string, std::string>& overrides)
     : scene_(scene) {
@@ -32,8 +34,13 @@ const std::string& ParameterValues::Raw(const std::string& name) const {
 
 double ParameterValues::Number(const std::string& name) const {
   const std::string& text = Raw(name);
-  if (const std::optional<double> value = TryParseNumber(text)) return *value;
-  throw Error("scene " + scene_ + ": --" + name + " must be a number, got '" + text + "'");
+  const std::optional<double> value = TryParseNumber(text);
+  if (!value) throw Error("scene " + scene_ + ": --" + name + " must be a number, got '" + text + "'");
+  // Lengths in mm, angles in degrees, counts: nothing a scene holds is larger.
+  if (std::abs(*value) > kLargestParameter) {
+    throw Error("scene " + scene_ + ": --" + name + " must lie within ±" + std::to_string(static_cast<int>(kLargestParameter)) + ", got " + text);
+  }
+  return *value;
 }
 
 int ParameterValues::Integer(const std::string& name) const {
@@ -50,7 +57,10 @@ std::vector<double> ParameterValues::Numbers(const std::string& name) const {
   std::string item;
   while (std::getline(stream, item, ',')) {
     const std::optional<double> value = TryParseNumber(item);
-    if (!value) throw Error("scene " + scene_ + ": --" + name + " must be comma-separated numbers, got '" + Raw(name) + "'");
+    if (!value || std::abs(*value) > kLargestParameter) {
+      throw Error("scene " + scene_ + ": --" + name + " must be comma-separated numbers within ±" +
+                  std::to_string(static_cast<int>(kLargestParameter)) + ", got '" + Raw(name) + "'");
+    }
     out.push_back(*value);
   }
   return out;
@@ -63,7 +73,7 @@ std::pair<double, double> ParameterValues::Pair(const std::string& name) const {
     const size_t second = text.find_first_not_of("xX×\xc3\x97", x);
     const std::optional<double> p = TryParseNumber(text.substr(0, x));
     const std::optional<double> q = second == std::string::npos ? std::nullopt : TryParseNumber(text.substr(second));
-    if (p && q) return {*p, *q};
+    if (p && q && std::abs(*p) <= kLargestParameter && std::abs(*q) <= kLargestParameter) return {*p, *q};
   }
   throw Error("scene " + scene_ + ": --" + name + " must be two numbers as AxB (e.g. 30x20), got '" + text + "'");
 }

@@ -13,7 +13,8 @@
 namespace monosl::surface {
 
 void PlaneEstimateOptions::Check() const {
-  if (!(reference_axis.norm() > 1e-9) || !reference_axis.allFinite()) throw Error("surface: the reference axis must be a non-zero vector");
+  const double length = reference_axis.allFinite() ? reference_axis.norm() : NAN;
+  if (!(length > 1e-9 && length < 1e9)) throw Error("surface: the reference axis must be a finite, non-zero vector (length 1e-9…1e9)");
   if (inlier_mm < 0) throw Error("surface: inlier_mm must be ≥ 0");
   if (ransac_iterations < 1) throw Error("surface: ransac_iterations must be ≥ 1");
   if (min_points < 3) throw Error("surface: min_points must be ≥ 3");

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "monosl/core/error.h"
+#include "monosl/core/file_checks.h"
 #include "monosl/core/number_parsing.h"
 #include "monosl/core/units.h"
 
@@ -25,6 +26,7 @@ std::vector<std::string> Split(const std::string& line) {
 }  // namespace
 
 std::vector<FramePose> ReadPoses(const std::string& path) {
+  RequireInputFile(path, "poses file", kMaxStructuredBytes);
   std::ifstream in(path);
   if (!in) throw Error(path + ": cannot read the poses file");
   std::string line;
