@@ -35,8 +35,5 @@ if(MONOSL_TESTS)
     add_test(NAME python_${name} COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${test})
     set_tests_properties(python_${name} PROPERTIES TIMEOUT 600
       ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;MONOSL_CLI=$<TARGET_FILE:monosl>")
-    if(name STREQUAL "test_threads")
-      set_tests_properties(python_${name} PROPERTIES RUN_SERIAL TRUE)  # it times two cores
-    endif()
   endforeach()
 endif()

@@ -26,6 +26,7 @@ endif()
 
 if(MONOSL_TESTS)
   add_test(NAME cli_measure COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/tests/cli_measure.sh $<TARGET_FILE:monosl>)
+  add_test(NAME cli_reliability COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/tests/cli_reliability.sh $<TARGET_FILE:monosl>)
   add_test(NAME cli_stream COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/tests/cli_stream.sh $<TARGET_FILE:monosl>)
   # The README's demo (`make demo` runs it after the build).
   add_test(NAME demo COMMAND sh -c "bash '${PROJECT_SOURCE_DIR}/scripts/demo' '${CMAKE_BINARY_DIR}' > '${CMAKE_BINARY_DIR}/demo.log' 2>&1 && grep -q 'ok, pass' '${CMAKE_BINARY_DIR}/demo.log'")

@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "cli_util.h"
+#include "monosl/core/file_checks.h"
 #include "monosl/calib/intrinsics.h"
 #include "monosl/calib/laser_calibration.h"
 #include "monosl/core/image_file.h"
@@ -65,6 +66,8 @@ struct IntrinsicsCli {
 };
 
 void RunIntrinsics(const IntrinsicsCli& o) {
+  RequireOutputPath(o.output, o.images, "-o");
+  if (!o.overlay.empty()) PrepareOutputFolder(o.overlay, "--overlay");
   calib::IntrinsicsOptions options;
   options.target = o.target.Target();
   if (o.fix_k3 == "auto") options.fix_k3 = calib::FixK3::kAuto;
@@ -86,7 +89,6 @@ void RunIntrinsics(const IntrinsicsCli& o) {
   }
   for (const std::string& w : r.warnings) std::fprintf(stderr, "monosl: warning: %s\n", w.c_str());
   if (!o.overlay.empty()) {
-    fs::create_directories(o.overlay);
     for (size_t k = 0; k < images.size(); ++k) {
       const calib::TargetDetection d = calib::DetectTarget(images[k], options.target);
       cv::Mat canvas = io::OverlayCanvas(images[k]);
@@ -148,6 +150,12 @@ void DrawLaserView(const calib::TargetView& v, const cv::Mat& image, const std::
 }
 
 void RunLaser(const LaserCli& o) {
+  std::vector<std::string> inputs = o.images;
+  inputs.insert(inputs.end(), o.backgrounds.begin(), o.backgrounds.end());
+  inputs.insert(inputs.end(), o.pairs.begin(), o.pairs.end());
+  if (!o.camera.empty()) inputs.push_back(o.camera);
+  RequireOutputPath(o.output, inputs, "-o");
+  if (!o.overlay.empty()) PrepareOutputFolder(o.overlay, "--overlay");
   if (o.camera.empty()) throw Error("give the camera calibration with --camera camera.yaml (monosl calibrate intrinsics writes it)");
   std::vector<std::string> warnings;
   const PinholeCamera camera = LoadCamera(o.camera, &warnings);
@@ -207,7 +215,6 @@ void RunLaser(const LaserCli& o) {
   }
   for (const std::string& w : result.warnings) std::fprintf(stderr, "monosl: warning: %s\n", w.c_str());
   if (!o.overlay.empty()) {
-    fs::create_directories(o.overlay);
     for (size_t k = 0; k < result.views.size(); ++k) {
       DrawLaserView(result.views[k], shown[k], (fs::path(o.overlay) / (Stem(names[k]) + "_laser.png")).string());
     }

@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "cli_util.h"
+#include "monosl/core/file_checks.h"
 #include "monosl/circles/ccda.h"
 #include "monosl/core/image_file.h"
 #include "monosl/io/circles_output.h"
@@ -31,6 +32,7 @@ void ReportAgainstTruth(const std::vector<circles::Circle>& found, const std::st
 }
 
 void Run(const CirclesCliOptions& o) {
+  if (!o.overlay.empty()) RequireOutputPath(o.overlay, {o.image}, "--overlay");
   const circles::CircleDetector detector(o.detector);
   const cv::Mat image = ReadImage(o.image);
   const auto start = std::chrono::steady_clock::now();

@@ -5,6 +5,7 @@
 #include <memory>
 
 #include "cli_util.h"
+#include "monosl/core/file_checks.h"
 #include "frame_stream.h"
 #include "monosl/core/image_file.h"
 #include "monosl/gapflush/gauge.h"
@@ -79,6 +80,9 @@ void RunStream(const GapFlushCliOptions& o, const gapflush::GapFlushGauge& gauge
 }
 
 void Run(const GapFlushCliOptions& o) {
+  std::vector<std::string> inputs = o.images;
+  inputs.insert(inputs.end(), o.backgrounds.begin(), o.backgrounds.end());
+  if (!o.overlay.empty()) RequireOutputPath(o.overlay, inputs, "--overlay");
   const Sensor sensor = LoadSensorArgument(o.sensor);
   const gapflush::GapFlushGauge gauge(sensor, ToOptions(o));
   if (IsStream(o.images, o.each)) {

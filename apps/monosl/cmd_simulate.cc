@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include "cli_util.h"
+#include "monosl/core/file_checks.h"
 #include "monosl/core/error.h"
 #include "monosl/core/sensor_design.h"
 #include "monosl/core/sensor_file.h"
@@ -117,6 +118,7 @@ void RunSimulate(SimulateOptions& o, const std::vector<std::string>& extras) {
   }
   if (o.scene.empty()) throw Error("simulate: name a built-in scene or a scene file (monosl simulate --list shows them)");
   if (o.output.empty()) throw Error("simulate: give the output folder with -o DIR");
+  PrepareOutputFolder(o.output, "-o");
   if (sim::IsFlatScene(o.scene)) {
     const std::map<std::string, std::string> parameters = SceneParameters(extras);
     const sim::FlatSimulation simulation = sim::BuildFlatScene(o.scene, parameters, o.seed);
@@ -190,7 +192,7 @@ void AddSimulateCommand(CLI::App& app) {
       ->check([](const std::string& text) {
         return !text.empty() && text.find_first_not_of("0123456789") == std::string::npos && text.size() <= 18
                    ? std::string()
-                   : "--seed must be a whole number 0…999999999999999999, got '" + text + "'";
+                   : "must be a whole number 0…999999999999999999, got '" + text + "'";
       });
   command->add_flag("--list", options->list, "list the built-in scenes and their parameters");
   AddRenderOptions(command, options.get());
@@ -218,6 +220,15 @@ void AddSimulateCommand(CLI::App& app) {
 
   command->callback([options, command] {
     if (command->got_subcommand("sensor")) return;
+    // The camera and laser options belong to the ray-cast scenes; a 2D scene would ignore them.
+    if (sim::IsFlatScene(options->scene)) {
+      for (const CLI::Option* option : command->get_options()) {
+        if (option->get_group() == "Camera and laser" && option->count() > 0) {
+          throw Error("simulate: " + option->get_name() + " is a camera or laser option; the 2D scene " + options->scene +
+                      " takes only its own parameters (monosl simulate --list)");
+        }
+      }
+    }
     RunSimulate(*options, command->remaining());
   });
 }

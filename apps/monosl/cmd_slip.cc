@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "cli_util.h"
+#include "monosl/core/file_checks.h"
 #include "frame_source.h"
 #include "monosl/core/image_file.h"
 #include "monosl/io/line_sink.h"
@@ -43,7 +44,7 @@ void Run(const SlipCliOptions& o) {
   std::vector<std::unique_ptr<io::LineSink>> sinks;
   if (!o.udp.empty()) sinks.push_back(io::OpenUdpSink(o.udp));
   if (!o.serial.empty()) sinks.push_back(io::OpenSerialSink(o.serial));
-  if (!o.overlay_dir.empty()) std::filesystem::create_directories(o.overlay_dir);
+  if (!o.overlay_dir.empty()) PrepareOutputFolder(o.overlay_dir, "--overlay-dir");
   const nlohmann::json truth = o.truth.empty() ? nlohmann::json() : LoadTruthFrames(o.truth);
 
   FrameSource source(o.inputs);

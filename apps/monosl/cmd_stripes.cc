@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "cli_util.h"
+#include "monosl/core/file_checks.h"
 #include "frame_stream.h"
 #include "monosl/core/image_file.h"
 #include "monosl/io/overlay.h"
@@ -36,6 +37,9 @@ std::string Summary(const stripe::StripeResult& r) {
 }
 
 void Run(const StripesOptions& o) {
+  std::vector<std::string> inputs = o.images;
+  if (!o.background.empty()) inputs.push_back(o.background);
+  if (!o.overlay.empty()) RequireOutputPath(o.overlay, inputs, "--overlay");
   std::optional<Sensor> sensor;
   if (!o.sensor.empty()) sensor = LoadSensorArgument(o.sensor);
   stripe::StripeOptions options;

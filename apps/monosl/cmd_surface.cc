@@ -3,6 +3,7 @@
 #include <memory>
 
 #include "cli_util.h"
+#include "monosl/core/file_checks.h"
 #include "frame_stream.h"
 #include "monosl/core/image_file.h"
 #include "monosl/io/status_names.h"
@@ -83,6 +84,11 @@ void RunStream(const SurfaceCliOptions& o, const Sensor& sensor, const surface::
 }
 
 void Run(const SurfaceCliOptions& o) {
+  std::vector<std::string> inputs = o.images;
+  inputs.insert(inputs.end(), o.backgrounds.begin(), o.backgrounds.end());
+  for (const auto& [path, option] : {std::pair{o.ply, "--ply"}, {o.grid_tiff, "--grid"}, {o.grid_png, "--grid-png"}, {o.grid_mesh, "--grid-mesh"}}) {
+    if (!path.empty()) RequireOutputPath(path, inputs, option);
+  }
   const Sensor sensor = LoadSensorArgument(o.sensor);
   const surface::SurfaceOptions options = ToOptions(o);
   if (IsStream(o.images, o.each)) {

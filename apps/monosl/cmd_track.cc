@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "cli_util.h"
+#include "monosl/core/file_checks.h"
 #include "frame_source.h"
 #include "monosl/core/image_file.h"
 #include "monosl/io/overlay.h"
@@ -37,7 +38,8 @@ double Tolerance(double radius) { return std::max(5.0, 0.25 * radius); }
 void Run(const TrackCliOptions& o) {
   track::CircleTracker tracker(o.tracker);
   const nlohmann::json truth = o.truth.empty() ? nlohmann::json() : LoadTruthFrames(o.truth);
-  if (!o.overlay_dir.empty()) std::filesystem::create_directories(o.overlay_dir);
+  if (!o.overlay_dir.empty()) PrepareOutputFolder(o.overlay_dir, "--overlay-dir");
+  if (!o.overlay_video.empty()) RequireOutputPath(o.overlay_video, o.inputs, "--overlay-video");
   FrameSource source(o.inputs);
   cv::VideoWriter video;
   cv::Mat frame;

@@ -47,7 +47,7 @@ std::string UnknownCommand(const CLI::App& app, int argc, char** argv) {
     const std::string word = argv[i];
     if (word.empty() || word[0] == '-') return "";
     const auto subcommands = level->get_subcommands([](const CLI::App*) { return true; });
-    if (subcommands.empty()) return "";
+    if (subcommands.empty() || level->get_require_subcommand_min() == 0) return "";  // a positional, not a command
     const CLI::App* next = nullptr;
     for (const CLI::App* s : subcommands) next = s->get_name() == word ? s : next;
     if (!next) return word;

@@ -1,27 +1,28 @@
-"""Long calls release the GIL: a stream of frames measured on two threads runs faster than on one."""
-import os
+"""Long calls release the GIL: two threads measure at the same time.
+
+While one thread is inside a measurement the other starts its own, so the
+measurements' own C++ times (each result's `milliseconds`) add up to more
+than the wall time of the whole stream. Were the GIL held, they would run
+one after the other and add up to less. This holds on a loaded machine too;
+the speed-up itself on two cores is measured in bench/bench_python.py.
+"""
 import time
 from concurrent.futures import ThreadPoolExecutor
-
-import pytest
 
 import monosl
 from conftest import joint
 
 
-@pytest.mark.skipif((os.cpu_count() or 1) < 2, reason="needs two cores")
-def test_two_threads_measure_faster_than_one():
+def test_two_threads_measure_at_the_same_time():
     frames = [joint(gap=3.0 + 0.5 * k, seed=k + 1) for k in range(4)]
-    stream = [f for f in frames for _ in range(4)]
+    stream = [f for f in frames for _ in range(3)]
     measure = lambda sim: monosl.gapflush.measure(sim.sensor, sim.images[0], sim.laser_off[0])
-    measure(stream[0])
-    start = time.perf_counter()
     one = [measure(s) for s in stream]
-    one_thread = time.perf_counter() - start
     with ThreadPoolExecutor(2) as pool:
         start = time.perf_counter()
         two = list(pool.map(measure, stream))
-        two_threads = time.perf_counter() - start
+        wall_ms = 1000 * (time.perf_counter() - start)
     assert [r.to_dict()["gap_mm"] for r in one] == [r.to_dict()["gap_mm"] for r in two]
     assert all(r.status == "ok" for r in two)
-    assert one_thread / two_threads > 1.3, f"one thread {one_thread:.3f} s, two {two_threads:.3f} s"
+    inside_ms = sum(r.milliseconds for r in two)
+    assert inside_ms > 1.2 * wall_ms, f"{inside_ms:.0f} ms of measuring in {wall_ms:.0f} ms: the calls did not overlap"

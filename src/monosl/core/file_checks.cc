@@ -70,4 +70,12 @@ void RequireOutputPath(const std::string& output, const std::vector<std::string>
   if (!folder.empty() && !fs::is_directory(folder, error)) throw Error(option + " " + output + ": the folder " + folder.string() + " does not exist");
 }
 
+void PrepareOutputFolder(const std::string& folder, const std::string& option) {
+  namespace fs = std::filesystem;
+  std::error_code error;
+  if (fs::exists(folder, error) && !fs::is_directory(folder, error)) throw Error(option + " " + folder + " is a file, not a folder");
+  fs::create_directories(folder, error);
+  if (error) throw Error(option + " " + folder + ": cannot make the folder (" + error.message() + ")");
+}
+
 }  // namespace monosl

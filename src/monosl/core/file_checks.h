@@ -24,4 +24,8 @@ void RequireShallowText(const std::string& text, const std::string& where);
 // overwrite) and that its folder exists. `option` names it in the message.
 void RequireOutputPath(const std::string& output, const std::vector<std::string>& inputs, const std::string& option);
 
+// Makes an output folder (and its parents) unless it exists; throws
+// monosl::Error naming `option` when it is a file or cannot be made.
+void PrepareOutputFolder(const std::string& folder, const std::string& option);
+
 }  // namespace monosl

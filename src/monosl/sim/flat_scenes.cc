@@ -7,6 +7,7 @@
 #include <fstream>
 
 #include "monosl/core/error.h"
+#include "monosl/core/file_checks.h"
 #include "monosl/core/image_file.h"
 #include "monosl/core/number_parsing.h"
 #include "monosl/core/units.h"
@@ -217,7 +218,7 @@ FlatSimulation BuildBallSequence(const ParameterValues& p, uint64_t seed) {
   FlatPicture base = Background(p, seed);
   AddClutter(&base, random, p.Integer("clutter"));
   const double radius = p.Number("radius");
-  const std::vector<double> colour = p.Numbers("target-colour");
+  const std::vector<double> colour = p.Numbers("target_colour");
   if (colour.size() != 3) throw Error("scene ball_sequence: --colour must be b,g,r (0…1)");
   const Eigen::Vector3d target_colour(colour[0], colour[1], colour[2]);
   // Distractors: circles of other colours (hue at least 60° away), not moving.
@@ -374,7 +375,7 @@ const std::vector<FlatScene>& FlatScenes() {
        "and a viewpoint change that flattens it to an ellipse (2D, 30 frames/s)",
        With({{"frames", "300", "frames in the sequence"},
              {"radius", "26", "target radius (px)"},
-             {"target-colour", "0.1,0.8,0.95", "target colour b,g,r (0…1); the default is yellow"},
+             {"target_colour", "0.1,0.8,0.95", "target colour b,g,r (0…1); the default is yellow"},
              {"distractors", "5", "circles of other colours"},
              {"speed", "1", "path speed factor (1 ≈ 5 px/frame at most)"},
              {"lookalikes", "0", "moving discs of the target's colour family and size whose paths cross its path"},
@@ -405,7 +406,7 @@ FlatSimulation BuildFlatScene(const std::string& name, const std::map<std::strin
 std::vector<std::string> WriteFlatSimulation(const std::string& folder, const std::string& scene,
                                              const std::map<std::string, std::string>& parameters,
                                              const FlatSimulation& simulation, uint64_t seed) {
-  std::filesystem::create_directories(folder);
+  PrepareOutputFolder(folder, "-o");
   std::vector<std::string> files;
   json views = json::array();
   for (size_t k = 0; k < simulation.images.size(); ++k) {

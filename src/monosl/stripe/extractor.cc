@@ -210,6 +210,11 @@ StripeResult StripeExtractor::Extract(const cv::Mat& image, const cv::Mat& backg
                 " but the sensor's camera is " + std::to_string(sensor_->camera().width()) + "×" +
                 std::to_string(sensor_->camera().height()) + "; use the sensor file of the camera that took the image");
   }
+  const bool mono = !image.empty() && image.channels() == 1 && options_.bayer == BayerPattern::kNone;
+  if (mono && options_.laser_colour && *options_.laser_colour != LaserColour::kWhite && *options_.laser_colour != LaserColour::kAuto) {
+    throw Error(std::string("stripes: the laser colour ") + ToString(*options_.laser_colour) +
+                " was asked for, but the image is mono; it applies to colour and Bayer frames (give the Bayer layout for a raw frame)");
+  }
   std::optional<StripeDirection> direction = options_.direction;
   if (!direction && sensor_) direction = sensor_->stripe_direction();
   const LaserColour colour = options_.laser_colour.value_or(sensor_ ? sensor_->laser_colour() : LaserColour::kAuto);
