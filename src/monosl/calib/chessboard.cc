@@ -34,7 +34,21 @@ ChessboardDetection DetectChessboard(const cv::Mat& image, BoardSize board) {
   const cv::Mat grey = Grey8(image);
   const cv::Size pattern(board.columns, board.rows);
   std::vector<cv::Point2f> corners;
-  if (cv::findChessboardCorners(grey, pattern, corners, cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE)) {
+  // Both detectors see a copy of at most 1600 px a side first: on a large
+  // frame without a board (noise, the wrong scene) the classic detector and
+  // OpenCV's quick check (CALIB_CB_FAST_CHECK) take minutes at full size.
+  cv::Mat small = grey;
+  int scale = 1;
+  while (std::max(small.cols, small.rows) > 1600) {
+    cv::pyrDown(small, small);
+    scale *= 2;
+  }
+  // On a large frame the classic detector runs where the quick check sees the
+  // board's squares; the sector-based one, which finds boards the check
+  // misses, runs in any case. (The check misses some boards that the
+  // classic detector finds: small frames skip it, they are quick anyway.)
+  if ((scale == 1 || cv::checkChessboard(small, pattern)) &&
+      cv::findChessboardCorners(grey, pattern, corners, cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE)) {
     // The refinement window follows the squares' size in the image, from 5×5 (as OpenCV's own test) up.
     double square_px = 1e9;
     for (int j = 0; j < board.rows; ++j) {
@@ -50,7 +64,13 @@ ChessboardDetection DetectChessboard(const cv::Mat& image, BoardSize board) {
     out.detector = "findChessboardCorners";
     return out;
   }
-  if (cv::findChessboardCornersSB(grey, pattern, corners, cv::CALIB_CB_NORMALIZE_IMAGE | cv::CALIB_CB_EXHAUSTIVE | cv::CALIB_CB_ACCURACY)) {
+  // Corners the sector-based detector finds in the copy are refined at full size.
+  if (cv::findChessboardCornersSB(small, pattern, corners, cv::CALIB_CB_NORMALIZE_IMAGE | cv::CALIB_CB_EXHAUSTIVE | cv::CALIB_CB_ACCURACY)) {
+    if (scale > 1) {
+      for (cv::Point2f& c : corners) c = (c + cv::Point2f(0.5f, 0.5f)) * static_cast<float>(scale) - cv::Point2f(0.5f, 0.5f);
+      cv::cornerSubPix(grey, corners, cv::Size(2 * scale + 3, 2 * scale + 3), cv::Size(-1, -1),
+                       cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 100, 1e-4));
+    }
     out.found = true;
     out.corners = corners;
     out.detector = "findChessboardCornersSB";

@@ -47,6 +47,22 @@ void IntrinsicsOptions::Check() const {
   if (min_views < 2) throw Error("intrinsics: min_views must be at least 2");
 }
 
+namespace {
+
+// The index of a view in `found` whose points lie where these do (within
+// a tenth of a pixel each): the same image given twice; −1 for none.
+int SameViewAs(const std::vector<std::vector<cv::Point2f>>& found, const std::vector<cv::Point2f>& points) {
+  for (size_t v = 0; v < found.size(); ++v) {
+    if (found[v].size() != points.size()) continue;
+    double worst = 0;
+    for (size_t i = 0; i < points.size(); ++i) worst = std::max(worst, static_cast<double>(cv::norm(found[v][i] - points[i])));
+    if (worst < 0.1) return static_cast<int>(v);
+  }
+  return -1;
+}
+
+}  // namespace
+
 IntrinsicsResult CalibrateIntrinsics(const std::vector<cv::Mat>& images, const std::vector<std::string>& names,
                                      const IntrinsicsOptions& options) {
   options.Check();
@@ -64,7 +80,10 @@ IntrinsicsResult CalibrateIntrinsics(const std::vector<cv::Mat>& images, const s
     } else {
       const TargetDetection d = DetectTarget(images[k], options.target);
       view.detector = d.detector;
-      if (d.found) {
+      const int repeated = d.found ? SameViewAs(found, d.points) : -1;
+      if (repeated >= 0) {
+        view.reason = "the same view as " + result.views[view_of[repeated]].name + ": a repeated view adds no information";
+      } else if (d.found) {
         found.push_back(d.points);
         view_of.push_back(result.views.size());
         view.used = true;
@@ -100,7 +119,7 @@ IntrinsicsResult CalibrateIntrinsics(const std::vector<cv::Mat>& images, const s
   if (usable() < options.min_views) {
     std::string why;
     for (const ViewReport& v : result.views) {
-      if (!v.used) why += "\n  " + v.name + ": " + v.reason;
+      if (!v.used) why += (why.empty() ? " " : "; ") + v.name + ": " + v.reason;
     }
     throw Error("intrinsics: only " + std::to_string(usable()) + " of " + std::to_string(images.size()) +
                 " views show the board, " + std::to_string(options.min_views) + " needed:" + why);

@@ -145,19 +145,24 @@ LaserCalibrationResult CalibrateLaserFromViews(const PinholeCamera& camera, std:
   LaserCalibrationResult result;
   // Without a count given: the count most poses show (a reflection adds a
   // line here and there, a missed line takes one away).
-  int lines = options.lines;
-  if (lines == 0) {
-    std::map<int, int> seen;
-    for (const TargetView& v : views) {
-      if (v.used) ++seen[static_cast<int>(v.lines.size())];
+  std::map<int, int> seen;
+  for (const TargetView& v : views) {
+    if (v.used) ++seen[static_cast<int>(v.lines.size())];
+  }
+  int most = 0, most_seen = 0;
+  for (const auto& [count, poses] : seen) {
+    if (poses >= most) {
+      most = poses;
+      most_seen = count;
     }
-    int most = 0;
-    for (const auto& [count, poses] : seen) {
-      if (poses >= most) {
-        most = poses;
-        lines = count;
-      }
-    }
+  }
+  int lines = options.lines > 0 ? options.lines : most_seen;
+  // More lines than asked for in most poses is another laser, not a reflection:
+  // keeping the longest would number the planes wrongly.
+  if (options.lines > 0 && most_seen > options.lines && 2 * most > static_cast<int>(views.size())) {
+    throw Error("laser calibration: " + std::to_string(most) + " of " + std::to_string(views.size()) + " poses show " +
+                std::to_string(most_seen) + " laser lines, but " + std::to_string(options.lines) +
+                " were asked for; give the laser's line count (or 0 to count them)");
   }
   // Lines by order where a view shows them all (thesis: sorted by y); too
   // many lines in a view (a reflection): the longest are kept.
@@ -180,9 +185,10 @@ LaserCalibrationResult CalibrateLaserFromViews(const PinholeCamera& camera, std:
   auto explain = [&]() {
     std::string why;
     for (const TargetView& v : views) {
-      why += "\n  " + v.name + ": " + (v.used ? std::to_string(v.lines.size()) + " of " + std::to_string(lines) + " laser lines" : v.reason);
+      why += (why.empty() ? " " : "; ") + v.name + ": " +
+             (v.used ? std::to_string(v.lines.size()) + " of " + std::to_string(lines) + " laser lines" : v.reason);
     }
-    return why;
+    return why.empty() ? std::string(" no views were given") : why;
   };
   if (usable > 0 && lines == 0) throw Error("laser calibration: no laser line found on any target; check the laser, the exposure and the pairs");
   if (usable < options.min_poses) {
