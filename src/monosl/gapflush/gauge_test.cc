@@ -204,3 +204,56 @@ TEST(GapFlushGauge, RejectsInvalidOptions) {
 
 }  // namespace
 }  // namespace monosl::gapflush
+
+namespace monosl::gapflush {
+namespace {
+
+GapFlushResult Ok(double gap, double flush) {
+  GapFlushResult r;
+  r.status = GapFlushStatus::kOk;
+  r.gap_mm = gap;
+  r.flush_mm = flush;
+  return r;
+}
+
+// Frames of one joint combined: one, two, three and many; agreeing, one
+// outlier, and all disagreeing. Two that disagree say so rather than one
+// being picked; not-ok frames never count.
+TEST(GapFlushGauge, CombinesOneTwoThreeAndManyFrames) {
+  const GapFlushGauge gauge(testing::SmallTestSensor(), {});
+  GapFlushResult r = gauge.Combine({Ok(4.0, 0.5)});
+  EXPECT_EQ(r.status, GapFlushStatus::kOk);
+  EXPECT_DOUBLE_EQ(r.gap_mm, 4.0);
+  r = gauge.Combine({Ok(4.0, 0.5), Ok(4.01, 0.51)});
+  EXPECT_EQ(r.status, GapFlushStatus::kOk);
+  EXPECT_NEAR(r.gap_mm, 4.005, 1e-9);
+  EXPECT_EQ(r.images_used, 2);
+  r = gauge.Combine({Ok(4.0, 0.5), Ok(4.5, 0.5)});
+  EXPECT_EQ(r.status, GapFlushStatus::kInconsistent);
+  EXPECT_EQ(r.verdict, Verdict::kNone);
+  r = gauge.Combine({Ok(4.0, 0.5), Ok(4.01, 0.5), Ok(4.6, 0.5)});
+  EXPECT_EQ(r.status, GapFlushStatus::kOk);
+  EXPECT_NEAR(r.gap_mm, 4.005, 1e-9);
+  EXPECT_EQ(r.images_used, 2);
+  EXPECT_EQ(r.images_total, 3);
+  r = gauge.Combine({Ok(4.0, 0.5), Ok(4.3, 0.5), Ok(4.6, 0.5)});
+  EXPECT_EQ(r.status, GapFlushStatus::kInconsistent);
+  std::vector<GapFlushResult> many;
+  for (int k = 0; k < 20; ++k) many.push_back(Ok(4.0 + 0.001 * (k % 5), 0.5));
+  many.push_back(Ok(9.0, 0.5));
+  GapFlushResult not_ok;
+  not_ok.status = GapFlushStatus::kNoStripes;
+  many.push_back(not_ok);
+  r = gauge.Combine(many);
+  EXPECT_EQ(r.status, GapFlushStatus::kOk);
+  EXPECT_EQ(r.images_used, 20);
+  EXPECT_EQ(r.images_total, 22);
+  EXPECT_NEAR(r.gap_mm, 4.002, 1e-6);
+  std::vector<GapFlushResult> scattered;
+  for (int k = 0; k < 10; ++k) scattered.push_back(Ok(4.0 + 0.2 * k, 0.5));
+  EXPECT_EQ(gauge.Combine(scattered).status, GapFlushStatus::kInconsistent);
+  EXPECT_EQ(gauge.Combine({not_ok, not_ok}).status, GapFlushStatus::kNoStripes);
+}
+
+}  // namespace
+}  // namespace monosl::gapflush
