@@ -34,21 +34,27 @@ ChessboardDetection DetectChessboard(const cv::Mat& image, BoardSize board) {
   const cv::Mat grey = Grey8(image);
   const cv::Size pattern(board.columns, board.rows);
   std::vector<cv::Point2f> corners;
-  // Both detectors see a copy of at most 1600 px a side first: on a large
-  // frame without a board (noise, the wrong scene) the classic detector and
-  // OpenCV's quick check (CALIB_CB_FAST_CHECK) take minutes at full size.
+  // On a large frame the board is looked for in a copy of at most 1600 px a
+  // side first: on a frame without a board (noise, the wrong scene) both
+  // detectors and OpenCV's quick check take minutes at full size. Where the
+  // copy shows the board, the detectors run at full size as on a small frame.
   cv::Mat small = grey;
   int scale = 1;
   while (std::max(small.cols, small.rows) > 1600) {
     cv::pyrDown(small, small);
     scale *= 2;
   }
-  // On a large frame the classic detector runs where the quick check sees the
-  // board's squares; the sector-based one, which finds boards the check
-  // misses, runs in any case. (The check misses some boards that the
-  // classic detector finds: small frames skip it, they are quick anyway.)
-  if ((scale == 1 || cv::checkChessboard(small, pattern)) &&
-      cv::findChessboardCorners(grey, pattern, corners, cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE)) {
+  const int sb_flags = cv::CALIB_CB_NORMALIZE_IMAGE | cv::CALIB_CB_EXHAUSTIVE | cv::CALIB_CB_ACCURACY;
+  std::vector<cv::Point2f> in_copy;
+  // The quick check misses some boards the detectors find, so the
+  // sector-based detector on the copy has the last word.
+  const bool in_view = scale == 1 || cv::checkChessboard(small, pattern) || cv::findChessboardCornersSB(small, pattern, in_copy, sb_flags);
+  if (!in_view) {
+    out.reason = "no " + std::to_string(board.columns) + "×" + std::to_string(board.rows) +
+                 " chessboard found (partly out of view, occluded, blurred, or another board size)";
+    return out;
+  }
+  if (cv::findChessboardCorners(grey, pattern, corners, cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE)) {
     // The refinement window follows the squares' size in the image, from 5×5 (as OpenCV's own test) up.
     double square_px = 1e9;
     for (int j = 0; j < board.rows; ++j) {
@@ -64,13 +70,7 @@ ChessboardDetection DetectChessboard(const cv::Mat& image, BoardSize board) {
     out.detector = "findChessboardCorners";
     return out;
   }
-  // Corners the sector-based detector finds in the copy are refined at full size.
-  if (cv::findChessboardCornersSB(small, pattern, corners, cv::CALIB_CB_NORMALIZE_IMAGE | cv::CALIB_CB_EXHAUSTIVE | cv::CALIB_CB_ACCURACY)) {
-    if (scale > 1) {
-      for (cv::Point2f& c : corners) c = (c + cv::Point2f(0.5f, 0.5f)) * static_cast<float>(scale) - cv::Point2f(0.5f, 0.5f);
-      cv::cornerSubPix(grey, corners, cv::Size(2 * scale + 3, 2 * scale + 3), cv::Size(-1, -1),
-                       cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 100, 1e-4));
-    }
+  if (cv::findChessboardCornersSB(grey, pattern, corners, sb_flags)) {
     out.found = true;
     out.corners = corners;
     out.detector = "findChessboardCornersSB";
