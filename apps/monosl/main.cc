@@ -40,7 +40,8 @@ int BadInput(const std::string& message) {
   return kBadInput;
 }
 
-// The first word that should have been a (sub)command but is none, or "".
+// "unknown command …" for the first word that should have been a
+// (sub)command but is none, naming the commands of its level; "" if none.
 std::string UnknownCommand(const CLI::App& app, int argc, char** argv) {
   const CLI::App* level = &app;
   for (int i = 1; i < argc; ++i) {
@@ -49,20 +50,15 @@ std::string UnknownCommand(const CLI::App& app, int argc, char** argv) {
     const auto subcommands = level->get_subcommands([](const CLI::App*) { return true; });
     if (subcommands.empty() || level->get_require_subcommand_min() == 0) return "";  // a positional, not a command
     const CLI::App* next = nullptr;
-    for (const CLI::App* s : subcommands) next = s->get_name() == word ? s : next;
-    if (!next) return word;
+    std::string names;
+    for (const CLI::App* s : subcommands) {
+      next = s->get_name() == word ? s : next;
+      names += (names.empty() ? "" : ", ") + s->get_name();
+    }
+    if (!next) return "unknown command '" + word + "'; the commands are " + names + " (monosl --help)";
     level = next;
   }
   return "";
-}
-
-std::string CommandList(const CLI::App& app, const std::string& word) {
-  // The level the unknown word stands at: the top, or the subcommand before it.
-  std::string names;
-  for (const CLI::App* s : app.get_subcommands([](const CLI::App*) { return true; })) {
-    names += (names.empty() ? "" : ", ") + s->get_name();
-  }
-  return "unknown command '" + word + "'; the commands are " + names + " (monosl --help)";
 }
 
 }  // namespace
@@ -81,12 +77,7 @@ int main(int argc, char** argv) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     const std::string unknown = UnknownCommand(app, argc, argv);
-    if (!unknown.empty()) {
-      const CLI::App* parent = &app;
-      for (int i = 1; i < argc && std::string(argv[i]) != unknown; ++i) parent = parent->get_subcommand(argv[i]);
-      return BadInput(CommandList(*parent, unknown));
-    }
-    return BadInput(e.what());
+    return BadInput(unknown.empty() ? e.what() : unknown);
   } catch (const monosl::Error& e) {
     return BadInput(e.what());
   } catch (const cv::Exception& e) {

@@ -12,7 +12,7 @@
 #include "monosl/core/sensor_report.h"
 #include "monosl/io/sensor_output.h"
 #include "monosl/triangulate/triangulate.h"
-#include "options.h"
+#include "option_tables.h"
 
 namespace monosl::python {
 namespace {
@@ -31,17 +31,11 @@ const std::vector<Field<SensorDesign>>& DesignFields() {
       MONOSL_FIELD(O, working_half_range_mm, "half the working range"),
       MONOSL_FIELD(O, fan_angle_deg, "opening of each sheet; 0 = covers the image with margin"),
       {"direction", "'across' or 'down'",
-       [](O& o, const py::handle& v) {
-         const std::string s = v.cast<std::string>();
-         if (s != "across" && s != "down") throw Error("direction must be 'across' or 'down', got '" + s + "'");
-         o.direction = s == "across" ? StripeDirection::kAcross : StripeDirection::kDown;
-       },
+       [](O& o, const py::handle& v) { o.direction = *DirectionFrom(v, false); },
        [](const O& o) { return py::object(py::str(ToString(o.direction))); }},
       MONOSL_FIELD(O, distortion, "lens distortion, OpenCV order k1 k2 p1 p2 [k3 …]; empty = none"),
       {"laser_colour", "'red', 'green', 'blue', 'white' or None (detected per frame)",
-       [](O& o, const py::handle& v) {
-         o.laser_colour = v.is_none() ? std::nullopt : std::optional<LaserColour>(LaserColourFromString(v.cast<std::string>()));
-       },
+       [](O& o, const py::handle& v) { o.laser_colour = LaserColourOrNone(v); },
        [](const O& o) { return o.laser_colour ? py::object(py::str(ToString(*o.laser_colour))) : py::object(py::none()); }},
   };
   return fields;

@@ -11,14 +11,6 @@ namespace {
 
 using stripe::StripeOptions;
 
-std::optional<StripeDirection> DirectionFrom(const py::handle& v) {
-  if (v.is_none()) return std::nullopt;
-  const std::string s = v.cast<std::string>();
-  if (s == "across") return StripeDirection::kAcross;
-  if (s == "down") return StripeDirection::kDown;
-  throw Error("direction must be 'across', 'down' or None, got '" + s + "'");
-}
-
 std::optional<gapflush::Tolerance> ToleranceFrom(const py::handle& v) {
   if (v.is_none()) return std::nullopt;
   const auto pair = v.cast<std::pair<double, double>>();
@@ -27,12 +19,22 @@ std::optional<gapflush::Tolerance> ToleranceFrom(const py::handle& v) {
 
 }  // namespace
 
+std::optional<StripeDirection> DirectionFrom(const py::handle& v, bool optional) {
+  if (optional && v.is_none()) return std::nullopt;
+  const std::string s = v.is_none() ? "None" : std::string(py::str(v));
+  if (s == "across") return StripeDirection::kAcross;
+  if (s == "down") return StripeDirection::kDown;
+  throw Error(std::string("direction must be 'across' or 'down'") + (optional ? " or None" : "") + ", got '" + s + "'");
+}
+
+std::optional<LaserColour> LaserColourOrNone(const py::handle& v) {
+  return v.is_none() ? std::nullopt : std::optional<LaserColour>(LaserColourFromString(v.cast<std::string>()));
+}
+
 const std::vector<Field<StripeOptions>>& StripeFields() {
   static const std::vector<Field<StripeOptions>> fields = {
       {"laser_colour", "the laser's colour in colour and Bayer frames: 'red', 'green', 'blue', 'white'; None = the sensor's or detected",
-       [](StripeOptions& o, const py::handle& v) {
-         o.laser_colour = v.is_none() ? std::nullopt : std::optional<LaserColour>(LaserColourFromString(v.cast<std::string>()));
-       },
+       [](StripeOptions& o, const py::handle& v) { o.laser_colour = LaserColourOrNone(v); },
        [](const StripeOptions& o) { return o.laser_colour ? py::object(py::str(ToString(*o.laser_colour))) : py::object(py::none()); }},
       {"bayer", "a raw frame's colour filter layout: 'RGGB', 'GRBG', 'GBRG', 'BGGR'; None = not raw",
        [](StripeOptions& o, const py::handle& v) { o.bayer = v.is_none() ? BayerPattern::kNone : BayerPatternFromString(v.cast<std::string>()); },
@@ -41,7 +43,7 @@ const std::vector<Field<StripeOptions>>& StripeFields() {
        [](StripeOptions& o, const py::handle& v) { o.estimator = stripe::EstimatorFromString(v.cast<std::string>()); },
        [](const StripeOptions& o) { return py::object(py::str(ToString(o.estimator))); }},
       {"direction", "'across' or 'down'; None = from the sensor, else detected",
-       [](StripeOptions& o, const py::handle& v) { o.direction = DirectionFrom(v); },
+       [](StripeOptions& o, const py::handle& v) { o.direction = DirectionFrom(v, true); },
        [](const StripeOptions& o) { return o.direction ? py::object(py::str(ToString(*o.direction))) : py::object(py::none()); }},
       MONOSL_FIELD(StripeOptions, use_roi, "region of interest by the thesis's moving search window"),
       MONOSL_FIELD(StripeOptions, roi_window_fraction, "initial window as a fraction of the image side, 0.1…1"),

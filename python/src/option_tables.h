@@ -18,6 +18,10 @@ const std::vector<Field<surface::LandingOptions>>& LandingFields();
 const std::vector<Field<circles::CircleOptions>>& CircleFields();
 const std::vector<Field<track::TrackerOptions>>& TrackerFields();
 
+// 'across' / 'down' (None when `optional`), and a laser colour name or None.
+std::optional<StripeDirection> DirectionFrom(const py::handle& value, bool optional);
+std::optional<LaserColour> LaserColourOrNone(const py::handle& value);
+
 // The stripe options from a dict (None: the defaults).
 stripe::StripeOptions StripeOptionsFrom(const py::handle& stripes, const std::string& what);
 

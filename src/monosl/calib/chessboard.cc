@@ -29,6 +29,17 @@ std::vector<cv::Point3f> BoardPoints(BoardSize board, double square_mm) {
   return points;
 }
 
+namespace {
+
+ChessboardDetection NotFound(BoardSize board) {
+  ChessboardDetection out;
+  out.reason = "no " + std::to_string(board.columns) + "×" + std::to_string(board.rows) +
+               " chessboard found (partly out of view, occluded, blurred, or another board size)";
+  return out;
+}
+
+}  // namespace
+
 ChessboardDetection DetectChessboard(const cv::Mat& image, BoardSize board) {
   ChessboardDetection out;
   const cv::Mat grey = Grey8(image);
@@ -49,11 +60,7 @@ ChessboardDetection DetectChessboard(const cv::Mat& image, BoardSize board) {
   // The quick check misses some boards the detectors find, so the
   // sector-based detector on the copy has the last word.
   const bool in_view = scale == 1 || cv::checkChessboard(small, pattern) || cv::findChessboardCornersSB(small, pattern, in_copy, sb_flags);
-  if (!in_view) {
-    out.reason = "no " + std::to_string(board.columns) + "×" + std::to_string(board.rows) +
-                 " chessboard found (partly out of view, occluded, blurred, or another board size)";
-    return out;
-  }
+  if (!in_view) return NotFound(board);
   if (cv::findChessboardCorners(grey, pattern, corners, cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE)) {
     // The refinement window follows the squares' size in the image, from 5×5 (as OpenCV's own test) up.
     double square_px = 1e9;
@@ -76,9 +83,7 @@ ChessboardDetection DetectChessboard(const cv::Mat& image, BoardSize board) {
     out.detector = "findChessboardCornersSB";
     return out;
   }
-  out.reason = "no " + std::to_string(board.columns) + "×" + std::to_string(board.rows) +
-               " chessboard found (partly out of view, occluded, blurred, or another board size)";
-  return out;
+  return NotFound(board);
 }
 
 }  // namespace monosl::calib

@@ -51,6 +51,17 @@ struct Frame {
   int max_value() const { return image.depth() == CV_8U ? 255 : 65535; }
 };
 
+// The rows of a frame behind work row y: one row, or a Bayer frame's two.
+template <typename T>
+rows::SourceRows<T> FrameRows(const Frame& f, int y) {
+  rows::SourceRows<T> s;
+  s.channels = f.image.channels();
+  s.bayer = f.bayer;
+  const int count = f.bayer != BayerPattern::kNone ? 2 : 1;
+  for (int k = 0; k < count; ++k) s.rows[k] = f.image.ptr<T>(count * y + k);
+  return s;
+}
+
 // The two colours other than the laser's.
 std::pair<LaserColour, LaserColour> Others(LaserColour c) {
   if (c == LaserColour::kRed) return {LaserColour::kGreen, LaserColour::kBlue};
@@ -105,16 +116,12 @@ class RowMaker {
 
   // The frame rows behind work row y, less the laser-off rows when there are any.
   rows::SourceRows<T> Source(int y) {
-    rows::SourceRows<T> s;
-    s.channels = f_.image.channels();
-    s.bayer = f_.bayer;
+    rows::SourceRows<T> s = FrameRows<T>(f_, y);
+    if (f_.background.empty()) return s;
     const int count = f_.bayer != BayerPattern::kNone ? 2 : 1;
     for (int k = 0; k < count; ++k) {
-      const int row = count * y + k;
-      s.rows[k] = f_.image.ptr<T>(row);
-      if (f_.background.empty()) continue;
       T* difference = raw_.data() + static_cast<size_t>(k) * raw_width_;
-      rows::Difference(s.rows[k], f_.background.ptr<T>(row), raw_width_, difference);
+      rows::Difference(s.rows[k], f_.background.ptr<T>(count * y + k), raw_width_, difference);
       s.rows[k] = difference;
     }
     return s;
@@ -164,12 +171,7 @@ Balance MeasureBalance(const Frame& f) {
   std::vector<T> planes(3 * static_cast<size_t>(width));
   T* bgr[3] = {planes.data(), planes.data() + width, planes.data() + 2 * width};
   for (int y = step / 2; y < height; y += step) {
-    rows::SourceRows<T> source;
-    source.channels = f.image.channels();
-    source.bayer = f.bayer;
-    source.rows[0] = f.image.ptr<T>(f.bayer != BayerPattern::kNone ? 2 * y : y);
-    if (f.bayer != BayerPattern::kNone) source.rows[1] = f.image.ptr<T>(2 * y + 1);
-    rows::GatherColours(source, width, bgr[0], bgr[1], bgr[2]);
+    rows::GatherColours(FrameRows<T>(f, y), width, bgr[0], bgr[1], bgr[2]);
     for (int k = 0; k < 3; ++k) {
       for (int x = 0; x < width; x += 3) values[k].Add(bgr[k][x]);
     }
