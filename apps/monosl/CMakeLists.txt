@@ -9,10 +9,6 @@ if(MONOSL_TESTS)
   add_test(NAME cli_sensor_show_thesis COMMAND monosl sensor show thesis)
   set_tests_properties(cli_sensor_show_thesis PROPERTIES
     PASS_REGULAR_EXPRESSION "2590 × 1942 px.*16.000 mm.*7272.73 px.*5 planes.*172.0 – 268.0 mm")
-  add_test(NAME cli_bad_sensor_exit_code COMMAND monosl sensor show /nonexistent/sensor.yaml)
-  set_tests_properties(cli_bad_sensor_exit_code PROPERTIES WILL_FAIL TRUE)
-  add_test(NAME cli_bad_sensor_message COMMAND sh -c "$<TARGET_FILE:monosl> sensor show /nonexistent/sensor.yaml 2>&1 >/dev/null; test $? -eq 2")
-  add_test(NAME cli_unknown_option_exit_code COMMAND sh -c "$<TARGET_FILE:monosl> sensor show --bogus 2>/dev/null; test $? -eq 2")
 endif()
 
 if(MONOSL_TESTS)
@@ -26,6 +22,7 @@ endif()
 
 if(MONOSL_TESTS)
   add_test(NAME cli_measure COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/tests/cli_measure.sh $<TARGET_FILE:monosl>)
+  add_test(NAME cli_calibrate COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/tests/cli_calibrate.sh $<TARGET_FILE:monosl>)
   add_test(NAME cli_reliability COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/tests/cli_reliability.sh $<TARGET_FILE:monosl>)
   add_test(NAME cli_stream COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/tests/cli_stream.sh $<TARGET_FILE:monosl>)
   # The README's demo (`make demo` runs it after the build).

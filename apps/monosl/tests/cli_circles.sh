@@ -2,8 +2,7 @@
 # monosl circles end to end: a simulated image of known circles among ellipses and clutter.
 set -eu
 monosl="$1"
-dir=$(mktemp -d)
-trap 'rm -rf "$dir"' EXIT
+. "$(dirname "$0")/lib.sh"
 # Three images: at least 90 % of the expected circles found to 1 px, at most
 # one false detection, mean centre error under 0.2 px.
 for seed in 1 2 3; do
@@ -20,5 +19,4 @@ awk '/against the truth/ { found += $8; expected += $10; false_ += $14; error +=
 "$monosl" simulate plane --sensor thesis --bits 16 --supersampling 1 -o "$dir/plane" >/dev/null
 "$monosl" circles --json "$dir/plane/image.png" | head -1 | grep -q '"circles":'
 # Bad input: a clear error, exit code 2.
-if "$monosl" circles "$dir/missing.png" 2>"$dir/err2.txt"; then exit 1; fi
-grep -q 'missing.png' "$dir/err2.txt"
+fails 'missing.png' "$monosl" circles "$dir/missing.png"

@@ -4,10 +4,7 @@
 # angle and distance, the stripes; and bad input.
 set -eu
 monosl="$1"
-dir=$(mktemp -d)
-trap 'rm -rf "$dir"' EXIT
-number() { sed -n "s/.*\"$1\":\([-0-9.e]*\).*/\1/p" "$2"; }
-near() { awk -v a="$1" -v b="$2" -v t="$3" 'BEGIN { d = a - b; if (d < 0) d = -d; exit !(d <= t) }'; }
+. "$(dirname "$0")/lib.sh"
 
 "$monosl" simulate sample_pattern --position S1 --seed 1 -o "$dir/s1a" >/dev/null
 "$monosl" simulate sample_pattern --position S1 --seed 2 -o "$dir/s1b" >/dev/null
@@ -24,9 +21,8 @@ near "$(number flush_mm "$dir/one.json")" 0.94 0.03
   "$dir/s1a/image.png" "$dir/s1b/image.png" >"$dir/two.json"
 grep -q '"images_used":2' "$dir/two.json"
 # One background for two images: a clear error, exit code 2.
-if "$monosl" gapflush --sensor "$dir/s1a/sensor.yaml" --background "$dir/s1a/image_off.png" "$dir/s1a/image.png" "$dir/s1b/image.png" \
-  2>"$dir/err.txt"; then exit 1; fi
-grep -q 'one --background per image' "$dir/err.txt"
+fails 'one --background per image' "$monosl" gapflush --sensor "$dir/s1a/sensor.yaml" --background "$dir/s1a/image_off.png" \
+  "$dir/s1a/image.png" "$dir/s1b/image.png"
 
 "$monosl" simulate plane --angle 30.55 --seed 3 -o "$dir/plane" >/dev/null
 "$monosl" surface --sensor "$dir/plane/sensor.yaml" --json --background "$dir/plane/image_off.png" "$dir/plane/image.png" >"$dir/plane.json"
@@ -38,6 +34,4 @@ near "$(number range_mm "$dir/plane.json")" 220 0.05
 test "$(grep -o '"plane":[0-4]' "$dir/stripes.json" | sort -u | wc -l)" -eq 5
 # A frame of the wrong size for the sensor: exit code 2 and the sizes named.
 "$monosl" simulate plane --sensor slip -o "$dir/small" >/dev/null
-if "$monosl" gapflush --sensor "$dir/s1a/sensor.yaml" "$dir/small/image.png" 2>"$dir/err2.txt"; then exit 1; fi
-cat "$dir/err2.txt"
-grep -q '1280' "$dir/err2.txt"
+fails '1280' "$monosl" gapflush --sensor "$dir/s1a/sensor.yaml" "$dir/small/image.png"

@@ -4,22 +4,8 @@
 # an honest status. Each check runs the exact command.
 set -eu
 monosl="$1"
-dir=$(mktemp -d)
-trap 'rm -rf "$dir"' EXIT
+. "$(dirname "$0")/lib.sh"
 cd "$dir"
-
-# fails PATTERN COMMAND…: exit code exactly 2, stderr one line holding PATTERN.
-fails() {
-  pattern="$1"
-  shift
-  set +e
-  timeout 60 "$@" >out.txt 2>err.txt
-  rc=$?
-  set -e
-  if [ "$rc" -ne 2 ]; then echo "exit $rc, not 2: $*"; cat err.txt; exit 1; fi
-  if [ "$(wc -l <err.txt)" -ne 1 ]; then echo "stderr is not one line: $*"; cat err.txt; exit 1; fi
-  if ! grep -q -- "$pattern" err.txt; then echo "stderr lacks '$pattern': $*"; cat err.txt; exit 1; fi
-}
 
 "$monosl" simulate gapflush --gap 4 --supersampling 1 -o g1 >/dev/null
 "$monosl" simulate gapflush --gap 4.5 --supersampling 1 -o g2 >/dev/null
@@ -72,7 +58,7 @@ fails "appears twice" "$monosl" sensor show twice_sensor.yaml
 # Numbers out of range, where they are parsed.
 for window in nan -5 0; do fails "surface_window_mm" "$monosl" gapflush --window "$window" g1/image.png; done
 fails "tolerance" "$monosl" gapflush --nominal-gap 4 --tol-gap inf g1/image.png
-fails "reference axis" "$monosl" surface --reference-axis 1e200,1e200,1e200 g1/image.png
+fails "reference_axis must be a finite vector" "$monosl" surface --reference-axis 1e200,1e200,1e200 g1/image.png
 fails "image is mono" "$monosl" stripes --channel red g1/image.png
 fails "does not exist; the sensor's planes are 0…4" "$monosl" triangulate --sensor thesis 1294,970 --plane -7
 fails "1…65535" "$monosl" slip --sensor slip --udp 127.0.0.1:99999 g1/image.png

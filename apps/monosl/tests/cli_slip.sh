@@ -2,8 +2,7 @@
 # monosl slip end to end: a simulated sequence with one slip event at frame 2.
 set -eu
 monosl="$1"
-dir=$(mktemp -d)
-trap 'rm -rf "$dir"' EXIT
+. "$(dirname "$0")/lib.sh"
 "$monosl" simulate slip_sequence --sensor slip -o "$dir" --frames 4 --event-frames 2 --slips 0.8 --rotations 0 \
   --supersampling 2 --speckle 0.2 >/dev/null
 "$monosl" slip --sensor "$dir/sensor.yaml" --json --truth "$dir/truth.json" "$dir"/frame_*.png >"$dir/out.jsonl" 2>"$dir/err.txt"

@@ -3,9 +3,7 @@
 # input order and against each frame's truth; a bad frame in the stream.
 set -eu
 monosl="$1"
-dir=$(mktemp -d)
-trap 'rm -rf "$dir"' EXIT
-near() { awk -v a="$1" -v b="$2" -v t="$3" 'BEGIN { d = a - b; if (d < 0) d = -d; exit !(d <= t) }'; }
+. "$(dirname "$0")/lib.sh"
 
 for gap in 2.5 3.5 4.5 5.5; do
   "$monosl" simulate gapflush --gap "$gap" --flush 0.4 --supersampling 1 --seed 3 -o "$dir/g$gap" >/dev/null
@@ -31,12 +29,11 @@ grep -q 'frames/s on 2 thread' "$dir/stream.err"
 grep -c 'status ok' "$dir/stripes.txt" | grep -qx 2
 
 # A missing frame in the middle: the frames before it are measured, then exit 2 naming it.
-if "$monosl" gapflush --each --threads 2 "$dir/g2.5/image.png" "$dir/missing.png" "$dir/g3.5/image.png" >"$dir/bad.txt" 2>"$dir/bad.err"; then
-  exit 1
-fi
+rc=0
+"$monosl" gapflush --each --threads 2 "$dir/g2.5/image.png" "$dir/missing.png" "$dir/g3.5/image.png" >"$dir/bad.txt" 2>"$dir/bad.err" || rc=$?
+test "$rc" -eq 2
 grep -q 'missing.png' "$dir/bad.err"
 grep -q 'g2.5/image.png: gap 2.5' "$dir/bad.txt"
 # Options that belong to one measurement are refused in a stream.
-if "$monosl" gapflush --each --overlay "$dir/o.png" "$dir/g2.5/image.png" 2>"$dir/opt.err"; then exit 1; fi
-grep -q 'leave them out' "$dir/opt.err"
+fails 'leave them out' "$monosl" gapflush --each --overlay "$dir/o.png" "$dir/g2.5/image.png"
 echo "cli stream: ok"

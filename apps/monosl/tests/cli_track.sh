@@ -2,8 +2,7 @@
 # monosl track end to end: a simulated ball sequence with a full occlusion.
 set -eu
 monosl="$1"
-dir=$(mktemp -d)
-trap 'rm -rf "$dir"' EXIT
+. "$(dirname "$0")/lib.sh"
 "$monosl" simulate ball_sequence -o "$dir" --frames 60 --occlusions 20:10 --illumination "" --viewpoint "" --radius 14 \
   --width 320 --height 240 >/dev/null
 "$monosl" track --json --truth "$dir/truth.json" --overlay-video "$dir/track.avi" "$dir"/frame_*.png >"$dir/out.jsonl" 2>"$dir/err.txt"
@@ -19,5 +18,4 @@ test "$percent" -ge 95
 # The video written reads back as input, with the start given.
 "$monosl" track --init "$(sed -n 1p "$dir/out.jsonl" | sed 's/.*"r":\([0-9.]*\).*"x":\([0-9.]*\),"y":\([0-9.]*\).*/\2,\3,\1/')" "$dir/track.avi" | tail -1 | grep -q track
 # Bad input: a clear error, exit code 2.
-if "$monosl" track --init 1,2 "$dir/frame_0000.png" 2>"$dir/err2.txt"; then exit 1; fi
-grep -q -- '--init' "$dir/err2.txt"
+fails '--init' "$monosl" track --init 1,2 "$dir/frame_0000.png"

@@ -9,6 +9,7 @@
 #include "monosl/core/dark_regions.h"
 #include "monosl/core/error.h"
 #include "monosl/core/grey_image.h"
+#include "monosl/core/option_check.h"
 
 namespace monosl::calib {
 namespace {
@@ -32,14 +33,13 @@ CalibrationTarget CalibrationTarget::Circles(BoardSize size, double pitch_mm, bo
 }
 
 void CalibrationTarget::Check() const {
-  if (size.columns < 2 || size.rows < 2 || size.columns > 200 || size.rows > 200) {
-    throw Error("calibration target: the size must be 2…200 by 2…200 " + std::string(circles() ? "circles" : "inner corners"));
-  }
-  if (!(pitch_mm > 0.01 && pitch_mm < 10000.0)) throw Error("calibration target: the pitch (square size) must be 0.01…10000 mm");
-  if (!(extent_mm >= 0.0 && extent_mm < 1e5)) throw Error("calibration target: the extent beyond the outermost points must be 0 (two pitches) … 100000 mm");
-  if (!(circle_diameter_mm >= 0.0 && circle_diameter_mm < pitch_mm)) {
-    throw Error("calibration target: the circle diameter must be 0 (half the pitch) or below the pitch");
-  }
+  const OptionCheck check(std::string("calibration target (") + (circles() ? "circles" : "inner corners") + ")");
+  check.Range("size.columns", size.columns, 2, 200);
+  check.Range("size.rows", size.rows, 2, 200);
+  check.Rule(pitch_mm > 0.01 && pitch_mm < 10000.0, "pitch_mm (the square size)", pitch_mm, "0.01…10000 mm");
+  check.Rule(extent_mm >= 0.0 && extent_mm < 1e5, "extent_mm", extent_mm, "0 (two pitches) … 100000 mm");
+  check.Rule(circle_diameter_mm >= 0.0 && circle_diameter_mm < pitch_mm, "circle_diameter_mm", circle_diameter_mm,
+             "0 (half the pitch) or below the pitch");
 }
 
 std::vector<cv::Point3f> CalibrationTarget::Points() const {

@@ -7,6 +7,7 @@
 
 #include "monosl/core/error.h"
 #include "monosl/core/geometry.h"
+#include "monosl/core/option_check.h"
 #include "monosl/core/statistics.h"
 #include "monosl/core/units.h"
 
@@ -43,8 +44,9 @@ double ViewRms(const std::vector<cv::Point3f>& object, const std::vector<cv::Poi
 
 void IntrinsicsOptions::Check() const {
   target.Check();
-  if (!(max_view_rms_px > 0)) throw Error("intrinsics: max_view_rms_px must be positive");
-  if (min_views < 2) throw Error("intrinsics: min_views must be at least 2");
+  const OptionCheck check("intrinsics options");
+  check.Rule(max_view_rms_px > 0, "max_view_rms_px", max_view_rms_px, "positive");
+  check.Range("min_views", min_views, 2, 1e6);
 }
 
 namespace {

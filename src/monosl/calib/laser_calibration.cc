@@ -9,6 +9,7 @@
 #include "monosl/core/error.h"
 #include "monosl/core/fitting.h"
 #include "monosl/core/geometry.h"
+#include "monosl/core/option_check.h"
 #include "monosl/core/statistics.h"
 #include "monosl/core/units.h"
 #include "monosl/stripe/extractor.h"
@@ -131,11 +132,14 @@ void KeepPointsOnTarget(const PinholeCamera& camera, const Eigen::Isometry3d& ca
 }  // namespace
 
 void LaserCalibrationOptions::Check() const {
-  if (lines < 0 || lines > 99) throw Error("laser calibration: --lines must be 0 (count them) … 99");
-  if (line_spacing_deg && !(*line_spacing_deg > 0 && *line_spacing_deg < 45)) throw Error("laser calibration: the line spacing must be in (0, 45)°");
-  if (min_poses < 2) throw Error("laser calibration: min_poses must be at least 2");
-  if (!(min_tilt_spread_deg >= 0)) throw Error("laser calibration: min_tilt_spread_deg must be ≥ 0");
-  if (stripe_step < 1) throw Error("laser calibration: stripe_step must be ≥ 1");
+  const OptionCheck check("laser calibration options");
+  check.Range("lines", lines, 0, 99, "(0: count them)");
+  if (line_spacing_deg) {
+    check.Rule(*line_spacing_deg > 0 && *line_spacing_deg < 45, "line_spacing_deg", *line_spacing_deg, "in (0, 45)°");
+  }
+  check.Range("min_poses", min_poses, 2, 1e6);
+  check.Range("min_tilt_spread_deg", min_tilt_spread_deg, 0, 90, "°");
+  check.Range("stripe_step", stripe_step, 1, 1e6, "px");
   stripes.Check();
 }
 

@@ -9,6 +9,7 @@
 #include "monosl/core/edge_points.h"
 #include "monosl/core/error.h"
 #include "monosl/core/grey_image.h"
+#include "monosl/core/option_check.h"
 #include "monosl/core/units.h"
 
 namespace monosl::circles {
@@ -111,21 +112,20 @@ void AddArcCandidates(const std::vector<Eigen::Vector2d>& arc, int first, int la
 }  // namespace
 
 void CircleOptions::Check() const {
-  auto need = [](bool ok, const std::string& what) {
-    if (!ok) throw Error("circle detector: " + what);
-  };
-  need(min_radius_px >= 2, "min_radius_px must be ≥ 2");
-  need(max_radius_px == 0 || max_radius_px >= min_radius_px, "max_radius_px must be 0 (automatic) or ≥ min_radius_px");
-  need(blur_sigma_px >= 0 && blur_sigma_px <= 10, "blur_sigma_px must be 0…10");
-  need(canny_low > 0 && canny_high >= canny_low, "Canny thresholds must satisfy 0 < low ≤ high");
-  need(complete_quotient > 0.5 && complete_quotient <= 1.0, "complete_quotient must be in (0.5, 1]");
-  need(corner_epsilon_px > 0 && corner_epsilon_px <= 10, "corner_epsilon_px must be in (0, 10]");
-  need(max_arc_turn_deg > 0 && max_arc_turn_deg < 180, "max_arc_turn_deg must be in (0, 180)");
-  need(min_arc_points >= 5, "min_arc_points must be ≥ 5");
-  need(min_candidate_support >= 0 && min_candidate_support <= 1, "min_candidate_support must be 0…1");
-  need(min_score >= 0 && min_score <= 1, "min_score must be 0…1");
-  need(min_arc_share >= 0 && min_arc_share <= 1, "min_arc_share must be 0…1");
-  need(min_axis_ratio >= 0 && min_axis_ratio <= 1, "min_axis_ratio must be 0…1");
+  const OptionCheck check("circle options");
+  check.Range("min_radius_px", min_radius_px, 2, 1e5, "px");
+  check.Rule(max_radius_px == 0 || max_radius_px >= min_radius_px, "max_radius_px", max_radius_px, "0 (automatic) or ≥ min_radius_px");
+  check.Range("blur_sigma_px", blur_sigma_px, 0, 10, "px");
+  check.Rule(canny_low > 0, "canny_low", canny_low, "positive");
+  check.Rule(canny_high >= canny_low, "canny_high", canny_high, "≥ canny_low");
+  check.Rule(complete_quotient > 0.5 && complete_quotient <= 1.0, "complete_quotient", complete_quotient, "in (0.5, 1]");
+  check.Rule(corner_epsilon_px > 0 && corner_epsilon_px <= 10, "corner_epsilon_px", corner_epsilon_px, "in (0, 10] px");
+  check.Rule(max_arc_turn_deg > 0 && max_arc_turn_deg < 180, "max_arc_turn_deg", max_arc_turn_deg, "in (0, 180)°");
+  check.Range("min_arc_points", min_arc_points, 5, 1e6);
+  check.Range("min_candidate_support", min_candidate_support, 0, 1);
+  check.Range("min_score", min_score, 0, 1);
+  check.Range("min_arc_share", min_arc_share, 0, 1);
+  check.Range("min_axis_ratio", min_axis_ratio, 0, 1);
 }
 
 CircleDetector::CircleDetector(CircleOptions options) : options_(options) { options_.Check(); }

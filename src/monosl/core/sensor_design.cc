@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "monosl/core/error.h"
+#include "monosl/core/option_check.h"
 #include "monosl/core/units.h"
 
 namespace monosl {
@@ -14,24 +15,22 @@ namespace {
 constexpr double kUsableFraction = 0.92;
 constexpr double kBandClearance = 1.25;
 
-void Require(bool ok, const std::string& message) {
-  if (!ok) throw Error("sensor design: " + message);
-}
-
 }  // namespace
 
 void SensorDesign::Check() const {
-  Require(image_width >= 16 && image_width <= 100000, "image_width must be 16…100000 px");
-  Require(image_height >= 16 && image_height <= 100000, "image_height must be 16…100000 px");
-  Require(pixel_pitch_um > 0.1 && pixel_pitch_um < 100.0, "pixel_pitch_um must be 0.1…100 µm");
-  Require(focal_length_mm > 0.5 && focal_length_mm < 1000.0, "focal_length_mm must be 0.5…1000 mm");
-  Require(line_count >= 1 && line_count <= 99, "line_count must be 1…99");
-  Require(line_spacing_deg >= 0.0 && line_spacing_deg < 45.0, "line_spacing_deg must be 0 (automatic) … 45°");
-  Require(baseline_mm >= 0.0 && baseline_mm < 10000.0, "baseline_mm must be 0 (automatic) … 10000 mm");
-  Require(working_distance_mm > 1.0, "working_distance_mm must be above 1 mm");
-  Require(working_half_range_mm > 0.0 && working_half_range_mm < working_distance_mm,
-          "working_half_range_mm must be positive and below working_distance_mm");
-  Require(fan_angle_deg >= 0.0 && fan_angle_deg < 170.0, "fan_angle_deg must be 0 (automatic) … 170°");
+  const OptionCheck check("sensor design");
+  check.Range("image_width", image_width, 16, 100000, "px");
+  check.Range("image_height", image_height, 16, 100000, "px");
+  check.Rule(pixel_pitch_um > 0.1 && pixel_pitch_um < 100.0, "pixel_pitch_um", pixel_pitch_um, "0.1…100 µm");
+  check.Rule(focal_length_mm > 0.5 && focal_length_mm < 1000.0, "focal_length_mm", focal_length_mm, "0.5…1000 mm");
+  check.Range("line_count", line_count, 1, 99);
+  check.Rule(line_spacing_deg >= 0.0 && line_spacing_deg < 45.0, "line_spacing_deg", line_spacing_deg, "0 (automatic) … 45°");
+  check.Rule(baseline_mm >= 0.0 && baseline_mm < 10000.0, "baseline_mm", baseline_mm, "0 (automatic) … 10000 mm");
+  check.Rule(working_distance_mm > 1.0 && std::isfinite(working_distance_mm), "working_distance_mm", working_distance_mm,
+             "above 1 mm");
+  check.Rule(working_half_range_mm > 0.0 && working_half_range_mm < working_distance_mm, "working_half_range_mm",
+             working_half_range_mm, "positive and below working_distance_mm");
+  check.Rule(fan_angle_deg >= 0.0 && fan_angle_deg < 170.0, "fan_angle_deg", fan_angle_deg, "0 (automatic) … 170°");
 }
 
 Sensor DesignSensor(const SensorDesign& design) {

@@ -7,6 +7,7 @@
 #include <optional>
 
 #include "monosl/core/error.h"
+#include "monosl/core/option_check.h"
 #include "monosl/core/units.h"
 #include "monosl/sim/random.h"
 #include "monosl/sim/ray_grid.h"
@@ -21,10 +22,6 @@ constexpr uint64_t kStreamJitter = 1ull << 40;
 constexpr uint64_t kStreamNoiseOn = 2ull << 40;
 constexpr uint64_t kStreamNoiseOff = 3ull << 40;
 constexpr uint64_t kStreamSpeckle = 4ull << 40;
-
-void Require(bool ok, const std::string& message) {
-  if (!ok) throw Error("simulator: " + message);
-}
 
 // Everything the per-sample shading needs, in the scene's world frame.
 struct LaserInWorld {
@@ -147,23 +144,33 @@ void AddSpot(cv::Mat& buffer, const StraySpot& spot) {
 }  // namespace
 
 void LaserOptions::Check() const {
-  Require(power >= 0.0 && std::isfinite(power), "laser power must be ≥ 0");
-  for (double p : line_power) Require(p >= 0.0 && std::isfinite(p), "laser line_power factors must be ≥ 0");
-  Require(sheet_sigma_mm > 0.0 && sheet_sigma_mm < 10.0, "laser sheet_sigma_mm must be in (0, 10) mm");
-  Require(std::abs(divergence_mrad) < 100.0, "laser divergence_mrad must be within ±100");
-  Require(fan_edge_deg > 0.0 && fan_edge_deg < 10.0, "laser fan_edge_deg must be in (0, 10)°");
-  Require(colour.minCoeff() >= 0.0 && colour.maxCoeff() <= 1.0, "laser colour channels must be 0…1");
+  const OptionCheck check("simulated laser");
+  check.Rule(power >= 0.0 && std::isfinite(power), "power", power, "finite and ≥ 0");
+  for (double p : line_power) check.Rule(p >= 0.0 && std::isfinite(p), "line_power", p, "a list of finite factors ≥ 0");
+  check.Rule(sheet_sigma_mm > 0.0 && sheet_sigma_mm < 10.0, "sheet_sigma_mm", sheet_sigma_mm, "in (0, 10) mm");
+  check.Rule(std::abs(divergence_mrad) < 100.0, "divergence_mrad", divergence_mrad, "within ±100 mrad");
+  check.Rule(fan_edge_deg > 0.0 && fan_edge_deg < 10.0, "fan_edge_deg", fan_edge_deg, "in (0, 10)°");
+  check.Rule(colour.minCoeff() >= 0.0 && colour.maxCoeff() <= 1.0, "colour", "three channels of 0…1");
 }
 
 void CameraOptions::Check() const {
-  Require(supersampling >= 1 && supersampling <= 16, "supersampling must be 1…16");
-  Require(blur_sigma_px >= 0.0 && blur_sigma_px <= 20.0, "blur_sigma_px must be 0…20");
-  Require(speckle_contrast >= 0.0 && speckle_contrast <= 1.0, "speckle_contrast must be 0…1");
-  Require(speckle_grain_px >= 0.3 && speckle_grain_px <= 20.0, "speckle_grain_px must be 0.3…20");
-  Require(exposure > 0.0 && gain > 0.0, "exposure and gain must be positive");
-  Require(full_well_electrons >= 0.0 && read_noise_electrons >= 0.0, "full_well_electrons and read_noise_electrons must be ≥ 0");
-  Require(read_noise_electrons == 0.0 || full_well_electrons > 0.0, "read noise needs full_well_electrons > 0");
-  Require(bits == 8 || bits == 10 || bits == 12 || bits == 16, "bits must be 8, 10, 12 or 16");
+  const OptionCheck check("simulated camera");
+  check.Range("supersampling", supersampling, 1, 16);
+  check.Range("blur_sigma_px", blur_sigma_px, 0, 20, "px");
+  check.Range("speckle_contrast", speckle_contrast, 0, 1);
+  check.Range("speckle_grain_px", speckle_grain_px, 0.3, 20, "px");
+  check.Rule(exposure > 0.0 && std::isfinite(exposure), "exposure", exposure, "positive");
+  check.Rule(gain > 0.0 && std::isfinite(gain), "gain", gain, "positive");
+  check.Rule(full_well_electrons >= 0.0, "full_well_electrons", full_well_electrons, "≥ 0");
+  check.Rule(read_noise_electrons >= 0.0, "read_noise_electrons", read_noise_electrons, "≥ 0");
+  check.Rule(read_noise_electrons == 0.0 || full_well_electrons > 0.0, "full_well_electrons", full_well_electrons,
+             "positive when there is read noise");
+  check.Rule(bits == 8 || bits == 10 || bits == 12 || bits == 16, "bits", bits, "8, 10, 12 or 16");
+}
+
+void RenderOptions::Check() const {
+  camera.Check();
+  laser.Check();
 }
 
 RenderOptions RenderOptions::Ideal() {
@@ -182,8 +189,7 @@ Eigen::Isometry3d CameraFromWorld(const Sensor& sensor, const Scene& scene) {
 
 Renderer::Renderer(const Sensor& sensor, const Scene& scene, RenderOptions options)
     : sensor_(sensor), scene_(scene), options_(std::move(options)), camera_from_world_(CameraFromWorld(sensor, scene)) {
-  options_.camera.Check();
-  options_.laser.Check();
+  options_.Check();
 }
 
 void Renderer::RenderRadiance(uint64_t seed, cv::Mat* ambient_out, cv::Mat* laser_out) const {

@@ -44,6 +44,7 @@ struct RenderOptions {
   LaserOptions laser;
   // Turns off everything that is not geometry: noise, blur, speckle; 16-bit output.
   static RenderOptions Ideal();
+  void Check() const;
 };
 
 struct RenderedFrame {

@@ -24,6 +24,7 @@
 // lines, each line weighted by how many points it was fitted to. The
 // object's frame then replaces eq. 4-21, 4-22.
 #include "monosl/core/units.h"
+#include "monosl/core/option_check.h"
 #include "monosl/slip/face_pose.h"
 
 #include <ceres/ceres.h>
@@ -145,7 +146,12 @@ double ReprojectionRms(const CornerModel& model, const std::array<Eigen::Vector3
 
 }  // namespace
 
+void PoseOptions::Check() const {
+  OptionCheck("slip pose options").Rule(max_rms_px > 0 && max_rms_px <= 100, "max_rms_px", max_rms_px, "in (0, 100] px");
+}
+
 FacePose EstimateFacePose(const SlipFeatures& features, const Sensor& sensor, const PoseOptions& options) {
+  options.Check();
   FacePose out;
   if (!features.found) {
     out.status = features.status;

@@ -33,6 +33,7 @@ struct FacePose {
 struct PoseOptions {
   bool refine = true;             // least squares with the right angle imposed
   double max_rms_px = 1.0;        // above this the lines do not fit one rectangle: status "inconsistent"
+  void Check() const;             // throws monosl::Error naming the field and its range
 };
 
 FacePose EstimateFacePose(const SlipFeatures& features, const Sensor& sensor, const PoseOptions& options = {});

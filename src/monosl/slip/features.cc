@@ -7,6 +7,7 @@
 
 #include "monosl/core/grey_image.h"
 #include "monosl/core/error.h"
+#include "monosl/core/option_check.h"
 #include "monosl/slip/laser_line.h"
 #include "monosl/slip/rectangle_outline.h"
 
@@ -151,9 +152,10 @@ bool PlaceCorners(const EdgeFit& fit, const PinholeCamera& camera, SlipFeatures*
 }  // namespace
 
 void FeatureOptions::Check() const {
-  if (!(blur_sigma_px >= 0 && blur_sigma_px <= 10)) throw Error("slip features: blur_sigma_px must be 0…10 px");
-  if (!(min_area_fraction > 0 && min_area_fraction < 0.9)) throw Error("slip features: min_area_fraction must be in (0, 0.9)");
-  if (laser_band_px < 0 || laser_band_px > 100) throw Error("slip features: laser_band_px must be 0…100 px");
+  const OptionCheck check("slip feature options");
+  check.Range("blur_sigma_px", blur_sigma_px, 0, 10, "px");
+  check.Rule(min_area_fraction > 0 && min_area_fraction < 0.9, "min_area_fraction", min_area_fraction, "in (0, 0.9)");
+  check.Range("laser_band_px", laser_band_px, 0, 100, "px");
 }
 
 SlipFeatures DetectSlipFeatures(const cv::Mat& image, const Sensor& sensor, const FeatureOptions& options) {

@@ -74,6 +74,18 @@ void ExpectPoseMatchesTruth(const FacePose& pose, const nlohmann::json& truth, d
   EXPECT_LT(pose.skew_deg, 1.0);
 }
 
+TEST(SlipPose, ARejectionLimitOfZeroIsRefusedByName) {
+  PoseOptions options;
+  EXPECT_NO_THROW(options.Check());
+  options.max_rms_px = 0;
+  try {
+    options.Check();
+    FAIL() << "max_rms_px 0 accepted";
+  } catch (const Error& e) {
+    EXPECT_STREQ(e.what(), "slip pose options: max_rms_px must be in (0, 100] px, got 0");
+  }
+}
+
 TEST(SlipPose, MatchesTruthWithTheHiddenEdgeEitherSide) {
   const Sensor sensor = SmallSlipSensor();
   for (const std::string hidden : {"bottom", "top"}) {

@@ -3,16 +3,9 @@
 #include <cmath>
 
 #include "monosl/core/error.h"
+#include "monosl/core/option_check.h"
 
 namespace monosl::stripe {
-namespace {
-
-void Require(bool ok, const std::string& field, const std::string& range) {
-  if (!ok) throw Error("stripe options: " + field + " must be " + range);
-}
-
-}  // namespace
-
 const char* ToString(Estimator estimator) {
   switch (estimator) {
     case Estimator::kCentreOfMass:
@@ -34,21 +27,22 @@ Estimator EstimatorFromString(const std::string& name) {
 
 
 void StripeOptions::Check() const {
-  Require(roi_window_fraction >= 0.1 && roi_window_fraction <= 1.0, "roi_window_fraction", "0.1…1");
-  Require(bright_fraction >= 0.001 && bright_fraction <= 0.5, "bright_fraction", "0.001…0.5");
-  Require(noise_factor >= 1.0 && noise_factor <= 50.0, "noise_factor", "1…50");
-  Require(contrast_fraction >= 0.0 && contrast_fraction <= 0.9, "contrast_fraction", "0…0.9");
-  Require(min_region_area_px >= 0.0, "min_region_area_px", "≥ 0");
-  Require(stripe_sigma_px == 0.0 || (stripe_sigma_px >= 0.3 && stripe_sigma_px <= 20.0), "stripe_sigma_px",
-          "0 (measure it) or 0.3…20 px");
-  Require(max_dropout_px >= 0 && max_dropout_px <= 200, "max_dropout_px", "0…200");
-  Require(max_jump_px >= 0.5 && max_jump_px <= 50.0, "max_jump_px", "0.5…50 px");
-  Require(min_piece_length_px >= 2 && min_piece_length_px <= 10000, "min_piece_length_px", "2…10000");
-  Require(polynomial_degree >= 0 && polynomial_degree <= 9, "polynomial_degree", "0 (off) … 9");
-  Require(range_margin >= 0.0 && range_margin <= 2.0, "range_margin", "0…2");
-  Require(alternative_margin >= range_margin && alternative_margin <= 10.0, "alternative_margin", "range_margin…10");
-  Require(max_break_px >= 0 && max_break_px <= 1000, "max_break_px", "0…1000 px");
-  Require(min_chain_length_px >= 0 && min_chain_length_px <= 100000, "min_chain_length_px", "0 (automatic) … 100000 px");
+  const OptionCheck check("stripe options");
+  check.Range("roi_window_fraction", roi_window_fraction, 0.1, 1.0);
+  check.Range("bright_fraction", bright_fraction, 0.001, 0.5);
+  check.Range("noise_factor", noise_factor, 1, 50);
+  check.Range("contrast_fraction", contrast_fraction, 0, 0.9);
+  check.Range("min_region_area_px", min_region_area_px, 0, 1e12, "px²");
+  check.Rule(stripe_sigma_px == 0.0 || (stripe_sigma_px >= 0.3 && stripe_sigma_px <= 20.0), "stripe_sigma_px", stripe_sigma_px,
+             "0 (measure it) or 0.3…20 px");
+  check.Range("max_dropout_px", max_dropout_px, 0, 200, "px");
+  check.Range("max_jump_px", max_jump_px, 0.5, 50, "px");
+  check.Range("min_piece_length_px", min_piece_length_px, 2, 10000, "px");
+  check.Range("polynomial_degree", polynomial_degree, 0, 9);
+  check.Range("range_margin", range_margin, 0, 2);
+  check.Range("alternative_margin", alternative_margin, range_margin, 10);
+  check.Range("max_break_px", max_break_px, 0, 1000, "px");
+  check.Range("min_chain_length_px", min_chain_length_px, 0, 100000, "px (0: automatic)");
 }
 
 }  // namespace monosl::stripe

@@ -7,13 +7,15 @@
 #include <cmath>
 
 #include "monosl/core/error.h"
+#include "monosl/core/option_check.h"
 
 namespace monosl::surface {
 
 void HeightGridOptions::Check() const {
-  if (!(cell_mm > 0.0) || !std::isfinite(cell_mm)) throw Error("height grid: cell must be a positive size in mm");
-  if (!(stiffness > 0.0) || !std::isfinite(stiffness)) throw Error("height grid: stiffness must be positive");
-  if (margin_mm < 0.0) throw Error("height grid: margin must be ≥ 0");
+  const OptionCheck check("height grid options");
+  check.Rule(cell_mm > 0.0 && std::isfinite(cell_mm), "cell_mm", cell_mm, "a positive size in mm");
+  check.Rule(stiffness > 0.0 && std::isfinite(stiffness), "stiffness", stiffness, "positive");
+  check.Rule(margin_mm >= 0.0 && std::isfinite(margin_mm), "margin_mm", margin_mm, "≥ 0");
 }
 
 double HeightGrid::At(double x, double y) const {

@@ -10,17 +10,21 @@
 #include "monosl/core/error.h"
 #include "monosl/core/fitting.h"
 #include "monosl/core/geometry.h"
+#include "monosl/core/option_check.h"
 #include "monosl/core/units.h"
 
 namespace monosl::surface {
 
 void LandingOptions::Check() const {
-  if (!(footprint_mm > 0)) throw Error("landing: footprint must be positive (mm)");
-  if (!(max_slope_deg > 0 && max_slope_deg < 90)) throw Error("landing: max_slope_deg must be in (0, 90)");
-  if (!(max_roughness_mm > 0) || !(max_step_mm > 0)) throw Error("landing: roughness and step limits must be positive");
-  if (!(step_window_mm > 0) || reach_mm < 0) throw Error("landing: step_window_mm must be positive and reach_mm ≥ 0");
-  if (!(min_coverage > 0 && min_coverage <= 1)) throw Error("landing: min_coverage must be in (0, 1]");
-  if (!(up.norm() > 0)) throw Error("landing: the up direction must be non-zero");
+  const OptionCheck check("landing options");
+  check.Rule(footprint_mm > 0 && std::isfinite(footprint_mm), "footprint_mm", footprint_mm, "positive");
+  check.Rule(max_slope_deg > 0 && max_slope_deg < 90, "max_slope_deg", max_slope_deg, "in (0, 90)°");
+  check.Rule(max_roughness_mm > 0, "max_roughness_mm", max_roughness_mm, "positive");
+  check.Rule(max_step_mm > 0, "max_step_mm", max_step_mm, "positive");
+  check.Rule(step_window_mm > 0, "step_window_mm", step_window_mm, "positive");
+  check.Rule(reach_mm >= 0, "reach_mm", reach_mm, "≥ 0");
+  check.Rule(min_coverage > 0 && min_coverage <= 1, "min_coverage", min_coverage, "in (0, 1]");
+  check.Rule(up.allFinite() && up.norm() > 0, "up", "a finite, non-zero direction");
 }
 
 LandingAssessment AssessLanding(const HeightGrid& grid, const LandingOptions& options) {

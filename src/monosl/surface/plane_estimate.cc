@@ -7,17 +7,19 @@
 #include "monosl/core/error.h"
 #include "monosl/core/fitting.h"
 #include "monosl/core/geometry.h"
+#include "monosl/core/option_check.h"
 #include "monosl/core/statistics.h"
 #include "monosl/core/units.h"
 
 namespace monosl::surface {
 
 void PlaneEstimateOptions::Check() const {
+  const OptionCheck check("plane options");
   const double length = reference_axis.allFinite() ? reference_axis.norm() : NAN;
-  if (!(length > 1e-9 && length < 1e9)) throw Error("surface: the reference axis must be a finite, non-zero vector (length 1e-9…1e9)");
-  if (inlier_mm < 0) throw Error("surface: inlier_mm must be ≥ 0");
-  if (ransac_iterations < 1) throw Error("surface: ransac_iterations must be ≥ 1");
-  if (min_points < 3) throw Error("surface: min_points must be ≥ 3");
+  check.Rule(length > 1e-9 && length < 1e9, "reference_axis", length, "a finite vector of length 1e-9…1e9");
+  check.Rule(inlier_mm >= 0, "inlier_mm", inlier_mm, "≥ 0");
+  check.Range("ransac_iterations", ransac_iterations, 1, 1e7);
+  check.Range("min_points", min_points, 3, 1e9);
 }
 
 PlaneEstimate EstimatePlane(const std::vector<CloudPoint>& cloud, const PlaneEstimateOptions& options) {

@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "monosl/core/error.h"
+#include "monosl/core/option_check.h"
 #include "monosl/core/statistics.h"
 #include "monosl/stripe/extractor.h"
 
@@ -48,7 +49,7 @@ void SurfaceOptions::Check() const {
   stripes.Check();
   plane.Check();
   if (grid) grid->Check();
-  if (landing && !grid) throw Error("surface options: a landing judgement needs a height grid (grid)");
+  OptionCheck("surface options").Rule(!landing || grid, "grid", "set when a landing judgement is asked for");
   if (landing) landing->Check();
 }
 

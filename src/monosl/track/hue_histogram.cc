@@ -3,7 +3,16 @@
 #include <algorithm>
 #include <cmath>
 
+#include "monosl/core/option_check.h"
+
 namespace monosl::track {
+
+void HueOptions::Check() const {
+  const OptionCheck check("hue options");
+  check.Range("bins", bins, 4, 180);
+  check.Range("min_saturation", min_saturation, 0, 255);
+  check.Range("min_value", min_value, 0, 255);
+}
 
 HueHistogram HueHistogram::FromHsv(const cv::Mat& hsv, const cv::Mat& mask, const HueOptions& options) {
   HueHistogram h(options.bins);

@@ -12,6 +12,7 @@ struct HueOptions {
   int bins = 45;
   int min_saturation = 30;  // of 255
   int min_value = 10;       // of 255
+  void Check() const;       // throws monosl::Error naming the field and its range
 };
 
 // The last bin holds the region's pixels without a hue (grey, dark), so a

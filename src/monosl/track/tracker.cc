@@ -6,6 +6,7 @@
 
 #include "monosl/circles/radial_refinement.h"
 #include "monosl/core/error.h"
+#include "monosl/core/option_check.h"
 #include "monosl/core/units.h"
 #include "monosl/track/fusion.h"
 
@@ -73,17 +74,16 @@ cv::Mat BlurredGreyFloat(const cv::Mat& bgr) {
 const char* ToString(Mode mode) { return mode == Mode::kTrack ? "track" : "detect"; }
 
 void TrackerOptions::Check() const {
-  auto need = [](bool ok, const std::string& what) {
-    if (!ok) throw Error("tracker: " + what);
-  };
-  need(use_colour || use_shape, "use at least one of colour and shape");
-  need(low_threshold > 0 && low_threshold < high_threshold && high_threshold <= 1, "thresholds must satisfy 0 < T_l < T_h ≤ 1");
-  need(update_period >= 1, "update_period must be ≥ 1 frame");
-  need(update_rate > 0 && update_rate <= 1, "update_rate must be in (0, 1]");
-  need(search_scale >= 1.2 && search_scale <= 10, "search_scale must be 1.2…10");
-  need(sectors >= 4 && sectors <= 64, "sectors must be 4…64");
-  need(hue.bins >= 4 && hue.bins <= 180, "hue bins must be 4…180");
-  need(focal_px >= 0, "focal_px must be ≥ 0");
+  const OptionCheck check("tracker options");
+  check.Rule(use_colour || use_shape, "use_colour, use_shape", "true for at least one of them");
+  check.Rule(low_threshold > 0 && low_threshold < high_threshold, "low_threshold", low_threshold, "in (0, high_threshold)");
+  check.Rule(high_threshold > low_threshold && high_threshold <= 1, "high_threshold", high_threshold, "in (low_threshold, 1]");
+  check.Range("update_period", update_period, 1, 1e6, "frames");
+  check.Rule(update_rate > 0 && update_rate <= 1, "update_rate", update_rate, "in (0, 1]");
+  check.Range("search_scale", search_scale, 1.2, 10);
+  check.Range("sectors", sectors, 4, 64);
+  check.Rule(focal_px >= 0 && std::isfinite(focal_px), "focal_px", focal_px, "≥ 0 (0: no distance)");
+  hue.Check();
   detector.Check();
 }
 

@@ -40,6 +40,18 @@ TEST(HueHistogram, BhattacharyyaOfSameDisjointAndGrey) {
   EXPECT_EQ(p.at<uint8_t>(5, 2), 0);
 }
 
+TEST(TrackerOptions, HueBinsOutOfRangeAreRefusedByName) {
+  TrackerOptions options;
+  EXPECT_NO_THROW(options.Check());
+  options.hue.bins = 400;
+  try {
+    options.Check();
+    FAIL() << "400 hue bins accepted";
+  } catch (const Error& e) {
+    EXPECT_STREQ(e.what(), "hue options: bins must be 4…180, got 400");
+  }
+}
+
 TEST(Fusion, WeightedWhenTheCuesAgreeTheBetterOneWhenTheyDoNot) {
   const CueEstimate colour{true, {100, 100}, 20, 0.6}, shape{true, {104, 100}, 20, 0.9};
   // Eq. 3-21: x = (ρc xc + ρs xs) / (ρc + ρs).

@@ -1,0 +1,29 @@
+# Helpers shared by the command-line tests. Source it after setting $monosl:
+#   . "$(dirname "$0")/lib.sh"
+# It makes $dir, a temporary folder removed on exit.
+dir=$(mktemp -d)
+trap 'rm -rf "$dir"' EXIT
+
+# number KEY FILE: the first number under "KEY" in a JSON file.
+number() { sed -n "s/.*\"$1\":\([-0-9.e]*\).*/\1/p" "$2" | head -1; }
+
+# near A B TOLERANCE: |A − B| ≤ TOLERANCE.
+near() {
+  if ! awk -v a="$1" -v b="$2" -v t="$3" 'BEGIN { d = a - b; if (d < 0) d = -d; exit !(d <= t) }'; then
+    echo "$1 is not within $3 of $2"
+    return 1
+  fi
+}
+
+# fails PATTERN COMMAND…: exit code exactly 2 and one line on stderr holding PATTERN.
+fails() {
+  pattern="$1"
+  shift
+  set +e
+  timeout 60 "$@" >"$dir/fails.out" 2>"$dir/fails.err"
+  rc=$?
+  set -e
+  if [ "$rc" -ne 2 ]; then echo "exit $rc, not 2: $*"; cat "$dir/fails.err"; exit 1; fi
+  if [ "$(wc -l <"$dir/fails.err")" -ne 1 ]; then echo "stderr is not one line: $*"; cat "$dir/fails.err"; exit 1; fi
+  if ! grep -q -- "$pattern" "$dir/fails.err"; then echo "stderr lacks '$pattern': $*"; cat "$dir/fails.err"; exit 1; fi
+}
