@@ -9,7 +9,7 @@
 #include "monosl/core/file_checks.h"
 #include "frame_source.h"
 #include "monosl/core/image_file.h"
-#include "monosl/io/line_sink.h"
+#include "monosl/sinks/line_sink.h"
 #include "monosl/io/overlay.h"
 #include "monosl/io/slip_output.h"
 #include "monosl/slip/face_pose.h"
@@ -41,9 +41,9 @@ void Run(const SlipCliOptions& o) {
                 " laser planes (render slip frames with --sensor slip, or give the gripper's sensor file)");
   }
   slip::SlipTracker tracker(o.threshold);
-  std::vector<std::unique_ptr<io::LineSink>> sinks;
-  if (!o.udp.empty()) sinks.push_back(io::OpenUdpSink(o.udp));
-  if (!o.serial.empty()) sinks.push_back(io::OpenSerialSink(o.serial));
+  std::vector<std::unique_ptr<sinks::LineSink>> sinks;
+  if (!o.udp.empty()) sinks.push_back(sinks::OpenUdpSink(o.udp));
+  if (!o.serial.empty()) sinks.push_back(sinks::OpenSerialSink(o.serial));
   if (!o.overlay_dir.empty()) PrepareOutputFolder(o.overlay_dir, "--overlay-dir");
   const nlohmann::json truth = o.truth.empty() ? nlohmann::json() : LoadTruthFrames(o.truth);
 

@@ -1,3 +1,3 @@
 monosl_module(io
-  SOURCES overlay.cc stripes_output.cc gapflush_output.cc surface_output.cc slip_output.cc line_sink.cc circles_output.cc track_output.cc status_names.cc sensor_output.cc
+  SOURCES overlay.cc stripes_output.cc gapflush_output.cc surface_output.cc slip_output.cc circles_output.cc track_output.cc status_names.cc sensor_output.cc
   DEPS monosl_core monosl_stripe monosl_gapflush monosl_surface monosl_slip monosl_circles monosl_track opencv::imgcodecs opencv::imgproc nlohmann_json::nlohmann_json)

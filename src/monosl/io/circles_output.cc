@@ -4,21 +4,15 @@
 #include <cmath>
 #include <string>
 
+#include "monosl/core/json_values.h"
+
 namespace monosl::io {
-namespace {
-
-double Round(double value, int decimals) {
-  const double scale = std::pow(10.0, decimals);
-  return std::round(value * scale) / scale;
-}
-
-}  // namespace
 
 nlohmann::json CirclesToJson(const std::vector<circles::Circle>& found) {
   nlohmann::json list = nlohmann::json::array();
   for (const circles::Circle& c : found) {
-    list.push_back({{"x", Round(c.centre.x(), 3)}, {"y", Round(c.centre.y(), 3)}, {"r", Round(c.radius, 3)},
-                    {"score", Round(c.score, 3)}, {"axis_ratio", Round(c.axis_ratio, 3)},
+    list.push_back({{"x", Rounded(c.centre.x(), 3)}, {"y", Rounded(c.centre.y(), 3)}, {"r", Rounded(c.radius, 3)},
+                    {"score", Rounded(c.score, 3)}, {"axis_ratio", Rounded(c.axis_ratio, 3)},
                     {"complete", c.complete}});
   }
   return {{"circles", list}};

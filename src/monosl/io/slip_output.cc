@@ -4,16 +4,11 @@
 #include <cmath>
 #include <cstdio>
 
+#include "monosl/core/json_values.h"
 #include "monosl/io/status_names.h"
 
 namespace monosl::io {
 namespace {
-
-// Rounded to `decimals` places (the division keeps the printed form short).
-double Round(double value, int decimals) {
-  const double scale = std::pow(10.0, decimals);
-  return std::round(value * scale) / scale;
-}
 
 cv::Point2f At(const Eigen::Vector2d& p) { return cv::Point2f(static_cast<float>(p.x()), static_cast<float>(p.y())); }
 
@@ -25,17 +20,17 @@ nlohmann::json SlipReadingToJson(const slip::SlipReading& r, const slip::FacePos
     j["reason"] = r.reason;
     return j;
   }
-  j["slip_mm"] = Round(r.slip_mm, 4);
-  j["increment_mm"] = Round(r.increment_mm, 4);
-  j["rotation_deg"] = Round(r.rotation_deg, 4);
+  j["slip_mm"] = Rounded(r.slip_mm, 4);
+  j["increment_mm"] = Rounded(r.increment_mm, 4);
+  j["rotation_deg"] = Rounded(r.rotation_deg, 4);
   j["event"] = r.event;
-  j["displacement_mm"] = Round(r.displacement_mm, 4);
-  j["normal_mm"] = Round(r.normal_mm, 4);
-  j["edge_length_mm"] = Round(r.edge_length_mm, 3);
+  j["displacement_mm"] = Rounded(r.displacement_mm, 4);
+  j["normal_mm"] = Rounded(r.normal_mm, 4);
+  j["edge_length_mm"] = Rounded(r.edge_length_mm, 3);
   const Eigen::Vector3d c = pose.reference();
-  j["reference_mm"] = {Round(c.x(), 4), Round(c.y(), 4), Round(c.z(), 4)};
+  j["reference_mm"] = {Rounded(c.x(), 4), Rounded(c.y(), 4), Rounded(c.z(), 4)};
   const Eigen::Vector3d& n = pose.face.normal;
-  j["face_normal"] = {Round(n.x(), 6), Round(n.y(), 6), Round(n.z(), 6)};
+  j["face_normal"] = {Rounded(n.x(), 6), Rounded(n.y(), 6), Rounded(n.z(), 6)};
   return j;
 }
 
@@ -56,7 +51,7 @@ void DrawSlipFeatures(cv::Mat* canvas, const slip::SlipFeatures& f, const slip::
     for (const Eigen::Vector2d& p : points) cv::circle(*canvas, At(p), 1, edge_colour, cv::FILLED);
   }
   for (size_t k = 0; k < f.laser_points.size(); k += 2) cv::circle(*canvas, At(f.laser_points[k]), 1, laser_colour, cv::FILLED);
-  if (f.found) {
+  if (f.found()) {
     cv::line(*canvas, At(f.corners[0]), At(f.corners[1]), corner_colour, 1, cv::LINE_AA);
     for (int k = 0; k < 2; ++k) {
       cv::line(*canvas, At(f.corners[k]), At(f.crossings[k]), corner_colour, 1, cv::LINE_AA);

@@ -4,13 +4,10 @@
 #include <cmath>
 #include <cstdio>
 
+#include "monosl/core/json_values.h"
+
 namespace monosl::io {
 namespace {
-
-double Round(double value, int decimals) {
-  const double scale = std::pow(10.0, decimals);
-  return std::round(value * scale) / scale;
-}
 
 cv::Point Pixel(const Eigen::Vector2d& p) { return cv::Point(static_cast<int>(std::lround(p.x())), static_cast<int>(std::lround(p.y()))); }
 
@@ -19,14 +16,14 @@ cv::Point Pixel(const Eigen::Vector2d& p) { return cv::Point(static_cast<int>(st
 nlohmann::json TrackStateToJson(const track::TrackState& s) {
   nlohmann::json j = {{"frame", s.frame}, {"mode", track::ToString(s.mode)}, {"found", s.found}, {"lost", s.lost}};
   if (s.found) {
-    j["x"] = Round(s.centre.x(), 3);
-    j["y"] = Round(s.centre.y(), 3);
-    j["r"] = Round(s.radius, 3);
-    j["pan_deg"] = Round(s.pan_deg, 4);
-    j["tilt_deg"] = Round(s.tilt_deg, 4);
+    j["x"] = Rounded(s.centre.x(), 3);
+    j["y"] = Rounded(s.centre.y(), 3);
+    j["r"] = Rounded(s.radius, 3);
+    j["pan_deg"] = Rounded(s.pan_deg, 4);
+    j["tilt_deg"] = Rounded(s.tilt_deg, 4);
   }
-  j["rho_colour"] = Round(s.rho_colour, 4);
-  j["rho_shape"] = Round(s.rho_shape, 4);
+  j["rho_colour"] = Rounded(s.rho_colour, 4);
+  j["rho_shape"] = Rounded(s.rho_shape, 4);
   return j;
 }
 

@@ -153,7 +153,7 @@ void PoseOptions::Check() const {
 FacePose EstimateFacePose(const SlipFeatures& features, const Sensor& sensor, const PoseOptions& options) {
   options.Check();
   FacePose out;
-  if (!features.found) {
+  if (!features.found()) {
     out.status = features.status;
     out.reason = features.reason;
     return out;
@@ -222,7 +222,8 @@ FacePose EstimateFacePose(const SlipFeatures& features, const Sensor& sensor, co
     return fail("the edges and the laser line do not fit one flat rectangle (" + std::to_string(out.rms_px) +
                 " px off); the face may be curved or an edge misdetected");
   }
-  out.ok = true;
+  out.status = SlipStatus::kOk;
+  out.reason.clear();
   return out;
 }
 

@@ -14,9 +14,10 @@ namespace monosl::slip {
 // The grasped object's face in the camera frame, from a partly visible
 // rectangle and the laser line across it (thesis 4.2.1, 4.2.2).
 struct FacePose {
-  bool ok = false;
-  SlipStatus status = SlipStatus::kOk;
-  std::string reason;
+  // kOk when the pose was estimated; until then, and on failure, why not.
+  SlipStatus status = SlipStatus::kNoRectangle;
+  std::string reason = "not estimated yet";
+  bool ok() const { return status == SlipStatus::kOk; }
   Plane face;                                  // camera frame, normal away from the camera
   std::array<Eigen::Vector3d, 2> corners;      // P1, P2: the visible vertices
   std::array<Eigen::Vector3d, 2> crossings;    // P5, P6: the laser on the sides
@@ -36,6 +37,11 @@ struct PoseOptions {
   void Check() const;             // throws monosl::Error naming the field and its range
 };
 
+// The pose, or a status saying why there is none: the features' own status
+// (kNoRectangle, kNoLaser, kLaserMissesRectangle) when they were not found,
+// kInconsistent when the lines do not fit one flat rectangle in front of the
+// camera (parallel edges, the laser along the sides, a fit that does not
+// converge or leaves more than max_rms_px).
 FacePose EstimateFacePose(const SlipFeatures& features, const Sensor& sensor, const PoseOptions& options = {});
 
 }  // namespace monosl::slip

@@ -195,7 +195,6 @@ SlipFeatures DetectSlipFeatures(const cv::Mat& image, const Sensor& sensor, cons
       if (PlaceCorners(fit, camera, &out)) {
         out.status = SlipStatus::kOk;
         out.reason.clear();
-        out.found = true;
         return out;
       }
       if (first_reason.empty()) {

@@ -20,9 +20,10 @@ namespace monosl::slip {
 enum class SlipStatus { kOk, kNoRectangle, kNoLaser, kLaserMissesRectangle, kInconsistent };
 
 struct SlipFeatures {
-  bool found = false;
-  SlipStatus status = SlipStatus::kOk;
-  std::string reason;
+  // kOk when the rectangle and the laser's crossings were found; until then, and on failure, why not.
+  SlipStatus status = SlipStatus::kNoRectangle;
+  std::string reason = "not searched yet";
+  bool found() const { return status == SlipStatus::kOk; }
   ImageLine end_edge;                 // l1, undistorted pixels
   std::array<ImageLine, 2> sides;     // l2 (at P1), l4 (at P2); P1 → P2 runs so that the sides point "down" in a right-handed image frame
   ImageLine laser;                    // l5

@@ -62,7 +62,7 @@ Sequence Render(const Sensor& sensor, std::map<std::string, std::string> paramet
 }
 
 void ExpectPoseMatchesTruth(const FacePose& pose, const nlohmann::json& truth, double label_width) {
-  ASSERT_TRUE(pose.ok) << pose.reason;
+  ASSERT_TRUE(pose.ok()) << pose.reason;
   const Eigen::Isometry3d expected = TruthPose(truth);
   const Eigen::Vector3d error = expected.inverse() * pose.reference();  // in the object frame
   EXPECT_LT(error.head<2>().norm(), 0.1) << error.transpose();          // along the face
@@ -92,7 +92,7 @@ TEST(SlipPose, MatchesTruthWithTheHiddenEdgeEitherSide) {
     SCOPED_TRACE("hidden " + hidden);
     const Sequence s = Render(sensor, {{"hidden", hidden}, {"label_width", "90"}, {"tilt_x", "12"}});
     const SlipFeatures features = DetectSlipFeatures(s.images[0], sensor);
-    ASSERT_TRUE(features.found) << features.reason;
+    ASSERT_TRUE(features.found()) << features.reason;
     EXPECT_FALSE(features.whole_rectangle);
     ExpectPoseMatchesTruth(EstimateFacePose(features, sensor), s.simulation.views[0].truth, 90.0);
   }
@@ -105,7 +105,7 @@ TEST(SlipPose, EndEdgeRunningOutOfView) {
   const Sequence s = Render(sensor, {{"distance", "544"}, {"tilt_x", "4.8"}, {"tilt_y", "6.9"}, {"spin", "2.6"},
                                      {"label_width", "186"}, {"visible", "0.94"}, {"hidden", "top"}});
   const SlipFeatures features = DetectSlipFeatures(s.images[0], sensor);
-  ASSERT_TRUE(features.found) << features.reason;
+  ASSERT_TRUE(features.found()) << features.reason;
   auto in_view = [&](const Eigen::Vector2d& p) { return p.x() >= 0 && p.y() >= 0 && p.x() < s.images[0].cols && p.y() < s.images[0].rows; };
   EXPECT_NE(in_view(features.corners[0]), in_view(features.corners[1])) << features.corners[0].transpose() << " | "
                                                                         << features.corners[1].transpose();
@@ -118,7 +118,7 @@ TEST(SlipPose, SizeEstimateAcrossDistancesAndLabelWidths) {
     SCOPED_TRACE("distance " + distance);
     const Sequence s = Render(sensor, {{"distance", distance}, {"label_width", std::to_string(width)}, {"tilt_y", "18"}});
     const FacePose pose = EstimateFacePose(DetectSlipFeatures(s.images[0], sensor), sensor);
-    ASSERT_TRUE(pose.ok) << pose.reason;
+    ASSERT_TRUE(pose.ok()) << pose.reason;
     // The depth error of triangulation scales with distance²; the edge length with it.
     EXPECT_NEAR(pose.edge_length_mm, width, distance == "350" ? 0.15 : 0.5);
   }
@@ -132,7 +132,7 @@ TEST(SlipPose, RefinementImposesTheRightAngle) {
   direct.refine = false;
   const FacePose unrefined = EstimateFacePose(features, sensor, direct);
   const FacePose refined = EstimateFacePose(features, sensor);
-  ASSERT_TRUE(unrefined.ok && refined.ok);
+  ASSERT_TRUE(unrefined.ok() && refined.ok());
   const Eigen::Matrix3d r = refined.camera_from_object.linear();
   EXPECT_NEAR(r.col(0).dot(r.col(1)), 0.0, 1e-9);
   EXPECT_LE(refined.rms_px, unrefined.rms_px + 1e-6);
@@ -143,7 +143,7 @@ TEST(SlipPose, WholeRectangleInViewUsesTheEndNearerTheLaser) {
   const Sensor sensor = SmallSlipSensor();
   const Sequence s = Render(sensor, {{"label_length", "100"}, {"visible", "0.3"}});
   const SlipFeatures features = DetectSlipFeatures(s.images[0], sensor);
-  ASSERT_TRUE(features.found) << features.reason;
+  ASSERT_TRUE(features.found()) << features.reason;
   EXPECT_TRUE(features.whole_rectangle);
   ExpectPoseMatchesTruth(EstimateFacePose(features, sensor), s.simulation.views[0].truth, 100.0);
 }
@@ -204,7 +204,7 @@ TEST(SlipFeatures, FramesWithoutRectangleOrLaserGetAStatus) {
   {
     const Sequence plain = Render(sensor, {{"label_albedo", "0.75"}});
     const SlipFeatures features = DetectSlipFeatures(plain.images[0], sensor);
-    EXPECT_FALSE(features.found);
+    EXPECT_FALSE(features.found());
     EXPECT_EQ(features.status, SlipStatus::kNoRectangle);
     EXPECT_FALSE(features.reason.empty());
   }
@@ -215,14 +215,14 @@ TEST(SlipFeatures, FramesWithoutRectangleOrLaserGetAStatus) {
     const SlipFeatures features = DetectSlipFeatures(off.images[0], sensor);
     EXPECT_EQ(features.status, SlipStatus::kNoLaser);
     const FacePose pose = EstimateFacePose(features, sensor);
-    EXPECT_FALSE(pose.ok);
+    EXPECT_FALSE(pose.ok());
     EXPECT_EQ(pose.status, SlipStatus::kNoLaser);
   }
   {
     // A short label that ends before the laser line reaches it.
     const Sequence short_label = Render(sensor, {{"label_length", "20"}, {"visible", "0.7"}});
     const SlipFeatures features = DetectSlipFeatures(short_label.images[0], sensor);
-    EXPECT_FALSE(features.found);
+    EXPECT_FALSE(features.found());
     EXPECT_EQ(features.status, SlipStatus::kLaserMissesRectangle) << features.reason;
   }
   {
@@ -230,7 +230,7 @@ TEST(SlipFeatures, FramesWithoutRectangleOrLaserGetAStatus) {
     const Sequence s = Render(sensor, {{"tilt_x", "15"}});
     ASSERT_EQ(s.images[0].type(), CV_8UC1);
     const SlipFeatures sharp = DetectSlipFeatures(s.images[0], sensor);
-    ASSERT_TRUE(sharp.found) << sharp.reason;
+    ASSERT_TRUE(sharp.found()) << sharp.reason;
     cv::Mat blurred;
     cv::GaussianBlur(s.images[0], blurred, cv::Size(0, 0), 12.0);
     cv::Mat smeared = s.images[0].clone();
@@ -240,7 +240,7 @@ TEST(SlipFeatures, FramesWithoutRectangleOrLaserGetAStatus) {
       }
     }
     const SlipFeatures features = DetectSlipFeatures(smeared, sensor);
-    EXPECT_FALSE(features.found);
+    EXPECT_FALSE(features.found());
     EXPECT_EQ(features.status, SlipStatus::kNoRectangle);
     EXPECT_NE(features.reason.find("end edge"), std::string::npos) << features.reason;
   }
@@ -260,7 +260,7 @@ TEST(SlipFeatures, RejectsImagesThatDoNotFitTheSensor) {
 
 FacePose SyntheticPose(const Eigen::Vector3d& reference, double turn_deg) {
   FacePose pose;
-  pose.ok = true;
+  pose.status = SlipStatus::kOk;
   pose.camera_from_object.linear() = Eigen::AngleAxisd(turn_deg * kRadPerDeg, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   pose.camera_from_object.translation() = reference;
   pose.edge_length_mm = 50.0;

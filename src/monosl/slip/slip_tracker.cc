@@ -23,7 +23,7 @@ SlipReading SlipTracker::Update(const FacePose& pose) {
   reading.frame = frame_++;
   reading.status = pose.status;
   reading.reason = pose.reason;
-  if (!pose.ok) return reading;
+  if (!pose.ok()) return reading;
   const Eigen::Isometry3d& now = pose.camera_from_object;
   if (!first_) {
     first_ = now;

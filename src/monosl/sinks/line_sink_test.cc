@@ -1,4 +1,4 @@
-#include "monosl/io/line_sink.h"
+#include "monosl/sinks/line_sink.h"
 
 #include <arpa/inet.h>
 #include <fcntl.h>
@@ -13,7 +13,7 @@
 
 #include "monosl/core/error.h"
 
-namespace monosl::io {
+namespace monosl::sinks {
 namespace {
 
 // Reads what arrives on `fd` within a second.
@@ -82,4 +82,4 @@ TEST(LineSink, BadAddressesAndDevicesAreClearErrors) {
 }
 
 }  // namespace
-}  // namespace monosl::io
+}  // namespace monosl::sinks

@@ -1,4 +1,4 @@
-#include "monosl/io/line_sink.h"
+#include "monosl/sinks/line_sink.h"
 
 #include <fcntl.h>
 #include <netdb.h>
@@ -13,7 +13,7 @@
 #include "monosl/core/error.h"
 #include "monosl/core/number_parsing.h"
 
-namespace monosl::io {
+namespace monosl::sinks {
 namespace {
 
 class UdpSink : public LineSink {
@@ -141,4 +141,4 @@ std::unique_ptr<LineSink> OpenSerialSink(const std::string& device_and_baud) {
   return std::make_unique<SerialSink>(fd, device + " at " + std::to_string(baud) + " baud");
 }
 
-}  // namespace monosl::io
+}  // namespace monosl::sinks

@@ -3,7 +3,7 @@
 #include <memory>
 #include <string>
 
-namespace monosl::io {
+namespace monosl::sinks {
 
 // Where measurement lines go besides stdout: the link to a gripper or PLC
 // controller (thesis 4.3: the slip signal sent over a serial port).
@@ -25,4 +25,4 @@ std::unique_ptr<LineSink> OpenUdpSink(const std::string& address);
 // Throws monosl::Error when the device cannot be opened or the baud rate is not a standard one.
 std::unique_ptr<LineSink> OpenSerialSink(const std::string& device_and_baud);
 
-}  // namespace monosl::io
+}  // namespace monosl::sinks
