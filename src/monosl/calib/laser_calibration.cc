@@ -143,12 +143,11 @@ void LaserCalibrationOptions::Check() const {
   stripes.Check();
 }
 
-LaserCalibrationResult CalibrateLaserFromViews(const PinholeCamera& camera, std::vector<TargetView> views,
-                                               const LaserCalibrationOptions& options) {
-  options.Check();
-  LaserCalibrationResult result;
-  // Without a count given: the count most poses show (a reflection adds a
-  // line here and there, a missed line takes one away).
+namespace {
+
+// The number of laser lines: as given, or the count most poses show (a
+// reflection adds a line here and there, a missed line takes one away).
+int LineCount(const std::vector<TargetView>& views, const LaserCalibrationOptions& options) {
   std::map<int, int> seen;
   for (const TargetView& v : views) {
     if (v.used) ++seen[static_cast<int>(v.lines.size())];
@@ -160,7 +159,6 @@ LaserCalibrationResult CalibrateLaserFromViews(const PinholeCamera& camera, std:
       most_seen = count;
     }
   }
-  int lines = options.lines > 0 ? options.lines : most_seen;
   // More lines than asked for in most poses is another laser, not a reflection:
   // keeping the longest would number the planes wrongly.
   if (options.lines > 0 && most_seen > options.lines && 2 * most > static_cast<int>(views.size())) {
@@ -168,10 +166,15 @@ LaserCalibrationResult CalibrateLaserFromViews(const PinholeCamera& camera, std:
                 std::to_string(most_seen) + " laser lines, but " + std::to_string(options.lines) +
                 " were asked for; give the laser's line count (or 0 to count them)");
   }
-  // Lines by order where a view shows them all (thesis: sorted by y); too
-  // many lines in a view (a reflection): the longest are kept.
+  return options.lines > 0 ? options.lines : most_seen;
+}
+
+// Numbers the lines by order where a view shows them all (thesis: sorted by
+// y); too many lines in a view (a reflection): the longest are kept. Returns
+// how many views show every line.
+int NumberCompleteViews(int lines, std::vector<TargetView>* views) {
   int complete = 0;
-  for (TargetView& v : views) {
+  for (TargetView& v : *views) {
     if (!v.used) continue;
     if (static_cast<int>(v.lines.size()) > lines) {
       std::sort(v.lines.begin(), v.lines.end(), [](const LineGroup& a, const LineGroup& b) { return a.pixels.size() > b.pixels.size(); });
@@ -184,6 +187,11 @@ LaserCalibrationResult CalibrateLaserFromViews(const PinholeCamera& camera, std:
       ++complete;
     }
   }
+  return complete;
+}
+
+// Throws, naming every view and what it showed, unless enough views can be used.
+void RequireUsableViews(const std::vector<TargetView>& views, int lines, int complete, const LaserCalibrationOptions& options) {
   int usable = 0;
   for (const TargetView& v : views) usable += v.used;
   auto explain = [&]() {
@@ -200,29 +208,33 @@ LaserCalibrationResult CalibrateLaserFromViews(const PinholeCamera& camera, std:
                 " needed:" + explain());
   }
   if (complete < 2) throw Error("laser calibration: fewer than two poses show every laser line, so the lines cannot be numbered:" + explain());
+}
 
-  // The target planes must differ, or the laser planes are ill-conditioned.
+// The largest angle between two used views' target planes; throws when it is
+// too small, as the laser planes are then ill-conditioned.
+double RequireTiltSpread(const std::vector<TargetView>& views, const LaserCalibrationOptions& options) {
   std::vector<Eigen::Vector3d> normals;
   for (const TargetView& v : views) {
     if (v.used) normals.push_back(v.camera_from_target.linear().col(2));
   }
+  double spread = 0;
   for (size_t a = 0; a < normals.size(); ++a)
-    for (size_t b = a + 1; b < normals.size(); ++b)
-      result.tilt_spread_deg = std::max(result.tilt_spread_deg, AngleBetweenAxes(normals[a], normals[b]) * kDegPerRad);
-  if (result.tilt_spread_deg < options.min_tilt_spread_deg) {
+    for (size_t b = a + 1; b < normals.size(); ++b) spread = std::max(spread, AngleBetweenAxes(normals[a], normals[b]) * kDegPerRad);
+  if (spread < options.min_tilt_spread_deg) {
     char text[256];
     std::snprintf(text, sizeof text,
                   "laser calibration: the target planes differ by only %.1f° between poses, so the laser planes are poorly "
                   "determined; tilt the target at least %.1f° more between poses",
-                  result.tilt_spread_deg, options.min_tilt_spread_deg - result.tilt_spread_deg);
+                  spread, options.min_tilt_spread_deg - spread);
     throw Error(text);
   }
+  return spread;
+}
 
-  std::vector<int> counts;
-  std::vector<double> rms_mm;
-  std::vector<Plane> planes = InitialPlanes(camera, views, lines, &counts, &rms_mm);
-  // Views that miss a line: number their lines by where the planes put them.
-  for (TargetView& v : views) {
+// Views that miss a line: their lines numbered by where the planes put them.
+void NumberIncompleteViews(const PinholeCamera& camera, const std::vector<Plane>& planes, std::vector<TargetView>* views) {
+  const int lines = static_cast<int>(planes.size());
+  for (TargetView& v : *views) {
     if (!v.used || static_cast<int>(v.lines.size()) == lines) continue;
     for (size_t g = 0; g < v.lines.size(); ++g) {
       int best = -1;
@@ -237,12 +249,13 @@ LaserCalibrationResult CalibrateLaserFromViews(const PinholeCamera& camera, std:
       v.line_plane[g] = best;
     }
   }
-  planes = InitialPlanes(camera, views, lines, &counts, &rms_mm);
+}
 
-  std::vector<double> rms_px(lines, 0.0);
-  if (options.refine) planes = RefineLaser(camera, planes, &views, options, &rms_px);
-
-  // Point residuals in mm against the final planes and targets.
+// Each plane's point residuals in mm against the final planes and targets.
+std::vector<PlaneReport> PlaneReports(const PinholeCamera& camera, const std::vector<TargetView>& views, const std::vector<Plane>& planes,
+                                      const std::vector<double>& rms_px) {
+  std::vector<PlaneReport> reports;
+  const int lines = static_cast<int>(planes.size());
   for (int p = 0; p < lines; ++p) {
     double sum2 = 0;
     int n = 0;
@@ -265,8 +278,32 @@ LaserCalibrationResult CalibrateLaserFromViews(const PinholeCamera& camera, std:
     report.rms_mm = n ? std::sqrt(sum2 / n) : 0.0;
     report.rms_px = rms_px[p];
     if (p + 1 < lines) report.angle_to_next_deg = AngleBetweenAxes(planes[p].normal, planes[p + 1].normal) * kDegPerRad;
-    result.planes.push_back(report);
+    reports.push_back(report);
   }
+  return reports;
+}
+
+}  // namespace
+
+LaserCalibrationResult CalibrateLaserFromViews(const PinholeCamera& camera, std::vector<TargetView> views,
+                                               const LaserCalibrationOptions& options) {
+  options.Check();
+  LaserCalibrationResult result;
+  const int lines = LineCount(views, options);
+  const int complete = NumberCompleteViews(lines, &views);
+  RequireUsableViews(views, lines, complete, options);
+  result.tilt_spread_deg = RequireTiltSpread(views, options);
+
+  // Planes from the complete views, then again with the others' lines numbered by them.
+  std::vector<int> counts;
+  std::vector<double> rms_mm;
+  std::vector<Plane> planes = InitialPlanes(camera, views, lines, &counts, &rms_mm);
+  NumberIncompleteViews(camera, planes, &views);
+  planes = InitialPlanes(camera, views, lines, &counts, &rms_mm);
+
+  std::vector<double> rms_px(lines, 0.0);
+  if (options.refine) planes = RefineLaser(camera, planes, &views, options, &rms_px);
+  result.planes = PlaneReports(camera, views, planes, rms_px);
 
   SensorParts parts;
   parts.camera = camera;

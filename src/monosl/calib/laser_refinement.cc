@@ -87,95 +87,163 @@ struct TargetParameters {
   double translation[3];
 };
 
-}  // namespace
+// The laser's parameters in the refinement: with two planes or more the fan
+// (a laser frame turned by `quaternion`, its origin shifted in its YZ plane,
+// and an angle per plane, or one angle and a fixed spacing); with one plane,
+// the plane itself.
+struct FanParameters {
+  std::vector<double> theta;
+  double quaternion[4] = {0, 0, 0, 1}, shift[2] = {0, 0};
+  double normal[3] = {0, 0, 1}, offset = 0;
+  Eigen::Vector3d origin, e1, e2;
+  double spacing = -1.0;  // rad between neighbouring planes when held fixed
+  bool fan() const { return theta.size() >= 2; }
+};
 
-std::vector<Plane> RefineLaser(const PinholeCamera& camera, const std::vector<Plane>& initial, std::vector<TargetView>* views,
-                               const LaserCalibrationOptions& options, std::vector<double>* rms_px_per_plane) {
-  const double f = camera.fx();
-  const int n_planes = static_cast<int>(initial.size());
-  ceres::Problem problem;
-  std::vector<TargetParameters> targets(views->size());
-  for (size_t k = 0; k < views->size(); ++k) {
-    const TargetView& v = (*views)[k];
-    const Eigen::AngleAxisd aa(v.camera_from_target.linear());
+std::vector<TargetParameters> TargetParametersOf(const std::vector<TargetView>& views) {
+  std::vector<TargetParameters> targets(views.size());
+  for (size_t k = 0; k < views.size(); ++k) {
+    const Eigen::AngleAxisd aa(views[k].camera_from_target.linear());
     const Eigen::Vector3d r = aa.angle() * aa.axis();
     for (int i = 0; i < 3; ++i) {
       targets[k].rotation[i] = r[i];
-      targets[k].translation[i] = v.camera_from_target.translation()[i];
+      targets[k].translation[i] = views[k].camera_from_target.translation()[i];
     }
   }
-  // The targets' own evidence.
-  for (size_t k = 0; k < views->size(); ++k) {
-    const TargetView& v = (*views)[k];
+  return targets;
+}
+
+// The targets' own evidence: their edge points and corners.
+void AddTargetEvidence(const PinholeCamera& camera, const std::vector<TargetView>& views, std::vector<TargetParameters>* targets,
+                       ceres::Problem* problem) {
+  const double f = camera.fx();
+  for (size_t k = 0; k < views.size(); ++k) {
+    const TargetView& v = views[k];
     if (!v.used) continue;
+    TargetParameters& t = (*targets)[k];
     for (size_t side = 0; side < v.edge_points.size(); ++side) {
       for (const Eigen::Vector2d& p : v.edge_points[side]) {
         const auto n = camera.Undistort(p);
         if (!n) continue;
-        problem.AddResidualBlock(new ceres::AutoDiffCostFunction<EdgeResidual, 1, 3, 3>(
-                                     new EdgeResidual(*n, v.edge_sides[side][0], v.edge_sides[side][1], f)),
-                                 new ceres::HuberLoss(1.0), targets[k].rotation, targets[k].translation);
+        problem->AddResidualBlock(new ceres::AutoDiffCostFunction<EdgeResidual, 1, 3, 3>(
+                                      new EdgeResidual(*n, v.edge_sides[side][0], v.edge_sides[side][1], f)),
+                                  new ceres::HuberLoss(1.0), t.rotation, t.translation);
       }
     }
     for (size_t c = 0; c < v.corners.size(); ++c) {
       const auto n = camera.Undistort(v.corners[c]);
       if (!n) continue;
-      problem.AddResidualBlock(new ceres::AutoDiffCostFunction<CornerResidual, 2, 3, 3>(new CornerResidual(*n, v.corner_points[c], f)),
-                               new ceres::HuberLoss(1.0), targets[k].rotation, targets[k].translation);
+      problem->AddResidualBlock(new ceres::AutoDiffCostFunction<CornerResidual, 2, 3, 3>(new CornerResidual(*n, v.corner_points[c], f)),
+                                new ceres::HuberLoss(1.0), t.rotation, t.translation);
     }
   }
+}
 
-  // The fan's parameters.
-  std::vector<double> theta(n_planes, 0.0);
-  double quaternion[4] = {0, 0, 0, 1}, shift[2] = {0, 0};
-  double normal[3] = {0, 0, 1}, offset = 0;
-  Eigen::Vector3d origin, e1, e2;
-  double spacing = options.line_spacing_deg ? *options.line_spacing_deg * kRadPerDeg : -1.0;
-  if (n_planes >= 2) {
-    const LaserFrame frame = DeriveLaserFrame(camera, initial);
-    const Eigen::Quaterniond q(frame.camera_from_laser.linear());
-    quaternion[0] = q.x();
-    quaternion[1] = q.y();
-    quaternion[2] = q.z();
-    quaternion[3] = q.w();
-    origin = frame.camera_from_laser.translation();
-    e1 = frame.camera_from_laser.linear().col(1);
-    e2 = frame.camera_from_laser.linear().col(2);
-    for (int i = 0; i < n_planes; ++i) theta[i] = frame.plane_angles_rad[i];
-    if (spacing >= 0 && theta[n_planes - 1] < theta[0]) spacing = -spacing;  // the datasheet gives a size, the fan a sense
-    if (options.line_spacing_deg) {
-      // Fit the known spacing to the measured fan: θ_i = θ₀ + spacing·i.
-      double mean = 0;
-      for (int i = 0; i < n_planes; ++i) mean += theta[i] - spacing * i;
-      theta[0] = mean / n_planes;
-    }
-  } else {
-    for (int i = 0; i < 3; ++i) normal[i] = initial[0].normal[i];
-    offset = initial[0].offset;
+FanParameters InitialFan(const PinholeCamera& camera, const std::vector<Plane>& initial, const LaserCalibrationOptions& options) {
+  FanParameters fan;
+  const int n_planes = static_cast<int>(initial.size());
+  fan.spacing = options.line_spacing_deg ? *options.line_spacing_deg * kRadPerDeg : -1.0;
+  if (n_planes < 2) {
+    for (int i = 0; i < 3; ++i) fan.normal[i] = initial[0].normal[i];
+    fan.offset = initial[0].offset;
+    fan.theta.assign(n_planes, 0.0);
+    return fan;
   }
-  std::vector<int> counts(n_planes, 0);
-  ForEachStripeSample(camera, *views, options.stripe_step, [&](size_t k, int plane, const Eigen::Vector2d& ray) {
+  const LaserFrame frame = DeriveLaserFrame(camera, initial);
+  const Eigen::Quaterniond q(frame.camera_from_laser.linear());
+  fan.quaternion[0] = q.x();
+  fan.quaternion[1] = q.y();
+  fan.quaternion[2] = q.z();
+  fan.quaternion[3] = q.w();
+  fan.origin = frame.camera_from_laser.translation();
+  fan.e1 = frame.camera_from_laser.linear().col(1);
+  fan.e2 = frame.camera_from_laser.linear().col(2);
+  fan.theta.assign(frame.plane_angles_rad.begin(), frame.plane_angles_rad.begin() + n_planes);
+  if (fan.spacing >= 0 && fan.theta[n_planes - 1] < fan.theta[0]) fan.spacing = -fan.spacing;  // the datasheet gives a size, the fan a sense
+  if (options.line_spacing_deg) {
+    // Fit the known spacing to the measured fan: θ_i = θ₀ + spacing·i.
+    double mean = 0;
+    for (int i = 0; i < n_planes; ++i) mean += fan.theta[i] - fan.spacing * i;
+    fan.theta[0] = mean / n_planes;
+  }
+  return fan;
+}
+
+// The stripe points, each on its plane and its target; returns the count per plane.
+std::vector<int> AddStripeEvidence(const PinholeCamera& camera, const std::vector<TargetView>& views, const LaserCalibrationOptions& options,
+                                   FanParameters* fan, std::vector<TargetParameters>* targets, ceres::Problem* problem) {
+  const double f = camera.fx();
+  std::vector<int> counts(fan->theta.size(), 0);
+  const bool known = options.line_spacing_deg.has_value();
+  ForEachStripeSample(camera, views, options.stripe_step, [&](size_t k, int plane, const Eigen::Vector2d& ray) {
     ++counts[plane];
-    if (n_planes >= 2) {
-      const bool known = options.line_spacing_deg.has_value();
-      double* angle = known ? &theta[0] : &theta[plane];
-      problem.AddResidualBlock(new ceres::AutoDiffCostFunction<FanStripe, 2, 4, 2, 1, 3, 3>(
-                                   new FanStripe{ray, origin, e1, e2, f, spacing, plane, known}),
-                               new ceres::HuberLoss(1.0), quaternion, shift, angle, targets[k].rotation,
-                               targets[k].translation);
+    TargetParameters& t = (*targets)[k];
+    if (fan->fan()) {
+      double* angle = known ? &fan->theta[0] : &fan->theta[plane];
+      problem->AddResidualBlock(new ceres::AutoDiffCostFunction<FanStripe, 2, 4, 2, 1, 3, 3>(
+                                    new FanStripe{ray, fan->origin, fan->e1, fan->e2, f, fan->spacing, plane, known}),
+                                new ceres::HuberLoss(1.0), fan->quaternion, fan->shift, angle, t.rotation, t.translation);
     } else {
-      problem.AddResidualBlock(new ceres::AutoDiffCostFunction<FreePlaneStripe, 2, 3, 1, 3, 3>(new FreePlaneStripe{ray, f}),
-                               new ceres::HuberLoss(1.0), normal, &offset, targets[k].rotation, targets[k].translation);
+      problem->AddResidualBlock(new ceres::AutoDiffCostFunction<FreePlaneStripe, 2, 3, 1, 3, 3>(new FreePlaneStripe{ray, f}),
+                                new ceres::HuberLoss(1.0), fan->normal, &fan->offset, t.rotation, t.translation);
     }
   });
-  if (n_planes >= 2) {
-    problem.SetManifold(quaternion, new ceres::EigenQuaternionManifold);
+  if (fan->fan()) {
+    problem->SetManifold(fan->quaternion, new ceres::EigenQuaternionManifold);
     // Turning the laser frame about X and every θ the other way changes
     // nothing: hold the first angle.
-    if (problem.HasParameterBlock(&theta[0])) problem.SetParameterBlockConstant(&theta[0]);
+    if (problem->HasParameterBlock(&fan->theta[0])) problem->SetParameterBlockConstant(&fan->theta[0]);
   } else {
-    problem.SetManifold(normal, new ceres::SphereManifold<3>);
+    problem->SetManifold(fan->normal, new ceres::SphereManifold<3>);
   }
+  return counts;
+}
+
+void StoreTargetPoses(const std::vector<TargetParameters>& targets, std::vector<TargetView>* views) {
+  for (size_t k = 0; k < views->size(); ++k) {
+    const Eigen::Vector3d r(targets[k].rotation[0], targets[k].rotation[1], targets[k].rotation[2]);
+    TargetView& v = (*views)[k];
+    v.camera_from_target.linear() = r.norm() > 0 ? Eigen::AngleAxisd(r.norm(), r.normalized()).toRotationMatrix() : Eigen::Matrix3d::Identity();
+    v.camera_from_target.translation() = Eigen::Vector3d(targets[k].translation[0], targets[k].translation[1], targets[k].translation[2]);
+  }
+}
+
+std::vector<Plane> PlanesOf(const FanParameters& fan, const LaserCalibrationOptions& options) {
+  if (!fan.fan()) return {Plane{Eigen::Vector3d(fan.normal[0], fan.normal[1], fan.normal[2]).normalized(), fan.offset}};
+  std::vector<Plane> planes;
+  const Eigen::Quaterniond q(fan.quaternion[3], fan.quaternion[0], fan.quaternion[1], fan.quaternion[2]);
+  const Eigen::Vector3d o = fan.origin + fan.shift[0] * fan.e1 + fan.shift[1] * fan.e2;
+  for (size_t i = 0; i < fan.theta.size(); ++i) {
+    const double angle = options.line_spacing_deg ? fan.theta[0] + fan.spacing * static_cast<double>(i) : fan.theta[i];
+    planes.push_back(Plane::ThroughPoint(q * Eigen::Vector3d(0, std::cos(angle), -std::sin(angle)), o));
+  }
+  return planes;
+}
+
+// The image residual of each plane's stripe points (RMS, px).
+std::vector<double> StripeRmsPx(const PinholeCamera& camera, const std::vector<TargetView>& views, const std::vector<Plane>& planes,
+                                const std::vector<TargetParameters>& targets, const std::vector<int>& counts, int stripe_step) {
+  std::vector<double> sum2(planes.size(), 0.0), rms(planes.size(), 0.0);
+  ForEachStripeSample(camera, views, stripe_step, [&](size_t k, int plane, const Eigen::Vector2d& ray) {
+    double residual[2];
+    StripeResidual<double>(planes[plane].normal, planes[plane].offset, targets[k].rotation, targets[k].translation, ray, camera.fx(),
+                           residual);
+    sum2[plane] += residual[0] * residual[0] + residual[1] * residual[1];
+  });
+  for (size_t i = 0; i < planes.size(); ++i) rms[i] = counts[i] ? std::sqrt(sum2[i] / counts[i]) : 0.0;
+  return rms;
+}
+
+}  // namespace
+
+std::vector<Plane> RefineLaser(const PinholeCamera& camera, const std::vector<Plane>& initial, std::vector<TargetView>* views,
+                               const LaserCalibrationOptions& options, std::vector<double>* rms_px_per_plane) {
+  ceres::Problem problem;
+  std::vector<TargetParameters> targets = TargetParametersOf(*views);
+  AddTargetEvidence(camera, *views, &targets, &problem);
+  FanParameters fan = InitialFan(camera, initial, options);
+  const std::vector<int> counts = AddStripeEvidence(camera, *views, options, &fan, &targets, &problem);
+
   ceres::Solver::Options solver;
   solver.linear_solver_type = ceres::DENSE_SCHUR;
   solver.max_num_iterations = 100;
@@ -184,35 +252,9 @@ std::vector<Plane> RefineLaser(const PinholeCamera& camera, const std::vector<Pl
   ceres::Solver::Summary summary;
   ceres::Solve(solver, &problem, &summary);
 
-  // The refined target poses.
-  for (size_t k = 0; k < views->size(); ++k) {
-    const Eigen::Vector3d r(targets[k].rotation[0], targets[k].rotation[1], targets[k].rotation[2]);
-    TargetView& v = (*views)[k];
-    v.camera_from_target.linear() = r.norm() > 0 ? Eigen::AngleAxisd(r.norm(), r.normalized()).toRotationMatrix() : Eigen::Matrix3d::Identity();
-    v.camera_from_target.translation() = Eigen::Vector3d(targets[k].translation[0], targets[k].translation[1], targets[k].translation[2]);
-  }
-  std::vector<Plane> planes;
-  if (n_planes >= 2) {
-    const Eigen::Quaterniond q(quaternion[3], quaternion[0], quaternion[1], quaternion[2]);
-    const Eigen::Vector3d o = origin + shift[0] * e1 + shift[1] * e2;
-    for (int i = 0; i < n_planes; ++i) {
-      const double angle = options.line_spacing_deg ? theta[0] + spacing * i : theta[i];
-      const Eigen::Vector3d n = q * Eigen::Vector3d(0, std::cos(angle), -std::sin(angle));
-      planes.push_back(Plane::ThroughPoint(n, o));
-    }
-  } else {
-    planes.push_back(Plane{Eigen::Vector3d(normal[0], normal[1], normal[2]).normalized(), offset});
-  }
-  // Image residual per plane with the refined values.
-  rms_px_per_plane->assign(n_planes, 0.0);
-  std::vector<double> sum2(n_planes, 0.0);
-  ForEachStripeSample(camera, *views, options.stripe_step, [&](size_t k, int plane, const Eigen::Vector2d& ray) {
-    double residual[2];
-    StripeResidual<double>(planes[plane].normal, planes[plane].offset, targets[k].rotation, targets[k].translation, ray, f,
-                           residual);
-    sum2[plane] += residual[0] * residual[0] + residual[1] * residual[1];
-  });
-  for (int i = 0; i < n_planes; ++i) (*rms_px_per_plane)[i] = counts[i] ? std::sqrt(sum2[i] / counts[i]) : 0.0;
+  StoreTargetPoses(targets, views);
+  const std::vector<Plane> planes = PlanesOf(fan, options);
+  *rms_px_per_plane = StripeRmsPx(camera, *views, planes, targets, counts, options.stripe_step);
   return planes;
 }
 
