@@ -63,40 +63,39 @@ int SameViewAs(const std::vector<std::vector<cv::Point2f>>& found, const std::ve
   return -1;
 }
 
-}  // namespace
-
-IntrinsicsResult CalibrateIntrinsics(const std::vector<cv::Mat>& images, const std::vector<std::string>& names,
-                                     const IntrinsicsOptions& options) {
-  options.Check();
-  if (images.empty()) throw Error("intrinsics: no images");
-  IntrinsicsResult result;
-  const cv::Size size = images.front().size();
-  const std::vector<cv::Point3f> board = options.target.Points();
+// Finds the target in every view; repeated views and views of another size are reported, not used.
+// Returns the points of the views found, with each one's index in `views` in `view_of`.
+std::vector<std::vector<cv::Point2f>> DetectViews(const std::vector<cv::Mat>& images, const std::vector<std::string>& names,
+                                                  const CalibrationTarget& target, std::vector<ViewReport>* views,
+                                                  std::vector<size_t>* view_of) {
   std::vector<std::vector<cv::Point2f>> found;
-  std::vector<size_t> view_of;  // index into result.views
+  const cv::Size size = images.front().size();
   for (size_t k = 0; k < images.size(); ++k) {
     ViewReport view;
     view.name = k < names.size() ? names[k] : "view " + std::to_string(k);
     if (images[k].size() != size) {
       view.reason = "image size differs from the first image";
     } else {
-      const TargetDetection d = DetectTarget(images[k], options.target);
+      const TargetDetection d = DetectTarget(images[k], target);
       view.detector = d.detector;
       const int repeated = d.found ? SameViewAs(found, d.points) : -1;
       if (repeated >= 0) {
-        view.reason = "the same view as " + result.views[view_of[repeated]].name + ": a repeated view adds no information";
+        view.reason = "the same view as " + (*views)[(*view_of)[repeated]].name + ": a repeated view adds no information";
       } else if (d.found) {
         found.push_back(d.points);
-        view_of.push_back(result.views.size());
+        view_of->push_back(views->size());
         view.used = true;
       } else {
         view.reason = d.reason;
       }
     }
-    result.views.push_back(view);
+    views->push_back(view);
   }
+  return found;
+}
 
-  // Coverage of the image by the corners found.
+// How much of the image the points cover, and whether they reach all four corners.
+void MeasureCoverage(const std::vector<std::vector<cv::Point2f>>& found, const cv::Size& size, IntrinsicsResult* result) {
   std::vector<char> cells(kCoverageGrid * kCoverageGrid, 0);
   bool corner_region[4] = {false, false, false, false};
   for (const auto& corners : found) {
@@ -112,36 +111,31 @@ IntrinsicsResult CalibrateIntrinsics(const std::vector<cv::Mat>& images, const s
       if (bottom && right) corner_region[3] = true;
     }
   }
-  result.coverage = std::accumulate(cells.begin(), cells.end(), 0) / double(cells.size());
-  result.reaches_corners = corner_region[0] && corner_region[1] && corner_region[2] && corner_region[3];
-  result.k3_fixed = options.fix_k3 == FixK3::kYes || (options.fix_k3 == FixK3::kAuto && !result.reaches_corners);
-  const int flags = result.k3_fixed ? cv::CALIB_FIX_K3 : 0;
+  result->coverage = std::accumulate(cells.begin(), cells.end(), 0) / double(cells.size());
+  result->reaches_corners = corner_region[0] && corner_region[1] && corner_region[2] && corner_region[3];
+}
 
-  auto usable = [&]() { return static_cast<int>(found.size()); };
-  if (usable() < options.min_views) {
-    std::string why;
-    for (const ViewReport& v : result.views) {
-      if (!v.used) why += (why.empty() ? " " : "; ") + v.name + ": " + v.reason;
-    }
-    throw Error("intrinsics: only " + std::to_string(usable()) + " of " + std::to_string(images.size()) +
-                " views show the board, " + std::to_string(options.min_views) + " needed:" + why);
-  }
+// Calibrates, then rejects the views whose error stands out (blurred, moved
+// during exposure, a wrong detection) once and calibrates again without them.
+Calibration CalibrateRejectingOutliers(const std::vector<cv::Point3f>& board, const std::vector<std::vector<cv::Point2f>>& found,
+                                       const std::vector<size_t>& view_of, const cv::Size& size, int flags,
+                                       const IntrinsicsOptions& options, IntrinsicsResult* result) {
   std::vector<std::vector<cv::Point3f>> object(found.size(), board);
   Calibration c = Calibrate(object, found, size, flags);
-  // Reject views whose error stands out (blurred, moved during exposure, a wrong detection), once.
   std::vector<double> errors;
   for (size_t v = 0; v < found.size(); ++v) errors.push_back(ViewRms(board, found[v], c, v));
-  const double limit = std::max(options.max_view_rms_px, 3.0 * Median(errors));
+  const double median = Median(errors);
+  const double limit = std::max(options.max_view_rms_px, 3.0 * median);
   std::vector<std::vector<cv::Point2f>> kept;
   std::vector<size_t> kept_view;
   for (size_t v = 0; v < found.size(); ++v) {
     if (errors[v] > limit) {
-      ViewReport& report = result.views[view_of[v]];
+      ViewReport& report = result->views[view_of[v]];
       report.used = false;
       report.rms_px = errors[v];
       char text[160];
       std::snprintf(text, sizeof text, "reprojection error %.2f px against a median of %.2f px: blurred, moved, or a wrong detection",
-                    errors[v], Median(errors));
+                    errors[v], median);
       report.reason = text;
     } else {
       kept.push_back(found[v]);
@@ -153,40 +147,74 @@ IntrinsicsResult CalibrateIntrinsics(const std::vector<cv::Mat>& images, const s
     object.assign(kept.size(), board);
     c = Calibrate(object, kept, size, flags);
   }
-  for (size_t v = 0; v < kept.size(); ++v) result.views[kept_view[v]].rms_px = ViewRms(board, kept[v], c, v);
-  result.rms_px = c.rms;
+  for (size_t v = 0; v < kept.size(); ++v) result->views[kept_view[v]].rms_px = ViewRms(board, kept[v], c, v);
+  return c;
+}
 
-  // Tilt range: the largest angle between two views' board normals.
+// The largest angle between two views' board normals.
+double TiltRangeDeg(const Calibration& c) {
   std::vector<Eigen::Vector3d> normals;
   for (const cv::Mat& r : c.rvecs) {
     cv::Mat rotation;
     cv::Rodrigues(r, rotation);
     normals.emplace_back(rotation.at<double>(0, 2), rotation.at<double>(1, 2), rotation.at<double>(2, 2));
   }
+  double range = 0;
   for (size_t a = 0; a < normals.size(); ++a)
-    for (size_t b = a + 1; b < normals.size(); ++b)
-      result.tilt_range_deg = std::max(result.tilt_range_deg, AngleBetween(normals[a], normals[b]) * kDegPerRad);
+    for (size_t b = a + 1; b < normals.size(); ++b) range = std::max(range, AngleBetween(normals[a], normals[b]) * kDegPerRad);
+  return range;
+}
+
+void AddWarnings(IntrinsicsResult* result) {
+  char text[256];
+  if (!result->reaches_corners) {
+    result->warnings.push_back(std::string("the corners never reach all four corners of the image: distortion there is extrapolated") +
+                               (result->k3_fixed ? "; k3 was fixed at 0" : ""));
+  }
+  if (result->tilt_range_deg < kMinTiltRangeDeg) {
+    std::snprintf(text, sizeof text, "the board's tilt varies by only %.0f° between views: tilt it more (%.0f° or more) so the focal length is well determined",
+                  result->tilt_range_deg, kMinTiltRangeDeg);
+    result->warnings.push_back(text);
+  }
+  if (result->coverage < 0.5) {
+    std::snprintf(text, sizeof text, "the corners cover only %.0f%% of the image: move the board over the whole field", 100.0 * result->coverage);
+    result->warnings.push_back(text);
+  }
+}
+
+}  // namespace
+
+IntrinsicsResult CalibrateIntrinsics(const std::vector<cv::Mat>& images, const std::vector<std::string>& names,
+                                     const IntrinsicsOptions& options) {
+  options.Check();
+  if (images.empty()) throw Error("intrinsics: no images");
+  IntrinsicsResult result;
+  const cv::Size size = images.front().size();
+  const std::vector<cv::Point3f> board = options.target.Points();
+  std::vector<size_t> view_of;  // index into result.views
+  const std::vector<std::vector<cv::Point2f>> found = DetectViews(images, names, options.target, &result.views, &view_of);
+  MeasureCoverage(found, size, &result);
+  result.k3_fixed = options.fix_k3 == FixK3::kYes || (options.fix_k3 == FixK3::kAuto && !result.reaches_corners);
+  const int flags = result.k3_fixed ? cv::CALIB_FIX_K3 : 0;
+
+  if (static_cast<int>(found.size()) < options.min_views) {
+    std::string why;
+    for (const ViewReport& v : result.views) {
+      if (!v.used) why += (why.empty() ? " " : "; ") + v.name + ": " + v.reason;
+    }
+    throw Error("intrinsics: only " + std::to_string(found.size()) + " of " + std::to_string(images.size()) + " views show the board, " +
+                std::to_string(options.min_views) + " needed:" + why);
+  }
+  const Calibration c = CalibrateRejectingOutliers(board, found, view_of, size, flags, options, &result);
+  result.rms_px = c.rms;
+  result.tilt_range_deg = TiltRangeDeg(c);
 
   Eigen::Matrix3d k;
   for (int r = 0; r < 3; ++r)
     for (int col = 0; col < 3; ++col) k(r, col) = c.k.at<double>(r, col);
   std::vector<double> distortion(c.d.ptr<double>(), c.d.ptr<double>() + c.d.total());
   result.camera = PinholeCamera(size.width, size.height, k, distortion);
-
-  char text[256];
-  if (!result.reaches_corners) {
-    result.warnings.push_back(std::string("the corners never reach all four corners of the image: distortion there is extrapolated") +
-                              (result.k3_fixed ? "; k3 was fixed at 0" : ""));
-  }
-  if (result.tilt_range_deg < kMinTiltRangeDeg) {
-    std::snprintf(text, sizeof text, "the board's tilt varies by only %.0f° between views: tilt it more (%.0f° or more) so the focal length is well determined",
-                  result.tilt_range_deg, kMinTiltRangeDeg);
-    result.warnings.push_back(text);
-  }
-  if (result.coverage < 0.5) {
-    std::snprintf(text, sizeof text, "the corners cover only %.0f%% of the image: move the board over the whole field", 100.0 * result.coverage);
-    result.warnings.push_back(text);
-  }
+  AddWarnings(&result);
   return result;
 }
 

@@ -68,66 +68,58 @@ void AddClutter(FlatPicture* picture, Random& random, int count) {
   }
 }
 
-FlatSimulation BuildCircles(const ParameterValues& p, uint64_t seed) {
-  Random random(seed, 11);
-  FlatPicture picture = Background(p, seed);
-  const int count = p.Integer("count");
-  const std::vector<double> radii = p.Numbers("radius");
-  if (radii.size() != 2 || radii[0] < 3 || radii[1] < radii[0]) throw Error("scene circles: --radius must be min,max with 3 ≤ min ≤ max");
-  if (count < 0 || count > 100) throw Error("scene circles: --count must be 0…100");
-  AddClutter(&picture, random, p.Integer("clutter"));
-
-  // Circles that do not touch each other, fully inside the image.
+// Circles that do not touch each other, fully inside the image; returns their indices in the picture's shapes.
+std::vector<size_t> AddCircles(FlatPicture* picture, Random& random, int count, const std::vector<double>& radii) {
   std::vector<size_t> circles;
   for (int attempt = 0; static_cast<int>(circles.size()) < count && attempt < 2000; ++attempt) {
     FlatShape s;
     const double r = radii[0] + (radii[1] - radii[0]) * random.Uniform();
-    s.centre = Eigen::Vector2d(r + 3 + random.Uniform() * (picture.width - 2 * r - 6), r + 3 + random.Uniform() * (picture.height - 2 * r - 6));
+    s.centre = Eigen::Vector2d(r + 3 + random.Uniform() * (picture->width - 2 * r - 6), r + 3 + random.Uniform() * (picture->height - 2 * r - 6));
     s.half_size = Eigen::Vector2d(r, r);
-    bool clear = s.centre.x() - r > 2 && s.centre.y() - r > 2 && s.centre.x() + r < picture.width - 3 && s.centre.y() + r < picture.height - 3;
+    bool clear = s.centre.x() - r > 2 && s.centre.y() - r > 2 && s.centre.x() + r < picture->width - 3 && s.centre.y() + r < picture->height - 3;
     for (size_t i : circles) {
-      clear = clear && (picture.shapes[i].centre - s.centre).norm() > picture.shapes[i].half_size.x() + r + 6;
+      clear = clear && (picture->shapes[i].centre - s.centre).norm() > picture->shapes[i].half_size.x() + r + 6;
     }
     if (!clear) continue;
-    s.colour = ContrastingColour(random, picture.background[0], 0.2);
+    s.colour = ContrastingColour(random, picture->background[0], 0.2);
     // Shading (darker towards the rim) only on circles darker than the
     // background, where it keeps the rim's contrast: a light ball shaded to
     // the background's brightness would have no edge where its truth is.
     const double luminance = 0.114 * s.colour[0] + 0.587 * s.colour[1] + 0.299 * s.colour[2];
-    s.shading = luminance < picture.background[0] && random.Uniform() < 0.5 ? 0.5 : 0.0;
-    circles.push_back(picture.shapes.size());
-    picture.shapes.push_back(s);
+    s.shading = luminance < picture->background[0] && random.Uniform() < 0.5 ? 0.5 : 0.0;
+    circles.push_back(picture->shapes.size());
+    picture->shapes.push_back(s);
   }
-  // Ellipses that are not circles, for the detector to reject.
+  return circles;
+}
+
+// Ellipses that are not circles, for the detector to reject, clear of the circles and each other.
+std::vector<size_t> AddEllipses(FlatPicture* picture, Random& random, int count, const std::vector<double>& radii,
+                                const std::vector<double>& ratios, const std::vector<size_t>& circles) {
   std::vector<size_t> ellipses;
-  const int ellipse_count = p.Integer("ellipses");
-  const std::vector<double> ratios = p.Numbers("ellipse_ratio");
-  if (ratios.size() != 2 || !(ratios[0] > 0.05) || !(ratios[1] >= ratios[0]) || !(ratios[1] < 1.0)) {
-    throw Error("scene circles: --ellipse-ratio must be min,max with 0.05 < min ≤ max < 1");
-  }
-  for (int attempt = 0; static_cast<int>(ellipses.size()) < ellipse_count && attempt < 2000; ++attempt) {
+  for (int attempt = 0; static_cast<int>(ellipses.size()) < count && attempt < 2000; ++attempt) {
     FlatShape s;
     const double a = radii[0] + (radii[1] - radii[0]) * random.Uniform();
     s.half_size = Eigen::Vector2d(a, a * (ratios[0] + (ratios[1] - ratios[0]) * random.Uniform()));
-    s.centre = Eigen::Vector2d(a + random.Uniform() * (picture.width - 2 * a), a + random.Uniform() * (picture.height - 2 * a));
+    s.centre = Eigen::Vector2d(a + random.Uniform() * (picture->width - 2 * a), a + random.Uniform() * (picture->height - 2 * a));
     s.angle_deg = 180 * random.Uniform();
-    s.colour = ContrastingColour(random, picture.background[0], 0.2);
+    s.colour = ContrastingColour(random, picture->background[0], 0.2);
     bool clear = true;
-    for (size_t i : circles) clear = clear && (picture.shapes[i].centre - s.centre).norm() > picture.shapes[i].half_size.x() + a + 6;
-    for (size_t i : ellipses) clear = clear && (picture.shapes[i].centre - s.centre).norm() > picture.shapes[i].half_size.x() + a + 6;
+    for (size_t i : circles) clear = clear && (picture->shapes[i].centre - s.centre).norm() > picture->shapes[i].half_size.x() + a + 6;
+    for (size_t i : ellipses) clear = clear && (picture->shapes[i].centre - s.centre).norm() > picture->shapes[i].half_size.x() + a + 6;
     if (!clear) continue;
-    ellipses.push_back(picture.shapes.size());
-    picture.shapes.push_back(s);
+    ellipses.push_back(picture->shapes.size());
+    picture->shapes.push_back(s);
   }
-  // Occluders over a share of the circles: a rectangle whose edge cuts the circle.
-  const double occluded = p.Number("occluded");
-  const std::vector<double> cover = p.Numbers("cover");
-  if (cover.size() != 2 || !(cover[0] >= 0) || !(cover[1] >= cover[0]) || !(cover[1] <= 1.0)) {
-    throw Error("scene circles: --cover must be min,max with 0 ≤ min ≤ max ≤ 1");
-  }
+  return ellipses;
+}
+
+// Occluders over a share of the circles: a rectangle whose near edge lies at
+// `cover` of the radius from the centre (0 hides half the rim).
+void AddOccluders(FlatPicture* picture, Random& random, const std::vector<size_t>& circles, double occluded, const std::vector<double>& cover) {
   for (size_t i : circles) {
     if (random.Uniform() >= occluded) continue;
-    const FlatShape& c = picture.shapes[i];
+    const FlatShape& c = picture->shapes[i];
     const double r = c.half_size.x();
     const double direction = 2 * M_PI * random.Uniform();
     const Eigen::Vector2d normal(std::cos(direction), std::sin(direction));
@@ -135,15 +127,13 @@ FlatSimulation BuildCircles(const ParameterValues& p, uint64_t seed) {
     s.kind = FlatShape::Kind::kRectangle;
     s.half_size = Eigen::Vector2d(1.2 * r, 1.5 * r);
     s.angle_deg = direction * kDegPerRad;
-    // The occluder's near edge at `cover` of r from the centre (0 hides half the rim).
     s.centre = c.centre + normal * (s.half_size.x() + r * (cover[0] + (cover[1] - cover[0]) * random.Uniform()));
-    s.colour = ContrastingColour(random, picture.background[0], 0.15);
-    picture.shapes.push_back(s);
+    s.colour = ContrastingColour(random, picture->background[0], 0.15);
+    picture->shapes.push_back(s);
   }
+}
 
-  FlatSimulation out;
-  out.images.push_back(RenderFlat(picture, CameraFrom(p), seed));
-  out.names.push_back("image");
+json CirclesTruth(const FlatPicture& picture, const std::vector<size_t>& circles, const std::vector<size_t>& ellipses) {
   json list = json::array();
   for (size_t i : circles) {
     const FlatShape& s = picture.shapes[i];
@@ -156,8 +146,34 @@ FlatSimulation BuildCircles(const ParameterValues& p, uint64_t seed) {
     const FlatShape& s = picture.shapes[i];
     not_circles.push_back({{"x", s.centre.x()}, {"y", s.centre.y()}, {"a", s.half_size.x()}, {"b", s.half_size.y()}, {"angle_deg", s.angle_deg}});
   }
-  out.truth = {{"circles", list}, {"ellipses", not_circles},
-               {"expected_rule", "a circle is expected to be found when at least half of its rim is in view"}};
+  return {{"circles", list}, {"ellipses", not_circles},
+          {"expected_rule", "a circle is expected to be found when at least half of its rim is in view"}};
+}
+
+FlatSimulation BuildCircles(const ParameterValues& p, uint64_t seed) {
+  Random random(seed, 11);
+  FlatPicture picture = Background(p, seed);
+  const int count = p.Integer("count");
+  const std::vector<double> radii = p.Numbers("radius");
+  if (radii.size() != 2 || radii[0] < 3 || radii[1] < radii[0]) throw Error("scene circles: --radius must be min,max with 3 ≤ min ≤ max");
+  if (count < 0 || count > 100) throw Error("scene circles: --count must be 0…100");
+  const std::vector<double> ratios = p.Numbers("ellipse_ratio");
+  if (ratios.size() != 2 || !(ratios[0] > 0.05) || !(ratios[1] >= ratios[0]) || !(ratios[1] < 1.0)) {
+    throw Error("scene circles: --ellipse-ratio must be min,max with 0.05 < min ≤ max < 1");
+  }
+  const std::vector<double> cover = p.Numbers("cover");
+  if (cover.size() != 2 || !(cover[0] >= 0) || !(cover[1] >= cover[0]) || !(cover[1] <= 1.0)) {
+    throw Error("scene circles: --cover must be min,max with 0 ≤ min ≤ max ≤ 1");
+  }
+  AddClutter(&picture, random, p.Integer("clutter"));
+  const std::vector<size_t> circles = AddCircles(&picture, random, count, radii);
+  const std::vector<size_t> ellipses = AddEllipses(&picture, random, p.Integer("ellipses"), radii, ratios, circles);
+  AddOccluders(&picture, random, circles, p.Number("occluded"), cover);
+
+  FlatSimulation out;
+  out.images.push_back(RenderFlat(picture, CameraFrom(p), seed));
+  out.names.push_back("image");
+  out.truth = CirclesTruth(picture, circles, ellipses);
   return out;
 }
 
@@ -213,132 +229,172 @@ double Bump(double frame, double start, double length, double ramp) {
   return 1.0;
 }
 
-FlatSimulation BuildBallSequence(const ParameterValues& p, uint64_t seed) {
-  Random random(seed, 13);
-  FlatPicture base = Background(p, seed);
-  AddClutter(&base, random, p.Integer("clutter"));
-  const double radius = p.Number("radius");
-  const std::vector<double> colour = p.Numbers("target_colour");
-  if (colour.size() != 3) throw Error("scene ball_sequence: --colour must be b,g,r (0…1)");
-  const Eigen::Vector3d target_colour(colour[0], colour[1], colour[2]);
-  // Distractors: circles of other colours (hue at least 60° away), not moving.
-  const size_t first_distractor = base.shapes.size();
-  for (int k = 0; k < p.Integer("distractors"); ++k) {
+// The target's path: the Lissajous periods (frames) of its x and y.
+constexpr double kTargetPeriodX = 240.0, kTargetPeriodY = 170.0;
+
+// Lookalikes: discs of the target's colour family and size on paths of their own that cross its path.
+struct Lookalike {
+  FlatShape shape;
+  double period_x, period_y, phase;
+  bool in_front;
+};
+
+// Distractors: circles of other colours (hue at least 60° away), not moving.
+void AddDistractors(FlatPicture* base, Random& random, int count, double radius) {
+  const Eigen::Vector3d palette[] = {{0.9, 0.3, 0.1}, {0.2, 0.2, 0.85}, {0.85, 0.2, 0.7}, {0.3, 0.75, 0.2}, {0.9, 0.9, 0.9}};
+  for (int k = 0; k < count; ++k) {
     FlatShape s;
     const double r = radius * (0.6 + 0.8 * random.Uniform());
     s.half_size = Eigen::Vector2d(r, r);
-    s.centre = Eigen::Vector2d(r + random.Uniform() * (base.width - 2 * r), r + random.Uniform() * (base.height - 2 * r));
-    const Eigen::Vector3d palette[] = {{0.9, 0.3, 0.1}, {0.2, 0.2, 0.85}, {0.85, 0.2, 0.7}, {0.3, 0.75, 0.2}, {0.9, 0.9, 0.9}};
+    s.centre = Eigen::Vector2d(r + random.Uniform() * (base->width - 2 * r), r + random.Uniform() * (base->height - 2 * r));
     s.colour = palette[k % 5];
     s.shading = 0.4;
-    base.shapes.push_back(s);
+    base->shapes.push_back(s);
   }
-  const int frames = p.Integer("frames");
-  if (frames < 1 || frames > 100000) throw Error("scene ball_sequence: --frames must be 1…100000");
-  const auto occlusions = Events(p, "occlusions", 2);
-  const auto lights = Events(p, "illumination", 3);
-  const auto views = Events(p, "viewpoint", 3);
-  const std::vector<double> tint = p.Numbers("tint");
-  if (tint.size() != 3) throw Error("scene ball_sequence: --tint must be b,g,r factors");
-  const double speed = p.Number("speed");
-  const double shutter = p.Number("motion_blur");
-  if (!(shutter >= 0.0 && shutter <= 1.0)) throw Error("scene ball_sequence: --motion-blur must be 0…1 (the share of a frame the shutter is open)");
-  // Lookalikes: discs of the target's colour family and size on paths of their own that cross its path.
-  struct Lookalike {
-    FlatShape shape;
-    double period_x, period_y, phase;
-    bool in_front;
-  };
+}
+
+std::vector<Lookalike> MakeLookalikes(const FlatPicture& base, Random& random, int count, double radius, const Eigen::Vector3d& colour) {
   std::vector<Lookalike> lookalikes;
-  for (int k = 0; k < p.Integer("lookalikes"); ++k) {
+  for (int k = 0; k < count; ++k) {
     Lookalike l;
     const double r = radius * (0.85 + 0.3 * random.Uniform());
     l.shape.half_size = Eigen::Vector2d(r, r);
-    l.shape.colour = ColourNear(target_colour, (random.Uniform() < 0.5 ? -1 : 1) * (8 + 12 * random.Uniform()),
-                                0.85 + 0.3 * random.Uniform(), 0.85 + 0.3 * random.Uniform());
+    l.shape.colour = ColourNear(colour, (random.Uniform() < 0.5 ? -1 : 1) * (8 + 12 * random.Uniform()), 0.85 + 0.3 * random.Uniform(),
+                                0.85 + 0.3 * random.Uniform());
     l.shape.shading = 0.35;
-    // Periods at least a quarter off the target's (240, 170 frames), so the
-    // paths cross rather than run together, and a start well clear of it.
+    // Periods at least a quarter off the target's, so the paths cross rather
+    // than run together, and a start well clear of it.
     auto away = [&](double period) { return period * (random.Uniform() < 0.5 ? 0.55 + 0.2 * random.Uniform() : 1.25 + 0.3 * random.Uniform()); };
     for (int attempt = 0; attempt < 50; ++attempt) {
-      l.period_x = away(240.0);
-      l.period_y = away(170.0);
+      l.period_x = away(kTargetPeriodX);
+      l.period_y = away(kTargetPeriodY);
       l.phase = 2 * M_PI * random.Uniform();
-      if ((PathAt(base, 0.0, l.period_x, l.period_y, l.phase) - PathAt(base, 0.0, 240.0, 170.0, 0.0)).norm() > 4 * radius) break;
+      if ((PathAt(base, 0.0, l.period_x, l.period_y, l.phase) - PathAt(base, 0.0, kTargetPeriodX, kTargetPeriodY, 0.0)).norm() > 4 * radius) break;
     }
     l.in_front = random.Uniform() < 0.5;
     lookalikes.push_back(l);
   }
+  return lookalikes;
+}
 
+// Everything a frame of the sequence is drawn from.
+struct BallSequence {
+  FlatPicture base;
+  double radius = 0;
+  Eigen::Vector3d colour;
+  size_t first_distractor = 0;  // the distractors' first index in base.shapes
+  std::vector<Lookalike> lookalikes;
+  std::vector<std::vector<double>> occlusions, lights, views;
+  std::vector<double> tint;
+  double speed = 1, shutter = 0;
+  Eigen::Vector2d TargetAt(double time) const { return PathAt(base, time, kTargetPeriodX, kTargetPeriodY, 0.0); }
+};
+
+BallSequence ReadBallSequence(const ParameterValues& p, uint64_t seed, Random& random) {
+  BallSequence b;
+  b.base = Background(p, seed);
+  AddClutter(&b.base, random, p.Integer("clutter"));
+  b.radius = p.Number("radius");
+  const std::vector<double> colour = p.Numbers("target_colour");
+  if (colour.size() != 3) throw Error("scene ball_sequence: --target-colour must be b,g,r (0…1)");
+  b.colour = Eigen::Vector3d(colour[0], colour[1], colour[2]);
+  b.first_distractor = b.base.shapes.size();
+  AddDistractors(&b.base, random, p.Integer("distractors"), b.radius);
+  const int frames = p.Integer("frames");
+  if (frames < 1 || frames > 100000) throw Error("scene ball_sequence: --frames must be 1…100000");
+  b.occlusions = Events(p, "occlusions", 2);
+  b.lights = Events(p, "illumination", 3);
+  b.views = Events(p, "viewpoint", 3);
+  b.tint = p.Numbers("tint");
+  if (b.tint.size() != 3) throw Error("scene ball_sequence: --tint must be b,g,r factors");
+  b.speed = p.Number("speed");
+  b.shutter = p.Number("motion_blur");
+  if (!(b.shutter >= 0.0 && b.shutter <= 1.0)) throw Error("scene ball_sequence: --motion-blur must be 0…1 (the share of a frame the shutter is open)");
+  b.lookalikes = MakeLookalikes(b.base, random, p.Integer("lookalikes"), b.radius, b.colour);
+  return b;
+}
+
+// Frame k's picture and its truth.
+FlatPicture DrawBallFrame(const BallSequence& b, int k, json* truth) {
+  FlatPicture picture = b.base;
+  const double t = k * b.speed;
+  const Eigen::Vector2d centre = b.TargetAt(t);
+  // Motion blur: the way travelled while the shutter is open, about the frame's moment.
+  auto blur = [&](auto at) { return Eigen::Vector2d(b.shutter * (at(t + 0.5 * b.speed) - at(t - 0.5 * b.speed))); };
+  json lookalikes_truth = json::array();
+  auto add_lookalikes = [&](bool in_front) {
+    for (const Lookalike& l : b.lookalikes) {
+      if (l.in_front != in_front) continue;
+      FlatShape s = l.shape;
+      auto at = [&](double time) { return PathAt(b.base, time, l.period_x, l.period_y, l.phase); };
+      s.centre = at(t);
+      s.motion = blur(at);
+      picture.shapes.push_back(s);
+      lookalikes_truth.push_back({{"x", s.centre.x()}, {"y", s.centre.y()}, {"r", s.half_size.x()}});
+    }
+  };
+  add_lookalikes(false);
+  double ratio = 1.0;
+  for (const auto& v : b.views) ratio = std::min(ratio, 1.0 - (1.0 - v[2]) * Bump(k, v[0], v[1], 0.25 * v[1]));
+  FlatShape target;
+  target.centre = centre;
+  target.half_size = Eigen::Vector2d(b.radius, b.radius * ratio);
+  target.angle_deg = 20.0;
+  target.colour = b.colour;
+  target.shading = ratio < 1.0 ? 0.0 : 0.35;  // a disc seen obliquely is flat
+  target.motion = blur([&](double time) { return b.TargetAt(time); });
+  picture.shapes.push_back(target);
+  const size_t target_index = picture.shapes.size() - 1;
+  add_lookalikes(true);
+  // Occluder boards slide in from the left, cover the target, slide out to the right.
+  for (const auto& o : b.occlusions) {
+    const double ramp = 8.0;
+    if (k < o[0] - ramp || k > o[0] + o[1] + ramp) continue;
+    const double cover = k < o[0] ? (k - o[0]) / ramp : k > o[0] + o[1] ? (k - o[0] - o[1]) / ramp : 0.0;
+    FlatShape board;
+    board.kind = FlatShape::Kind::kRectangle;
+    board.half_size = Eigen::Vector2d(2.0 * b.radius, 2.5 * b.radius);
+    board.centre = centre + Eigen::Vector2d(cover * 4.5 * b.radius, 0.0);
+    board.colour = Grey(0.3);
+    picture.shapes.push_back(board);
+  }
+  double light = 1.0;
+  Eigen::Vector3d light_tint(1, 1, 1);
+  for (const auto& l : b.lights) {
+    const double bump = Bump(k, l[0], l[1], 3.0);
+    light = std::min(light, 1.0 - (1.0 - l[2]) * bump);
+    for (int c = 0; c < 3; ++c) light_tint[c] = 1.0 + (b.tint[c] - 1.0) * bump;
+  }
+  picture.illumination = light;
+  picture.tint = light_tint;
+  const double visible = VisibleRimFraction(picture, target_index);
+  *truth = {{"frame", k}, {"x", centre.x()}, {"y", centre.y()}, {"r", b.radius}, {"axis_ratio", ratio},
+            {"visible", visible}, {"illumination", light}, {"lookalikes", lookalikes_truth},
+            {"step_px", (centre - b.TargetAt(t - b.speed)).norm()}};
+  return picture;
+}
+
+FlatSimulation BuildBallSequence(const ParameterValues& p, uint64_t seed) {
+  Random random(seed, 13);
+  const BallSequence b = ReadBallSequence(p, seed, random);
   FlatSimulation out;
   const FlatCamera camera = CameraFrom(p);
   json frames_truth = json::array();
-  for (int k = 0; k < frames; ++k) {
-    FlatPicture picture = base;
-    const double t = k * speed;
-    const Eigen::Vector2d centre = PathAt(base, t, 240.0, 170.0, 0.0);
-    // Motion blur: the way travelled while the shutter is open, about the frame's moment.
-    auto blur = [&](auto at) { return Eigen::Vector2d(shutter * (at(t + 0.5 * speed) - at(t - 0.5 * speed))); };
-    json lookalikes_truth = json::array();
-    auto add_lookalikes = [&](bool in_front) {
-      for (const Lookalike& l : lookalikes) {
-        if (l.in_front != in_front) continue;
-        FlatShape s = l.shape;
-        auto at = [&](double time) { return PathAt(base, time, l.period_x, l.period_y, l.phase); };
-        s.centre = at(t);
-        s.motion = blur(at);
-        picture.shapes.push_back(s);
-        lookalikes_truth.push_back({{"x", s.centre.x()}, {"y", s.centre.y()}, {"r", s.half_size.x()}});
-      }
-    };
-    add_lookalikes(false);
-    double ratio = 1.0;
-    for (const auto& v : views) ratio = std::min(ratio, 1.0 - (1.0 - v[2]) * Bump(k, v[0], v[1], 0.25 * v[1]));
-    FlatShape target;
-    target.centre = centre;
-    target.half_size = Eigen::Vector2d(radius, radius * ratio);
-    target.angle_deg = 20.0;
-    target.colour = target_colour;
-    target.shading = ratio < 1.0 ? 0.0 : 0.35;  // a disc seen obliquely is flat
-    target.motion = blur([&](double time) { return PathAt(base, time, 240.0, 170.0, 0.0); });
-    picture.shapes.push_back(target);
-    const size_t target_index = picture.shapes.size() - 1;
-    add_lookalikes(true);
-    // Occluder boards slide in from the left, cover the target, slide out to the right.
-    for (const auto& o : occlusions) {
-      const double ramp = 8.0;
-      if (k < o[0] - ramp || k > o[0] + o[1] + ramp) continue;
-      const double cover = k < o[0] ? (k - o[0]) / ramp : k > o[0] + o[1] ? (k - o[0] - o[1]) / ramp : 0.0;
-      FlatShape board;
-      board.kind = FlatShape::Kind::kRectangle;
-      board.half_size = Eigen::Vector2d(2.0 * radius, 2.5 * radius);
-      board.centre = centre + Eigen::Vector2d(cover * 4.5 * radius, 0.0);
-      board.colour = Grey(0.3);
-      picture.shapes.push_back(board);
-    }
-    double light = 1.0;
-    Eigen::Vector3d light_tint(1, 1, 1);
-    for (const auto& l : lights) {
-      const double b = Bump(k, l[0], l[1], 3.0);
-      light = std::min(light, 1.0 - (1.0 - l[2]) * b);
-      for (int c = 0; c < 3; ++c) light_tint[c] = 1.0 + (tint[c] - 1.0) * b;
-    }
-    picture.illumination = light;
-    picture.tint = light_tint;
+  for (int k = 0; k < p.Integer("frames"); ++k) {
+    json truth;
+    const FlatPicture picture = DrawBallFrame(b, k, &truth);
     out.images.push_back(RenderFlat(picture, camera, seed * 100003ull + k));
     char name[32];
     std::snprintf(name, sizeof name, "frame_%04d", k);
     out.names.push_back(name);
-    const double visible = VisibleRimFraction(picture, target_index);
-    frames_truth.push_back({{"frame", k}, {"x", centre.x()}, {"y", centre.y()}, {"r", radius}, {"axis_ratio", ratio},
-                            {"visible", visible}, {"illumination", light}, {"lookalikes", lookalikes_truth},
-                            {"step_px", (centre - PathAt(base, t - speed, 240.0, 170.0, 0.0)).norm()}});
+    frames_truth.push_back(truth);
   }
   json distractors = json::array();
-  for (size_t i = first_distractor; i < base.shapes.size(); ++i) {
-    distractors.push_back({{"x", base.shapes[i].centre.x()}, {"y", base.shapes[i].centre.y()}, {"r", base.shapes[i].half_size.x()}});
+  for (size_t i = b.first_distractor; i < b.base.shapes.size(); ++i) {
+    distractors.push_back({{"x", b.base.shapes[i].centre.x()}, {"y", b.base.shapes[i].centre.y()}, {"r", b.base.shapes[i].half_size.x()}});
   }
-  out.truth = {{"frames", frames_truth}, {"target_colour_bgr", colour}, {"frame_rate_hz", 30}, {"distractors", distractors}};
+  out.truth = {{"frames", frames_truth}, {"target_colour_bgr", {b.colour[0], b.colour[1], b.colour[2]}}, {"frame_rate_hz", 30},
+               {"distractors", distractors}};
   return out;
 }
 

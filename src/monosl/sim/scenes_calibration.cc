@@ -113,50 +113,89 @@ SimulationCase BuildRectangle(const Sensor& sensor, const ParameterValues& p) {
   return result;
 }
 
-SimulationCase BuildChessboard(const Sensor& sensor, const ParameterValues& p) {
+struct BoardLayout {
+  int columns = 0, rows = 0;
+  double square = 0;
+  bool circles = false;
+};
+
+// A random pose of the board in view: anywhere in the field (a good
+// calibration sees the board reach the image's corners), tilted by a third
+// of the largest tilt or more; with the laser on, where the laser's middle
+// line crosses the field.
+Eigen::Isometry3d PlaceBoard(const Sensor& sensor, const BoardLayout& b, double tilt, double distance, bool laser, Random& random) {
+  const PinholeCamera& camera = sensor.camera();
+  // Inner corners at (i·s, j·s); the squares run one square beyond them.
+  const std::vector<Eigen::Vector3d> outer{{-b.square, -b.square, 0}, {b.columns * b.square, -b.square, 0},
+                                           {b.columns * b.square, b.rows * b.square, 0}, {-b.square, b.rows * b.square, 0}};
+  for (int attempt = 0; attempt < 500; ++attempt) {
+    const double z = distance * (0.85 + 0.3 * random.Uniform());
+    Eigen::Vector3d centre(z * (random.Uniform() - 0.5) * camera.width() / camera.fx() * 0.9,
+                           z * (random.Uniform() - 0.5) * camera.height() / camera.fy() * 0.9, z);
+    if (laser) {
+      const int middle = sensor.plane_count() / 2;
+      const Eigen::Vector3d on_line = sensor.camera_from_laser() * Eigen::Vector3d(0.0, z * std::tan(sensor.plane_angles_rad()[middle]), z);
+      centre = on_line + 0.2 * (centre - Eigen::Vector3d(0, 0, z));
+    }
+    const Eigen::Isometry3d centred = TiltedPose(random, centre, tilt * (1.0 + 2.0 * random.Uniform()) / 3.0);
+    const Eigen::Isometry3d camera_from_board =
+        centred * Eigen::Translation3d(-0.5 * (b.columns - 1) * b.square, -0.5 * (b.rows - 1) * b.square, 0.0);
+    if (AllInside(sensor, camera_from_board, outer, 4.0)) return camera_from_board;
+  }
+  throw Error("scene calib_chessboard: cannot place the board in view; use a smaller --square or a larger --distance");
+}
+
+// The board with a white border of one square around its squares (or circles).
+Primitive BoardPrimitive(const ParameterValues& p, const BoardLayout& b, const Eigen::Isometry3d& camera_from_board) {
+  Material m;
+  m.albedo = Eigen::Vector3d::Constant(p.Number("albedo"));
+  m.texture.albedo2 = Eigen::Vector3d::Constant(p.Number("black_albedo"));
+  m.texture.square_mm = b.square;
+  const double margin = b.square;
+  const double x0 = -b.square - margin, y0 = -b.square - margin;
+  const double board_w = (b.columns + 1) * b.square + 2 * margin, board_h = (b.rows + 1) * b.square + 2 * margin;
+  if (b.circles) {
+    // The texture's coordinates start at the board's corner: the first circle is at (−x0, −y0).
+    m.texture.kind = Texture::Kind::kCircles;
+    m.texture.origin = Eigen::Vector2d(-x0, -y0);
+    m.texture.size = Eigen::Vector2d((b.columns - 1) * b.square, (b.rows - 1) * b.square);
+    m.texture.radius_mm = 0.5 * p.Number("circle_diameter") * b.square;
+  } else {
+    m.texture.kind = Texture::Kind::kChecker;
+    m.texture.origin = Eigen::Vector2d(margin, margin);
+    m.texture.size = Eigen::Vector2d((b.columns + 1) * b.square, (b.rows + 1) * b.square);
+  }
+  return Board("board", camera_from_board, x0, y0, board_w, board_h, m);
+}
+
+BoardLayout ReadBoardLayout(const ParameterValues& p) {
   const auto [columns_f, rows_f] = p.Pair("board");
-  const int columns = static_cast<int>(columns_f), rows = static_cast<int>(rows_f);
-  const double square = p.Number("square");
-  const int poses = p.Integer("poses");
+  BoardLayout b;
+  b.columns = static_cast<int>(columns_f);
+  b.rows = static_cast<int>(rows_f);
+  b.square = p.Number("square");
   const std::string pattern = p.Text("pattern");
   if (pattern != "chessboard" && pattern != "circles") throw Error("scene calib_chessboard: --pattern must be chessboard or circles");
-  const bool circles = pattern == "circles";
-  if (columns < 2 || rows < 2 || columns != columns_f || rows != rows_f) {
+  b.circles = pattern == "circles";
+  if (b.columns < 2 || b.rows < 2 || b.columns != columns_f || b.rows != rows_f) {
     throw Error("scene calib_chessboard: --board must be the inner corner (or circle) count as COLSxROWS, e.g. 9x6");
   }
-  if (!(square > 0)) throw Error("scene calib_chessboard: --square must be positive");
+  if (!(b.square > 0)) throw Error("scene calib_chessboard: --square must be positive");
+  return b;
+}
+
+SimulationCase BuildChessboard(const Sensor& sensor, const ParameterValues& p) {
+  const BoardLayout b = ReadBoardLayout(p);
+  const int poses = p.Integer("poses");
   if (poses < 1 || poses > 100) throw Error("scene calib_chessboard: --poses must be 1…100");
   const double tilt = p.Number("tilt") * kRadPerDeg, distance = p.Number("distance");
   const bool laser = p.Flag("laser");
   Random random(static_cast<uint64_t>(p.Integer("pose_seed")), 91);
-  // Inner corners at (i·s, j·s); the squares run one square beyond them.
-  std::vector<Eigen::Vector3d> outer{{-square, -square, 0}, {columns * square, -square, 0},
-                                     {columns * square, rows * square, 0}, {-square, rows * square, 0}};
-  const PinholeCamera& camera = sensor.camera();
 
   SimulationCase result;
   json poses_truth = json::array();
   for (int k = 0; k < poses; ++k) {
-    Eigen::Isometry3d camera_from_board;
-    bool placed = false;
-    for (int attempt = 0; attempt < 500 && !placed; ++attempt) {
-      // Anywhere in the field (a good calibration sees the board reach the
-      // image's corners), tilted by a third of the largest tilt or more; with
-      // the laser on, where the laser's middle line crosses the field.
-      const double z = distance * (0.85 + 0.3 * random.Uniform());
-      Eigen::Vector3d centre(z * (random.Uniform() - 0.5) * camera.width() / camera.fx() * 0.9,
-                             z * (random.Uniform() - 0.5) * camera.height() / camera.fy() * 0.9, z);
-      if (laser) {
-        const int middle = sensor.plane_count() / 2;
-        const Eigen::Vector3d on_line = sensor.camera_from_laser() *
-                                        Eigen::Vector3d(0.0, z * std::tan(sensor.plane_angles_rad()[middle]), z);
-        centre = on_line + 0.2 * (centre - Eigen::Vector3d(0, 0, z));
-      }
-      const Eigen::Isometry3d centred = TiltedPose(random, centre, tilt * (1.0 + 2.0 * random.Uniform()) / 3.0);
-      camera_from_board = centred * Eigen::Translation3d(-0.5 * (columns - 1) * square, -0.5 * (rows - 1) * square, 0.0);
-      placed = AllInside(sensor, camera_from_board, outer, 4.0);
-    }
-    if (!placed) throw Error("scene calib_chessboard: cannot place the board in view; use a smaller --square or a larger --distance");
+    const Eigen::Isometry3d camera_from_board = PlaceBoard(sensor, b, tilt, distance, laser, random);
     SimView view;
     char name[32];
     std::snprintf(name, sizeof name, "board_%02d", k);
@@ -165,32 +204,14 @@ SimulationCase BuildChessboard(const Sensor& sensor, const ParameterValues& p) {
     view.laser_off_image = laser && p.Flag("laser_off");
     view.scene.frame = Scene::Frame::kCamera;
     ApplyLighting(p, &view.scene);
-    Material m;
-    m.albedo = Eigen::Vector3d::Constant(p.Number("albedo"));
-    m.texture.albedo2 = Eigen::Vector3d::Constant(p.Number("black_albedo"));
-    m.texture.square_mm = square;
-    const double margin = square;  // white border around the squares (or circles)
-    const double x0 = -square - margin, y0 = -square - margin;
-    const double board_w = (columns + 1) * square + 2 * margin, board_h = (rows + 1) * square + 2 * margin;
-    if (circles) {
-      // The texture's coordinates start at the board's corner: the first circle is at (−x0, −y0).
-      m.texture.kind = Texture::Kind::kCircles;
-      m.texture.origin = Eigen::Vector2d(-x0, -y0);
-      m.texture.size = Eigen::Vector2d((columns - 1) * square, (rows - 1) * square);
-      m.texture.radius_mm = 0.5 * p.Number("circle_diameter") * square;
-    } else {
-      m.texture.kind = Texture::Kind::kChecker;
-      m.texture.origin = Eigen::Vector2d(margin, margin);
-      m.texture.size = Eigen::Vector2d((columns + 1) * square, (rows + 1) * square);
-    }
-    view.scene.primitives.push_back(Board("board", camera_from_board, x0, y0, board_w, board_h, m));
+    view.scene.primitives.push_back(BoardPrimitive(p, b, camera_from_board));
     view.truth["camera_from_board"] = JsonPose(camera_from_board);
     poses_truth.push_back({{"name", view.name}, {"camera_from_board", JsonPose(camera_from_board)}});
     result.views.push_back(view);
   }
   result.truth = LaserTruth(sensor);
-  result.truth["board_inner_corners"] = {columns, rows};
-  result.truth["square_mm"] = square;
+  result.truth["board_inner_corners"] = {b.columns, b.rows};
+  result.truth["square_mm"] = b.square;
   result.truth["poses"] = poses_truth;
   result.truth["board_frame"] = "origin at the first inner corner, X along the columns, Y along the rows, Z away from the camera";
   return result;

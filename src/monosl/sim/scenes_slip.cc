@@ -17,16 +17,14 @@ namespace {
 
 using nlohmann::json;
 
-SimulationCase BuildSlipSequence(const Sensor& sensor, const ParameterValues& p) {
+// The face frame in the camera frame: x along the label's visible edge, y
+// along its sides towards the hidden edge, z into the face (away from the
+// camera). The visible end edge lies between the laser line and the image
+// border on the visible side, at `visible` of the way to the border; its
+// sides run on past the other border.
+Eigen::Isometry3d PlaceFace(const Sensor& sensor, const ParameterValues& p) {
   const PinholeCamera& camera = sensor.camera();
   const double distance = p.Number("distance");
-  const double label_w = p.Number("label_width");
-  const int frames = p.Integer("frames");
-  const std::vector<double> event_frames = p.Numbers("event_frames"), slips = p.Numbers("slips"), turns = p.Numbers("rotations");
-  if (frames < 2 || frames > 2000) throw Error("scene slip_sequence: --frames must be 2…2000");
-  if (event_frames.size() != slips.size() || slips.size() != turns.size()) {
-    throw Error("scene slip_sequence: --event-frames, --slips and --rotations must list as many values each");
-  }
   // The label's sides must cross the laser line, so its hidden edge lies
   // beyond one of the image borders the line runs along.
   const bool across = sensor.stripe_direction() == StripeDirection::kAcross;
@@ -37,11 +35,7 @@ SimulationCase BuildSlipSequence(const Sensor& sensor, const ParameterValues& p)
                 (across ? "across" : "down") + " the image");
   }
   const double sign = hidden == sides[0] ? 1.0 : -1.0;
-
-  // The label's visible end edge lies between the laser line and the image
-  // border on the visible side, at `visible` of the way to the border; its
-  // sides run on past the other border. Positions are across the laser line
-  // (image rows for a line across the image, columns for one down it).
+  // Positions across the laser line: image rows for a line across the image, columns for one down it.
   const double laser_at = across ? sensor.StripePixelAt(0, distance).y() : sensor.StripePixelAt(0, distance).x();
   const double extent = across ? camera.height() : camera.width();
   if (laser_at < 0.1 * extent || laser_at > 0.9 * extent) {
@@ -52,9 +46,7 @@ SimulationCase BuildSlipSequence(const Sensor& sensor, const ParameterValues& p)
   const double visible = p.Number("visible");
   if (visible < 0.1 || visible > 0.95) throw Error("scene slip_sequence: --visible must be 0.1…0.95");
   const double edge_at = laser_at - sign * visible * room_px;
-  // Face frame: x along the label's visible edge, y along its sides towards
-  // the hidden edge, z into the face (away from the camera). Unturned, y
-  // points down the image for a hidden bottom edge, up for top, right, left.
+  // Unturned, y points down the image for a hidden bottom edge, up for top, right, left.
   const double towards_hidden = hidden == "bottom" ? 0.0 : hidden == "top" ? M_PI : hidden == "right" ? -0.5 * M_PI : 0.5 * M_PI;
   Eigen::Isometry3d camera_from_face = Eigen::Isometry3d::Identity();
   camera_from_face.linear() = (Eigen::AngleAxisd(p.Number("tilt_x") * kRadPerDeg, Eigen::Vector3d::UnitX()) *
@@ -64,12 +56,22 @@ SimulationCase BuildSlipSequence(const Sensor& sensor, const ParameterValues& p)
   // The label's visible edge centred along the laser line, at `edge_at` across it.
   const double offset_mm = (edge_at - (across ? camera.cy() : camera.cx())) * mm_per_px;
   camera_from_face.translation() = across ? Eigen::Vector3d(0.0, offset_mm, distance) : Eigen::Vector3d(offset_mm, 0.0, distance);
+  return camera_from_face;
+}
 
-  // The label runs on past the hidden image border (its far edge must stay
-  // out of view even after the object has slipped), so its length follows
-  // from where the border's rays meet the face.
+struct FaceSize {
+  double label_h = 0.0;    // the label's length along its sides
+  double half_span = 0.0;  // half the face's width that fills the view
+};
+
+// The label runs on past the hidden image border (its far edge must stay
+// out of view even after the object has slipped), so its length follows
+// from where the border's rays meet the face. Both ends of the visible edge
+// must be in the image, clear of its borders.
+FaceSize SizeFace(const Sensor& sensor, const Eigen::Isometry3d& camera_from_face, double label_w) {
+  const PinholeCamera& camera = sensor.camera();
   const Eigen::Isometry3d face_from_camera = camera_from_face.inverse();
-  double label_h = 0.0, half_span = 0.0;
+  FaceSize size;
   for (double column : {-0.2 * camera.width(), 1.2 * camera.width()}) {
     for (double row : {-0.2 * camera.height(), 1.2 * camera.height()}) {
       const std::optional<Eigen::Vector3d> ray = camera.PixelToRay(Eigen::Vector2d(column, row));
@@ -80,11 +82,11 @@ SimulationCase BuildSlipSequence(const Sensor& sensor, const ParameterValues& p)
         throw Error("scene slip_sequence: the face is tilted too far to be seen to the image border; reduce --tilt-x/--tilt-y");
       }
       const Eigen::Vector3d on_face = origin + direction * (-origin.z() / direction.z());
-      label_h = std::max(label_h, on_face.y() + 20.0);
-      half_span = std::max(half_span, std::abs(on_face.x()));
+      size.label_h = std::max(size.label_h, on_face.y() + 20.0);
+      size.half_span = std::max(size.half_span, std::abs(on_face.x()));
     }
   }
-  // Both ends of the visible edge must be in the image, clear of its borders.
+  const bool across = sensor.stripe_direction() == StripeDirection::kAcross;
   for (double u : {-0.5 * label_w, 0.5 * label_w}) {
     const Eigen::Vector2d corner = camera.Project(camera_from_face * Eigen::Vector3d(u, 0, 0));
     const double along = across ? corner.x() : corner.y(), length = across ? camera.width() : camera.height();
@@ -92,27 +94,59 @@ SimulationCase BuildSlipSequence(const Sensor& sensor, const ParameterValues& p)
       throw Error("scene slip_sequence: the label's visible corners fall outside the image; use a narrower --label-width or a larger --distance");
     }
   }
+  return size;
+}
+
+// The face rectangle with its label, in the face frame.
+struct FaceLayout {
+  double width = 0, height = 0, u0 = 0, v0 = 0;  // the rectangle's size and where its (u, v) corner lies
+  double label_w = 0, label_h = 0;
+  Material material;
+  Eigen::Isometry3d Centre() const { return Eigen::Isometry3d(Eigen::Translation3d(u0 + 0.5 * width, v0 + 0.5 * height, 0.0)); }
+};
+
+FaceLayout LayFace(const ParameterValues& p, const FaceSize& size) {
+  FaceLayout face;
+  face.label_w = p.Number("label_width");
   // The face fills the view unless a width is given (then its side edges may show).
-  const double face_w = p.Number("face_width") > 0 ? p.Number("face_width") : 2.0 * half_span;
-  const double face_h = 2.0 * label_h + 60.0;
+  face.width = p.Number("face_width") > 0 ? p.Number("face_width") : 2.0 * size.half_span;
+  face.height = 2.0 * size.label_h + 60.0;
   // A given length may end the label in view: then all four edges show.
-  if (p.Number("label_length") > 0) label_h = p.Number("label_length");
-  if (face_w < label_w + 10.0) throw Error("scene slip_sequence: --face-width must exceed --label-width by at least 10 mm");
-  Material face;
-  face.albedo = Eigen::Vector3d::Constant(p.Number("albedo"));
-  face.texture.kind = Texture::Kind::kRectangle;
-  face.texture.albedo2 = Eigen::Vector3d::Constant(p.Number("label_albedo"));
-  face.texture.grain = p.Number("texture");
-  face.texture.scale_mm = 4.0;
+  face.label_h = p.Number("label_length") > 0 ? p.Number("label_length") : size.label_h;
+  if (face.width < face.label_w + 10.0) throw Error("scene slip_sequence: --face-width must exceed --label-width by at least 10 mm");
+  face.material.albedo = Eigen::Vector3d::Constant(p.Number("albedo"));
+  face.material.texture.kind = Texture::Kind::kRectangle;
+  face.material.texture.albedo2 = Eigen::Vector3d::Constant(p.Number("label_albedo"));
+  face.material.texture.grain = p.Number("texture");
+  face.material.texture.scale_mm = 4.0;
+  // The face rectangle's (u, v) runs from its corner: put the label's visible edge at the face frame's origin.
+  face.u0 = -0.5 * face.width;
+  face.v0 = -0.5 * face.height + 0.5 * face.label_h - 30.0;
+  face.material.texture.origin = Eigen::Vector2d(-0.5 * face.label_w - face.u0, 0.0 - face.v0);
+  face.material.texture.size = Eigen::Vector2d(face.label_w, face.label_h);
+  return face;
+}
+
+Material BackgroundMaterial(const ParameterValues& p) {
   Material background;
   background.albedo = Eigen::Vector3d::Constant(p.Number("background_albedo"));
   background.texture.kind = Texture::Kind::kNoise;
   background.texture.amplitude = p.Number("background_texture");
   background.texture.scale_mm = 20.0;
-  // The face rectangle's (u, v) runs from its corner: put the label's visible edge at the face frame's origin.
-  const double face_u0 = -0.5 * face_w, face_v0 = -0.5 * face_h + 0.5 * label_h - 30.0;
-  face.texture.origin = Eigen::Vector2d(-0.5 * label_w - face_u0, 0.0 - face_v0);
-  face.texture.size = Eigen::Vector2d(label_w, label_h);
+  return background;
+}
+
+SimulationCase BuildSlipSequence(const Sensor& sensor, const ParameterValues& p) {
+  const int frames = p.Integer("frames");
+  const std::vector<double> event_frames = p.Numbers("event_frames"), slips = p.Numbers("slips"), turns = p.Numbers("rotations");
+  if (frames < 2 || frames > 2000) throw Error("scene slip_sequence: --frames must be 2…2000");
+  if (event_frames.size() != slips.size() || slips.size() != turns.size()) {
+    throw Error("scene slip_sequence: --event-frames, --slips and --rotations must list as many values each");
+  }
+  const double distance = p.Number("distance");
+  const Eigen::Isometry3d camera_from_face = PlaceFace(sensor, p);
+  const FaceLayout face = LayFace(p, SizeFace(sensor, camera_from_face, p.Number("label_width")));
+  const Material background = BackgroundMaterial(p);
   const Eigen::Vector3d pivot(0.0, p.Number("pivot"), 0.0);  // where the gripper holds the object: rotations turn about it
 
   SimulationCase result;
@@ -120,15 +154,11 @@ SimulationCase BuildSlipSequence(const Sensor& sensor, const ParameterValues& p)
   double cumulative = 0.0, turn = 0.0;
   Eigen::Vector3d first_reference = Eigen::Vector3d::Zero(), previous_reference = Eigen::Vector3d::Zero();
   for (int k = 0; k < frames; ++k) {
-    double step = 0.0, step_turn = 0.0;
     for (size_t e = 0; e < event_frames.size(); ++e) {
-      if (static_cast<int>(event_frames[e]) == k) {
-        step += slips[e];
-        step_turn += turns[e];
-      }
+      if (static_cast<int>(event_frames[e]) != k) continue;
+      cumulative += slips[e];
+      turn += turns[e];
     }
-    cumulative += step;
-    turn += step_turn;
     // The object slides along its sides (out of the gripper) and turns about its face normal.
     const Eigen::Isometry3d motion = Eigen::Translation3d(0.0, cumulative, 0.0) * Eigen::Translation3d(pivot) *
                                      Eigen::AngleAxisd(turn * kRadPerDeg, Eigen::Vector3d::UnitZ()) * Eigen::Translation3d(-pivot);
@@ -139,8 +169,7 @@ SimulationCase BuildSlipSequence(const Sensor& sensor, const ParameterValues& p)
     view.name = name;
     view.scene.frame = Scene::Frame::kCamera;
     ApplyLighting(p, &view.scene);
-    const Eigen::Isometry3d face_pose = camera_from_object * Eigen::Translation3d(face_u0 + 0.5 * face_w, face_v0 + 0.5 * face_h, 0.0);
-    view.scene.primitives.push_back(Primitive::Rectangle("face", face_pose, face_w, face_h, face));
+    view.scene.primitives.push_back(Primitive::Rectangle("face", camera_from_object * face.Centre(), face.width, face.height, face.material));
     view.scene.primitives.push_back(Primitive::Rectangle(
         "background", Eigen::Isometry3d(Eigen::Translation3d(0, 0, distance + 400.0)), 4000, 4000, background));
     // The reference point: the middle of the label's visible edge.
@@ -155,8 +184,8 @@ SimulationCase BuildSlipSequence(const Sensor& sensor, const ParameterValues& p)
     result.views.push_back(view);
   }
   result.truth["frames"] = frames_truth;
-  result.truth["label_mm"] = {label_w, label_h};
-  result.truth["visible_edge_mm"] = label_w;
+  result.truth["label_mm"] = {face.label_w, face.label_h};
+  result.truth["visible_edge_mm"] = face.label_w;
   result.truth["frame_rate_hz"] = 30;
   result.truth["reference"] = "the middle of the label's visible end edge (P1P2)";
   return result;
