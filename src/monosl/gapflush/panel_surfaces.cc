@@ -98,6 +98,73 @@ Eigen::Vector3d JointDirection(const std::vector<Eigen::Vector3d>& reference_edg
   return (d - d.dot(n) * n).normalized();
 }
 
+// First edge guesses: the stripes' image ends on their laser planes. False
+// (with the reason set) when one cannot be triangulated.
+bool GuessEdges(const Sensor& sensor, const std::vector<JointCrossing>& crossings, const std::vector<Plane>& laser_planes, JointGeometry* g) {
+  const size_t n = crossings.size();
+  g->reference_edge.resize(n);
+  g->measured_edge.resize(n);
+  g->edge_ok.assign(n, true);
+  for (size_t k = 0; k < n; ++k) {
+    g->reference_edge[k] = RayOnPlane(sensor, crossings[k].reference.joint_end_px, laser_planes[k]);
+    g->measured_edge[k] = RayOnPlane(sensor, crossings[k].measured.joint_end_px, laser_planes[k]);
+    if (!g->reference_edge[k].allFinite() || !g->measured_edge[k].allFinite()) {
+      g->reason = "a stripe end at the joint cannot be triangulated";
+      return false;
+    }
+  }
+  return true;
+}
+
+// Both panels' surfaces about this round's edge points, over several stripes or one.
+bool FitPanels(const std::vector<JointCrossing>& crossings, const JointGeometry& g, const Eigen::Vector3d& across, double exclusion,
+               double window, const Plane& laser_plane, PanelFit* reference, PanelFit* measured, std::string* reason) {
+  if (crossings.size() >= 2) {
+    std::vector<const PanelProfile*> reference_profiles, measured_profiles;
+    for (const JointCrossing& c : crossings) {
+      reference_profiles.push_back(&c.reference);
+      measured_profiles.push_back(&c.measured);
+    }
+    *reference = FitPanel(reference_profiles, g.reference_edge, across, exclusion, window);
+    *measured = FitPanel(measured_profiles, g.measured_edge, -across, exclusion, window);
+  } else {
+    *reference = FitPanelOnOneStripe(crossings[0].reference, g.reference_edge[0], across, exclusion, window, laser_plane);
+    *measured = FitPanelOnOneStripe(crossings[0].measured, g.measured_edge[0], -across, exclusion, window, laser_plane);
+  }
+  if (reference->ok && measured->ok) return true;
+  *reason = std::string("too few points on the ") + (!reference->ok ? "reference" : "measured") +
+            " panel's surface window to fit its surface";
+  return false;
+}
+
+// The rounded edges' outermost points on this round's surfaces (thesis 5.2.2).
+bool PlaceRoundedEdges(const std::vector<JointCrossing>& crossings, const PanelFit& reference, const PanelFit& measured, double r,
+                       const std::vector<Plane>& laser_planes, JointGeometry* g) {
+  std::vector<const std::vector<ProfilePoint>*> reference_points, measured_points;
+  for (const JointCrossing& c : crossings) {
+    reference_points.push_back(&c.reference.points);
+    measured_points.push_back(&c.measured.points);
+  }
+  const Eigen::Vector3d& across = g->across_joint;
+  const RoundedEdgeFit a = FitRoundedEdges(reference_points, reference.plane, across, g->joint_direction, r, g->reference_edge,
+                                           laser_planes, reference.rms);
+  const RoundedEdgeFit b = FitRoundedEdges(measured_points, measured.plane, -across, g->joint_direction, r, g->measured_edge,
+                                           laser_planes, measured.rms);
+  if (!a.ok || !b.ok) {
+    char text[160];
+    std::snprintf(text, sizeof text, "no rounded edge of radius %.2f mm fits the %s panel's profiles; check the edge radius", r,
+                  !a.ok ? "reference" : "measured");
+    g->reason = text;
+    return false;
+  }
+  for (size_t k = 0; k < crossings.size(); ++k) {
+    g->edge_ok[k] = a.used[k] && b.used[k] && a.outermost[k].allFinite() && b.outermost[k].allFinite();
+    if (a.outermost[k].allFinite()) g->reference_edge[k] = a.outermost[k];
+    if (b.outermost[k].allFinite()) g->measured_edge[k] = b.outermost[k];
+  }
+  return true;
+}
+
 }  // namespace
 
 JointGeometry FitJointGeometry(const Sensor& sensor, const std::vector<JointCrossing>& crossings, const GapFlushOptions& options) {
@@ -106,47 +173,19 @@ JointGeometry FitJointGeometry(const Sensor& sensor, const std::vector<JointCros
   const bool radius = options.edge == EdgeModel::kRadius;
   const double r = radius ? options.edge_radius_mm : 0.0;
   const double exclusion = options.edge_exclusion_mm + r;
-  const double window = options.surface_window_mm;
   g.joint_direction_assumed = n == 1;
 
   std::vector<Plane> laser_planes;
   for (const JointCrossing& c : crossings) laser_planes.push_back(sensor.PlaneInLaser(c.plane));
-  // First edge guesses: the stripes' image ends on their laser planes.
-  g.reference_edge.resize(n);
-  g.measured_edge.resize(n);
-  g.edge_ok.assign(n, true);
-  for (size_t k = 0; k < n; ++k) {
-    g.reference_edge[k] = RayOnPlane(sensor, crossings[k].reference.joint_end_px, laser_planes[k]);
-    g.measured_edge[k] = RayOnPlane(sensor, crossings[k].measured.joint_end_px, laser_planes[k]);
-    if (!g.reference_edge[k].allFinite() || !g.measured_edge[k].allFinite()) {
-      g.reason = "a stripe end at the joint cannot be triangulated";
-      return g;
-    }
-  }
+  if (!GuessEdges(sensor, crossings, laser_planes, &g)) return g;
   Eigen::Vector3d across = Eigen::Vector3d::Zero();
   for (size_t k = 0; k < n; ++k) across += g.measured_edge[k] - g.reference_edge[k];
   across.normalize();
 
-  std::vector<const PanelProfile*> reference_profiles, measured_profiles;
-  std::vector<const std::vector<ProfilePoint>*> reference_points, measured_points;
-  for (const JointCrossing& c : crossings) {
-    reference_profiles.push_back(&c.reference);
-    measured_profiles.push_back(&c.measured);
-    reference_points.push_back(&c.reference.points);
-    measured_points.push_back(&c.measured.points);
-  }
+  // Surfaces, joint direction and edge points in turn, each round on the last one's edges.
   for (int round = 0; round < kRefinements; ++round) {
     PanelFit reference, measured;
-    if (n >= 2) {
-      reference = FitPanel(reference_profiles, g.reference_edge, across, exclusion, window);
-      measured = FitPanel(measured_profiles, g.measured_edge, -across, exclusion, window);
-    } else {
-      reference = FitPanelOnOneStripe(crossings[0].reference, g.reference_edge[0], across, exclusion, window, laser_planes[0]);
-      measured = FitPanelOnOneStripe(crossings[0].measured, g.measured_edge[0], -across, exclusion, window, laser_planes[0]);
-    }
-    if (!reference.ok || !measured.ok) {
-      g.reason = std::string("too few points on the ") + (!reference.ok ? "reference" : "measured") +
-                 " panel's surface window to fit its surface";
+    if (!FitPanels(crossings, g, across, exclusion, options.surface_window_mm, laser_planes[0], &reference, &measured, &g.reason)) {
       return g;
     }
     g.reference_surface = reference.plane;
@@ -158,29 +197,13 @@ JointGeometry FitJointGeometry(const Sensor& sensor, const std::vector<JointCros
     if (sense < 0) across = -across;
     g.across_joint = across;
 
-    // Edge points on this round's surfaces.
-    if (!radius) {
-      for (size_t k = 0; k < n; ++k) {
-        g.reference_edge[k] = RayOnPlane(sensor, crossings[k].reference.joint_end_px, reference.plane);
-        g.measured_edge[k] = RayOnPlane(sensor, crossings[k].measured.joint_end_px, measured.plane);
-      }
+    if (radius) {
+      if (!PlaceRoundedEdges(crossings, reference, measured, r, laser_planes, &g)) return g;
       continue;
     }
-    const RoundedEdgeFit a = FitRoundedEdges(reference_points, reference.plane, across, g.joint_direction, r, g.reference_edge,
-                                             laser_planes, reference.rms);
-    const RoundedEdgeFit b = FitRoundedEdges(measured_points, measured.plane, -across, g.joint_direction, r, g.measured_edge,
-                                             laser_planes, measured.rms);
-    if (!a.ok || !b.ok) {
-      char text[160];
-      std::snprintf(text, sizeof text, "no rounded edge of radius %.2f mm fits the %s panel's profiles; check the edge radius", r,
-                    !a.ok ? "reference" : "measured");
-      g.reason = text;
-      return g;
-    }
     for (size_t k = 0; k < n; ++k) {
-      g.edge_ok[k] = a.used[k] && b.used[k] && a.outermost[k].allFinite() && b.outermost[k].allFinite();
-      if (a.outermost[k].allFinite()) g.reference_edge[k] = a.outermost[k];
-      if (b.outermost[k].allFinite()) g.measured_edge[k] = b.outermost[k];
+      g.reference_edge[k] = RayOnPlane(sensor, crossings[k].reference.joint_end_px, reference.plane);
+      g.measured_edge[k] = RayOnPlane(sensor, crossings[k].measured.joint_end_px, measured.plane);
     }
   }
   g.ok = true;

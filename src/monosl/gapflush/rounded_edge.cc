@@ -43,6 +43,74 @@ double SlideCircle(const std::vector<ArcPoint>& arc, double radius, double toler
   return sum / count;
 }
 
+// The edge's centre line across the stripes: c(s) = a + b·s.
+struct CentreLine {
+  double a = 0, b = 0;
+  double At(double s) const { return a + b * s; }
+};
+
+// A point's distance from the circle of radius R about (c(s), R), or NaN
+// when it is not on the arc (before the centre, or too far off).
+double ArcResidual(const ArcPoint& q, const CentreLine& line, double radius, double tolerance) {
+  const double c = line.At(q.s);
+  const double r = std::hypot(q.u - c, q.w - radius) - radius;
+  return q.u < c - tolerance || std::abs(r) > 2.0 * tolerance ? NAN : r;
+}
+
+// Gauss–Newton on the taken stripes' arc points; the slope only with two
+// stripes or more. False when the points leave nothing to fit.
+bool FitCentreLine(const std::vector<std::vector<ArcPoint>>& arcs, const std::vector<bool>& take, double radius, double tolerance,
+                   CentreLine* line) {
+  int stripes_taken = 0;
+  for (bool t : take) stripes_taken += t;
+  const bool with_slope = stripes_taken >= 2;
+  for (int iteration = 0; iteration < 15; ++iteration) {
+    Eigen::Matrix2d jtj = Eigen::Matrix2d::Zero();
+    Eigen::Vector2d jtr = Eigen::Vector2d::Zero();
+    for (size_t k = 0; k < arcs.size(); ++k) {
+      if (!take[k]) continue;
+      for (const ArcPoint& q : arcs[k]) {
+        const double c = line->At(q.s);
+        const double d = std::hypot(q.u - c, q.w - radius);
+        const double r = d - radius;
+        if (d < 1e-12 || q.u < c - tolerance || std::abs(r) > 2.0 * tolerance) continue;
+        const Eigen::Vector2d j(-(q.u - c) / d, -(q.u - c) / d * q.s);
+        jtj += j * j.transpose();
+        jtr += j * r;
+      }
+    }
+    Eigen::Vector2d delta = Eigen::Vector2d::Zero();
+    if (with_slope && std::abs(jtj.determinant()) > 1e-12) {
+      delta = -jtj.ldlt().solve(jtr);
+    } else if (jtj(0, 0) > 0) {
+      delta.x() = -jtr.x() / jtj(0, 0);
+    } else {
+      return false;
+    }
+    line->a += delta.x();
+    line->b += delta.y();
+    if (delta.norm() < 1e-8) break;
+  }
+  return true;
+}
+
+// Each stripe's arc rms about the line (NaN with fewer than three arc points).
+std::vector<double> ArcRms(const std::vector<std::vector<ArcPoint>>& arcs, const CentreLine& line, double radius, double tolerance) {
+  std::vector<double> rms(arcs.size(), NAN);
+  for (size_t k = 0; k < arcs.size(); ++k) {
+    double sum2 = 0;
+    int m = 0;
+    for (const ArcPoint& q : arcs[k]) {
+      const double r = ArcResidual(q, line, radius, tolerance);
+      if (std::isnan(r)) continue;
+      sum2 += r * r;
+      ++m;
+    }
+    if (m >= 3) rms[k] = std::sqrt(sum2 / m);
+  }
+  return rms;
+}
+
 }  // namespace
 
 RoundedEdgeFit FitRoundedEdges(const std::vector<const std::vector<ProfilePoint>*>& profiles, const Plane& surface,
@@ -77,62 +145,22 @@ RoundedEdgeFit FitRoundedEdges(const std::vector<const std::vector<ProfilePoint>
     if (arcs[k].size() >= 4) slide[k] = SlideCircle(arcs[k], radius, tolerance);
   }
 
-  // Joint least squares of the centre line c(s) = a + b·s over the stripes' arc points.
+  // Joint least squares of the centre line over the stripes' arc points,
+  // from the median sliding-circle estimate; the stripes that stray are left
+  // out and the line fitted again, up to three times.
   std::vector<bool> take(n);
-  for (size_t k = 0; k < n; ++k) take[k] = std::isfinite(slide[k]);
-  double a = 0, b = 0;
-  {
-    std::vector<double> cs;
-    for (size_t k = 0; k < n; ++k) {
-      if (take[k]) cs.push_back(slide[k]);
-    }
-    if (cs.empty()) return fit;
-    a = Median(cs);
+  std::vector<double> slides;
+  for (size_t k = 0; k < n; ++k) {
+    take[k] = std::isfinite(slide[k]);
+    if (take[k]) slides.push_back(slide[k]);
   }
+  if (slides.empty()) return fit;
+  CentreLine line{Median(slides), 0.0};
   for (int round = 0; round < 3; ++round) {
-    int stripes_taken = 0;
-    for (size_t k = 0; k < n; ++k) stripes_taken += take[k];
-    const bool with_slope = stripes_taken >= 2;
-    for (int iteration = 0; iteration < 15; ++iteration) {
-      Eigen::Matrix2d jtj = Eigen::Matrix2d::Zero();
-      Eigen::Vector2d jtr = Eigen::Vector2d::Zero();
-      for (size_t k = 0; k < n; ++k) {
-        if (!take[k]) continue;
-        for (const ArcPoint& q : arcs[k]) {
-          const double c = a + b * q.s;
-          const double d = std::hypot(q.u - c, q.w - radius);
-          const double r = d - radius;
-          if (d < 1e-12 || q.u < c - tolerance || std::abs(r) > 2.0 * tolerance) continue;
-          const Eigen::Vector2d j(-(q.u - c) / d, -(q.u - c) / d * q.s);
-          jtj += j * j.transpose();
-          jtr += j * r;
-        }
-      }
-      Eigen::Vector2d delta = Eigen::Vector2d::Zero();
-      if (with_slope && std::abs(jtj.determinant()) > 1e-12) {
-        delta = -jtj.ldlt().solve(jtr);
-      } else if (jtj(0, 0) > 0) {
-        delta.x() = -jtr.x() / jtj(0, 0);
-      } else {
-        return fit;
-      }
-      a += delta.x();
-      b += delta.y();
-      if (delta.norm() < 1e-8) break;
-    }
-    // Per-stripe rms about the common line; leave out the stripes that stray.
+    if (!FitCentreLine(arcs, take, radius, tolerance, &line)) return fit;
+    fit.rms_mm = ArcRms(arcs, line, radius, tolerance);
     std::vector<double> rms_taken;
     for (size_t k = 0; k < n; ++k) {
-      double sum2 = 0;
-      int m = 0;
-      for (const ArcPoint& q : arcs[k]) {
-        const double c = a + b * q.s;
-        const double r = std::hypot(q.u - c, q.w - radius) - radius;
-        if (q.u < c - tolerance || std::abs(r) > 2.0 * tolerance) continue;
-        sum2 += r * r;
-        ++m;
-      }
-      fit.rms_mm[k] = m >= 3 ? std::sqrt(sum2 / m) : NAN;
       if (take[k] && std::isfinite(fit.rms_mm[k])) rms_taken.push_back(fit.rms_mm[k]);
     }
     if (rms_taken.empty()) return fit;
@@ -148,11 +176,11 @@ RoundedEdgeFit FitRoundedEdges(const std::vector<const std::vector<ProfilePoint>
 
   // Each stripe's outermost point: on the centre line plus R towards the gap,
   // moved along the edge onto its laser plane.
+  const Eigen::Vector3d along = joint_direction + line.b * gapward;  // the edge line's own direction
   for (size_t k = 0; k < n; ++k) {
     fit.used[k] = take[k];
-    const double c = a + b * stripe_s[k];
+    const double c = line.At(stripe_s[k]);
     const Eigen::Vector3d outermost = origin + (c + radius) * gapward - radius * surface.normal + stripe_s[k] * joint_direction;
-    const Eigen::Vector3d along = joint_direction + b * gapward;  // the edge line's own direction
     const double denominator = laser_planes[k].normal.dot(along);
     if (std::abs(denominator) < 1e-9) continue;
     fit.outermost[k] = outermost - laser_planes[k].SignedDistance(outermost) / denominator * along;

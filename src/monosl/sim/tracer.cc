@@ -81,128 +81,154 @@ bool AngleInRange(double phi, double from, double to) {
   return rel <= span;
 }
 
+// A hit in a primitive's local frame: distance along the ray, normal, texture coordinates.
+struct LocalHit {
+  double t = 0;
+  Eigen::Vector3d normal;
+  Eigen::Vector2d uv;
+};
+
+bool HitRectangle(const Primitive& p, const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_min, double t_max, LocalHit* hit) {
+  if (std::abs(d.z()) < 1e-15) return false;
+  const double t = -o.z() / d.z();
+  if (t <= t_min || t >= t_max) return false;
+  const double x = o.x() + t * d.x(), y = o.y() + t * d.y();
+  const double hw = 0.5 * p.size.x(), hh = 0.5 * p.size.y();
+  if (std::abs(x) > hw || std::abs(y) > hh) return false;
+  *hit = {t, Eigen::Vector3d::UnitZ(), Eigen::Vector2d(x + hw, y + hh)};
+  return true;
+}
+
+bool HitBox(const Primitive& p, const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_min, double t_max, LocalHit* hit) {
+  const Eigen::Vector3d hi = 0.5 * p.size;
+  double t0, t1;
+  int axis;
+  if (!RayBox(o, d, -hi, hi, &t0, &t1, &axis)) return false;
+  double t = t0;
+  if (t <= t_min) t = t1;  // starting inside
+  if (t <= t_min || t >= t_max || axis < 0) return false;
+  const Eigen::Vector3d q = o + t * d;
+  // The face hit: the coordinate closest to its bound.
+  int face = 0;
+  double best = 1e300;
+  for (int a = 0; a < 3; ++a) {
+    const double gap = std::abs(std::abs(q[a]) - hi[a]);
+    if (gap < best) {
+      best = gap;
+      face = a;
+    }
+  }
+  hit->normal = Eigen::Vector3d::Zero();
+  hit->normal[face] = q[face] >= 0 ? 1.0 : -1.0;
+  const int b = (face + 1) % 3, c = (face + 2) % 3;
+  hit->uv = Eigen::Vector2d(q[b] + hi[b], q[c] + hi[c]);
+  hit->t = t;
+  return true;
+}
+
+bool HitCylinder(const Primitive& p, const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_min, double t_max, LocalHit* hit) {
+  const double a = d.y() * d.y() + d.z() * d.z();
+  if (a < 1e-18) return false;
+  const double b = o.y() * d.y() + o.z() * d.z();
+  const double c = o.y() * o.y() + o.z() * o.z() - p.radius * p.radius;
+  const double disc = b * b - a * c;
+  if (disc < 0) return false;
+  const double root = std::sqrt(disc);
+  for (double t : {(-b - root) / a, (-b + root) / a}) {
+    if (t <= t_min || t >= t_max) continue;
+    const Eigen::Vector3d q = o + t * d;
+    if (std::abs(q.x()) > 0.5 * p.length) continue;
+    const double phi = std::atan2(q.y(), q.z());
+    if (!AngleInRange(phi, p.angle_from, p.angle_to)) continue;
+    double rel = std::fmod(phi - p.angle_from, 2.0 * M_PI);
+    if (rel < 0) rel += 2.0 * M_PI;
+    *hit = {t, Eigen::Vector3d(0.0, q.y(), q.z()) / p.radius, Eigen::Vector2d(q.x() + 0.5 * p.length, p.radius * rel)};
+    return true;
+  }
+  return false;
+}
+
+bool HitSphere(const Primitive& p, const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_min, double t_max, LocalHit* hit) {
+  const double b = o.dot(d);
+  const double c = o.squaredNorm() - p.radius * p.radius;
+  const double disc = b * b - c;
+  if (disc < 0) return false;
+  const double root = std::sqrt(disc);
+  for (double t : {-b - root, -b + root}) {
+    if (t <= t_min || t >= t_max) continue;
+    const Eigen::Vector3d q = o + t * d;
+    *hit = {t, q / p.radius,
+            Eigen::Vector2d(p.radius * std::atan2(q.y(), q.x()), p.radius * std::acos(std::clamp(q.z() / p.radius, -1.0, 1.0)))};
+    return true;
+  }
+  return false;
+}
+
+// Marches the ray through the height field's bounds in steps of half a cell,
+// then bisects the step where it passes below the surface.
+bool HitHeightField(const Primitive& p, const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_min, double t_max, LocalHit* hit) {
+  Eigen::Vector3d lo, hi;
+  LocalBounds(p, &lo, &hi);
+  lo.z() -= 1e-9;
+  hi.z() += 1e-9;
+  double t0, t1;
+  int axis;
+  if (!RayBox(o, d, lo, hi, &t0, &t1, &axis)) return false;
+  t0 = std::max(t0, t_min);
+  t1 = std::min(t1, t_max);
+  if (t0 >= t1) return false;
+  auto f = [&](double t) {
+    const Eigen::Vector3d q = o + t * d;
+    return q.z() - HeightAt(p.heights, p.cell, q.x(), q.y());
+  };
+  if (f(t0) < 0) return false;  // entering below the surface (through a skirt): not modelled as a surface
+  const double horizontal = std::hypot(d.x(), d.y());
+  const double step = horizontal > 1e-12 ? std::min(0.5 * p.cell / horizontal, t1 - t0) : (t1 - t0);
+  double ta = t0;
+  for (double tb = std::min(t0 + step, t1);; tb = std::min(tb + step, t1)) {
+    if (f(tb) <= 0) {
+      for (int k = 0; k < 50; ++k) {
+        const double tm = 0.5 * (ta + tb);
+        if (f(tm) > 0) ta = tm; else tb = tm;
+      }
+      const Eigen::Vector3d q = o + tb * d;
+      double hx, hy;
+      HeightAt(p.heights, p.cell, q.x(), q.y(), &hx, &hy);
+      *hit = {tb, Eigen::Vector3d(-hx, -hy, 1.0).normalized(), q.head<2>()};
+      return true;
+    }
+    ta = tb;
+    if (tb >= t1) return false;
+  }
+}
+
 // Intersections in the primitive's local frame; `normal` and `uv` local.
 bool IntersectLocal(const Primitive& p, const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_min, double t_max,
                     double* t_out, Eigen::Vector3d* normal, Eigen::Vector2d* uv) {
+  LocalHit hit;
+  bool found = false;
   switch (p.kind) {
-    case Primitive::Kind::kRectangle: {
-      if (std::abs(d.z()) < 1e-15) return false;
-      const double t = -o.z() / d.z();
-      if (t <= t_min || t >= t_max) return false;
-      const double x = o.x() + t * d.x(), y = o.y() + t * d.y();
-      const double hw = 0.5 * p.size.x(), hh = 0.5 * p.size.y();
-      if (std::abs(x) > hw || std::abs(y) > hh) return false;
-      *t_out = t;
-      *normal = Eigen::Vector3d::UnitZ();
-      *uv = Eigen::Vector2d(x + hw, y + hh);
-      return true;
-    }
-    case Primitive::Kind::kBox: {
-      const Eigen::Vector3d hi = 0.5 * p.size;
-      double t0, t1;
-      int axis;
-      if (!RayBox(o, d, -hi, hi, &t0, &t1, &axis)) return false;
-      double t = t0;
-      if (t <= t_min) t = t1;  // starting inside
-      if (t <= t_min || t >= t_max || axis < 0) return false;
-      const Eigen::Vector3d q = o + t * d;
-      // The face hit: the coordinate closest to its bound.
-      int face = 0;
-      double best = 1e300;
-      for (int a = 0; a < 3; ++a) {
-        const double gap = std::abs(std::abs(q[a]) - hi[a]);
-        if (gap < best) {
-          best = gap;
-          face = a;
-        }
-      }
-      *normal = Eigen::Vector3d::Zero();
-      (*normal)[face] = q[face] >= 0 ? 1.0 : -1.0;
-      const int b = (face + 1) % 3, c = (face + 2) % 3;
-      *uv = Eigen::Vector2d(q[b] + hi[b], q[c] + hi[c]);
-      *t_out = t;
-      return true;
-    }
-    case Primitive::Kind::kCylinder: {
-      const double a = d.y() * d.y() + d.z() * d.z();
-      if (a < 1e-18) return false;
-      const double b = o.y() * d.y() + o.z() * d.z();
-      const double c = o.y() * o.y() + o.z() * o.z() - p.radius * p.radius;
-      const double disc = b * b - a * c;
-      if (disc < 0) return false;
-      const double root = std::sqrt(disc);
-      for (double t : {(-b - root) / a, (-b + root) / a}) {
-        if (t <= t_min || t >= t_max) continue;
-        const Eigen::Vector3d q = o + t * d;
-        if (std::abs(q.x()) > 0.5 * p.length) continue;
-        const double phi = std::atan2(q.y(), q.z());
-        if (!AngleInRange(phi, p.angle_from, p.angle_to)) continue;
-        *t_out = t;
-        *normal = Eigen::Vector3d(0.0, q.y(), q.z()) / p.radius;
-        double rel = std::fmod(phi - p.angle_from, 2.0 * M_PI);
-        if (rel < 0) rel += 2.0 * M_PI;
-        *uv = Eigen::Vector2d(q.x() + 0.5 * p.length, p.radius * rel);
-        return true;
-      }
-      return false;
-    }
-    case Primitive::Kind::kSphere: {
-      const double b = o.dot(d);
-      const double c = o.squaredNorm() - p.radius * p.radius;
-      const double disc = b * b - c;
-      if (disc < 0) return false;
-      const double root = std::sqrt(disc);
-      for (double t : {-b - root, -b + root}) {
-        if (t <= t_min || t >= t_max) continue;
-        const Eigen::Vector3d q = o + t * d;
-        *t_out = t;
-        *normal = q / p.radius;
-        *uv = Eigen::Vector2d(p.radius * std::atan2(q.y(), q.x()), p.radius * std::acos(std::clamp(q.z() / p.radius, -1.0, 1.0)));
-        return true;
-      }
-      return false;
-    }
-    case Primitive::Kind::kHeightField: {
-      Eigen::Vector3d lo, hi;
-      LocalBounds(p, &lo, &hi);
-      lo.z() -= 1e-9;
-      hi.z() += 1e-9;
-      double t0, t1;
-      int axis;
-      if (!RayBox(o, d, lo, hi, &t0, &t1, &axis)) return false;
-      t0 = std::max(t0, t_min);
-      t1 = std::min(t1, t_max);
-      if (t0 >= t1) return false;
-      auto f = [&](double t) {
-        const Eigen::Vector3d q = o + t * d;
-        return q.z() - HeightAt(p.heights, p.cell, q.x(), q.y());
-      };
-      double f0 = f(t0);
-      if (f0 < 0) return false;  // entering below the surface (through a skirt): not modelled as a surface
-      const double horizontal = std::hypot(d.x(), d.y());
-      const double step = horizontal > 1e-12 ? std::min(0.5 * p.cell / horizontal, t1 - t0) : (t1 - t0);
-      double ta = t0;
-      for (double tb = std::min(t0 + step, t1);; tb = std::min(tb + step, t1)) {
-        const double fb = f(tb);
-        if (fb <= 0) {
-          for (int k = 0; k < 50; ++k) {
-            const double tm = 0.5 * (ta + tb);
-            if (f(tm) > 0) ta = tm; else tb = tm;
-          }
-          const Eigen::Vector3d q = o + tb * d;
-          double hx, hy;
-          HeightAt(p.heights, p.cell, q.x(), q.y(), &hx, &hy);
-          *t_out = tb;
-          *normal = Eigen::Vector3d(-hx, -hy, 1.0).normalized();
-          *uv = q.head<2>();
-          return true;
-        }
-        ta = tb;
-        if (tb >= t1) return false;
-      }
-    }
+    case Primitive::Kind::kRectangle:
+      found = HitRectangle(p, o, d, t_min, t_max, &hit);
+      break;
+    case Primitive::Kind::kBox:
+      found = HitBox(p, o, d, t_min, t_max, &hit);
+      break;
+    case Primitive::Kind::kCylinder:
+      found = HitCylinder(p, o, d, t_min, t_max, &hit);
+      break;
+    case Primitive::Kind::kSphere:
+      found = HitSphere(p, o, d, t_min, t_max, &hit);
+      break;
+    case Primitive::Kind::kHeightField:
+      found = HitHeightField(p, o, d, t_min, t_max, &hit);
+      break;
   }
-  return false;
+  if (!found) return false;
+  *t_out = hit.t;
+  *normal = hit.normal;
+  *uv = hit.uv;
+  return true;
 }
 
 }  // namespace
