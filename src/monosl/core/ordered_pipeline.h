@@ -17,6 +17,101 @@
 
 namespace monosl {
 
+// The state one RunOrdered call shares between its reading thread and its workers.
+template <typename Item, typename Result>
+class OrderedRun {
+ public:
+  OrderedRun(const std::function<Result(const Item&)>& work, const std::function<void(Result&&)>& deliver)
+      : work_(work), deliver_(deliver) {}
+  ~OrderedRun() {
+    if (!workers_.empty()) Stop();
+  }
+  OrderedRun(const OrderedRun&) = delete;
+  OrderedRun& operator=(const OrderedRun&) = delete;
+
+  void Start(int threads) {
+    for (int i = 0; i < threads; ++i) workers_.emplace_back([this] { Work(); });
+  }
+
+  // Queues the next item for the workers.
+  void Push(Item&& item) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      queue_.emplace_back(read_++, std::move(item));
+    }
+    work_ready_.notify_one();
+  }
+
+  // Hands on the next result in order, waiting for it; rethrows its error.
+  void DeliverNext() {
+    Outcome outcome;
+    {
+      std::unique_lock<std::mutex> lock(mutex_);
+      result_ready_.wait(lock, [&] { return done_.count(delivered_) > 0; });
+      outcome = std::move(done_[delivered_]);
+      done_.erase(delivered_);
+    }
+    ++delivered_;
+    if (outcome.error) std::rethrow_exception(outcome.error);
+    deliver_(std::move(*outcome.result));
+  }
+
+  // Drops what is queued and joins the workers once they finish their items.
+  void Stop() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      closing_ = true;
+      queue_.clear();
+    }
+    work_ready_.notify_all();
+    for (std::thread& t : workers_) t.join();
+    workers_.clear();
+  }
+
+  size_t pending() const { return read_ - delivered_; }
+  size_t delivered() const { return delivered_; }
+
+ private:
+  struct Outcome {
+    std::optional<Result> result;
+    std::exception_ptr error;
+  };
+
+  void Work() {
+    for (;;) {
+      std::pair<size_t, Item> job;
+      {
+        std::unique_lock<std::mutex> lock(mutex_);
+        work_ready_.wait(lock, [&] { return closing_ || !queue_.empty(); });
+        if (queue_.empty()) return;
+        job = std::move(queue_.front());
+        queue_.pop_front();
+      }
+      Outcome outcome;
+      try {
+        outcome.result.emplace(work_(job.second));
+      } catch (...) {
+        outcome.error = std::current_exception();
+      }
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        done_.emplace(job.first, std::move(outcome));
+      }
+      result_ready_.notify_all();
+    }
+  }
+
+  const std::function<Result(const Item&)>& work_;
+  const std::function<void(Result&&)>& deliver_;
+  std::mutex mutex_;
+  std::condition_variable work_ready_, result_ready_;
+  std::deque<std::pair<size_t, Item>> queue_;
+  std::map<size_t, Outcome> done_;
+  bool closing_ = false;
+  size_t read_ = 0, delivered_ = 0;  // touched by the reading thread only
+  std::vector<std::thread> workers_;
+};
+
 // `next(item)` fills the next item and returns false at the end of the
 // stream; `work(item)` makes its result (on a worker thread); `deliver`
 // receives the results in input order, on the calling thread. At most
@@ -27,66 +122,9 @@ namespace monosl {
 template <typename Item, typename Result>
 size_t RunOrdered(int threads, const std::function<bool(Item*)>& next, const std::function<Result(const Item&)>& work,
                   const std::function<void(Result&&)>& deliver) {
-  struct Outcome {
-    std::optional<Result> result;
-    std::exception_ptr error;
-  };
-  std::mutex mutex;
-  std::condition_variable work_ready, result_ready;
-  std::deque<std::pair<size_t, Item>> queue;
-  std::map<size_t, Outcome> done;
-  bool closing = false;
-
-  auto worker = [&] {
-    for (;;) {
-      std::pair<size_t, Item> job;
-      {
-        std::unique_lock<std::mutex> lock(mutex);
-        work_ready.wait(lock, [&] { return closing || !queue.empty(); });
-        if (queue.empty()) return;
-        job = std::move(queue.front());
-        queue.pop_front();
-      }
-      Outcome outcome;
-      try {
-        outcome.result.emplace(work(job.second));
-      } catch (...) {
-        outcome.error = std::current_exception();
-      }
-      {
-        std::lock_guard<std::mutex> lock(mutex);
-        done.emplace(job.first, std::move(outcome));
-      }
-      result_ready.notify_all();
-    }
-  };
   const int count = threads < 1 ? 1 : threads;
-  std::vector<std::thread> workers;
-  for (int i = 0; i < count; ++i) workers.emplace_back(worker);
-  auto stop = [&] {
-    {
-      std::lock_guard<std::mutex> lock(mutex);
-      closing = true;
-      queue.clear();
-    }
-    work_ready.notify_all();
-    for (std::thread& t : workers) t.join();
-  };
-
-  size_t read = 0, delivered = 0;
-  // Hands on the next result in order, waiting for it.
-  auto deliver_next = [&] {
-    Outcome outcome;
-    {
-      std::unique_lock<std::mutex> lock(mutex);
-      result_ready.wait(lock, [&] { return done.count(delivered) > 0; });
-      outcome = std::move(done[delivered]);
-      done.erase(delivered);
-    }
-    ++delivered;
-    if (outcome.error) std::rethrow_exception(outcome.error);
-    deliver(std::move(*outcome.result));
-  };
+  OrderedRun<Item, Result> run(work, deliver);
+  run.Start(count);
   std::exception_ptr read_error;
   try {
     const size_t ahead = 2 * static_cast<size_t>(count);
@@ -99,21 +137,17 @@ size_t RunOrdered(int threads, const std::function<bool(Item*)>& next, const std
         read_error = std::current_exception();
       }
       if (!more) break;
-      {
-        std::lock_guard<std::mutex> lock(mutex);
-        queue.emplace_back(read++, std::move(item));
-      }
-      work_ready.notify_one();
-      while (read - delivered >= ahead) deliver_next();
+      run.Push(std::move(item));
+      while (run.pending() >= ahead) run.DeliverNext();
     }
-    while (delivered < read) deliver_next();
+    while (run.pending() > 0) run.DeliverNext();
   } catch (...) {
-    stop();
+    run.Stop();
     throw;
   }
-  stop();
+  run.Stop();
   if (read_error) std::rethrow_exception(read_error);
-  return delivered;
+  return run.delivered();
 }
 
 }  // namespace monosl
