@@ -45,6 +45,23 @@ double DistanceToPredicted(const PinholeCamera& camera, const LineGroup& line, c
   return Median(std::move(distances));
 }
 
+// The points of the lines numbered `plane`, on their views' targets.
+std::vector<Eigen::Vector3d> LinePoints(const PinholeCamera& camera, const std::vector<TargetView>& views, int plane) {
+  std::vector<Eigen::Vector3d> points;
+  for (const TargetView& v : views) {
+    if (!v.used) continue;
+    const Plane target = TargetPlane(v);
+    for (size_t g = 0; g < v.lines.size(); ++g) {
+      if (v.line_plane[g] != plane) continue;
+      for (const auto& p : v.lines[g].pixels) {
+        const Eigen::Vector3d q = OnTarget(camera, p, target);
+        if (q.allFinite()) points.push_back(q);
+      }
+    }
+  }
+  return points;
+}
+
 // Robust planes, one per laser line, from the lines' points on their targets.
 std::vector<Plane> InitialPlanes(const PinholeCamera& camera, const std::vector<TargetView>& views, int lines,
                                  std::vector<int>* counts, std::vector<double>* rms_mm) {
@@ -52,18 +69,7 @@ std::vector<Plane> InitialPlanes(const PinholeCamera& camera, const std::vector<
   counts->assign(lines, 0);
   rms_mm->assign(lines, 0.0);
   for (int plane = 0; plane < lines; ++plane) {
-    std::vector<Eigen::Vector3d> points;
-    for (const TargetView& v : views) {
-      if (!v.used) continue;
-      const Plane target = TargetPlane(v);
-      for (size_t g = 0; g < v.lines.size(); ++g) {
-        if (v.line_plane[g] != plane) continue;
-        for (const auto& p : v.lines[g].pixels) {
-          const Eigen::Vector3d q = OnTarget(camera, p, target);
-          if (q.allFinite()) points.push_back(q);
-        }
-      }
-    }
+    const std::vector<Eigen::Vector3d> points = LinePoints(camera, views, plane);
     if (points.size() < 20) throw Error("laser calibration: laser line " + std::to_string(plane) + " was seen on too few targets to fit its plane");
     const PlaneFit first = FitPlane(points);
     if (!first.ok) {
@@ -258,20 +264,9 @@ std::vector<PlaneReport> PlaneReports(const PinholeCamera& camera, const std::ve
   const int lines = static_cast<int>(planes.size());
   for (int p = 0; p < lines; ++p) {
     double sum2 = 0;
-    int n = 0;
-    for (const TargetView& v : views) {
-      if (!v.used) continue;
-      const Plane target = TargetPlane(v);
-      for (size_t g = 0; g < v.lines.size(); ++g) {
-        if (v.line_plane[g] != p) continue;
-        for (const auto& pixel : v.lines[g].pixels) {
-          const Eigen::Vector3d q = OnTarget(camera, pixel, target);
-          if (!q.allFinite()) continue;
-          sum2 += std::pow(planes[p].SignedDistance(q), 2);
-          ++n;
-        }
-      }
-    }
+    const std::vector<Eigen::Vector3d> points = LinePoints(camera, views, p);
+    for (const Eigen::Vector3d& q : points) sum2 += std::pow(planes[p].SignedDistance(q), 2);
+    const int n = static_cast<int>(points.size());
     PlaneReport report;
     report.plane = p;
     report.points = n;
