@@ -1,6 +1,6 @@
 file(GLOB command_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cc)
-add_executable(monosl main.cc cli_util.cc frame_source.cc frame_stream.cc ${command_sources})
-target_link_libraries(monosl PRIVATE monosl_core monosl_triangulate monosl_sim monosl_stripe monosl_gapflush monosl_surface monosl_calib monosl_slip monosl_circles monosl_track monosl_io monosl_sinks monosl_testing opencv::imgproc opencv::videoio CLI11::CLI11 nlohmann_json::nlohmann_json)
+add_executable(monosl main.cc cli_util.cc frame_stream.cc ${command_sources})
+target_link_libraries(monosl PRIVATE monosl_core monosl_triangulate monosl_sim monosl_stripe monosl_gapflush monosl_surface monosl_calib monosl_slip monosl_circles monosl_track monosl_io monosl_sinks monosl_acquire monosl_testing opencv::imgproc opencv::videoio CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 if(MONOSL_TESTS)
   # End-to-end checks of the command line: exit codes and messages.
@@ -24,6 +24,7 @@ if(MONOSL_TESTS)
   add_test(NAME cli_measure COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/tests/cli_measure.sh $<TARGET_FILE:monosl>)
   add_test(NAME cli_calibrate COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/tests/cli_calibrate.sh $<TARGET_FILE:monosl>)
   add_test(NAME cli_reliability COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/tests/cli_reliability.sh $<TARGET_FILE:monosl>)
+  add_test(NAME cli_camera COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/tests/cli_camera.sh $<TARGET_FILE:monosl>)
   add_test(NAME cli_stream COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/tests/cli_stream.sh $<TARGET_FILE:monosl>)
   # The README's demo (`make demo` runs it after the build).
   add_test(NAME demo COMMAND sh -c "bash '${PROJECT_SOURCE_DIR}/scripts/demo' '${CMAKE_BINARY_DIR}' > '${CMAKE_BINARY_DIR}/demo.log' 2>&1 && grep -q 'ok, pass' '${CMAKE_BINARY_DIR}/demo.log'")

@@ -25,6 +25,7 @@ nlohmann::json ReadTruthFile(const std::string& path);
 
 // Registers a subcommand: each cmd_*.cc file provides one of these.
 void AddSensorCommand(CLI::App& app);
+void AddCameraCommand(CLI::App& app);
 void AddTriangulateCommand(CLI::App& app);
 void AddSimulateCommand(CLI::App& app);
 void AddStripesCommand(CLI::App& app);

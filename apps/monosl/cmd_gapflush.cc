@@ -2,7 +2,9 @@
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <map>
 #include <memory>
+#include <mutex>
 
 #include "cli_util.h"
 #include "monosl/core/file_checks.h"
@@ -28,7 +30,7 @@ struct GapFlushCliOptions {
   bool no_range_check = false;
   bool json = false;
   bool each = false;
-  int threads = 0;
+  StreamOptions stream;  // --threads, --source, --max-frames, --duration
 };
 
 gapflush::GapFlushOptions ToOptions(const GapFlushCliOptions& o) {
@@ -68,13 +70,30 @@ void PrintAgainstTruth(const gapflush::GapFlushResult& r, const std::string& pat
   }
 }
 
-// Every image or video frame measured on its own, on several threads.
-void RunStream(const GapFlushCliOptions& o, const gapflush::GapFlushGauge& gauge) {
+// Every image, video frame or camera frame measured on its own, on several threads.
+void RunStream(const GapFlushCliOptions& o, const Sensor& sensor, const gapflush::GapFlushOptions& options) {
   if (!o.overlay.empty() || !o.truth.empty()) {
     throw Error("--overlay and --truth are for one joint's measurement; leave them out when measuring every frame");
   }
-  MeasureStream({o.images, o.backgrounds, o.threads, o.json}, [&](const StreamFrame& frame) {
-    const gapflush::GapFlushResult r = gauge.Measure(frame.image, frame.background);
+  StreamOptions stream = o.stream;
+  stream.inputs = o.images;
+  stream.backgrounds = o.backgrounds;
+  stream.json = o.json;
+  // A gauge per Bayer layout: a camera's raw frames carry theirs.
+  std::mutex mutex;
+  std::map<BayerPattern, std::unique_ptr<gapflush::GapFlushGauge>> gauges;
+  auto gauge_for = [&](BayerPattern bayer) -> const gapflush::GapFlushGauge& {
+    std::lock_guard<std::mutex> lock(mutex);
+    std::unique_ptr<gapflush::GapFlushGauge>& g = gauges[bayer];
+    if (!g) {
+      gapflush::GapFlushOptions with_bayer = options;
+      if (bayer != BayerPattern::kNone) with_bayer.stripes.bayer = bayer;
+      g = std::make_unique<gapflush::GapFlushGauge>(sensor, with_bayer);
+    }
+    return *g;
+  };
+  MeasureStream(stream, [&](const StreamFrame& frame) {
+    const gapflush::GapFlushResult r = gauge_for(frame.bayer).Measure(frame.image, frame.background);
     return StreamResult{io::GapFlushToJson(r), io::GapFlushSummary(r)};
   });
 }
@@ -84,11 +103,13 @@ void Run(const GapFlushCliOptions& o) {
   inputs.insert(inputs.end(), o.backgrounds.begin(), o.backgrounds.end());
   if (!o.overlay.empty()) RequireOutputPath(o.overlay, inputs, "--overlay");
   const Sensor sensor = LoadSensorArgument(o.sensor);
-  const gapflush::GapFlushGauge gauge(sensor, ToOptions(o));
-  if (IsStream(o.images, o.each)) {
-    RunStream(o, gauge);
+  const gapflush::GapFlushOptions options = ToOptions(o);
+  if (!o.stream.source.empty() || IsStream(o.images, o.each)) {
+    RunStream(o, sensor, options);
     return;
   }
+  if (o.images.empty()) throw Error("give the image(s) to measure, or a stream with --source");
+  const gapflush::GapFlushGauge gauge(sensor, options);
   if (!o.backgrounds.empty() && o.backgrounds.size() != o.images.size()) {
     throw Error("give one --background per image (" + std::to_string(o.images.size()) + " images, " +
                 std::to_string(o.backgrounds.size()) + " backgrounds)");
@@ -116,9 +137,10 @@ void Run(const GapFlushCliOptions& o) {
 void AddGapFlushCommand(CLI::App& app) {
   auto o = std::make_shared<GapFlushCliOptions>();
   CLI::App* command = app.add_subcommand("gapflush", "Measure the gap and flush between two panels");
-  command->add_option("images", o->images, "image(s) of one joint, several combined with outliers discarded; or a video")->required();
+  command->add_option("images", o->images, "image(s) of one joint, several combined with outliers discarded; or a video");
   command->add_flag("--each", o->each, "measure every image on its own (a video always is): one result per frame");
-  AddThreadsOption(command, &o->threads);
+  AddThreadsOption(command, &o->stream.threads);
+  AddSourceOptions(command, &o->stream);
   command->add_option("--sensor", o->sensor, "sensor.yaml or a built-in sensor")->capture_default_str();
   command->add_option("--background", o->backgrounds, "laser-off image to subtract (repeat once per image)")
       ->expected(1)

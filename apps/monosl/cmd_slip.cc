@@ -6,8 +6,8 @@
 #include <memory>
 
 #include "cli_util.h"
+#include "monosl/acquire/frame_source.h"
 #include "monosl/core/file_checks.h"
-#include "frame_source.h"
 #include "monosl/core/image_file.h"
 #include "monosl/sinks/line_sink.h"
 #include "monosl/io/overlay.h"
@@ -47,11 +47,13 @@ void Run(const SlipCliOptions& o) {
   if (!o.overlay_dir.empty()) PrepareOutputFolder(o.overlay_dir, "--overlay-dir");
   const nlohmann::json truth = o.truth.empty() ? nlohmann::json() : LoadTruthFrames(o.truth);
 
-  FrameSource source(o.inputs);
+  const std::unique_ptr<acquire::FrameSource> source = acquire::OpenFiles(o.inputs);
+  acquire::Frame next;
   cv::Mat frame;
   double sum_sq = 0, worst = 0;
   int measured = 0, events = 0, true_events = 0, missed = 0, false_events = 0, count = 0;
-  while (source.Next(&frame)) {
+  while (source->Next(&next)) {
+    frame = next.image;
     const slip::SlipFeatures features = slip::DetectSlipFeatures(frame, sensor);
     const slip::FacePose pose = slip::EstimateFacePose(features, sensor);
     const slip::SlipReading reading = tracker.Update(pose);

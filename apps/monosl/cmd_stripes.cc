@@ -54,7 +54,7 @@ void Run(const StripesOptions& o) {
   if (IsStream(o.images, o.images.size() > 1)) {
     if (!o.overlay.empty()) throw Error("--overlay is for one image; leave it out when measuring several");
     const std::vector<std::string> backgrounds = o.background.empty() ? std::vector<std::string>{} : std::vector<std::string>{o.background};
-    MeasureStream({o.images, backgrounds, o.threads, o.json}, [&](const StreamFrame& frame) {
+    MeasureStream({o.images, backgrounds, o.threads, o.json, {}, 0, 0}, [&](const StreamFrame& frame) {
       const stripe::StripeResult r = extractor.Extract(frame.image, frame.background);
       return StreamResult{io::StripesToJson(r), Summary(r)};
     });

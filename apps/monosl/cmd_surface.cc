@@ -69,7 +69,7 @@ void RunStream(const SurfaceCliOptions& o, const Sensor& sensor, const surface::
   if (!o.poses.empty() || !o.ply.empty() || !o.grid_tiff.empty() || !o.grid_png.empty() || !o.grid_mesh.empty()) {
     throw Error("--poses, --ply and the grid files are for one measurement; leave them out when measuring every frame");
   }
-  MeasureStream({o.images, o.backgrounds, o.threads, o.json}, [&](const StreamFrame& frame) {
+  MeasureStream({o.images, o.backgrounds, o.threads, o.json, {}, 0, 0}, [&](const StreamFrame& frame) {
     const std::vector<cv::Mat> backgrounds = frame.background.empty() ? std::vector<cv::Mat>{} : std::vector<cv::Mat>{frame.background};
     const surface::SurfaceMeasurement m = surface::MeasureSurface(sensor, {frame.image}, backgrounds, {}, options);
     const surface::PlaneEstimate& plane = m.plane;

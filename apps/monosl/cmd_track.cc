@@ -7,8 +7,8 @@
 #include <memory>
 
 #include "cli_util.h"
+#include "monosl/acquire/frame_source.h"
 #include "monosl/core/file_checks.h"
-#include "frame_source.h"
 #include "monosl/core/image_file.h"
 #include "monosl/io/overlay.h"
 #include "monosl/io/track_output.h"
@@ -40,11 +40,13 @@ void Run(const TrackCliOptions& o) {
   const nlohmann::json truth = o.truth.empty() ? nlohmann::json() : LoadTruthFrames(o.truth);
   if (!o.overlay_dir.empty()) PrepareOutputFolder(o.overlay_dir, "--overlay-dir");
   if (!o.overlay_video.empty()) RequireOutputPath(o.overlay_video, o.inputs, "--overlay-video");
-  FrameSource source(o.inputs);
+  const std::unique_ptr<acquire::FrameSource> source = acquire::OpenFiles(o.inputs);
+  acquire::Frame next;
   cv::VideoWriter video;
   cv::Mat frame;
   int count = 0, visible = 0, hits = 0, wrong = 0, invisible = 0, held_on_invisible = 0;
-  while (source.Next(&frame)) {
+  while (source->Next(&next)) {
+    frame = next.image;
     if (frame.channels() == 4 && frame.depth() == CV_8U) cv::cvtColor(frame, frame, cv::COLOR_BGRA2BGR);  // PNGs with alpha
     if (frame.channels() != 3 || frame.depth() != CV_8U) {
       throw Error("frame " + std::to_string(count) + ": tracking needs 8-bit colour frames (this one has " + std::to_string(frame.channels()) +
@@ -76,7 +78,7 @@ void Run(const TrackCliOptions& o) {
         if (!video.isOpened()) {
           const bool avi = std::filesystem::path(o.overlay_video).extension() == ".avi";
           const int fourcc = avi ? cv::VideoWriter::fourcc('M', 'J', 'P', 'G') : cv::VideoWriter::fourcc('m', 'p', '4', 'v');
-          video.open(o.overlay_video, fourcc, source.frame_rate(), canvas.size());
+          video.open(o.overlay_video, fourcc, source->frame_rate(), canvas.size());
           if (!video.isOpened()) throw Error(o.overlay_video + ": cannot write the video; use .avi or .mp4, or --overlay-dir for PNG frames");
         }
         video.write(canvas);

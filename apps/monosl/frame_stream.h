@@ -7,14 +7,13 @@
 #include <string>
 #include <vector>
 
+#include "monosl/acquire/frame.h"
+
 namespace monosl::cli {
 
-// One frame of a stream: its image, laser-off image (may be empty) and name
-// (the file, or "video.mp4:12" for frame 12 of a video).
-struct StreamFrame {
-  cv::Mat image, background;
-  std::string name;
-  std::vector<uint8_t> encoded;  // an image file's bytes, decoded on the measuring thread
+// One frame of a stream, decoded, with its laser-off image (may be empty).
+struct StreamFrame : acquire::Frame {
+  cv::Mat background;
 };
 
 // One frame's result: the JSON object of --json and the line printed without it.
@@ -23,25 +22,33 @@ struct StreamResult {
   std::string text;
 };
 
-// What a stream is read from and how many threads measure it.
+// What a stream is read from, how many threads measure it, and when it ends.
 struct StreamOptions {
-  std::vector<std::string> inputs;       // image files, or one video
+  std::vector<std::string> inputs;       // image files, or one video (when `source` is empty)
   std::vector<std::string> backgrounds;  // none, one for every frame, or one per image
   int threads = 0;                       // 0: every core
   bool json = false;
+  std::string source;                    // a frame-source URI (dir:, video, aravis:) instead of `inputs`
+  long max_frames = 0;                   // 0: no limit
+  double duration_s = 0;                 // 0: no limit
 };
 
 // Adds --threads to a measuring command.
 void AddThreadsOption(CLI::App* command, int* threads);
+// Adds --source, --max-frames and --duration.
+void AddSourceOptions(CLI::App* command, StreamOptions* options);
 
 // True when inputs are measured frame by frame: a video, or `each` asked for.
 bool IsStream(const std::vector<std::string>& inputs, bool each);
 
-// Measures every frame on its own: a video is decoded on this thread, image
-// files are read here and decoded beside their measurement, on `threads`
-// other threads; each result is printed in input order (a
-// JSON line with "frame" and "source" added, or "name: text"), then a
-// summary line with the frame rate on stderr.
+// Measures every frame on its own on `threads` threads; a video or camera is
+// read on this thread, image files are read here and decoded beside their
+// measurement. Each result is printed in input order (a JSON line with
+// "frame" and "source" added, or "name: text"). A camera's frames are never
+// waited for: when every thread is busy a frame is dropped and counted.
+// Ctrl-C, --max-frames or --duration end the stream; a summary line on
+// stderr gives the frame rate and, for a camera, the frames received,
+// measured and dropped and the latency from arrival to result.
 void MeasureStream(const StreamOptions& options, const std::function<StreamResult(const StreamFrame&)>& measure);
 
 }  // namespace monosl::cli

@@ -31,6 +31,7 @@ const CommandEntry kCommands[] = {
     {monosl::cli::AddTrackCommand},
     {monosl::cli::AddCalibrateCommand},
     {monosl::cli::AddSimulateCommand},
+    {monosl::cli::AddCameraCommand},
 };
 
 constexpr int kBadInput = 2;

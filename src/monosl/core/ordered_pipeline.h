@@ -56,6 +56,16 @@ class OrderedRun {
     deliver_(std::move(*outcome.result));
   }
 
+  // Hands on the next result if it is ready; false (at once) if it is not.
+  bool TryDeliverNext() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (read_ == delivered_ || done_.count(delivered_) == 0) return false;
+    }
+    DeliverNext();
+    return true;
+  }
+
   // Drops what is queued and joins the workers once they finish their items.
   void Stop() {
     {

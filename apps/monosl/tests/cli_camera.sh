@@ -1,0 +1,75 @@
+#!/bin/sh
+# Live acquisition end to end: Aravis's in-process fake camera playing
+# simulated joints of known gaps, measured frame by frame at 20 frames/s; a
+# folder as a stream; a camera that delivers nothing; and Aravis's fake
+# GigE Vision camera on the loopback interface, reached over the network.
+set -eu
+monosl="$1"
+. "$(dirname "$0")/lib.sh"
+cd "$dir"
+
+"$monosl" camera list --fake | grep -q '^aravis:Fake_1 '
+"$monosl" camera list --fake --json | grep -q '"source":"aravis:Fake_1"'
+
+mkdir fill
+for gap in 3 4 5; do
+  "$monosl" simulate gapflush --gap "$gap" --supersampling 1 --laser-off off -o "g$gap" >/dev/null
+  cp "g$gap/image.png" "fill/joint_$gap.png"
+done
+# The fake camera plays the joints in name order, one per frame, in a loop.
+"$monosl" gapflush --source "aravis:Fake_1?fill=$dir/fill&fps=20" --max-frames 9 --threads 2 --json \
+  >camera.jsonl 2>camera.err
+cat camera.err
+test "$(wc -l <camera.jsonl)" -eq 9
+k=0
+while read -r line; do
+  echo "$line" >frame.json
+  grep -q '"status":"ok"' frame.json
+  near "$(number gap_mm frame.json)" $((3 + k % 3)) 0.05
+  grep -q '"source":"aravis:Fake_1#' frame.json
+  grep -q '"latency_ms":' frame.json
+  k=$((k + 1))
+done <camera.jsonl
+grep -q 'received 9, measured 9, dropped by the camera 0, dropped by monosl 0' camera.err
+
+# A folder as a stream.
+"$monosl" gapflush --source "dir:$dir/fill" --json >folder.jsonl 2>/dev/null
+test "$(grep -c '"status":"ok"' folder.jsonl)" -eq 3
+
+# Bad sources and a camera that stops delivering: exit code 2 and the problem named.
+fails "unknown frame source" "$monosl" gapflush --source ftp://camera
+fails "not found; monosl camera list" "$monosl" gapflush --source aravis:NoSuchCamera_9
+fails "unknown setting 'shutter'" "$monosl" gapflush --source "aravis:Fake_1?shutter=2"
+fails "not both" "$monosl" gapflush --source "dir:$dir/fill" g3/image.png
+set +e
+"$monosl" gapflush --source "aravis:Fake_1?fps=0.1&timeout=0.3" --max-frames 3 >stalled.out 2>stalled.err
+rc=$?
+set -e
+test "$rc" -eq 2
+grep -q 'no frame within 0.30 s' stalled.err
+
+# The fake GigE Vision camera on the loopback interface: found by discovery,
+# its features set, and a stream that delivers nothing over loopback ends
+# with a clear error rather than a hang.
+arv-fake-gv-camera-0.8 -i 127.0.0.1 >gv.log 2>&1 &
+gv=$!
+trap 'kill $gv 2>/dev/null; rm -rf "$dir"' EXIT
+found=no
+for attempt in 1 2 3 4 5 6 7 8 9 10; do
+  if "$monosl" camera list | grep -q '^aravis:Aravis-Fake-GV01 .*GigEVision 127.0.0.1'; then found=yes; break; fi
+  sleep 0.5
+done
+test "$found" = yes
+set +e
+timeout 30 "$monosl" gapflush --source "aravis:Aravis-Fake-GV01?exposure=2000&gain=2&timeout=1" --max-frames 2 --json >gv.jsonl 2>gv.err
+rc=$?
+set -e
+cat gv.err
+# Either the frames arrive (the fake pattern has no laser stripes) or the stream reports that none came.
+if [ "$rc" -eq 0 ]; then
+  test "$(grep -c '"status":"no_stripes"' gv.jsonl)" -eq 2
+else
+  test "$rc" -eq 2
+  grep -q 'camera Aravis-Fake-GV01: no frame within 1.00 s' gv.err
+fi
+echo "cli camera: ok"

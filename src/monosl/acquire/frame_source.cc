@@ -1,0 +1,123 @@
+#include "monosl/acquire/frame_source.h"
+
+#include <opencv2/videoio.hpp>
+
+#include <algorithm>
+#include <cctype>
+#include <filesystem>
+
+#include "monosl/acquire/aravis_source.h"
+#include "monosl/core/error.h"
+#include "monosl/core/file_checks.h"
+#include "monosl/core/image_file.h"
+
+namespace monosl::acquire {
+namespace {
+
+class ImageFiles : public FrameSource {
+ public:
+  ImageFiles(std::vector<std::string> paths, bool decode_later, std::string description)
+      : paths_(std::move(paths)), decode_later_(decode_later), description_(std::move(description)) {}
+
+  bool Next(Frame* frame) override {
+    if (next_ >= paths_.size()) return false;
+    *frame = Frame{};
+    frame->name = paths_[next_];
+    frame->id = next_;
+    if (decode_later_) {
+      frame->encoded = ReadImageBytes(paths_[next_]);
+    } else {
+      frame->image = ReadImage(paths_[next_]);
+    }
+    frame->arrived = std::chrono::steady_clock::now();
+    ++next_;
+    ++counts_.received;
+    return true;
+  }
+  SourceCounts counts() const override { return counts_; }
+  double frame_rate() const override { return 30.0; }
+  std::string description() const override { return description_; }
+
+ private:
+  std::vector<std::string> paths_;
+  bool decode_later_;
+  std::string description_;
+  size_t next_ = 0;
+  SourceCounts counts_;
+};
+
+class VideoFile : public FrameSource {
+ public:
+  explicit VideoFile(const std::string& path) : path_(path) {
+    RequireInputFile(path, "video", kMaxImageBytes * 64);
+    video_.open(path);
+    if (!video_.isOpened()) throw Error(path + ": cannot open the video (unsupported codec?); extract its frames as PNG instead");
+  }
+
+  bool Next(Frame* frame) override {
+    *frame = Frame{};
+    if (!video_.read(frame->image) || frame->image.empty()) return false;
+    frame->id = counts_.received++;
+    frame->name = path_ + ":" + std::to_string(frame->id);
+    frame->arrived = std::chrono::steady_clock::now();
+    return true;
+  }
+  SourceCounts counts() const override { return counts_; }
+  double frame_rate() const override {
+    const double fps = video_.get(cv::CAP_PROP_FPS);
+    return fps > 0 ? fps : 30.0;
+  }
+  std::string description() const override { return "video " + path_; }
+
+ private:
+  std::string path_;
+  cv::VideoCapture video_;
+  SourceCounts counts_;
+};
+
+bool IsImageFile(const std::filesystem::path& path) {
+  std::string ext = path.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return ext == ".png" || ext == ".tif" || ext == ".tiff" || ext == ".jpg" || ext == ".jpeg" || ext == ".bmp" || ext == ".pgm" ||
+         ext == ".ppm";
+}
+
+std::unique_ptr<FrameSource> OpenFolder(const std::string& folder) {
+  std::error_code error;
+  if (!std::filesystem::is_directory(folder, error)) throw Error("dir:" + folder + ": not a folder");
+  std::vector<std::string> paths;
+  for (const auto& entry : std::filesystem::directory_iterator(folder, error)) {
+    if (entry.is_regular_file() && IsImageFile(entry.path())) paths.push_back(entry.path().string());
+  }
+  if (error) throw Error("dir:" + folder + ": cannot list the folder (" + error.message() + ")");
+  if (paths.empty()) throw Error("dir:" + folder + ": no images (.png, .tif, .jpg, .bmp, .pgm) in the folder");
+  std::sort(paths.begin(), paths.end());
+  return std::make_unique<ImageFiles>(std::move(paths), true, "folder " + folder);
+}
+
+}  // namespace
+
+bool IsVideo(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return ext == ".avi" || ext == ".mp4" || ext == ".mkv" || ext == ".mov" || ext == ".webm" || ext == ".mjpeg";
+}
+
+std::unique_ptr<FrameSource> OpenFiles(const std::vector<std::string>& inputs, bool decode_later) {
+  if (inputs.size() == 1 && IsVideo(inputs[0])) return std::make_unique<VideoFile>(inputs[0]);
+  for (const std::string& path : inputs) {
+    if (IsVideo(path)) throw Error(path + ": a video is measured on its own; give it alone, without other inputs");
+  }
+  return std::make_unique<ImageFiles>(inputs, decode_later, std::to_string(inputs.size()) + " image file(s)");
+}
+
+std::unique_ptr<FrameSource> OpenSource(const std::string& uri) {
+  auto rest = [&](size_t n) { return uri.substr(n); };
+  if (uri.rfind("dir:", 0) == 0) return OpenFolder(rest(4));
+  if (uri.rfind("video:", 0) == 0) return std::make_unique<VideoFile>(rest(6));
+  if (uri.rfind("aravis:", 0) == 0) return OpenAravisCamera(rest(7));
+  if (IsVideo(uri)) return std::make_unique<VideoFile>(uri);
+  throw Error("unknown frame source '" + uri + "'; give dir:FOLDER, a video file, or aravis:DEVICE (monosl camera list shows the cameras)");
+}
+
+}  // namespace monosl::acquire
