@@ -26,3 +26,4 @@ monosl_bench(bench_slip_sweep monosl_slip monosl_io monosl_sim monosl_bench_swee
 monosl_bench(bench_circles_sweep monosl_circles monosl_io monosl_sim monosl_testing monosl_bench_sweep opencv::imgcodecs)
 monosl_bench(bench_formats monosl_gapflush monosl_io monosl_sim)
 monosl_bench(bench_stream monosl_gapflush monosl_sim)
+monosl_bench(bench_acquire monosl_acquire monosl_gapflush monosl_sim)

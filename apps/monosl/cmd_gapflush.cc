@@ -2,6 +2,7 @@
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <any>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -31,7 +32,47 @@ struct GapFlushCliOptions {
   bool json = false;
   bool each = false;
   StreamOptions stream;  // --threads, --source, --max-frames, --duration
+  std::string trigger = "each";
+  int combine = 5;
 };
+
+// Whether the target is in front of the sensor at all: a frame without
+// stripes, without a joint or outside the working range is not a measurement
+// of the joint, however it went.
+bool TargetInRange(const gapflush::GapFlushResult& r) {
+  return r.status != gapflush::GapFlushStatus::kNoStripes && r.status != gapflush::GapFlushStatus::kNoJoint &&
+         r.status != gapflush::GapFlushStatus::kOutOfRange;
+}
+
+// --trigger range: frames with the target in range are gathered, K at a time
+// (or fewer when the target leaves), and each group printed as one combined
+// result; frames without it are not printed.
+Grouping RangeTrigger(const gapflush::GapFlushGauge& gauge, int k) {
+  struct Group {
+    std::vector<gapflush::GapFlushResult> results;
+    std::vector<std::string> sources;
+  };
+  auto group = std::make_shared<Group>();
+  return [&gauge, k, group](StreamResult&& r, bool end) {
+    std::vector<StreamResult> out;
+    const auto* result = std::any_cast<gapflush::GapFlushResult>(&r.measurement);
+    const bool in_range = !end && result && TargetInRange(*result);
+    if (in_range) {
+      group->results.push_back(*result);
+      group->sources.push_back(r.source);
+    }
+    const bool full = static_cast<int>(group->results.size()) >= k;
+    if (!group->results.empty() && (full || !in_range)) {
+      const gapflush::GapFlushResult combined = gauge.Combine(group->results);
+      StreamResult c{io::GapFlushToJson(combined), io::GapFlushSummary(combined), {}, group->sources.front()};
+      if (group->sources.size() > 1) c.source += " … " + group->sources.back();
+      c.json["frames"] = group->sources;
+      out.push_back(std::move(c));
+      *group = Group{};
+    }
+    return out;
+  };
+}
 
 gapflush::GapFlushOptions ToOptions(const GapFlushCliOptions& o) {
   gapflush::GapFlushOptions g;
@@ -92,10 +133,15 @@ void RunStream(const GapFlushCliOptions& o, const Sensor& sensor, const gapflush
     }
     return *g;
   };
-  MeasureStream(stream, [&](const StreamFrame& frame) {
-    const gapflush::GapFlushResult r = gauge_for(frame.bayer).Measure(frame.image, frame.background);
-    return StreamResult{io::GapFlushToJson(r), io::GapFlushSummary(r)};
-  });
+  if (o.trigger != "each" && o.trigger != "range") throw Error("--trigger must be each or range, got '" + o.trigger + "'");
+  const gapflush::GapFlushGauge& combining = gauge_for(BayerPattern::kNone);
+  MeasureStream(
+      stream,
+      [&](const StreamFrame& frame) {
+        const gapflush::GapFlushResult r = gauge_for(frame.bayer).Measure(frame.image, frame.background);
+        return StreamResult{io::GapFlushToJson(r), io::GapFlushSummary(r), r, {}};
+      },
+      o.trigger == "range" ? RangeTrigger(combining, o.combine) : Grouping());
 }
 
 void Run(const GapFlushCliOptions& o) {
@@ -109,6 +155,7 @@ void Run(const GapFlushCliOptions& o) {
     return;
   }
   if (o.images.empty()) throw Error("give the image(s) to measure, or a stream with --source");
+  if (o.trigger != "each") throw Error("--trigger is for a stream (--source, a video or --each)");
   const gapflush::GapFlushGauge gauge(sensor, options);
   if (!o.backgrounds.empty() && o.backgrounds.size() != o.images.size()) {
     throw Error("give one --background per image (" + std::to_string(o.images.size()) + " images, " +
@@ -141,6 +188,9 @@ void AddGapFlushCommand(CLI::App& app) {
   command->add_flag("--each", o->each, "measure every image on its own (a video always is): one result per frame");
   AddThreadsOption(command, &o->stream.threads);
   AddSourceOptions(command, &o->stream);
+  command->add_option("--trigger", o->trigger, "in a stream: each (every frame), or range (only with the joint in the working range, K frames combined)")
+      ->capture_default_str();
+  command->add_option("--combine", o->combine, "with --trigger range: frames combined into one result, K")->check(CLI::Range(1, 100))->capture_default_str();
   command->add_option("--sensor", o->sensor, "sensor.yaml or a built-in sensor")->capture_default_str();
   command->add_option("--background", o->backgrounds, "laser-off image to subtract (repeat once per image)")
       ->expected(1)

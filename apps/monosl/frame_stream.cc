@@ -14,15 +14,13 @@
 
 #include "cli_util.h"
 #include "monosl/acquire/frame_source.h"
+#include "monosl/acquire/stream_runner.h"
 #include "monosl/core/error.h"
 #include "monosl/core/image_file.h"
-#include "monosl/core/ordered_pipeline.h"
 #include "monosl/core/statistics.h"
 
 namespace monosl::cli {
 namespace {
-
-using Clock = std::chrono::steady_clock;
 
 std::atomic<bool> interrupted{false};
 void OnInterrupt(int) { interrupted = true; }
@@ -32,7 +30,6 @@ struct Measured {
   StreamResult result;
   std::string name;
   uint64_t id = 0;
-  double latency_ms = 0;  // from the frame's arrival to its result
 };
 
 // Ctrl-C ends the stream cleanly while it runs; the previous handler comes back after.
@@ -47,6 +44,23 @@ class InterruptScope {
  private:
   void (*previous_)(int);
 };
+
+// "monosl: 12 frame(s) in 0.59 s, 20.4 frames/s on 2 thread(s)", and for a camera what it received and dropped.
+void PrintSummary(const acquire::FrameSource& source, const acquire::StreamStats& s, int threads) {
+  std::fprintf(stderr, "monosl: %zu frame(s) in %.2f s, %.1f frames/s on %d thread(s)", s.measured, s.seconds,
+               s.seconds > 0 ? s.measured / s.seconds : 0.0, threads);
+  if (source.live()) {
+    const acquire::SourceCounts c = source.counts();
+    std::fprintf(stderr, "; %s: received %llu, measured %zu, dropped by the camera %llu, dropped by monosl %llu",
+                 source.description().c_str(), static_cast<unsigned long long>(c.received), s.measured,
+                 static_cast<unsigned long long>(c.dropped_by_camera), static_cast<unsigned long long>(s.dropped_by_monosl));
+    if (!s.latencies_ms.empty()) {
+      std::fprintf(stderr, "; latency median %.1f ms, max %.1f ms", Median(s.latencies_ms),
+                   *std::max_element(s.latencies_ms.begin(), s.latencies_ms.end()));
+    }
+  }
+  std::fprintf(stderr, "%s\n", interrupted ? " (interrupted)" : "");
+}
 
 std::unique_ptr<acquire::FrameSource> OpenStream(const StreamOptions& o) {
   if (!o.source.empty()) {
@@ -71,7 +85,7 @@ void AddSourceOptions(CLI::App* command, StreamOptions* o) {
 
 bool IsStream(const std::vector<std::string>& inputs, bool each) { return each || (inputs.size() == 1 && acquire::IsVideo(inputs[0])); }
 
-void MeasureStream(const StreamOptions& o, const std::function<StreamResult(const StreamFrame&)>& measure) {
+void MeasureStream(const StreamOptions& o, const std::function<StreamResult(const StreamFrame&)>& measure, const Grouping& grouping) {
   std::unique_ptr<acquire::FrameSource> source = OpenStream(o);
   const bool per_image_backgrounds = o.backgrounds.size() > 1;
   if (per_image_backgrounds && (!o.source.empty() || o.backgrounds.size() != o.inputs.size() || acquire::IsVideo(o.inputs[0]))) {
@@ -85,8 +99,9 @@ void MeasureStream(const StreamOptions& o, const std::function<StreamResult(cons
   cv::setNumThreads(1);
   const InterruptScope interrupt_scope;
 
-  size_t delivered = 0;
-  std::vector<double> latencies;
+  const std::function<void(StreamFrame*, size_t)> prepare = [&](StreamFrame* frame, size_t index) {
+    frame->background = per_image_backgrounds ? ReadImage(o.backgrounds[index]) : shared_background;
+  };
   const std::function<Measured(const StreamFrame&)> work = [&](const StreamFrame& frame) {
     Measured m;
     if (frame.encoded.empty()) {
@@ -99,86 +114,56 @@ void MeasureStream(const StreamOptions& o, const std::function<StreamResult(cons
     }
     m.name = frame.name;
     m.id = frame.id;
-    m.latency_ms = std::chrono::duration<double, std::milli>(Clock::now() - frame.arrived).count();
     return m;
   };
-  const std::function<void(Measured&&)> deliver = [&](Measured&& m) {
-    if (source->live()) latencies.push_back(m.latency_ms);
+  size_t printed = 0;
+  auto print = [&](StreamResult&& r) {
     if (o.json) {
-      m.result.json["frame"] = delivered;
-      m.result.json["source"] = m.name;
-      if (source->live()) {
-        m.result.json["frame_id"] = m.id;
-        m.result.json["latency_ms"] = m.latency_ms;
-      }
-      PrintJson(m.result.json);
+      r.json["frame"] = printed;
+      r.json["source"] = r.source;
+      PrintJson(r.json);
     } else {
-      std::printf("%s: %s\n", m.name.c_str(), m.result.text.c_str());
+      std::printf("%s: %s\n", r.source.c_str(), r.text.c_str());
       std::fflush(stdout);
     }
-    ++delivered;
+    ++printed;
+  };
+  const std::function<void(Measured&&, double)> deliver = [&](Measured&& m, double latency_ms) {
+    m.result.source = m.name;
+    if (source->live()) {
+      m.result.json["frame_id"] = m.id;
+      m.result.json["latency_ms"] = latency_ms;
+    }
+    if (!grouping) {
+      print(std::move(m.result));
+      return;
+    }
+    for (StreamResult& r : grouping(std::move(m.result), false)) print(std::move(r));
+  };
+  const bool terminal = source->live() && isatty(STDERR_FILENO);
+  double shown = 0;
+  const std::function<void(const acquire::StreamStats&)> progress = [&](const acquire::StreamStats& s) {
+    if (!terminal || s.seconds < shown + 1.0) return;
+    shown = s.seconds;
+    std::fprintf(stderr, "\r%.1f frames/s, %zu measured, %llu dropped   ", s.measured / s.seconds, s.measured,
+                 static_cast<unsigned long long>(s.dropped_by_monosl + source->counts().dropped_by_camera));
   };
 
-  const auto start = Clock::now();
-  const bool progress = source->live() && isatty(STDERR_FILENO);
-  auto last_progress = start;
-  uint64_t dropped_by_monosl = 0;
-  OrderedRun<StreamFrame, Measured> run(work, deliver);
-  run.Start(threads);
-  const size_t ahead = 2 * static_cast<size_t>(threads);
-  size_t read = 0;
-  std::exception_ptr read_error;
+  acquire::StreamStats stats;
+  std::exception_ptr error;
   try {
-    for (;;) {
-      if (interrupted || (o.max_frames > 0 && read >= static_cast<size_t>(o.max_frames))) break;
-      if (o.duration_s > 0 && std::chrono::duration<double>(Clock::now() - start).count() >= o.duration_s) break;
-      StreamFrame frame;
-      try {
-        if (!source->Next(&frame)) break;
-      } catch (...) {
-        read_error = std::current_exception();  // the frames before it are still measured
-        break;
-      }
-      frame.background = per_image_backgrounds ? ReadImage(o.backgrounds[read]) : shared_background;
-      ++read;
-      if (source->live() && run.pending() >= ahead) {
-        ++dropped_by_monosl;  // every thread busy: the frame's buffer goes back to the camera
-      } else {
-        run.Push(std::move(frame));
-      }
-      while (run.TryDeliverNext()) {
-      }
-      while (!source->live() && run.pending() >= ahead) run.DeliverNext();
-      if (progress && Clock::now() - last_progress > std::chrono::seconds(1)) {
-        last_progress = Clock::now();
-        const double seconds = std::chrono::duration<double>(last_progress - start).count();
-        std::fprintf(stderr, "\r%.1f frames/s, %zu measured, %llu dropped   ", delivered / seconds, delivered,
-                     static_cast<unsigned long long>(dropped_by_monosl + source->counts().dropped_by_camera));
-      }
-    }
-    while (run.pending() > 0) run.DeliverNext();
+    acquire::MeasureFrames<StreamFrame, Measured>(*source, threads, {o.max_frames, o.duration_s, &interrupted}, prepare, work, deliver,
+                                                  progress, &stats);
   } catch (...) {
-    run.Stop();
-    cv::setNumThreads(opencv_threads);
-    throw;
+    error = std::current_exception();
   }
-  run.Stop();
   cv::setNumThreads(opencv_threads);
-  if (progress) std::fprintf(stderr, "\n");
-  const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
-  std::fprintf(stderr, "monosl: %zu frame(s) in %.2f s, %.1f frames/s on %d thread(s)", delivered, seconds,
-               seconds > 0 ? delivered / seconds : 0.0, threads);
-  if (source->live()) {
-    const acquire::SourceCounts c = source->counts();
-    std::fprintf(stderr, "; %s: received %llu, measured %zu, dropped by the camera %llu, dropped by monosl %llu",
-                 source->description().c_str(), static_cast<unsigned long long>(c.received), delivered,
-                 static_cast<unsigned long long>(c.dropped_by_camera), static_cast<unsigned long long>(dropped_by_monosl));
-    if (!latencies.empty()) {
-      std::fprintf(stderr, "; latency median %.1f ms, max %.1f ms", Median(latencies), *std::max_element(latencies.begin(), latencies.end()));
-    }
+  if (grouping && !error) {
+    for (StreamResult& r : grouping(StreamResult{}, true)) print(std::move(r));
   }
-  std::fprintf(stderr, "%s\n", interrupted ? " (interrupted)" : "");
-  if (read_error) std::rethrow_exception(read_error);
+  if (terminal) std::fprintf(stderr, "\n");
+  PrintSummary(*source, stats, threads);
+  if (error) std::rethrow_exception(error);
 }
 
 }  // namespace monosl::cli

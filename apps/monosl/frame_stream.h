@@ -1,6 +1,7 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <any>
 #include <functional>
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
@@ -20,7 +21,14 @@ struct StreamFrame : acquire::Frame {
 struct StreamResult {
   nlohmann::json json;
   std::string text;
+  std::any measurement;  // the command's own result, for a Grouping
+  std::string source;    // what it was measured from (set by the stream)
 };
+
+// Turns the results, in frame order, into what is printed: none, one, or
+// several (e.g. K frames of one joint combined). Called once more with
+// `end` set (and an empty result) when the stream ends.
+using Grouping = std::function<std::vector<StreamResult>(StreamResult&& result, bool end)>;
 
 // What a stream is read from, how many threads measure it, and when it ends.
 struct StreamOptions {
@@ -49,6 +57,7 @@ bool IsStream(const std::vector<std::string>& inputs, bool each);
 // Ctrl-C, --max-frames or --duration end the stream; a summary line on
 // stderr gives the frame rate and, for a camera, the frames received,
 // measured and dropped and the latency from arrival to result.
-void MeasureStream(const StreamOptions& options, const std::function<StreamResult(const StreamFrame&)>& measure);
+void MeasureStream(const StreamOptions& options, const std::function<StreamResult(const StreamFrame&)>& measure,
+                   const Grouping& grouping = nullptr);
 
 }  // namespace monosl::cli

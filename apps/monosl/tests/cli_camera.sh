@@ -32,6 +32,30 @@ while read -r line; do
 done <camera.jsonl
 grep -q 'received 9, measured 9, dropped by the camera 0, dropped by monosl 0' camera.err
 
+# --trigger range: only the frames with the joint in range, three at a time
+# combined into one result; the frames without a target are left out.
+mkdir trigger
+"$monosl" simulate gapflush --gap 4 --supersampling 1 -o empty >/dev/null
+cp empty/image_off.png trigger/a_empty.png
+cp empty/image_off.png trigger/c_empty.png
+for seed in 1 2 3; do
+  for gap in 4 5; do
+    "$monosl" simulate gapflush --gap "$gap" --seed "$seed" --supersampling 1 --laser-off off -o "t$gap$seed" >/dev/null
+  done
+  cp "t4$seed/image.png" "trigger/b_gap4_$seed.png"
+  cp "t5$seed/image.png" "trigger/d_gap5_$seed.png"
+done
+"$monosl" gapflush --source "aravis:Fake_1?fill=$dir/trigger&fps=20" --trigger range --combine 3 --max-frames 8 --json \
+  >trigger.jsonl 2>/dev/null
+test "$(wc -l <trigger.jsonl)" -eq 2
+sed -n 1p trigger.jsonl >first.json
+sed -n 2p trigger.jsonl >second.json
+near "$(number gap_mm first.json)" 4 0.02
+near "$(number gap_mm second.json)" 5 0.02
+grep -q '"images_used":3' first.json
+grep -q '"images_used":3' second.json
+fails "for a stream" "$monosl" gapflush --trigger range g3/image.png
+
 # A folder as a stream.
 "$monosl" gapflush --source "dir:$dir/fill" --json >folder.jsonl 2>/dev/null
 test "$(grep -c '"status":"ok"' folder.jsonl)" -eq 3
