@@ -6,7 +6,7 @@
 #include <memory>
 
 #include "cli_util.h"
-#include "monosl/acquire/frame_source.h"
+#include "frame_stream.h"
 #include "monosl/core/file_checks.h"
 #include "monosl/core/image_file.h"
 #include "monosl/sinks/line_sink.h"
@@ -21,6 +21,7 @@ namespace {
 
 struct SlipCliOptions {
   std::vector<std::string> inputs;
+  StreamOptions stream;  // --source, --max-frames, --duration
   std::string sensor = "slip";
   double threshold = 0.5;
   bool json = false;
@@ -47,12 +48,12 @@ void Run(const SlipCliOptions& o) {
   if (!o.overlay_dir.empty()) PrepareOutputFolder(o.overlay_dir, "--overlay-dir");
   const nlohmann::json truth = o.truth.empty() ? nlohmann::json() : LoadTruthFrames(o.truth);
 
-  const std::unique_ptr<acquire::FrameSource> source = acquire::OpenFiles(o.inputs);
+  SequentialFrames frames(o.inputs, o.stream);
   acquire::Frame next;
   cv::Mat frame;
   double sum_sq = 0, worst = 0;
   int measured = 0, events = 0, true_events = 0, missed = 0, false_events = 0, count = 0;
-  while (source->Next(&next)) {
+  while (frames.Next(&next)) {
     frame = next.image;
     const slip::SlipFeatures features = slip::DetectSlipFeatures(frame, sensor);
     const slip::FacePose pose = slip::EstimateFacePose(features, sensor);
@@ -106,7 +107,8 @@ void Run(const SlipCliOptions& o) {
 void AddSlipCommand(CLI::App& app) {
   auto o = std::make_shared<SlipCliOptions>();
   CLI::App* command = app.add_subcommand("slip", "Follow a grasped object's slip from a partly visible rectangle and one laser line");
-  command->add_option("inputs", o->inputs, "frames (images, in order) or one video")->required();
+  command->add_option("inputs", o->inputs, "frames (images, in order) or one video");
+  AddSourceOptions(command, &o->stream);
   command->add_option("--sensor", o->sensor, "sensor.yaml or a built-in sensor")->capture_default_str();
   command->add_option("--threshold", o->threshold, "a per-frame increment above this is a slip event (mm)")->capture_default_str();
   command->add_flag("--json", o->json, "one JSON line per frame");

@@ -26,7 +26,7 @@ struct SurfaceCliOptions {
   bool no_range_check = false;
   bool json = false;
   bool each = false;
-  int threads = 0;
+  StreamOptions stream;  // --threads, --source, --max-frames, --duration
 };
 
 surface::SurfaceOptions ToOptions(const SurfaceCliOptions& o) {
@@ -69,9 +69,15 @@ void RunStream(const SurfaceCliOptions& o, const Sensor& sensor, const surface::
   if (!o.poses.empty() || !o.ply.empty() || !o.grid_tiff.empty() || !o.grid_png.empty() || !o.grid_mesh.empty()) {
     throw Error("--poses, --ply and the grid files are for one measurement; leave them out when measuring every frame");
   }
-  MeasureStream({o.images, o.backgrounds, o.threads, o.json, {}, 0, 0}, [&](const StreamFrame& frame) {
+  StreamOptions stream = o.stream;
+  stream.inputs = o.images;
+  stream.backgrounds = o.backgrounds;
+  stream.json = o.json;
+  MeasureStream(stream, [&](const StreamFrame& frame) {
     const std::vector<cv::Mat> backgrounds = frame.background.empty() ? std::vector<cv::Mat>{} : std::vector<cv::Mat>{frame.background};
-    const surface::SurfaceMeasurement m = surface::MeasureSurface(sensor, {frame.image}, backgrounds, {}, options);
+    surface::SurfaceOptions frame_options = options;
+    if (frame.bayer != BayerPattern::kNone) frame_options.stripes.bayer = frame.bayer;  // a camera's raw frames
+    const surface::SurfaceMeasurement m = surface::MeasureSurface(sensor, {frame.image}, backgrounds, {}, frame_options);
     const surface::PlaneEstimate& plane = m.plane;
     char text[256];
     if (plane.status == surface::PlaneStatus::kOk) {
@@ -91,10 +97,11 @@ void Run(const SurfaceCliOptions& o) {
   }
   const Sensor sensor = LoadSensorArgument(o.sensor);
   const surface::SurfaceOptions options = ToOptions(o);
-  if (IsStream(o.images, o.each)) {
+  if (!o.stream.source.empty() || IsStream(o.images, o.each)) {
     RunStream(o, sensor, options);
     return;
   }
+  if (o.images.empty()) throw Error("give the image(s) to measure, or a stream with --source");
   if (!o.backgrounds.empty() && o.backgrounds.size() != o.images.size()) throw Error("give one --background per image");
   const std::vector<Eigen::Isometry3d> poses =
       o.poses.empty() ? std::vector<Eigen::Isometry3d>{} : surface::PosesForImages(surface::ReadPoses(o.poses), o.images);
@@ -120,9 +127,10 @@ void Run(const SurfaceCliOptions& o) {
 void AddSurfaceCommand(CLI::App& app) {
   auto o = std::make_shared<SurfaceCliOptions>();
   CLI::App* command = app.add_subcommand("surface", "Measure a surface: plane angle and distance, height grid, landing site");
-  command->add_option("images", o->images, "image(s), several fused with --poses; or a video")->required();
+  command->add_option("images", o->images, "image(s), several fused with --poses; or a video");
   command->add_flag("--each", o->each, "measure every image on its own (a video always is): one result per frame");
-  AddThreadsOption(command, &o->threads);
+  AddThreadsOption(command, &o->stream.threads);
+  AddSourceOptions(command, &o->stream);
   command->add_option("--sensor", o->sensor, "sensor.yaml or a built-in sensor")->capture_default_str();
   command->add_option("--background", o->backgrounds, "laser-off image to subtract (repeat once per image)")
       ->expected(1)

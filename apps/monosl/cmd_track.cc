@@ -7,7 +7,7 @@
 #include <memory>
 
 #include "cli_util.h"
-#include "monosl/acquire/frame_source.h"
+#include "frame_stream.h"
 #include "monosl/core/file_checks.h"
 #include "monosl/core/image_file.h"
 #include "monosl/io/overlay.h"
@@ -19,6 +19,7 @@ namespace {
 
 struct TrackCliOptions {
   std::vector<std::string> inputs;
+  StreamOptions stream;  // --source, --max-frames, --duration
   std::string init, truth, overlay_dir, overlay_video;
   bool json = false, automatic = false;
   track::TrackerOptions tracker;
@@ -40,12 +41,12 @@ void Run(const TrackCliOptions& o) {
   const nlohmann::json truth = o.truth.empty() ? nlohmann::json() : LoadTruthFrames(o.truth);
   if (!o.overlay_dir.empty()) PrepareOutputFolder(o.overlay_dir, "--overlay-dir");
   if (!o.overlay_video.empty()) RequireOutputPath(o.overlay_video, o.inputs, "--overlay-video");
-  const std::unique_ptr<acquire::FrameSource> source = acquire::OpenFiles(o.inputs);
+  SequentialFrames frames(o.inputs, o.stream);
   acquire::Frame next;
   cv::VideoWriter video;
   cv::Mat frame;
   int count = 0, visible = 0, hits = 0, wrong = 0, invisible = 0, held_on_invisible = 0;
-  while (source->Next(&next)) {
+  while (frames.Next(&next)) {
     frame = next.image;
     if (frame.channels() == 4 && frame.depth() == CV_8U) cv::cvtColor(frame, frame, cv::COLOR_BGRA2BGR);  // PNGs with alpha
     if (frame.channels() != 3 || frame.depth() != CV_8U) {
@@ -78,7 +79,7 @@ void Run(const TrackCliOptions& o) {
         if (!video.isOpened()) {
           const bool avi = std::filesystem::path(o.overlay_video).extension() == ".avi";
           const int fourcc = avi ? cv::VideoWriter::fourcc('M', 'J', 'P', 'G') : cv::VideoWriter::fourcc('m', 'p', '4', 'v');
-          video.open(o.overlay_video, fourcc, source->frame_rate(), canvas.size());
+          video.open(o.overlay_video, fourcc, frames.source().frame_rate(), canvas.size());
           if (!video.isOpened()) throw Error(o.overlay_video + ": cannot write the video; use .avi or .mp4, or --overlay-dir for PNG frames");
         }
         video.write(canvas);
@@ -115,7 +116,8 @@ void Run(const TrackCliOptions& o) {
 void AddTrackCommand(CLI::App& app) {
   auto o = std::make_shared<TrackCliOptions>();
   CLI::App* command = app.add_subcommand("track", "Follow a coloured circular object through frames, fusing colour and shape");
-  command->add_option("inputs", o->inputs, "frames (8-bit colour images, in order) or one video")->required();
+  command->add_option("inputs", o->inputs, "frames (8-bit colour images, in order) or one video");
+  AddSourceOptions(command, &o->stream);
   CLI::Option* init =
       command->add_option("--init", o->init, "x,y,r of the target in the first frame (px)");
   command->add_flag("--auto", o->automatic, "take the first frame's best circle as the target (the default without --init)")->excludes(init);

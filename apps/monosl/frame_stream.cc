@@ -83,6 +83,32 @@ void AddSourceOptions(CLI::App* command, StreamOptions* o) {
   command->add_option("--duration", o->duration_s, "end the stream after this many seconds")->check(CLI::Range(0.001, 1e7));
 }
 
+SequentialFrames::SequentialFrames(const std::vector<std::string>& inputs, const StreamOptions& options) : limits_(options) {
+  if (inputs.empty() && options.source.empty()) throw Error("give the frames (images in order, or a video), or a stream with --source");
+  StreamOptions o = options;
+  o.inputs = inputs;
+  source_ = OpenStream(o);
+  interrupted = false;
+  previous_handler_ = std::signal(SIGINT, OnInterrupt);
+  start_ = std::chrono::steady_clock::now();
+}
+
+SequentialFrames::~SequentialFrames() { std::signal(SIGINT, previous_handler_); }
+
+bool SequentialFrames::Next(acquire::Frame* frame) {
+  if (interrupted || (limits_.max_frames > 0 && read_ >= limits_.max_frames)) return false;
+  if (limits_.duration_s > 0 && std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count() >= limits_.duration_s) {
+    return false;
+  }
+  if (!source_->Next(frame)) return false;
+  if (!frame->encoded.empty()) {
+    frame->image = DecodeImage(frame->encoded, frame->name);
+    frame->encoded.clear();
+  }
+  ++read_;
+  return true;
+}
+
 bool IsStream(const std::vector<std::string>& inputs, bool each) { return each || (inputs.size() == 1 && acquire::IsVideo(inputs[0])); }
 
 void MeasureStream(const StreamOptions& o, const std::function<StreamResult(const StreamFrame&)>& measure, const Grouping& grouping) {

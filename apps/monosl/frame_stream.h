@@ -2,13 +2,15 @@
 
 #include <CLI/CLI.hpp>
 #include <any>
+#include <chrono>
 #include <functional>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 #include <string>
 #include <vector>
 
-#include "monosl/acquire/frame.h"
+#include "monosl/acquire/frame_source.h"
 
 namespace monosl::cli {
 
@@ -45,6 +47,24 @@ struct StreamOptions {
 void AddThreadsOption(CLI::App* command, int* threads);
 // Adds --source, --max-frames and --duration.
 void AddSourceOptions(CLI::App* command, StreamOptions* options);
+
+// The frames of a command that measures them in order on one thread (slip,
+// track): image files or a video, or a --source, until its end, a limit of
+// `options` or Ctrl-C.
+class SequentialFrames {
+ public:
+  SequentialFrames(const std::vector<std::string>& inputs, const StreamOptions& options);
+  ~SequentialFrames();
+  bool Next(acquire::Frame* frame);
+  const acquire::FrameSource& source() const { return *source_; }
+
+ private:
+  std::unique_ptr<acquire::FrameSource> source_;
+  StreamOptions limits_;
+  long read_ = 0;
+  std::chrono::steady_clock::time_point start_;
+  void (*previous_handler_)(int);
+};
 
 // True when inputs are measured frame by frame: a video, or `each` asked for.
 bool IsStream(const std::vector<std::string>& inputs, bool each);

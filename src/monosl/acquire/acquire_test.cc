@@ -9,6 +9,7 @@
 #include "monosl/acquire/frame_source.h"
 #include "monosl/core/error.h"
 #include "monosl/core/image_file.h"
+#include "monosl/core/sensor_design.h"
 #include "monosl/gapflush/gauge.h"
 #include "monosl/testing/rendered_scene.h"
 
@@ -87,6 +88,26 @@ TEST(FrameSources, AVideoGivesItsFramesWithTheirIndex) {
   }
   EXPECT_EQ(count, 4);
   EXPECT_NEAR(source->frame_rate(), 25, 0.01);
+}
+
+TEST(FrameSources, TheSimulatorStreamsAJointMovingAlongItsLength) {
+  std::unique_ptr<FrameSource> source = OpenSource("sim:gapflush?gap=4.3&frames=2&sweep=20");
+  const Sensor sensor = BuiltinSensor("thesis");
+  const gapflush::GapFlushGauge gauge(sensor, gapflush::GapFlushOptions{});
+  Frame frame;
+  std::vector<cv::Mat> images;
+  while (source->Next(&frame)) {
+    EXPECT_EQ(frame.name, "sim:gapflush#" + std::to_string(images.size()));
+    const gapflush::GapFlushResult r = gauge.Measure(frame.image);
+    ASSERT_EQ(r.status, gapflush::GapFlushStatus::kOk) << r.reason;
+    EXPECT_NEAR(r.gap_mm, 4.3, 0.02);
+    images.push_back(frame.image);
+  }
+  ASSERT_EQ(images.size(), 2u);
+  EXPECT_GT(cv::norm(images[0], images[1], cv::NORM_L1), 0) << "the specimen moved between the frames";
+  EXPECT_NE(MessageOf([] { OpenSource("sim:plane?sweep=5"); }).find("moves by its own frames"), std::string::npos);
+  EXPECT_NE(MessageOf([] { OpenSource("sim:gapflush?gapp=4"); }).find("has no parameter 'gapp'"), std::string::npos);
+  EXPECT_NE(MessageOf([] { OpenSource("sim:gapflush?frames=0"); }).find("frames must be 1…100000"), std::string::npos);
 }
 
 TEST(FrameSources, BadUrisAreNamed) {

@@ -9,6 +9,7 @@
 #include <map>
 #include <mutex>
 
+#include "monosl/acquire/uri.h"
 #include "monosl/core/error.h"
 #include "monosl/core/image_file.h"
 #include "monosl/core/number_parsing.h"
@@ -81,26 +82,14 @@ struct Settings {
 
 Settings ParseSettings(const std::string& text) {
   static const char* known[] = {"exposure", "gain", "fps", "roi", "format", "buffers", "timeout", "fill"};
-  Settings s;
-  const size_t query = text.find('?');
-  s.device = text.substr(0, query);
-  if (s.device.empty()) throw Error("aravis: give a device id, e.g. aravis:Fake_1 (monosl camera list shows the cameras)");
-  if (query == std::string::npos) return s;
-  const std::string rest = text.substr(query + 1);
-  size_t start = 0;
-  while (start <= rest.size()) {
-    const size_t end = std::min(rest.find('&', start), rest.size());
-    const std::string pair = rest.substr(start, end - start);
-    const size_t equals = pair.find('=');
-    const std::string key = pair.substr(0, equals);
-    if (equals == std::string::npos || equals == 0) throw Error("aravis:" + text + ": settings are key=value pairs joined by &, got '" + pair + "'");
+  const SourceUri uri = ParseSourceUri("aravis", text);
+  if (uri.name.empty()) throw Error("aravis: give a device id, e.g. aravis:Fake_1 (monosl camera list shows the cameras)");
+  for (const auto& [key, value] : uri.settings) {
     if (std::find_if(std::begin(known), std::end(known), [&](const char* k) { return key == k; }) == std::end(known)) {
       throw Error("aravis: unknown setting '" + key + "'; the settings are exposure, gain, fps, roi, format, buffers, timeout, fill");
     }
-    s.values[key] = pair.substr(equals + 1);
-    start = end + 1;
   }
-  return s;
+  return Settings{uri.name, uri.settings};
 }
 
 // The fake camera's frames from a folder of images, in a loop (Aravis's fill-pattern callback).

@@ -7,6 +7,7 @@
 #include <filesystem>
 
 #include "monosl/acquire/aravis_source.h"
+#include "monosl/acquire/sim_source.h"
 #include "monosl/core/error.h"
 #include "monosl/core/file_checks.h"
 #include "monosl/core/image_file.h"
@@ -116,8 +117,9 @@ std::unique_ptr<FrameSource> OpenSource(const std::string& uri) {
   if (uri.rfind("dir:", 0) == 0) return OpenFolder(rest(4));
   if (uri.rfind("video:", 0) == 0) return std::make_unique<VideoFile>(rest(6));
   if (uri.rfind("aravis:", 0) == 0) return OpenAravisCamera(rest(7));
+  if (uri.rfind("sim:", 0) == 0) return OpenSimulation(rest(4));
   if (IsVideo(uri)) return std::make_unique<VideoFile>(uri);
-  throw Error("unknown frame source '" + uri + "'; give dir:FOLDER, a video file, or aravis:DEVICE (monosl camera list shows the cameras)");
+  throw Error("unknown frame source '" + uri + "'; give dir:FOLDER, a video file, sim:SCENE or aravis:DEVICE (monosl camera list shows the cameras)");
 }
 
 }  // namespace monosl::acquire

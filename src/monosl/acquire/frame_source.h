@@ -31,6 +31,7 @@ bool IsVideo(const std::string& path);
 // A source named by a URI (docs/formats.md "Frame sources"):
 //   dir:FOLDER           the folder's images in name order
 //   video:FILE, FILE     a video file (.avi, .mp4, .mkv, .mov, .webm, .mjpeg)
+//   sim:SCENE[?…]        the virtual sensor rendering a built-in scene, moving
 //   aravis:DEVICE[?…]    a GigE Vision or USB3 Vision camera through Aravis
 //                        (aravis:Fake_1 is Aravis's in-process fake camera)
 // Throws monosl::Error naming what is wrong with the URI.
