@@ -156,6 +156,7 @@ void Run(const GapFlushCliOptions& o) {
   }
   if (o.images.empty()) throw Error("give the image(s) to measure, or a stream with --source");
   if (o.trigger != "each") throw Error("--trigger is for a stream (--source, a video or --each)");
+  RequireNoStreamOptions(o.stream);
   const gapflush::GapFlushGauge gauge(sensor, options);
   if (!o.backgrounds.empty() && o.backgrounds.size() != o.images.size()) {
     throw Error("give one --background per image (" + std::to_string(o.images.size()) + " images, " +

@@ -102,6 +102,7 @@ void Run(const SurfaceCliOptions& o) {
     return;
   }
   if (o.images.empty()) throw Error("give the image(s) to measure, or a stream with --source");
+  RequireNoStreamOptions(o.stream);
   if (!o.backgrounds.empty() && o.backgrounds.size() != o.images.size()) throw Error("give one --background per image");
   const std::vector<Eigen::Isometry3d> poses =
       o.poses.empty() ? std::vector<Eigen::Isometry3d>{} : surface::PosesForImages(surface::ReadPoses(o.poses), o.images);

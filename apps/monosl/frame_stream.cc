@@ -22,7 +22,7 @@
 namespace monosl::cli {
 namespace {
 
-std::atomic<bool> interrupted{false};
+std::atomic<bool>& interrupted = acquire::StopRequested();
 void OnInterrupt(int) { interrupted = true; }
 
 // A result on its way to the output, with where it came from.
@@ -65,8 +65,11 @@ void PrintSummary(const acquire::FrameSource& source, const acquire::StreamStats
 std::unique_ptr<acquire::FrameSource> OpenStream(const StreamOptions& o) {
   if (!o.source.empty()) {
     if (!o.inputs.empty()) throw Error("give the frames either as files or with --source, not both");
-    return acquire::OpenSource(o.source);
+    std::unique_ptr<acquire::FrameSource> source = acquire::OpenSource(o.source);
+    if (o.background_every > 0) source->SwitchLaserEvery(o.background_every);
+    return source;
   }
+  if (o.background_every > 0) throw Error("--background-every is for a camera (--source aravis:…)");
   return acquire::OpenFiles(o.inputs, true);
 }
 
@@ -81,6 +84,9 @@ void AddSourceOptions(CLI::App* command, StreamOptions* o) {
   command->add_option("--source", o->source, "measure a stream: dir:FOLDER, a video, or aravis:CAMERA (docs/formats.md \"Frame sources\")");
   command->add_option("--max-frames", o->max_frames, "end the stream after this many frames")->check(CLI::Range(1L, 1000000000L));
   command->add_option("--duration", o->duration_s, "end the stream after this many seconds")->check(CLI::Range(0.001, 1e7));
+  command->add_option("--background-every", o->background_every,
+                      "a camera: switch the laser off for one frame in N (its digital output line) as the background of the next ones")
+      ->check(CLI::Range(2, 100000));
 }
 
 SequentialFrames::SequentialFrames(const std::vector<std::string>& inputs, const StreamOptions& options) : limits_(options) {
@@ -109,6 +115,12 @@ bool SequentialFrames::Next(acquire::Frame* frame) {
   return true;
 }
 
+void RequireNoStreamOptions(const StreamOptions& o) {
+  if (o.max_frames > 0 || o.duration_s > 0 || o.background_every > 0) {
+    throw Error("--max-frames, --duration and --background-every are for a stream (--source, a video or --each)");
+  }
+}
+
 bool IsStream(const std::vector<std::string>& inputs, bool each) { return each || (inputs.size() == 1 && acquire::IsVideo(inputs[0])); }
 
 void MeasureStream(const StreamOptions& o, const std::function<StreamResult(const StreamFrame&)>& measure, const Grouping& grouping) {
@@ -126,6 +138,7 @@ void MeasureStream(const StreamOptions& o, const std::function<StreamResult(cons
   const InterruptScope interrupt_scope;
 
   const std::function<void(StreamFrame*, size_t)> prepare = [&](StreamFrame* frame, size_t index) {
+    if (!frame->background.empty()) return;  // the camera's own laser-off frame
     frame->background = per_image_backgrounds ? ReadImage(o.backgrounds[index]) : shared_background;
   };
   const std::function<Measured(const StreamFrame&)> work = [&](const StreamFrame& frame) {

@@ -15,9 +15,7 @@
 namespace monosl::cli {
 
 // One frame of a stream, decoded, with its laser-off image (may be empty).
-struct StreamFrame : acquire::Frame {
-  cv::Mat background;
-};
+using StreamFrame = acquire::Frame;
 
 // One frame's result: the JSON object of --json and the line printed without it.
 struct StreamResult {
@@ -41,6 +39,7 @@ struct StreamOptions {
   std::string source;                    // a frame-source URI (dir:, video, aravis:) instead of `inputs`
   long max_frames = 0;                   // 0: no limit
   double duration_s = 0;                 // 0: no limit
+  int background_every = 0;              // a camera: the laser off for one frame in N, the background of the next ones
 };
 
 // Adds --threads to a measuring command.
@@ -65,6 +64,10 @@ class SequentialFrames {
   std::chrono::steady_clock::time_point start_;
   void (*previous_handler_)(int);
 };
+
+// Throws when options that only a stream has (--max-frames, --duration,
+// --background-every) are given to a single measurement.
+void RequireNoStreamOptions(const StreamOptions& options);
 
 // True when inputs are measured frame by frame: a video, or `each` asked for.
 bool IsStream(const std::vector<std::string>& inputs, bool each);

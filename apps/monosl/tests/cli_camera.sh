@@ -60,11 +60,37 @@ fails "for a stream" "$monosl" gapflush --trigger range g3/image.png
 "$monosl" gapflush --source "dir:$dir/fill" --json >folder.jsonl 2>/dev/null
 test "$(grep -c '"status":"ok"' folder.jsonl)" -eq 3
 
+# A watched folder: images measured as they appear.
+mkdir watched
+(sleep 0.5; cp fill/joint_3.png watched/a.png; sleep 0.3; cp fill/joint_5.png watched/b.png) &
+timeout 30 "$monosl" gapflush --source "dir:$dir/watched?watch=1" --max-frames 2 --json >watched.jsonl 2>/dev/null
+sed -n 1p watched.jsonl >w1.json
+sed -n 2p watched.jsonl >w2.json
+near "$(number gap_mm w1.json)" 3 0.05
+near "$(number gap_mm w2.json)" 5 0.05
+
+# Ctrl-C ends a camera stream cleanly: exit 0 and the summary says so.
+"$monosl" gapflush --source "aravis:Fake_1?fill=$dir/fill&fps=20" --json >interrupted.jsonl 2>interrupted.err &
+stream=$!
+for attempt in $(seq 1 200); do
+  if [ -s interrupted.jsonl ] && [ "$(wc -l <interrupted.jsonl)" -ge 5 ]; then break; fi
+  sleep 0.1
+done
+kill -INT "$stream"
+rc=0
+wait "$stream" || rc=$?
+test "$rc" -eq 0
+grep -q 'dropped by monosl 0; .*(interrupted)$' interrupted.err
+test "$(wc -l <interrupted.jsonl)" -ge 5
+
 # Bad sources and a camera that stops delivering: exit code 2 and the problem named.
 fails "unknown frame source" "$monosl" gapflush --source ftp://camera
 fails "not found; monosl camera list" "$monosl" gapflush --source aravis:NoSuchCamera_9
 fails "unknown setting 'shutter'" "$monosl" gapflush --source "aravis:Fake_1?shutter=2"
 fails "not both" "$monosl" gapflush --source "dir:$dir/fill" g3/image.png
+fails "has no digital output line to switch the laser" "$monosl" gapflush --source aravis:Fake_1 --background-every 10
+fails "is not a camera" "$monosl" gapflush --source "dir:$dir/fill" --background-every 10
+fails "are for a stream" "$monosl" gapflush --max-frames 3 g3/image.png
 set +e
 "$monosl" gapflush --source "aravis:Fake_1?fps=0.1&timeout=0.3" --max-frames 3 >stalled.out 2>stalled.err
 rc=$?

@@ -139,7 +139,62 @@ class AravisCamera : public FrameSource {
   }
   ~AravisCamera() override { Close(); }
 
+  // The laser is wired to the camera's first user output (GenICam
+  // LineSelector/LineMode/LineSource, UserOutputSelector/UserOutputValue).
+  void SwitchLaserEvery(int n) override {
+    static const char* needed[] = {"LineSelector", "LineSource", "UserOutputSelector", "UserOutputValue"};
+    std::string missing;
+    for (const char* feature : needed) {
+      GError* error = nullptr;
+      const bool available = arv_camera_is_feature_available(camera_, feature, &error);
+      if (error) g_error_free(error);
+      if (!available) missing += (missing.empty() ? "" : ", ") + std::string(feature);
+    }
+    if (!missing.empty()) {
+      throw Error("camera " + device_ + " has no digital output line to switch the laser (no " + missing +
+                  "); --background-every needs the laser wired to one, or give laser-off frames with --background");
+    }
+    GError* error = nullptr;
+    arv_camera_set_string(camera_, "LineSelector", "Line1", &error);
+    if (!error && arv_camera_is_feature_available(camera_, "LineMode", nullptr)) arv_camera_set_string(camera_, "LineMode", "Output", &error);
+    if (!error) arv_camera_set_string(camera_, "LineSource", "UserOutput1", &error);
+    if (!error) arv_camera_set_string(camera_, "UserOutputSelector", "UserOutput1", &error);
+    ThrowOn(error, device_, "route its user output 1 to line 1 for the laser");
+    SetLaser(true);
+    laser_off_every_ = n;
+  }
+
   bool Next(Frame* frame) override {
+    if (laser_off_every_ > 0 && counts_.received % static_cast<uint64_t>(laser_off_every_ - 1) == 0) TakeBackground();
+    if (!NextBuffer(frame)) return false;
+    frame->background = background_;
+    return true;
+  }
+
+ private:
+  void SetLaser(bool on) {
+    GError* error = nullptr;
+    arv_camera_set_boolean(camera_, "UserOutputValue", on, &error);
+    ThrowOn(error, device_, std::string("switch the laser ") + (on ? "on" : "off"));
+  }
+
+  // Laser off; the frame in flight (exposed with the laser on, perhaps) is
+  // skipped and the next one kept as the background; laser on, and again
+  // the frame in flight skipped.
+  void TakeBackground() {
+    Frame skipped, off;
+    SetLaser(false);
+    NextBuffer(&skipped);
+    NextBuffer(&off);
+    background_ = off.image.clone();
+    SetLaser(true);
+    NextBuffer(&skipped);
+    counts_.received -= 3;  // not frames of the stream
+    laser_off_frames_ += 1;
+  }
+
+  // The next complete buffer as a frame; incomplete ones go back to the camera.
+  bool NextBuffer(Frame* frame) {
     for (;;) {
       ArvBuffer* buffer = arv_stream_timeout_pop_buffer(pool_->stream, timeout_us_);
       if (!buffer) {
@@ -156,6 +211,7 @@ class AravisCamera : public FrameSource {
       return true;
     }
   }
+ public:
   SourceCounts counts() const override {
     SourceCounts c = counts_;
     guint64 completed = 0, failures = 0, underruns = 0;
@@ -313,6 +369,9 @@ class AravisCamera : public FrameSource {
 
   std::string device_;
   ArvCamera* camera_ = nullptr;
+  int laser_off_every_ = 0;
+  cv::Mat background_;
+  uint64_t laser_off_frames_ = 0;
   std::shared_ptr<BufferPool> pool_;
   std::unique_ptr<FakeFill> fill_;
   PixelLayout layout_{CV_8UC1, BayerPattern::kNone, false};

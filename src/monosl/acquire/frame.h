@@ -19,6 +19,7 @@ struct Frame {
   cv::Mat image;
   std::shared_ptr<void> lease;
   std::vector<uint8_t> encoded;  // an image file's bytes, decoded later (on a measuring thread); `image` is then empty
+  cv::Mat background;            // the laser-off frame that belongs to it, when there is one
   std::string name;              // "a.png", "run.mp4:12", "aravis:Fake_1#1043"
   uint64_t id = 0;               // the camera's frame id, or the index in the source
   uint64_t timestamp_ns = 0;     // the camera's exposure time stamp; 0 for files

@@ -5,9 +5,13 @@
 #include <algorithm>
 #include <cctype>
 #include <filesystem>
+#include <map>
+#include <set>
+#include <thread>
 
 #include "monosl/acquire/aravis_source.h"
 #include "monosl/acquire/sim_source.h"
+#include "monosl/acquire/uri.h"
 #include "monosl/core/error.h"
 #include "monosl/core/file_checks.h"
 #include "monosl/core/image_file.h"
@@ -83,9 +87,71 @@ bool IsImageFile(const std::filesystem::path& path) {
          ext == ".ppm";
 }
 
-std::unique_ptr<FrameSource> OpenFolder(const std::string& folder) {
+// A folder's images, then every new one as it appears (polled), until StopRequested.
+class WatchedFolder : public FrameSource {
+ public:
+  explicit WatchedFolder(std::string folder) : folder_(std::move(folder)) {}
+
+  bool Next(Frame* frame) override {
+    while (pending_.empty()) {
+      if (StopRequested()) return false;
+      Scan();
+      if (pending_.empty()) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+    const std::string path = pending_.front();
+    pending_.erase(pending_.begin());
+    *frame = Frame{};
+    frame->name = path;
+    frame->id = counts_.received++;
+    frame->encoded = ReadImageBytes(path);
+    frame->arrived = std::chrono::steady_clock::now();
+    return true;
+  }
+  SourceCounts counts() const override { return counts_; }
+  double frame_rate() const override { return 30.0; }
+  std::string description() const override { return "watched folder " + folder_; }
+
+ private:
+  // New image files, oldest name first. A file is taken once its size holds
+  // still between two scans (a writer may still be writing it).
+  void Scan() {
+    std::error_code error;
+    std::vector<std::string> fresh;
+    for (const auto& entry : std::filesystem::directory_iterator(folder_, error)) {
+      if (!entry.is_regular_file() || !IsImageFile(entry.path())) continue;
+      const std::string path = entry.path().string();
+      if (seen_.count(path)) continue;
+      const auto size = entry.file_size(error);
+      auto& last = sizes_[path];
+      if (size == 0 || size != last) {
+        last = size;
+        continue;
+      }
+      seen_.insert(path);
+      fresh.push_back(path);
+    }
+    if (error) throw Error("dir:" + folder_ + ": cannot list the folder (" + error.message() + ")");
+    std::sort(fresh.begin(), fresh.end());
+    pending_.insert(pending_.end(), fresh.begin(), fresh.end());
+  }
+
+  std::string folder_;
+  std::set<std::string> seen_;
+  std::map<std::string, uintmax_t> sizes_;
+  std::vector<std::string> pending_;
+  SourceCounts counts_;
+};
+
+
+std::unique_ptr<FrameSource> OpenFolder(const std::string& text) {
+  const SourceUri uri = ParseSourceUri("dir", text);
+  const std::string& folder = uri.name;
   std::error_code error;
   if (!std::filesystem::is_directory(folder, error)) throw Error("dir:" + folder + ": not a folder");
+  for (const auto& [key, value] : uri.settings) {
+    if (key != "watch" || (value != "1" && value != "0")) throw Error("dir: the one setting is watch=1 (wait for new images), got " + key + "=" + value);
+  }
+  if (uri.settings.count("watch") && uri.settings.at("watch") == "1") return std::make_unique<WatchedFolder>(folder);
   std::vector<std::string> paths;
   for (const auto& entry : std::filesystem::directory_iterator(folder, error)) {
     if (entry.is_regular_file() && IsImageFile(entry.path())) paths.push_back(entry.path().string());
@@ -97,6 +163,16 @@ std::unique_ptr<FrameSource> OpenFolder(const std::string& folder) {
 }
 
 }  // namespace
+
+void FrameSource::SwitchLaserEvery(int) {
+  throw Error("--background-every switches the laser through a camera's output line; " + description() +
+              " is not a camera: give the laser-off frames with --background");
+}
+
+std::atomic<bool>& StopRequested() {
+  static std::atomic<bool> stop{false};
+  return stop;
+}
 
 bool IsVideo(const std::string& path) {
   std::string ext = std::filesystem::path(path).extension().string();

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <atomic>
 #include <memory>
 #include <string>
 #include <vector>
@@ -22,14 +23,23 @@ class FrameSource {
   virtual bool live() const { return false; }
   virtual double frame_rate() const = 0;      // frames per second the source delivers (files: 30)
   virtual BayerPattern bayer() const { return BayerPattern::kNone; }
+  // Switches the laser off for one frame in `n` (through a camera's digital
+  // output line) and hands that frame on as the background of the frames
+  // after it. Throws monosl::Error for a source that cannot.
+  virtual void SwitchLaserEvery(int n);
   virtual std::string description() const = 0;
 };
+
+// Set (from a signal handler, e.g. Ctrl-C) to end every stream: a source
+// waiting for frames (a watched folder) gives up, the stream loops stop.
+std::atomic<bool>& StopRequested();
 
 // True for the file extensions read as a video rather than an image.
 bool IsVideo(const std::string& path);
 
 // A source named by a URI (docs/formats.md "Frame sources"):
-//   dir:FOLDER           the folder's images in name order
+//   dir:FOLDER[?watch=1] the folder's images in name order; watched: then
+//                        each new image as it appears, until stopped
 //   video:FILE, FILE     a video file (.avi, .mp4, .mkv, .mov, .webm, .mjpeg)
 //   sim:SCENE[?…]        the virtual sensor rendering a built-in scene, moving
 //   aravis:DEVICE[?…]    a GigE Vision or USB3 Vision camera through Aravis
