@@ -8,6 +8,7 @@
 
 #include "monosl/acquire/frame_source.h"
 #include "monosl/core/error.h"
+#include "monosl/testing/error_message.h"
 #include "monosl/core/image_file.h"
 #include "monosl/core/sensor_design.h"
 #include "monosl/gapflush/gauge.h"
@@ -23,15 +24,6 @@ fs::path TempFolder(const std::string& name) {
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;
-}
-
-std::string MessageOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
 }
 
 // Three joints of known gaps rendered for the small test sensor, as PNG files.
@@ -105,18 +97,18 @@ TEST(FrameSources, TheSimulatorStreamsAJointMovingAlongItsLength) {
   }
   ASSERT_EQ(images.size(), 2u);
   EXPECT_GT(cv::norm(images[0], images[1], cv::NORM_L1), 0) << "the specimen moved between the frames";
-  EXPECT_NE(MessageOf([] { OpenSource("sim:plane?sweep=5"); }).find("moves by its own frames"), std::string::npos);
-  EXPECT_NE(MessageOf([] { OpenSource("sim:gapflush?gapp=4"); }).find("has no parameter 'gapp'"), std::string::npos);
-  EXPECT_NE(MessageOf([] { OpenSource("sim:gapflush?frames=0"); }).find("frames must be 1…100000"), std::string::npos);
+  EXPECT_NE(testing::ErrorMessageOf([] { OpenSource("sim:plane?sweep=5"); }).find("moves by its own frames"), std::string::npos);
+  EXPECT_NE(testing::ErrorMessageOf([] { OpenSource("sim:gapflush?gapp=4"); }).find("has no parameter 'gapp'"), std::string::npos);
+  EXPECT_NE(testing::ErrorMessageOf([] { OpenSource("sim:gapflush?frames=0"); }).find("frames must be 1…100000"), std::string::npos);
 }
 
 TEST(FrameSources, BadUrisAreNamed) {
-  EXPECT_NE(MessageOf([] { OpenSource("ftp://camera"); }).find("unknown frame source 'ftp://camera'"), std::string::npos);
-  EXPECT_NE(MessageOf([] { OpenSource("dir:/nonexistent/frames"); }).find("not a folder"), std::string::npos);
-  EXPECT_NE(MessageOf([] { OpenSource("aravis:"); }).find("give a device id"), std::string::npos);
-  EXPECT_NE(MessageOf([] { OpenSource("aravis:Fake_1?shutter=3"); }).find("unknown setting 'shutter'"), std::string::npos);
-  EXPECT_NE(MessageOf([] { OpenSource("aravis:Fake_1?format=YUV422"); }).find("format must be one of"), std::string::npos);
-  EXPECT_NE(MessageOf([] { OpenSource("aravis:NoSuchCamera_9"); }).find("not found"), std::string::npos);
+  EXPECT_NE(testing::ErrorMessageOf([] { OpenSource("ftp://camera"); }).find("unknown frame source 'ftp://camera'"), std::string::npos);
+  EXPECT_NE(testing::ErrorMessageOf([] { OpenSource("dir:/nonexistent/frames"); }).find("not a folder"), std::string::npos);
+  EXPECT_NE(testing::ErrorMessageOf([] { OpenSource("aravis:"); }).find("give a device id"), std::string::npos);
+  EXPECT_NE(testing::ErrorMessageOf([] { OpenSource("aravis:Fake_1?shutter=3"); }).find("unknown setting 'shutter'"), std::string::npos);
+  EXPECT_NE(testing::ErrorMessageOf([] { OpenSource("aravis:Fake_1?format=YUV422"); }).find("format must be one of"), std::string::npos);
+  EXPECT_NE(testing::ErrorMessageOf([] { OpenSource("aravis:NoSuchCamera_9"); }).find("not found"), std::string::npos);
 }
 
 TEST(AravisFakeCamera, AStreamThatStopsDeliveringGivesAClearErrorNotAHang) {
@@ -124,7 +116,7 @@ TEST(AravisFakeCamera, AStreamThatStopsDeliveringGivesAClearErrorNotAHang) {
   Frame frame;
   const auto start = std::chrono::steady_clock::now();
   std::string message;
-  for (int k = 0; k < 3 && message.empty(); ++k) message = MessageOf([&] { camera->Next(&frame); });
+  for (int k = 0; k < 3 && message.empty(); ++k) message = testing::ErrorMessageOf([&] { camera->Next(&frame); });
   EXPECT_NE(message.find("no frame within 0.30 s"), std::string::npos) << message;
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 15.0);
 }

@@ -381,7 +381,6 @@ class AravisCamera : public FrameSource {
   guint64 timeout_us_ = 3000000;
   bool started_ = false;
   uint64_t incomplete_ = 0;
-  SourceCounts counts_;
 };
 
 }  // namespace

@@ -39,8 +39,6 @@ class ImageFiles : public FrameSource {
     ++counts_.received;
     return true;
   }
-  SourceCounts counts() const override { return counts_; }
-  double frame_rate() const override { return 30.0; }
   std::string description() const override { return description_; }
 
  private:
@@ -48,7 +46,6 @@ class ImageFiles : public FrameSource {
   bool decode_later_;
   std::string description_;
   size_t next_ = 0;
-  SourceCounts counts_;
 };
 
 class VideoFile : public FrameSource {
@@ -67,7 +64,6 @@ class VideoFile : public FrameSource {
     frame->arrived = std::chrono::steady_clock::now();
     return true;
   }
-  SourceCounts counts() const override { return counts_; }
   double frame_rate() const override {
     const double fps = video_.get(cv::CAP_PROP_FPS);
     return fps > 0 ? fps : 30.0;
@@ -77,7 +73,6 @@ class VideoFile : public FrameSource {
  private:
   std::string path_;
   cv::VideoCapture video_;
-  SourceCounts counts_;
 };
 
 bool IsImageFile(const std::filesystem::path& path) {
@@ -107,8 +102,6 @@ class WatchedFolder : public FrameSource {
     frame->arrived = std::chrono::steady_clock::now();
     return true;
   }
-  SourceCounts counts() const override { return counts_; }
-  double frame_rate() const override { return 30.0; }
   std::string description() const override { return "watched folder " + folder_; }
 
  private:
@@ -139,7 +132,6 @@ class WatchedFolder : public FrameSource {
   std::set<std::string> seen_;
   std::map<std::string, uintmax_t> sizes_;
   std::vector<std::string> pending_;
-  SourceCounts counts_;
 };
 
 

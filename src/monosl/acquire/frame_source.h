@@ -17,17 +17,20 @@ class FrameSource {
   // The next frame; false at the end of the stream. Throws monosl::Error for
   // a frame that cannot be read or a camera that stops delivering.
   virtual bool Next(Frame* frame) = 0;
-  virtual SourceCounts counts() const = 0;
+  virtual SourceCounts counts() const { return counts_; }
   // A camera delivers frames whether or not they are taken: a stream that
   // falls behind drops frames rather than waiting.
   virtual bool live() const { return false; }
-  virtual double frame_rate() const = 0;      // frames per second the source delivers (files: 30)
+  virtual double frame_rate() const { return 30.0; }  // frames per second the source delivers (files: 30)
   virtual BayerPattern bayer() const { return BayerPattern::kNone; }
   // Switches the laser off for one frame in `n` (through a camera's digital
   // output line) and hands that frame on as the background of the frames
   // after it. Throws monosl::Error for a source that cannot.
   virtual void SwitchLaserEvery(int n);
   virtual std::string description() const = 0;
+
+ protected:
+  SourceCounts counts_;
 };
 
 // Set (from a signal handler, e.g. Ctrl-C) to end every stream: a source

@@ -75,8 +75,6 @@ class Simulation : public FrameSource {
     ++counts_.received;
     return true;
   }
-  SourceCounts counts() const override { return counts_; }
-  double frame_rate() const override { return 30.0; }
   std::string description() const override { return "simulated " + scene_; }
 
  private:
@@ -96,7 +94,6 @@ class Simulation : public FrameSource {
   int frames_ = 10, views_ = 0, next_ = 0;
   double sweep_mm_ = 10, base_offset_ = 0;
   uint64_t seed_ = 1;
-  SourceCounts counts_;
 };
 
 }  // namespace
