@@ -5,7 +5,7 @@ BUILD ?= build
 JOBS  ?= $(shell nproc)
 BUILD_TYPE ?= Release
 
-.PHONY: demo test build deps bench clean
+.PHONY: demo test build deps bench fuzz clean
 
 deps:
 	@./scripts/install-deps
@@ -21,10 +21,15 @@ demo: build
 
 test: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
+	./scripts/fuzz 15
+
+# The readers of untrusted input under libFuzzer with ASan and UBSan (build-fuzz/).
+fuzz: deps
+	./scripts/fuzz $(or $(SECONDS),60)
 
 bench: deps
 	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release -DMONOSL_BENCH=ON
 	cmake --build $(BUILD) -j $(JOBS)
 
 clean:
-	rm -rf $(BUILD)
+	rm -rf $(BUILD) build-fuzz

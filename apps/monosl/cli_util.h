@@ -22,6 +22,9 @@ void PrintJson(const nlohmann::json& value);
 // A simulator truth.json; throws monosl::Error naming the file when it
 // cannot be read or is not JSON.
 nlohmann::json ReadTruthFile(const std::string& path);
+// A truth value, or monosl::Error naming `where` (the file and the entry), the key and what it holds instead.
+double TruthNumber(const nlohmann::json& object, const std::string& key, const std::string& where);
+bool TruthFlag(const nlohmann::json& object, const std::string& key, const std::string& where);
 
 // Registers a subcommand: each cmd_*.cc file provides one of these.
 void AddSensorCommand(CLI::App& app);

@@ -104,7 +104,7 @@ gapflush::GapFlushOptions ToOptions(const GapFlushCliOptions& o) {
 void PrintAgainstTruth(const gapflush::GapFlushResult& r, const std::string& path) {
   const nlohmann::json truth = ReadTruthFile(path);
   if (!truth.contains("gap_mm") || !truth.contains("flush_mm")) throw Error(path + ": has no gap_mm and flush_mm to compare with");
-  const double gap = truth["gap_mm"], flush = truth["flush_mm"];
+  const double gap = TruthNumber(truth, "gap_mm", path), flush = TruthNumber(truth, "flush_mm", path);
   std::printf("  truth  gap %.3f mm  flush %+.3f mm\n", gap, flush);
   if (std::isfinite(r.gap_mm)) {
     std::printf("  error  gap %+.1f µm  flush %+.1f µm\n", 1000.0 * (r.gap_mm - gap), 1000.0 * (r.flush_mm - flush));

@@ -79,10 +79,11 @@ void Run(const SlipCliOptions& o) {
     events += reading.event;
     if (!truth.is_null() && reading.frame < static_cast<int>(truth.size())) {
       const nlohmann::json& t = truth[reading.frame];
-      const bool event = t["event"].get<bool>();
+      const std::string where = o.truth + " frame " + std::to_string(reading.frame);
+      const bool event = TruthFlag(t, "event", where);
       true_events += event;
       if (reading.measured) {
-        const double error = reading.slip_mm - t["slip_mm"].get<double>();
+        const double error = reading.slip_mm - TruthNumber(t, "slip_mm", where);
         sum_sq += error * error;
         worst = std::max(worst, std::abs(error));
         ++measured;

@@ -87,10 +87,11 @@ void Run(const TrackCliOptions& o) {
     }
     if (!truth.is_null() && count < static_cast<int>(truth.size())) {
       const nlohmann::json& t = truth[count];
-      const Eigen::Vector2d centre(t["x"].get<double>(), t["y"].get<double>());
-      if (t["visible"].get<double>() >= 0.5) {
+      const std::string where = o.truth + " frame " + std::to_string(count);
+      const Eigen::Vector2d centre(TruthNumber(t, "x", where), TruthNumber(t, "y", where));
+      if (TruthNumber(t, "visible", where) >= 0.5) {
         ++visible;
-        if (state.found && (state.centre - centre).norm() <= Tolerance(t["r"].get<double>())) {
+        if (state.found && (state.centre - centre).norm() <= Tolerance(TruthNumber(t, "r", where))) {
           ++hits;
         } else if (state.found) {
           ++wrong;

@@ -84,7 +84,8 @@ Settings ParseSettings(const std::string& text) {
   static const char* known[] = {"exposure", "gain", "fps", "roi", "format", "buffers", "timeout", "fill"};
   const SourceUri uri = ParseSourceUri("aravis", text);
   if (uri.name.empty()) throw Error("aravis: give a device id, e.g. aravis:Fake_1 (monosl camera list shows the cameras)");
-  for (const auto& [key, value] : uri.settings) {
+  for (const auto& setting : uri.settings) {
+    const std::string& key = setting.first;
     if (std::find_if(std::begin(known), std::end(known), [&](const char* k) { return key == k; }) == std::end(known)) {
       throw Error("aravis: unknown setting '" + key + "'; the settings are exposure, gain, fps, roi, format, buffers, timeout, fill");
     }

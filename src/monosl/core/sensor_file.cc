@@ -24,6 +24,9 @@ const std::set<std::string> kKnownKeys = {
     "aspectRatio", "fix_aspect_ratio", "flags", "avg_reprojection_error", "per_view_reprojection_errors",
     "extrinsic_parameters", "image_points", "grid_points", "rms", "report"};
 
+// No matrix of a sensor file is larger than this on a side.
+constexpr int kMaxMatrixSide = 1000;
+
 class Reader {
  public:
   Reader(const std::string& path) : where_(std::filesystem::path(path).filename().string()) {
@@ -35,6 +38,9 @@ class Reader {
       storage_.open(text, cv::FileStorage::READ | cv::FileStorage::MEMORY);
     } catch (const cv::Exception& e) {
       throw Error(where_ + ": not a valid OpenCV YAML or JSON file (" + Trim(e.err) +
+                  "); see docs/formats.md for the layout");
+    } catch (const std::exception& e) {  // OpenCV's parser lets some of its own failures through as these
+      throw Error(where_ + ": not a valid OpenCV YAML or JSON file (the parser failed: " + e.what() +
                   "); see docs/formats.md for the layout");
     }
     if (!storage_.isOpened()) throw Error(where_ + ": cannot read the file as OpenCV YAML or JSON");
@@ -94,9 +100,19 @@ class Reader {
     const cv::FileNode node = Required(key);
     cv::Mat m;
     if (node.isMap()) {
+      // The shape is checked against the data before OpenCV allocates it.
+      const cv::FileNode node_rows = node["rows"], node_cols = node["cols"], data = node["data"];
+      const bool shaped = node_rows.isInt() && node_cols.isInt() && data.isSeq() && static_cast<int>(node_rows) > 0 &&
+                          static_cast<int>(node_cols) > 0 && static_cast<int>(node_rows) <= kMaxMatrixSide &&
+                          static_cast<int>(node_cols) <= kMaxMatrixSide &&
+                          data.size() == static_cast<size_t>(static_cast<int>(node_rows)) * static_cast<int>(node_cols);
+      if (!shaped) {
+        throw Error(where_ + ": " + key + " must be an !!opencv-matrix with rows and cols (1…" + std::to_string(kMaxMatrixSide) +
+                    ") and rows × cols values in data");
+      }
       try {
         node >> m;
-      } catch (const cv::Exception&) {
+      } catch (const std::exception&) {  // cv::Exception, or the parser's own length and allocation failures
         m = cv::Mat();
       }
       if (m.empty()) throw Error(where_ + ": " + key + " must be an !!opencv-matrix with rows, cols, dt and data");

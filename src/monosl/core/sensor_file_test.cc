@@ -236,6 +236,27 @@ TEST(SensorFile, UnreadableFilesAreRejected) {
   EXPECT_NE(LoadError(garbage).find("not a valid OpenCV YAML or JSON file"), std::string::npos) << LoadError(garbage);
 }
 
+// Inputs the fuzzer found (fuzz/): a key OpenCV's parser fails on with a
+// std::length_error, and a matrix shape it would allocate 48 GB for.
+TEST(SensorFile, ParserFailuresAndHugeMatrixShapesAreErrorsNotCrashes) {
+  const std::string thesis = TempPath("fuzz_thesis.yaml");
+  SaveSensor(BuiltinSensor("thesis"), thesis);
+  std::ifstream in(thesis);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  auto variant = [&](const std::string& name, const std::string& from, const std::string& to) {
+    std::string changed = text;
+    const size_t at = changed.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    changed.replace(at, from.size(), to);
+    const std::string path = TempPath(name);
+    std::ofstream(path) << changed;
+    return LoadError(path);
+  };
+  EXPECT_NE(variant("fuzz_key.yaml", "   dt: d", "   :td d").find("not a valid OpenCV YAML or JSON file"), std::string::npos);
+  EXPECT_NE(variant("fuzz_shape.yaml", "   cols: 3", "   cols: 300000000").find("camera_matrix must be an !!opencv-matrix with rows and cols (1…1000)"),
+            std::string::npos);
+}
+
 TEST(SensorFile, NearlyUnitNormalsAreNormalisedWithAWarning) {
   std::vector<double> planes = PlaneValues();
   for (int c = 0; c < 4; ++c) planes[8 + c] *= 1.0004;

@@ -8,6 +8,7 @@
 
 #include "monosl/core/error.h"
 #include "monosl/core/file_checks.h"
+#include "monosl/core/json_parsing.h"
 #include "monosl/core/number_parsing.h"
 #include "monosl/core/units.h"
 
@@ -232,7 +233,7 @@ json LoadYamlOrJson(const std::string& path) {
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   RequireShallowText(text, where);
   try {
-    if (std::filesystem::path(path).extension() == ".json") return json::parse(text);
+    if (std::filesystem::path(path).extension() == ".json") return ParseJsonText(text, where);
     size_t budget = kMaxYamlValues;
     return YamlToJson(YAML::Load(text), where, &budget);
   } catch (const json::exception& e) {

@@ -15,8 +15,8 @@
 
 // Each kernel is built twice on x86-64, for AVX2 and for the baseline, and
 // the CPU picks at load time: strided gathers and 32-bit products are several
-// times faster with AVX2.
-#if defined(__x86_64__) && (defined(__clang__) ? __clang_major__ >= 14 : defined(__GNUC__))
+// times faster with AVX2. (GCC only: clang does not clone templates.)
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
 #define MONOSL_ROW_KERNEL __attribute__((target_clones("avx2", "default")))
 #else
 #define MONOSL_ROW_KERNEL
