@@ -5,7 +5,7 @@ BUILD ?= build
 JOBS  ?= $(shell nproc)
 BUILD_TYPE ?= Release
 
-.PHONY: demo test build deps bench fuzz clean
+.PHONY: demo test build deps bench fuzz sanitize clean
 
 deps:
 	@./scripts/install-deps
@@ -23,6 +23,12 @@ test: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 	./scripts/fuzz 15
 
+# The whole test suite built with AddressSanitizer and UndefinedBehaviorSanitizer (build-asan/, about 45 minutes).
+sanitize: deps
+	cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMONOSL_SANITIZE=ON -DMONOSL_PYTHON=OFF -DMONOSL_BENCH=OFF
+	cmake --build build-asan -j $(JOBS)
+	cd build-asan && ASAN_OPTIONS=detect_leaks=0 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 ctest --output-on-failure -j $(JOBS) --timeout 1500
+
 # The readers of untrusted input under libFuzzer with ASan and UBSan (build-fuzz/).
 fuzz: deps
 	./scripts/fuzz $(or $(SECONDS),60)
@@ -32,4 +38,4 @@ bench: deps
 	cmake --build $(BUILD) -j $(JOBS)
 
 clean:
-	rm -rf $(BUILD) build-fuzz
+	rm -rf $(BUILD) build-fuzz build-asan

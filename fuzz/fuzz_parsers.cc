@@ -1,4 +1,5 @@
-// The strict number parsers and the frame-source URIs: a value or one
+// The strict number parsers, JSON text (truth files, JSON scenes) and the
+// frame-source URIs: a value or one
 // monosl::Error. URIs are only parsed (and dir: and sim: sources opened
 // where the text names one); no camera is opened.
 #include <cmath>
@@ -6,6 +7,7 @@
 
 #include "monosl/acquire/uri.h"
 #include "monosl/core/error.h"
+#include "monosl/core/json_parsing.h"
 #include "monosl/core/number_parsing.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
@@ -23,6 +25,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   }
   try {
     monosl::ParseInteger(text, "fuzz");
+  } catch (const monosl::Error&) {
+  }
+  try {
+    monosl::ParseJsonText(text, "fuzz.json");
   } catch (const monosl::Error&) {
   }
   try {
