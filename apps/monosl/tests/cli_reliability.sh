@@ -86,6 +86,10 @@ fails "unknown command 'extrinsics'; the commands are intrinsics, laser" "$monos
 fails "one-line sensor" "$monosl" slip --sensor thesis g1/image.png
 fails "camera or laser option" "$monosl" simulate ball_sequence --colour=0.9,0.1,0.1 --frames 2 -o balls
 "$monosl" simulate ball_sequence --target-colour 0.1,0.8,0.95 --frames 2 -o balls >/dev/null
+# An image file cut short: one line, before the decoder complains on its own.
+head -c 3000 g1/image.png >cut.png
+fails "the PNG file is incomplete" "$monosl" stripes cut.png
+
 # Truth files and JSON scenes: the file, the key and the problem named.
 printf '{"gap_mm": "four", "flush_mm": 0}' >string_truth.json
 fails "string_truth.json: gap_mm must be a number, got \"four\"" "$monosl" gapflush --truth string_truth.json g1/image.png

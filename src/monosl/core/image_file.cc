@@ -1,7 +1,9 @@
 #include "monosl/core/image_file.h"
 
 #include <opencv2/imgcodecs.hpp>
+#include <algorithm>
 #include <filesystem>
+#include <initializer_list>
 #include <fstream>
 #include <iterator>
 
@@ -18,7 +20,37 @@ std::vector<uint8_t> ReadImageBytes(const std::string& path) {
   return bytes;
 }
 
+namespace {
+
+bool StartsWith(const std::vector<uint8_t>& bytes, std::initializer_list<uint8_t> head) {
+  return bytes.size() >= head.size() && std::equal(head.begin(), head.end(), bytes.begin());
+}
+
+bool EndsWith(const std::vector<uint8_t>& bytes, std::initializer_list<uint8_t> tail) {
+  return bytes.size() >= tail.size() && std::equal(tail.begin(), tail.end(), bytes.end() - static_cast<long>(tail.size()));
+}
+
+// A PNG or JPEG file cut short: refused here, before the decoder prints its
+// own complaint on stderr (or, for JPEG, decodes what is there).
+void RequireWholeFile(const std::vector<uint8_t>& bytes, const std::string& path) {
+  const bool png = StartsWith(bytes, {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'});
+  if (png && !EndsWith(bytes, {'I', 'E', 'N', 'D', 0xae, 0x42, 0x60, 0x82})) {
+    throw Error(path + ": the PNG file is incomplete (no end chunk): cut short while copying or writing?");
+  }
+  const bool jpeg = StartsWith(bytes, {0xff, 0xd8, 0xff});
+  if (jpeg) {
+    // The end-of-image marker, allowing trailing padding some cameras write.
+    const size_t from = bytes.size() > 4096 ? bytes.size() - 4096 : 0;
+    bool end = false;
+    for (size_t i = bytes.size() - 1; i > from && !end; --i) end = bytes[i - 1] == 0xff && bytes[i] == 0xd9;
+    if (!end) throw Error(path + ": the JPEG file is incomplete (no end-of-image marker): cut short while copying or writing?");
+  }
+}
+
+}  // namespace
+
 cv::Mat DecodeImage(const std::vector<uint8_t>& bytes, const std::string& path) {
+  RequireWholeFile(bytes, path);
   cv::Mat image;
   try {
     if (!bytes.empty()) image = cv::imdecode(bytes, cv::IMREAD_UNCHANGED);
