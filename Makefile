@@ -21,7 +21,7 @@ demo: build
 
 test: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
-	./scripts/fuzz 15
+	./scripts/fuzz --check
 
 # The whole test suite built with AddressSanitizer and UndefinedBehaviorSanitizer (build-asan/, about 45 minutes).
 sanitize: deps

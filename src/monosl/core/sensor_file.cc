@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <opencv2/core.hpp>
+#include <nlohmann/json.hpp>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -10,6 +11,7 @@
 
 #include "monosl/core/error.h"
 #include "monosl/core/file_checks.h"
+#include "monosl/core/structured_text.h"
 
 namespace monosl {
 namespace {
@@ -27,6 +29,11 @@ const std::set<std::string> kKnownKeys = {
 // No matrix of a sensor file is larger than this on a side.
 constexpr int kMaxMatrixSide = 1000;
 
+using nlohmann::json;
+
+// The file is read by yaml-cpp or nlohmann-json, not by OpenCV's parser,
+// which can spin for ever on malformed text (found by fuzz/fuzz_sensor_file)
+// and allocates a matrix's declared size before checking its data.
 class Reader {
  public:
   Reader(const std::string& path) : where_(std::filesystem::path(path).filename().string()) {
@@ -34,93 +41,62 @@ class Reader {
     std::ifstream in(path, std::ios::binary);
     const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     RequireShallowText(text, where_);
+    const size_t first = text.find_first_not_of(" \t\r\n");
+    const bool is_json = first != std::string::npos && text[first] == '{';
     try {
-      storage_.open(text, cv::FileStorage::READ | cv::FileStorage::MEMORY);
-    } catch (const cv::Exception& e) {
-      throw Error(where_ + ": not a valid OpenCV YAML or JSON file (" + Trim(e.err) +
-                  "); see docs/formats.md for the layout");
-    } catch (const std::exception& e) {  // OpenCV's parser lets some of its own failures through as these
-      throw Error(where_ + ": not a valid OpenCV YAML or JSON file (the parser failed: " + e.what() +
-                  "); see docs/formats.md for the layout");
-    }
-    if (!storage_.isOpened()) throw Error(where_ + ": cannot read the file as OpenCV YAML or JSON");
-    if (storage_.root().empty() || !storage_.root().isMap()) {
-      throw Error(where_ + ": the file holds no keys; see docs/formats.md for the layout");
-    }
-    std::vector<std::string> keys;
-    for (const cv::FileNode& node : storage_.root()) {
-      if (std::find(keys.begin(), keys.end(), node.name()) != keys.end()) {
-        throw Error(where_ + ": the key " + node.name() + " appears twice; keep one");
+      root_ = ParseStructuredText(text, where_, is_json);
+    } catch (const Error& e) {
+      std::string problem = e.what();
+      if (problem.rfind(where_ + ": ", 0) == 0) problem.erase(0, where_.size() + 2);
+      for (const char* kind : {"not valid YAML (", "not valid JSON ("}) {
+        if (problem.rfind(kind, 0) == 0 && problem.back() == ')') problem = problem.substr(std::string(kind).size(), problem.size() - std::string(kind).size() - 1);
       }
-      keys.push_back(node.name());
+      throw Error(where_ + ": not a valid OpenCV YAML or JSON file (" + problem + "); see docs/formats.md for the layout");
     }
+    if (!root_.is_object() || root_.empty()) throw Error(where_ + ": the file holds no keys; see docs/formats.md for the layout");
   }
 
   const std::string& where() const { return where_; }
 
   void WarnUnknownKeys(std::vector<std::string>* warnings) const {
     if (!warnings) return;
-    for (const std::string& key : storage_.root().keys()) {
-      if (!kKnownKeys.count(key)) warnings->push_back(where_ + ": unknown key '" + key + "' ignored");
+    for (const auto& item : root_.items()) {
+      if (!kKnownKeys.count(item.key())) warnings->push_back(where_ + ": unknown key '" + item.key() + "' ignored");
     }
   }
 
-  bool Has(const std::string& key) const {
-    const cv::FileNode node = storage_[key];
-    return !node.empty() && !node.isNone();
-  }
+  bool Has(const std::string& key) const { return root_.contains(key) && !root_[key].is_null(); }
 
   int PositiveInt(const std::string& key) const {
-    const cv::FileNode node = Required(key);
-    if (!node.isInt()) {
-      const double v = node.isReal() ? node.real() : NAN;
-      if (std::floor(v) == v && v >= 1 && v <= 1e6) return CheckPositive(key, static_cast<int>(v));
-      throw Error(where_ + ": " + key + " must be an integer 1…1000000, got " + (node.isReal() ? std::to_string(v) : TypeName(node)));
-    }
-    return CheckPositive(key, static_cast<int>(node));
+    const json& node = Required(key);
+    const double v = node.is_number() ? node.get<double>() : NAN;
+    if (std::floor(v) == v && v >= -1e6 && v <= 1e6) return CheckPositive(key, static_cast<int>(v));
+    throw Error(where_ + ": " + key + " must be an integer 1…1000000, got " + (node.is_number() ? std::to_string(v) : TypeName(node)));
   }
 
   double Number(const std::string& key) const {
-    const cv::FileNode node = Required(key);
-    if (!node.isInt() && !node.isReal()) throw Error(where_ + ": " + key + " must be a number, got " + TypeName(node));
-    const double value = node.real();
+    const json& node = Required(key);
+    if (!node.is_number()) throw Error(where_ + ": " + key + " must be a number, got " + TypeName(node));
+    const double value = node.get<double>();
     if (!std::isfinite(value)) throw Error(where_ + ": " + key + " is not a finite number");
     return value;
   }
 
   std::string Text(const std::string& key) const {
-    const cv::FileNode node = Required(key);
-    if (!node.isString()) throw Error(where_ + ": " + key + " must be text, got " + TypeName(node));
-    return node.string();
+    const json& node = Required(key);
+    if (!node.is_string()) throw Error(where_ + ": " + key + " must be text, got " + TypeName(node));
+    return node.get<std::string>();
   }
 
   // A matrix of `rows`×`cols` (a value < 0 means any); accepts an
-  // !!opencv-matrix, a flat list (when the shape is known) or a list of rows.
+  // !!opencv-matrix (rows, cols, dt, data), a flat list (when the shape is
+  // known) or a list of rows.
   cv::Mat Matrix(const std::string& key, int rows, int cols) const {
-    const cv::FileNode node = Required(key);
+    const json& node = Required(key);
     cv::Mat m;
-    if (node.isMap()) {
-      // The shape is checked against the data before OpenCV allocates it.
-      const cv::FileNode node_rows = node["rows"], node_cols = node["cols"], data = node["data"];
-      const bool shaped = node_rows.isInt() && node_cols.isInt() && data.isSeq() && static_cast<int>(node_rows) > 0 &&
-                          static_cast<int>(node_cols) > 0 && static_cast<int>(node_rows) <= kMaxMatrixSide &&
-                          static_cast<int>(node_cols) <= kMaxMatrixSide &&
-                          data.size() == static_cast<size_t>(static_cast<int>(node_rows)) * static_cast<int>(node_cols);
-      if (!shaped) {
-        throw Error(where_ + ": " + key + " must be an !!opencv-matrix with rows and cols (1…" + std::to_string(kMaxMatrixSide) +
-                    ") and rows × cols values in data");
-      }
-      try {
-        node >> m;
-      } catch (const std::exception&) {  // cv::Exception, or the parser's own length and allocation failures
-        m = cv::Mat();
-      }
-      if (m.empty()) throw Error(where_ + ": " + key + " must be an !!opencv-matrix with rows, cols, dt and data");
-      if (m.channels() != 1) {
-        throw Error(where_ + ": " + key + " must be a single-channel matrix, got " + std::to_string(m.channels()) + " channels");
-      }
-      m.convertTo(m, CV_64F);
-    } else if (node.isSeq()) {
+    if (node.is_object()) {
+      m = FromOpenCvMatrix(key, node);
+    } else if (node.is_array()) {
       m = FromSequence(key, node, rows, cols);
     } else {
       throw Error(where_ + ": " + key + " must be a matrix, got " + TypeName(node));
@@ -141,10 +117,9 @@ class Reader {
   }
 
  private:
-  cv::FileNode Required(const std::string& key) const {
-    const cv::FileNode node = storage_[key];
-    if (node.empty() || node.isNone()) throw Error(where_ + ": missing key " + key + " (see docs/formats.md)");
-    return node;
+  const json& Required(const std::string& key) const {
+    if (!Has(key)) throw Error(where_ + ": missing key " + key + " (see docs/formats.md)");
+    return root_[key];
   }
 
   int CheckPositive(const std::string& key, int value) const {
@@ -152,14 +127,32 @@ class Reader {
     return value;
   }
 
-  cv::Mat FromSequence(const std::string& key, const cv::FileNode& node, int rows, int cols) const {
+  // OpenCV's matrix map; its shape is checked against the data.
+  cv::Mat FromOpenCvMatrix(const std::string& key, const json& node) const {
+    const auto side = [&](const char* name) {
+      const double v = node.contains(name) && node[name].is_number() ? node[name].get<double>() : 0.0;
+      return std::floor(v) == v && v >= 1 && v <= kMaxMatrixSide ? static_cast<int>(v) : 0;
+    };
+    const int r = side("rows"), c = side("cols");
+    const bool shaped = r > 0 && c > 0 && node.contains("data") && node["data"].is_array() &&
+                        node["data"].size() == static_cast<size_t>(r) * static_cast<size_t>(c);
+    if (!shaped) {
+      throw Error(where_ + ": " + key + " must be an !!opencv-matrix with rows and cols (1…" + std::to_string(kMaxMatrixSide) +
+                  ") and rows × cols values in data");
+    }
+    cv::Mat m(r, c, CV_64F);
+    for (int i = 0; i < r * c; ++i) m.at<double>(i / c, i % c) = NumberIn(key, node["data"][static_cast<size_t>(i)]);
+    return m;
+  }
+
+  cv::Mat FromSequence(const std::string& key, const json& node, int rows, int cols) const {
     std::vector<std::vector<double>> values;
     bool nested = false;
-    for (const cv::FileNode& item : node) {
-      if (item.isSeq()) {
+    for (const json& item : node) {
+      if (item.is_array()) {
         nested = true;
         std::vector<double> row;
-        for (const cv::FileNode& v : item) row.push_back(NumberIn(key, v));
+        for (const json& v : item) row.push_back(NumberIn(key, v));
         values.push_back(row);
       } else {
         if (nested) throw Error(where_ + ": " + key + " mixes numbers and lists");
@@ -186,37 +179,36 @@ class Reader {
     for (const auto& row : values) {
       if (row.size() != width) throw Error(where_ + ": " + key + " rows have different lengths");
     }
+    if (values.size() > static_cast<size_t>(kMaxMatrixSide) || width > static_cast<size_t>(kMaxMatrixSide) || width == 0) {
+      throw Error(where_ + ": " + key + " must have 1…" + std::to_string(kMaxMatrixSide) + " rows and columns");
+    }
     cv::Mat m(static_cast<int>(values.size()), static_cast<int>(width), CV_64F);
     for (int r = 0; r < m.rows; ++r)
       for (int c = 0; c < m.cols; ++c) m.at<double>(r, c) = values[r][c];
     return m;
   }
 
-  double NumberIn(const std::string& key, const cv::FileNode& v) const {
-    if (!v.isInt() && !v.isReal()) throw Error(where_ + ": " + key + " must hold numbers, got " + TypeName(v));
-    return v.real();
+  double NumberIn(const std::string& key, const json& v) const {
+    if (!v.is_number()) throw Error(where_ + ": " + key + " must hold numbers, got " + TypeName(v));
+    return v.get<double>();
   }
 
   static std::string Shape(int rows, int cols) {
     return (rows < 0 ? std::string("N") : std::to_string(rows)) + "×" + (cols < 0 ? std::string("N") : std::to_string(cols));
   }
 
-  static std::string TypeName(const cv::FileNode& node) {
-    if (node.isString()) return "the text '" + node.string() + "'";
-    if (node.isSeq()) return "a list";
-    if (node.isMap()) return "a map";
-    if (node.isInt()) return "an integer";
-    if (node.isReal()) return "a number";
+  static std::string TypeName(const json& node) {
+    if (node.is_string()) return "the text '" + node.get<std::string>() + "'";
+    if (node.is_array()) return "a list";
+    if (node.is_object()) return "a map";
+    if (node.is_boolean()) return node.get<bool>() ? "true" : "false";
+    if (node.is_number_integer()) return "an integer";
+    if (node.is_number()) return "a number";
     return "an empty value";
   }
 
-  static std::string Trim(const std::string& s) {
-    const auto end = s.find_last_not_of(" \n\r\t");
-    return end == std::string::npos ? s : s.substr(0, end + 1);
-  }
-
   std::string where_;
-  cv::FileStorage storage_;
+  json root_;
 };
 
 PinholeCamera ReadCamera(const Reader& reader) {

@@ -257,6 +257,14 @@ TEST(SensorFile, ParserFailuresAndHugeMatrixShapesAreErrorsNotCrashes) {
             std::string::npos);
 }
 
+// 86 bytes on which OpenCV's own YAML parser never returns (found by the fuzzer).
+TEST(SensorFile, TextOpenCvsParserSpinsOnIsRefusedWithoutReachingIt) {
+  const std::string path = TempPath("fuzz_spin.yaml");
+  std::ofstream(path, std::ios::binary) << "%YAML:1.0\n" "---%YAML:1.0\n" "--m-\n" "iage_widimage_widthmatrix\n" "0 \xe0" "rows: 8\n" "   cols: 3\xea" "-a: [ 7.2\n";
+  EXPECT_NE(LoadError(path).find("fuzz_spin.yaml: not a valid OpenCV YAML or JSON file (illegal map value at line 5)"), std::string::npos)
+      << LoadError(path);
+}
+
 TEST(SensorFile, NearlyUnitNormalsAreNormalisedWithAWarning) {
   std::vector<double> planes = PlaneValues();
   for (int c = 0; c < 4; ++c) planes[8 + c] *= 1.0004;

@@ -1,6 +1,5 @@
 #include "monosl/sim/scene_file.h"
 
-#include <yaml-cpp/yaml.h>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -8,7 +7,7 @@
 
 #include "monosl/core/error.h"
 #include "monosl/core/file_checks.h"
-#include "monosl/core/json_parsing.h"
+#include "monosl/core/structured_text.h"
 #include "monosl/core/number_parsing.h"
 #include "monosl/core/units.h"
 
@@ -16,42 +15,6 @@ namespace monosl::sim {
 namespace {
 
 using nlohmann::json;
-
-// YAML aliases can make a small file expand without bound ("billion laughs"):
-// the conversion stops at this many values.
-constexpr size_t kMaxYamlValues = 1000000;
-
-json YamlToJson(const YAML::Node& node, const std::string& where, size_t* budget) {
-  if ((*budget)-- == 0) throw Error(where + ": expands to more than a million values (YAML aliases?)");
-  switch (node.Type()) {
-    case YAML::NodeType::Null:
-      return nullptr;
-    case YAML::NodeType::Scalar: {
-      const std::string& s = node.Scalar();
-      if (node.Tag() == "!") return s;  // quoted
-      if (s == "true" || s == "yes" || s == "on") return true;
-      if (s == "false" || s == "no" || s == "off") return false;
-      if (const std::optional<double> value = TryParseNumber(s)) return *value;
-      return s;
-    }
-    case YAML::NodeType::Sequence: {
-      json a = json::array();
-      for (const auto& item : node) a.push_back(YamlToJson(item, where, budget));
-      return a;
-    }
-    case YAML::NodeType::Map: {
-      json o = json::object();
-      for (const auto& item : node) {
-        const std::string key = item.first.as<std::string>();
-        if (o.contains(key)) throw Error(where + ": the key '" + key + "' appears twice in one map");
-        o[key] = YamlToJson(item.second, where, budget);
-      }
-      return o;
-    }
-    default:
-      return nullptr;
-  }
-}
 
 class Entry {
  public:
@@ -232,15 +195,7 @@ json LoadYamlOrJson(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   RequireShallowText(text, where);
-  try {
-    if (std::filesystem::path(path).extension() == ".json") return ParseJsonText(text, where);
-    size_t budget = kMaxYamlValues;
-    return YamlToJson(YAML::Load(text), where, &budget);
-  } catch (const json::exception& e) {
-    throw Error(where + ": not valid JSON (" + std::string(e.what()) + ")");
-  } catch (const YAML::Exception& e) {
-    throw Error(where + ": not valid YAML (" + std::string(e.what()) + ")");
-  }
+  return ParseStructuredText(text, where, std::filesystem::path(path).extension() == ".json");
 }
 
 Scene SceneFromJson(const json& description, const std::string& where) {
