@@ -32,18 +32,6 @@ struct Measured {
   uint64_t id = 0;
 };
 
-// Ctrl-C ends the stream cleanly while it runs; the previous handler comes back after.
-class InterruptScope {
- public:
-  InterruptScope() {
-    interrupted = false;
-    previous_ = std::signal(SIGINT, OnInterrupt);
-  }
-  ~InterruptScope() { std::signal(SIGINT, previous_); }
-
- private:
-  void (*previous_)(int);
-};
 
 // "monosl: 12 frame(s) in 0.59 s, 20.4 frames/s on 2 thread(s)", and for a camera what it received and dropped.
 void PrintSummary(const acquire::FrameSource& source, const acquire::StreamStats& s, int threads) {
@@ -75,6 +63,13 @@ std::unique_ptr<acquire::FrameSource> OpenStream(const StreamOptions& o) {
 
 }  // namespace
 
+InterruptScope::InterruptScope() {
+  interrupted = false;
+  previous_ = std::signal(SIGINT, OnInterrupt);
+}
+
+InterruptScope::~InterruptScope() { std::signal(SIGINT, previous_); }
+
 void AddThreadsOption(CLI::App* command, int* threads) {
   command->add_option("--threads", *threads, "threads that measure a stream of frames (default: every core)")
       ->check(CLI::Range(1, 256));
@@ -94,12 +89,8 @@ SequentialFrames::SequentialFrames(const std::vector<std::string>& inputs, const
   StreamOptions o = options;
   o.inputs = inputs;
   source_ = OpenStream(o);
-  interrupted = false;
-  previous_handler_ = std::signal(SIGINT, OnInterrupt);
   start_ = std::chrono::steady_clock::now();
 }
-
-SequentialFrames::~SequentialFrames() { std::signal(SIGINT, previous_handler_); }
 
 bool SequentialFrames::Next(acquire::Frame* frame) {
   if (interrupted || (limits_.max_frames > 0 && read_ >= limits_.max_frames)) return false;

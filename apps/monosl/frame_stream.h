@@ -47,13 +47,25 @@ void AddThreadsOption(CLI::App* command, int* threads);
 // Adds --source, --max-frames and --duration.
 void AddSourceOptions(CLI::App* command, StreamOptions* options);
 
+// While it lives, Ctrl-C ends the stream cleanly (acquire::StopRequested);
+// the previous handler comes back after.
+class InterruptScope {
+ public:
+  InterruptScope();
+  ~InterruptScope();
+  InterruptScope(const InterruptScope&) = delete;
+  InterruptScope& operator=(const InterruptScope&) = delete;
+
+ private:
+  void (*previous_)(int);
+};
+
 // The frames of a command that measures them in order on one thread (slip,
 // track): image files or a video, or a --source, until its end, a limit of
 // `options` or Ctrl-C.
 class SequentialFrames {
  public:
   SequentialFrames(const std::vector<std::string>& inputs, const StreamOptions& options);
-  ~SequentialFrames();
   bool Next(acquire::Frame* frame);
   const acquire::FrameSource& source() const { return *source_; }
 
@@ -62,7 +74,7 @@ class SequentialFrames {
   StreamOptions limits_;
   long read_ = 0;
   std::chrono::steady_clock::time_point start_;
-  void (*previous_handler_)(int);
+  InterruptScope interrupt_;
 };
 
 // Throws when options that only a stream has (--max-frames, --duration,

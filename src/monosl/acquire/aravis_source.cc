@@ -169,6 +169,7 @@ class AravisCamera : public FrameSource {
     if (laser_off_every_ > 0 && counts_.received % static_cast<uint64_t>(laser_off_every_ - 1) == 0) TakeBackground();
     if (!NextBuffer(frame)) return false;
     frame->background = background_;
+    ++counts_.received;  // the laser-off frames and those skipped around them are not frames of the stream
     return true;
   }
 
@@ -190,8 +191,6 @@ class AravisCamera : public FrameSource {
     background_ = off.image.clone();
     SetLaser(true);
     NextBuffer(&skipped);
-    counts_.received -= 3;  // not frames of the stream
-    laser_off_frames_ += 1;
   }
 
   // The next complete buffer as a frame; incomplete ones go back to the camera.
@@ -208,7 +207,6 @@ class AravisCamera : public FrameSource {
         continue;
       }
       Wrap(buffer, frame);
-      ++counts_.received;
       return true;
     }
   }
@@ -372,7 +370,6 @@ class AravisCamera : public FrameSource {
   ArvCamera* camera_ = nullptr;
   int laser_off_every_ = 0;
   cv::Mat background_;
-  uint64_t laser_off_frames_ = 0;
   std::shared_ptr<BufferPool> pool_;
   std::unique_ptr<FakeFill> fill_;
   PixelLayout layout_{CV_8UC1, BayerPattern::kNone, false};
