@@ -29,6 +29,7 @@ bool TruthFlag(const nlohmann::json& object, const std::string& key, const std::
 // Registers a subcommand: each cmd_*.cc file provides one of these.
 void AddSensorCommand(CLI::App& app);
 void AddCameraCommand(CLI::App& app);
+void AddServeCommand(CLI::App& app);
 void AddTriangulateCommand(CLI::App& app);
 void AddSimulateCommand(CLI::App& app);
 void AddStripesCommand(CLI::App& app);

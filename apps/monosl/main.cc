@@ -32,6 +32,7 @@ const CommandEntry kCommands[] = {
     {monosl::cli::AddCalibrateCommand},
     {monosl::cli::AddSimulateCommand},
     {monosl::cli::AddCameraCommand},
+    {monosl::cli::AddServeCommand},
 };
 
 constexpr int kBadInput = 2;

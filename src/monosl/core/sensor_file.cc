@@ -37,10 +37,7 @@ using nlohmann::json;
 class Reader {
  public:
   Reader(const std::string& path) : where_(std::filesystem::path(path).filename().string()) {
-    RequireInputFile(path, "sensor file", kMaxStructuredBytes);
-    std::ifstream in(path, std::ios::binary);
-    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    RequireShallowText(text, where_);
+    const std::string text = ReadStructuredFileText(path, "sensor file");
     const size_t first = text.find_first_not_of(" \t\r\n");
     const bool is_json = first != std::string::npos && text[first] == '{';
     try {

@@ -3,10 +3,14 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cctype>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <limits>
 #include <optional>
 
 #include "monosl/core/error.h"
+#include "monosl/core/file_checks.h"
 #include "monosl/core/json_parsing.h"
 #include "monosl/core/number_parsing.h"
 
@@ -71,6 +75,15 @@ json ParseStructuredText(const std::string& text, const std::string& where, bool
   } catch (const YAML::Exception& e) {
     throw Error(where + ": not valid YAML (" + e.msg + " at line " + std::to_string(e.mark.line + 1) + ")");
   }
+}
+
+std::string ReadStructuredFileText(const std::string& path, const std::string& what) {
+  RequireInputFile(path, what, kMaxStructuredBytes);
+  std::ifstream in(path, std::ios::binary);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (!in.good() && !in.eof()) throw Error(path + ": cannot read the " + what);
+  RequireShallowText(text, std::filesystem::path(path).filename().string());
+  return text;
 }
 
 }  // namespace monosl

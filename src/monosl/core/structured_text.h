@@ -13,4 +13,9 @@ namespace monosl {
 // given twice, or aliases that expand beyond a million values.
 nlohmann::json ParseStructuredText(const std::string& text, const std::string& where, bool json);
 
+// The text of a structured file, checked before it is parsed: a regular
+// file (`what` names it in the message) of at most kMaxStructuredBytes,
+// nested at most 64 deep.
+std::string ReadStructuredFileText(const std::string& path, const std::string& what);
+
 }  // namespace monosl

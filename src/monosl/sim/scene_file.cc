@@ -191,10 +191,7 @@ Primitive ReadPrimitive(const Entry& e, int index) {
 
 json LoadYamlOrJson(const std::string& path) {
   const std::string where = std::filesystem::path(path).filename().string();
-  RequireInputFile(path, "scene file", kMaxStructuredBytes);
-  std::ifstream in(path, std::ios::binary);
-  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  RequireShallowText(text, where);
+  const std::string text = ReadStructuredFileText(path, "scene file");
   return ParseStructuredText(text, where, std::filesystem::path(path).extension() == ".json");
 }
 

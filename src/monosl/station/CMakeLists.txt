@@ -1,0 +1,29 @@
+# `monosl serve`: the measurement station — modules, triggers, the results
+# store (SQLite, PostgreSQL), the HTTP API with its event stream and
+# metrics, MQTT, and the web page built into the program.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+pkg_check_modules(SQLITE REQUIRED IMPORTED_TARGET sqlite3)
+pkg_check_modules(PQXX REQUIRED IMPORTED_TARGET libpqxx)
+pkg_check_modules(OPENSSL REQUIRED IMPORTED_TARGET libcrypto)
+
+set(web_folder ${PROJECT_SOURCE_DIR}/web)
+set(web_assets index.html app.js charts.js style.css)
+set(web_sources ${web_assets})
+list(TRANSFORM web_sources PREPEND ${web_folder}/)
+set(web_assets_cc ${CMAKE_CURRENT_BINARY_DIR}/web_assets.cc)
+string(REPLACE ";" "," web_asset_names "${web_assets}")
+add_custom_command(
+  OUTPUT ${web_assets_cc}
+  COMMAND ${CMAKE_COMMAND} -DOUTPUT=${web_assets_cc} -DASSETS=${web_asset_names} -DFOLDER=${web_folder}
+          -P ${PROJECT_SOURCE_DIR}/cmake/embed_web_assets.cmake
+  DEPENDS ${web_sources} ${PROJECT_SOURCE_DIR}/cmake/embed_web_assets.cmake
+  COMMENT "Building the station page into the program")
+
+monosl_module(station
+  SOURCES station_config.cc measurer.cc gapflush_measurer.cc surface_measurer.cc slip_measurer.cc station_module.cc
+          results_store.cc sqlite_store.cc postgres_store.cc frame_keeper.cc event_hub.cc metrics.cc capability.cc
+          results_csv.cc access.cc station.cc http_server.cc ${web_assets_cc}
+  DEPS monosl_core monosl_acquire monosl_gapflush monosl_surface monosl_slip monosl_io monosl_sinks
+       PkgConfig::HTTPLIB PkgConfig::SQLITE PkgConfig::PQXX PkgConfig::OPENSSL
+  TEST_DEPS monosl_testing)

@@ -1,0 +1,45 @@
+#include "monosl/station/results_csv.h"
+
+#include <cstdio>
+
+#include "monosl/station/station.h"
+
+namespace monosl::station {
+namespace {
+
+// A field quoted when it holds a comma, a quote or a line break; a leading
+// = + - @ is prefixed with ' so a spreadsheet does not run it as a formula.
+std::string Field(std::string text) {
+  if (!text.empty() && (text[0] == '=' || text[0] == '+' || text[0] == '-' || text[0] == '@')) text = "'" + text;
+  if (text.find_first_of(",\"\r\n") == std::string::npos) return text;
+  std::string quoted = "\"";
+  for (char c : text) quoted += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return quoted + "\"";
+}
+
+std::string Number(double v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.6g", v);
+  return text;
+}
+
+}  // namespace
+
+std::string ResultsCsv(const std::vector<ResultRecord>& records, const std::vector<std::string>& value_names) {
+  std::string csv = "id,time,module,status,verdict,frame";
+  for (const std::string& name : value_names) csv += "," + Field(name);
+  csv += ",sensor_hash,software_version\r\n";
+  for (const ResultRecord& r : records) {
+    csv += std::to_string(r.id) + "," + IsoTime(r.time_ms) + "," + Field(r.module) + "," + Field(r.status) + "," + Field(r.verdict) + "," +
+           Field(r.frame_name);
+    for (const std::string& name : value_names) {
+      const auto it = r.result.find(name);
+      csv += ",";
+      if (it != r.result.end() && it->is_number()) csv += Number(it->get<double>());
+    }
+    csv += "," + Field(r.sensor_hash) + "," + Field(r.software_version) + "\r\n";
+  }
+  return csv;
+}
+
+}  // namespace monosl::station

@@ -1,0 +1,194 @@
+// The results store in an SQLite file: WAL journal, one transaction per result.
+#include <sqlite3.h>
+
+#include <filesystem>
+#include <mutex>
+
+#include "monosl/core/error.h"
+#include "monosl/core/json_parsing.h"
+#include "monosl/station/results_store.h"
+
+namespace monosl::station {
+namespace {
+
+// A prepared statement, finalised when it goes.
+class Statement {
+ public:
+  Statement(sqlite3* db, const std::string& sql, const std::string& where) : db_(db), where_(where) {
+    if (sqlite3_prepare_v2(db, sql.c_str(), -1, &stmt_, nullptr) != SQLITE_OK) Fail("cannot prepare");
+  }
+  ~Statement() { sqlite3_finalize(stmt_); }
+  Statement(const Statement&) = delete;
+  Statement& operator=(const Statement&) = delete;
+
+  void Bind(int i, int64_t v) { sqlite3_bind_int64(stmt_, i, v); }
+  void Bind(int i, const std::string& v) { sqlite3_bind_text(stmt_, i, v.c_str(), static_cast<int>(v.size()), SQLITE_TRANSIENT); }
+  // True while there is a row to read.
+  bool Step() {
+    const int rc = sqlite3_step(stmt_);
+    if (rc == SQLITE_ROW) return true;
+    if (rc != SQLITE_DONE) Fail("failed");
+    return false;
+  }
+  int64_t Integer(int column) const { return sqlite3_column_int64(stmt_, column); }
+  std::string Text(int column) const {
+    const unsigned char* text = sqlite3_column_text(stmt_, column);
+    return text ? std::string(reinterpret_cast<const char*>(text), sqlite3_column_bytes(stmt_, column)) : std::string();
+  }
+
+ private:
+  [[noreturn]] void Fail(const std::string& what) const { throw Error(where_ + ": " + what + ": " + sqlite3_errmsg(db_)); }
+  sqlite3* db_;
+  sqlite3_stmt* stmt_ = nullptr;
+  std::string where_;
+};
+
+constexpr const char* kColumns = "id, module, time_ms, status, verdict, result, sensor_hash, software_version, frame_name, frame_file";
+
+ResultRecord ReadRecord(const Statement& s, const std::string& where) {
+  ResultRecord r;
+  r.id = s.Integer(0);
+  r.module = s.Text(1);
+  r.time_ms = s.Integer(2);
+  r.status = s.Text(3);
+  r.verdict = s.Text(4);
+  r.result = ParseJsonText(s.Text(5), where + " result " + std::to_string(r.id));
+  r.sensor_hash = s.Text(6);
+  r.software_version = s.Text(7);
+  r.frame_name = s.Text(8);
+  r.frame_file = s.Text(9);
+  return r;
+}
+
+class SqliteStore : public ResultsStore {
+ public:
+  explicit SqliteStore(const std::string& path) : where_(path) {
+    const std::filesystem::path folder = std::filesystem::path(path).parent_path();
+    std::error_code ec;
+    if (!folder.empty()) std::filesystem::create_directories(folder, ec);
+    if (sqlite3_open_v2(path.c_str(), &db_, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_FULLMUTEX, nullptr) != SQLITE_OK) {
+      const std::string message = db_ ? sqlite3_errmsg(db_) : "out of memory";
+      sqlite3_close(db_);
+      throw Error(path + ": cannot open the results store: " + message);
+    }
+    sqlite3_busy_timeout(db_, 5000);
+    Exec("PRAGMA journal_mode=WAL");
+    Exec("PRAGMA synchronous=FULL");  // a committed result survives a power cut too, not only a killed process
+    Migrate();
+  }
+  ~SqliteStore() override { sqlite3_close(db_); }
+
+  int64_t Insert(const ResultRecord& r) override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    Statement s(db_,
+                "INSERT INTO results (module, time_ms, status, verdict, result, sensor_hash, software_version, frame_name, frame_file) "
+                "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)",
+                where_);
+    s.Bind(1, r.module);
+    s.Bind(2, r.time_ms);
+    s.Bind(3, r.status);
+    s.Bind(4, r.verdict);
+    s.Bind(5, r.result.dump());
+    s.Bind(6, r.sensor_hash);
+    s.Bind(7, r.software_version);
+    s.Bind(8, r.frame_name);
+    s.Bind(9, r.frame_file);
+    s.Step();  // one statement outside a transaction is its own transaction
+    return sqlite3_last_insert_rowid(db_);
+  }
+
+  std::optional<ResultRecord> Get(int64_t id) override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    Statement s(db_, std::string("SELECT ") + kColumns + " FROM results WHERE id = ?", where_);
+    s.Bind(1, id);
+    if (!s.Step()) return std::nullopt;
+    return ReadRecord(s, where_);
+  }
+
+  std::vector<ResultRecord> Query(const ResultQuery& q) override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    Statement s(db_,
+                std::string("SELECT ") + kColumns +
+                    " FROM results WHERE (?1 = '' OR module = ?1) AND time_ms >= ?2 AND id > ?3 ORDER BY id DESC LIMIT ?4",
+                where_);
+    s.Bind(1, q.module);
+    s.Bind(2, q.since_ms);
+    s.Bind(3, q.after_id);
+    s.Bind(4, q.limit);
+    std::vector<ResultRecord> out;
+    while (s.Step()) out.push_back(ReadRecord(s, where_));
+    return out;
+  }
+
+  int64_t Count() override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    Statement s(db_, "SELECT count(*) FROM results", where_);
+    s.Step();
+    return s.Integer(0);
+  }
+
+  int SchemaVersion() override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return CurrentVersion();
+  }
+
+  std::string IntegrityCheck() override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    Statement s(db_, "PRAGMA integrity_check", where_);
+    std::string report;
+    while (s.Step()) report += (report.empty() ? "" : "; ") + s.Text(0);
+    return report;
+  }
+
+  std::string description() const override { return "SQLite " + where_; }
+
+ private:
+  void Exec(const std::string& sql) {
+    char* message = nullptr;
+    if (sqlite3_exec(db_, sql.c_str(), nullptr, nullptr, &message) != SQLITE_OK) {
+      const std::string text = message ? message : "unknown error";
+      sqlite3_free(message);
+      throw Error(where_ + ": " + text + " (in: " + sql.substr(0, 60) + ")");
+    }
+  }
+
+  int CurrentVersion() {
+    Statement s(db_, "SELECT coalesce(max(version), 0) FROM schema_version", where_);
+    s.Step();
+    return static_cast<int>(s.Integer(0));
+  }
+
+  // Each step and its version number in one transaction; IMMEDIATE, so two
+  // processes opening one new file do not both run a step.
+  void Migrate() {
+    Exec("CREATE TABLE IF NOT EXISTS schema_version (version INTEGER NOT NULL)");
+    for (const SchemaStep& step : SchemaSteps()) {
+      Exec("BEGIN IMMEDIATE");
+      try {
+        if (CurrentVersion() < step.version) {
+          Exec(step.sqlite);
+          Exec("INSERT INTO schema_version (version) VALUES (" + std::to_string(step.version) + ")");
+        }
+        Exec("COMMIT");
+      } catch (...) {
+        sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
+        throw;
+      }
+    }
+    const int newest = SchemaSteps().back().version;
+    if (CurrentVersion() > newest) {
+      throw Error(where_ + ": the results store has schema version " + std::to_string(CurrentVersion()) + ", newer than this monosl's " +
+                  std::to_string(newest) + "; use a newer monosl");
+    }
+  }
+
+  std::string where_;
+  sqlite3* db_ = nullptr;
+  std::mutex mutex_;
+};
+
+}  // namespace
+
+std::unique_ptr<ResultsStore> OpenSqliteStore(const std::string& path) { return std::make_unique<SqliteStore>(path); }
+
+}  // namespace monosl::station

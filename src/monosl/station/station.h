@@ -1,0 +1,94 @@
+#pragma once
+
+#include <atomic>
+#include <filesystem>
+#include <memory>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "monosl/core/error.h"
+#include "monosl/sinks/mqtt_publisher.h"
+#include "monosl/station/event_hub.h"
+#include "monosl/station/frame_keeper.h"
+#include "monosl/station/metrics.h"
+#include "monosl/station/results_store.h"
+#include "monosl/station/station_config.h"
+#include "monosl/station/station_module.h"
+
+namespace monosl::station {
+
+// An error a request is answered with: its HTTP status and message.
+class RequestError : public Error {
+ public:
+  RequestError(int status, const std::string& message) : Error(message), status_(status) {}
+  int status() const { return status_; }
+
+ private:
+  int status_;
+};
+
+// The measurement station: its modules, each measuring on request or by
+// itself, every result judged, stored, announced on the event stream and
+// published to the plant's MQTT broker.
+class Station {
+ public:
+  // Opens the store, the broker connection and every module. Throws monosl::Error.
+  explicit Station(StationConfig config);
+  ~Station();
+  Station(const Station&) = delete;
+  Station& operator=(const Station&) = delete;
+
+  // Starts the modules that measure by themselves (trigger continuous, range).
+  void Start();
+  // Stops them and wakes the event stream's clients.
+  void Stop();
+
+  // Measures `module` now, from its source or from `upload` (may be empty),
+  // and records the result. Throws RequestError (404 unknown module, 422
+  // an image it cannot measure, 503 a source that cannot deliver).
+  ResultRecord Measure(const std::string& module, const cv::Mat& upload = cv::Mat(), const std::string& upload_name = "");
+
+  // GET /api/modules: each module's configuration, state, sensor, last
+  // result and capability over the last results.
+  nlohmann::json ModulesJson();
+  // The record as the API gives it: its fields, values, verdict and links.
+  nlohmann::json RecordJson(const ResultRecord& record) const;
+  // The overlay or kept frame of a result, inside the data folder; empty when there is none.
+  std::filesystem::path OverlayFile(int64_t id) const;
+  std::filesystem::path FrameFile(const ResultRecord& record) const;
+
+  StationModule* FindModule(const std::string& name);
+  ResultsStore& store() { return *store_; }
+  EventHub& events() { return events_; }
+  Metrics& metrics() { return metrics_; }
+  const StationConfig& config() const { return config_; }
+
+ private:
+  ResultRecord Record(StationModule& module, ModuleResult&& result);
+  void PublishStatus(StationModule& module);
+  void RunContinuously(StationModule* module);
+
+  StationConfig config_;
+  std::unique_ptr<ResultsStore> store_;
+  std::unique_ptr<sinks::MqttPublisher> mqtt_;
+  std::vector<std::unique_ptr<StationModule>> modules_;
+  EventHub events_;
+  Metrics metrics_;
+  std::unique_ptr<FrameKeeper> overlays_, frames_;
+  std::atomic<bool> stopping_{false};
+  std::vector<std::thread> threads_;
+};
+
+// The verdict of a result against the bands: pass, fail, or none (no bands,
+// or a status other than ok).
+std::string JudgeResult(const nlohmann::json& result, const std::vector<ToleranceBand>& bands);
+
+// Milliseconds since 1970 as ISO 8601 UTC ("2026-12-16T10:02:03.125Z"), and back (throws monosl::Error).
+std::string IsoTime(int64_t time_ms);
+int64_t ParseIsoTime(const std::string& text);
+
+}  // namespace monosl::station

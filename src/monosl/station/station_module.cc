@@ -1,0 +1,186 @@
+#include "monosl/station/station_module.h"
+
+#include <openssl/evp.h>
+
+#include <algorithm>
+#include <chrono>
+#include <ctime>
+#include <unistd.h>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+
+#include "monosl/core/error.h"
+#include "monosl/core/sensor_design.h"
+#include "monosl/core/sensor_file.h"
+
+namespace monosl::station {
+namespace {
+
+std::string Sha256Hex(const std::string& bytes) {
+  unsigned char digest[EVP_MAX_MD_SIZE];
+  unsigned int length = 0;
+  EVP_Digest(bytes.data(), bytes.size(), digest, &length, EVP_sha256(), nullptr);
+  std::string hex;
+  char two[3];
+  for (unsigned int i = 0; i < length; ++i) {
+    std::snprintf(two, sizeof two, "%02x", digest[i]);
+    hex += two;
+  }
+  return hex;
+}
+
+std::string FileBytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+// The hash of what the sensor file says: its bytes, or a built-in sensor as
+// it would be written to a file.
+std::string SensorHash(const std::string& sensor_argument, const Sensor& sensor) {
+  if (!IsBuiltinSensor(sensor_argument) || std::filesystem::is_regular_file(sensor_argument)) {
+    return Sha256Hex(FileBytes(sensor_argument));
+  }
+  const std::filesystem::path temporary =
+      std::filesystem::temp_directory_path() / ("monosl-sensor-" + std::to_string(::getpid()) + "-" + sensor_argument + ".yaml");
+  SaveSensor(sensor, temporary.string());
+  const std::string hash = Sha256Hex(FileBytes(temporary.string()));
+  std::filesystem::remove(temporary);
+  return hash;
+}
+
+std::string FileTimeIso(const std::string& path) {
+  std::error_code ec;
+  const auto written = std::filesystem::last_write_time(path, ec);
+  if (ec) return "unknown";
+  const auto system = std::chrono::file_clock::to_sys(written);
+  const std::time_t t = std::chrono::system_clock::to_time_t(system);
+  char text[32];
+  std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
+  return text;
+}
+
+Sensor LoadModuleSensor(const ModuleConfig& config) {
+  if (IsBuiltinSensor(config.sensor) && !std::filesystem::is_regular_file(config.sensor)) return BuiltinSensor(config.sensor);
+  return LoadSensor(config.sensor);
+}
+
+}  // namespace
+
+void CheckTolerances(const std::vector<ToleranceBand>& bands, const std::vector<std::string>& value_names, const std::string& where) {
+  for (const ToleranceBand& band : bands) {
+    if (std::find(value_names.begin(), value_names.end(), band.value) != value_names.end()) continue;
+    std::string names;
+    for (const std::string& n : value_names) names += (names.empty() ? "" : ", ") + n;
+    throw Error(where + ": tolerances." + band.value + " is not a value of this measurement (" + names + ")");
+  }
+}
+
+StationModule::StationModule(const ModuleConfig& config) : config_(config), sensor_(LoadModuleSensor(config)) {
+  try {
+    measurer_ = MakeMeasurer(config_, sensor_);
+  } catch (const Error& e) {
+    throw Error("module " + config_.name + ": " + e.what());
+  }
+  CheckTolerances(config_.tolerances, measurer_->ValueNames(), "module " + config_.name);
+  sensor_hash_ = SensorHash(config_.sensor, sensor_);
+  calibration_date_ = IsBuiltinSensor(config_.sensor) && !std::filesystem::is_regular_file(config_.sensor) ? "built-in" : FileTimeIso(config_.sensor);
+}
+
+acquire::Frame StationModule::NextFrame() {
+  acquire::Frame frame;
+  try {
+    for (int attempt = 0; attempt < 2; ++attempt) {
+      if (!source_) source_ = acquire::OpenSource(config_.source);
+      if (source_->Next(&frame)) {
+        SetState("measuring");
+        return frame;
+      }
+      source_.reset();  // at its end: start again, with a new reference for what follows the object
+      measurer_->Restart();
+    }
+  } catch (const Error& e) {
+    source_.reset();
+    SetState(std::string("source error: ") + e.what());
+    throw Error("module " + config_.name + ": " + e.what());
+  }
+  SetState("source error: no frames");
+  throw Error("module " + config_.name + ": the source " + config_.source + " delivered no frames");
+}
+
+ModuleResult StationModule::Finish(std::vector<acquire::Frame> frames, std::vector<Measurement> parts) {
+  ModuleResult out;
+  out.frames = static_cast<int>(frames.size());
+  out.started = frames.front().arrived;
+  out.frame_name = frames.front().name;
+  if (frames.size() > 1) out.frame_name += " … " + frames.back().name;
+  out.measurement = frames.size() == 1 ? std::move(parts.front()) : measurer_->Combine(frames, parts);
+  out.last_frame = std::move(frames.back());
+  SetState("idle");
+  return out;
+}
+
+ModuleResult StationModule::MeasureFromSource() {
+  std::lock_guard<std::mutex> lock(measuring_);
+  std::vector<acquire::Frame> frames;
+  std::vector<Measurement> parts;
+  for (int i = 0; i < config_.combine; ++i) {
+    frames.push_back(NextFrame());
+    parts.push_back(measurer_->Measure(frames.back()));
+  }
+  return Finish(std::move(frames), std::move(parts));
+}
+
+ModuleResult StationModule::MeasureImage(const cv::Mat& image, const std::string& name) {
+  std::lock_guard<std::mutex> lock(measuring_);
+  acquire::Frame frame;
+  frame.image = image;
+  frame.name = name;
+  frame.arrived = std::chrono::steady_clock::now();
+  std::vector<Measurement> parts{measurer_->Measure(frame)};
+  return Finish({frame}, std::move(parts));
+}
+
+std::optional<ModuleResult> StationModule::Step() {
+  std::lock_guard<std::mutex> lock(measuring_);
+  acquire::Frame frame = NextFrame();
+  Measurement m = measurer_->Measure(frame);
+  const bool counted = config_.trigger != Trigger::kRange || m.target_in_range;
+  if (counted) {
+    group_frames_.push_back(std::move(frame));
+    group_parts_.push_back(std::move(m));
+  }
+  const bool full = static_cast<int>(group_frames_.size()) >= config_.combine;
+  if (group_frames_.empty() || (!full && counted)) {
+    SetState("idle");
+    return std::nullopt;
+  }
+  ModuleResult out = Finish(std::move(group_frames_), std::move(group_parts_));
+  group_frames_.clear();
+  group_parts_.clear();
+  return out;
+}
+
+std::vector<ToleranceBand> StationModule::tolerances() const {
+  std::lock_guard<std::mutex> lock(state_mutex_);
+  return config_.tolerances;
+}
+
+void StationModule::SetTolerances(std::vector<ToleranceBand> bands) {
+  CheckTolerances(bands, measurer_->ValueNames(), "module " + config_.name);
+  std::lock_guard<std::mutex> lock(state_mutex_);
+  config_.tolerances = std::move(bands);
+}
+
+std::string StationModule::state() const {
+  std::lock_guard<std::mutex> lock(state_mutex_);
+  return state_;
+}
+
+void StationModule::SetState(const std::string& state) {
+  std::lock_guard<std::mutex> lock(state_mutex_);
+  state_ = state;
+}
+
+}  // namespace monosl::station

@@ -1,0 +1,80 @@
+#pragma once
+
+#include <chrono>
+#include <memory>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "monosl/acquire/frame_source.h"
+#include "monosl/core/sensor.h"
+#include "monosl/station/measurer.h"
+#include "monosl/station/station_config.h"
+
+namespace monosl::station {
+
+// A measurement ready to be recorded, with the frame it ends on.
+struct ModuleResult {
+  Measurement measurement;
+  acquire::Frame last_frame;
+  std::string frame_name;  // "sim:gapflush#3", "sim:gapflush#3 … #7" when combined, "upload:part.png"
+  int frames = 1;
+  std::chrono::steady_clock::time_point started;  // when its first frame arrived
+};
+
+// One sensor module of the station: its sensor, its frame source and its
+// measurement. Measuring is serialised per module (a measurement may keep
+// state from frame to frame, as slip does); modules measure in parallel.
+class StationModule {
+ public:
+  // Loads the sensor and checks that it suits the measurement; the source
+  // is opened at the first frame. Throws monosl::Error.
+  explicit StationModule(const ModuleConfig& config);
+
+  // `combine` frames from the source as one result. A source that comes to
+  // its end starts again (a slip module's reference with it). Throws
+  // monosl::Error when the source cannot deliver.
+  ModuleResult MeasureFromSource();
+  // An uploaded image, measured on its own.
+  ModuleResult MeasureImage(const cv::Mat& image, const std::string& name);
+  // For trigger continuous and range: the next frame; a result once a
+  // group is complete (range: only frames with the target in range, the
+  // group ending early when the target leaves).
+  std::optional<ModuleResult> Step();
+
+  const ModuleConfig& config() const { return config_; }
+  const Sensor& sensor() const { return sensor_; }
+  const std::string& sensor_hash() const { return sensor_hash_; }
+  const std::string& calibration_date() const { return calibration_date_; }  // the sensor file's time, ISO 8601; "built-in"
+  std::vector<std::string> value_names() const { return measurer_->ValueNames(); }
+  // The tolerances, changeable while running (PUT …/tolerances).
+  std::vector<ToleranceBand> tolerances() const;
+  void SetTolerances(std::vector<ToleranceBand> bands);
+
+  // "idle", "measuring", or "source error: …".
+  std::string state() const;
+
+ private:
+  acquire::Frame NextFrame();
+  ModuleResult Finish(std::vector<acquire::Frame> frames, std::vector<Measurement> parts);
+  void SetState(const std::string& state);
+
+  ModuleConfig config_;
+  Sensor sensor_;
+  std::string sensor_hash_, calibration_date_;
+  std::unique_ptr<Measurer> measurer_;
+  std::unique_ptr<acquire::FrameSource> source_;
+  std::mutex measuring_;  // one measurement at a time
+  // A range trigger's group so far.
+  std::vector<acquire::Frame> group_frames_;
+  std::vector<Measurement> group_parts_;
+  mutable std::mutex state_mutex_;  // state_ and the tolerances
+  std::string state_ = "idle";
+};
+
+// Checks that each band names a value the measurement gives. Throws monosl::Error.
+void CheckTolerances(const std::vector<ToleranceBand>& bands, const std::vector<std::string>& value_names, const std::string& where);
+
+}  // namespace monosl::station
