@@ -75,6 +75,7 @@ Station::Station(StationConfig config) : config_(std::move(config)) {
 Station::~Station() { Stop(); }
 
 void Station::Start() {
+  acquire::StopRequested() = false;
   for (auto& m : modules_) {
     if (m->config().trigger != Trigger::kRequest) threads_.emplace_back(&Station::RunContinuously, this, m.get());
   }
@@ -82,6 +83,7 @@ void Station::Start() {
 
 void Station::Stop() {
   stopping_ = true;
+  if (!threads_.empty()) acquire::StopRequested() = true;  // a watched folder waiting for its next image gives up
   events_.Close();
   for (std::thread& t : threads_) t.join();
   threads_.clear();

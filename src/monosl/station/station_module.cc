@@ -12,6 +12,7 @@
 #include <iterator>
 
 #include "monosl/core/error.h"
+#include "monosl/core/image_file.h"
 #include "monosl/core/sensor_design.h"
 #include "monosl/core/sensor_file.h"
 
@@ -94,6 +95,8 @@ acquire::Frame StationModule::NextFrame() {
     for (int attempt = 0; attempt < 2; ++attempt) {
       if (!source_) source_ = acquire::OpenSource(config_.source);
       if (source_->Next(&frame)) {
+        if (frame.image.empty() && !frame.encoded.empty()) frame.image = DecodeImage(frame.encoded, frame.name);
+        frame.encoded.clear();
         SetState("measuring");
         return frame;
       }

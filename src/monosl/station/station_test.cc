@@ -1,0 +1,199 @@
+#include "monosl/station/station.h"
+
+#include <gtest/gtest.h>
+#include <opencv2/imgcodecs.hpp>
+
+#include <filesystem>
+
+#include "monosl/core/sensor_file.h"
+#include "monosl/testing/error_message.h"
+#include "monosl/testing/rendered_scene.h"
+
+namespace monosl::station {
+namespace {
+
+// A station of small simulated modules in a temporary folder.
+class StationTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    folder_ = std::filesystem::temp_directory_path() / ("monosl-station-" + std::to_string(::getpid()) + "-" +
+                                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    std::filesystem::remove_all(folder_);
+    std::filesystem::create_directories(folder_);
+    sensor_path_ = (folder_ / "small.yaml").string();
+    SaveSensor(testing::SmallTestSensor(), sensor_path_);
+  }
+  void TearDown() override { std::filesystem::remove_all(folder_); }
+
+  ModuleConfig Door(const std::string& source_settings = "gap=4.1&flush=0.3&frames=4&sweep=2") const {
+    ModuleConfig door;
+    door.name = "door";
+    door.kind = MeasurementKind::kGapFlush;
+    door.sensor = sensor_path_;
+    door.source = "sim:gapflush?sensor=" + sensor_path_ + "&" + source_settings;
+    door.tolerances = {{"gap_mm", 4.0, 0.2}, {"flush_mm", 0.3, 0.1}};
+    return door;
+  }
+  StationConfig Config(std::vector<ModuleConfig> modules) const {
+    StationConfig c;
+    c.name = "test";
+    c.data_dir = (folder_ / "data").string();
+    c.modules = std::move(modules);
+    return c;
+  }
+  cv::Mat Joint(double gap) const {
+    return testing::RenderScene(testing::SmallTestSensor(), "gapflush", {{"gap", std::to_string(gap)}}).frame.image;
+  }
+
+  std::filesystem::path folder_;
+  std::string sensor_path_;
+};
+
+TEST_F(StationTest, MeasuresFromTheSourceJudgesAndStoresTheResult) {
+  Station station(Config({Door()}));
+  const ResultRecord r = station.Measure("door");
+  EXPECT_EQ(r.status, "ok");
+  EXPECT_NEAR(r.result["gap_mm"].get<double>(), 4.1, 0.05);
+  EXPECT_NEAR(r.result["flush_mm"].get<double>(), 0.3, 0.05);
+  EXPECT_EQ(r.verdict, "pass");
+  EXPECT_EQ(r.frame_name, "sim:gapflush#0");
+  EXPECT_EQ(r.sensor_hash.size(), 64u);
+  const std::optional<ResultRecord> stored = station.store().Get(r.id);
+  ASSERT_TRUE(stored);
+  EXPECT_EQ(stored->result, r.result);
+  EXPECT_FALSE(station.OverlayFile(r.id).empty());
+  const cv::Mat overlay = cv::imread(station.OverlayFile(r.id).string());
+  EXPECT_EQ(overlay.cols, 648);
+  uint64_t last = 0;
+  const std::vector<Event> events = station.events().WaitAfter(&last, std::chrono::milliseconds(0));
+  EXPECT_TRUE(std::any_of(events.begin(), events.end(), [](const Event& e) { return e.type == "result"; }));
+  EXPECT_NE(station.metrics().Prometheus().find("monosl_measurements_total{module=\"door\",status=\"ok\"} 1"), std::string::npos);
+}
+
+TEST_F(StationTest, AChangedToleranceChangesTheVerdictOfTheNextResult) {
+  Station station(Config({Door()}));
+  station.FindModule("door")->SetTolerances({{"gap_mm", 3.0, 0.2}});
+  EXPECT_EQ(station.Measure("door").verdict, "fail");
+  EXPECT_NE(testing::ErrorMessageOf([&] { station.FindModule("door")->SetTolerances({{"angle_deg", 3.0, 0.2}}); })
+                .find("not a value of this measurement (gap_mm, flush_mm)"),
+            std::string::npos);
+}
+
+TEST_F(StationTest, CombinesFramesIntoOneResult) {
+  ModuleConfig door = Door();
+  door.combine = 3;
+  Station station(Config({door}));
+  const ResultRecord r = station.Measure("door");
+  EXPECT_EQ(r.result["images_total"], 3);
+  EXPECT_EQ(r.result["images_used"], 3);
+  EXPECT_EQ(r.frame_name, "sim:gapflush#0 … sim:gapflush#2");
+  EXPECT_NEAR(r.result["gap_mm"].get<double>(), 4.1, 0.05);
+}
+
+TEST_F(StationTest, StartsItsSourceAgainAtItsEnd) {
+  Station station(Config({Door("frames=2&sweep=1")}));
+  EXPECT_EQ(station.Measure("door").frame_name, "sim:gapflush#0");
+  EXPECT_EQ(station.Measure("door").frame_name, "sim:gapflush#1");
+  EXPECT_EQ(station.Measure("door").frame_name, "sim:gapflush#0");
+}
+
+TEST_F(StationTest, MeasuresAnUploadAndRefusesOneItCannot) {
+  Station station(Config({Door()}));
+  const ResultRecord r = station.Measure("door", Joint(3.9), "part.png");
+  EXPECT_EQ(r.frame_name, "upload:part.png");
+  EXPECT_NEAR(r.result["gap_mm"].get<double>(), 3.9, 0.05);
+  try {
+    station.Measure("door", cv::Mat(100, 100, CV_8UC1, cv::Scalar(0)), "small.png");
+    FAIL() << "measured an image of the wrong size";
+  } catch (const RequestError& e) {
+    EXPECT_EQ(e.status(), 422);
+    EXPECT_NE(std::string(e.what()).find("100×100"), std::string::npos) << e.what();
+  }
+}
+
+TEST_F(StationTest, UnknownModulesAndFailingSourcesAreRequestErrors) {
+  ModuleConfig broken = Door();
+  broken.name = "broken";
+  broken.source = "dir:" + (folder_ / "no-such-folder").string();
+  Station station(Config({Door(), broken}));
+  try {
+    station.Measure("roof");
+    FAIL();
+  } catch (const RequestError& e) {
+    EXPECT_EQ(e.status(), 404);
+  }
+  try {
+    station.Measure("broken");
+    FAIL();
+  } catch (const RequestError& e) {
+    EXPECT_EQ(e.status(), 503);
+    EXPECT_NE(std::string(e.what()).find("no-such-folder"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(station.FindModule("broken")->state().rfind("source error", 0), 0u);
+  EXPECT_EQ(station.store().Count(), 0);
+}
+
+// Trigger range: frames without a joint end a group early and are not recorded.
+TEST_F(StationTest, RangeTriggerRecordsOnlyFramesWithTheTargetInRange) {
+  const std::filesystem::path frames = folder_ / "frames";
+  std::filesystem::create_directories(frames);
+  cv::imwrite((frames / "a0.png").string(), Joint(4.0));
+  cv::imwrite((frames / "a1.png").string(), Joint(4.0));
+  cv::imwrite((frames / "b.png").string(), cv::Mat(486, 648, CV_8UC1, cv::Scalar(3)));
+  ModuleConfig door = Door();
+  door.source = "dir:" + frames.string();
+  door.trigger = Trigger::kRange;
+  door.combine = 5;
+  StationModule module(door);
+  EXPECT_FALSE(module.Step());
+  EXPECT_FALSE(module.Step());
+  const std::optional<ModuleResult> group = module.Step();  // the empty frame ends the group of two
+  ASSERT_TRUE(group);
+  EXPECT_EQ(group->frames, 2);
+  EXPECT_EQ(group->measurement.result["images_used"], 2);
+  EXPECT_NEAR(group->measurement.result["gap_mm"].get<double>(), 4.0, 0.05);
+}
+
+TEST_F(StationTest, ASlipModuleFollowsItsObjectFromTheFirstFrame) {
+  ModuleConfig gripper;
+  gripper.name = "gripper";
+  gripper.kind = MeasurementKind::kSlip;
+  gripper.sensor = "slip";
+  gripper.source = "sim:slip_sequence?sensor=slip";
+  Station station(Config({gripper}));
+  const ResultRecord first = station.Measure("gripper");
+  EXPECT_EQ(first.status, "ok");
+  EXPECT_EQ(first.result["slip_mm"], 0.0);
+  const ResultRecord second = station.Measure("gripper");
+  EXPECT_EQ(second.result["frame"], 1);
+}
+
+TEST_F(StationTest, RefusesASensorThatCannotMeasureTheModule) {
+  ModuleConfig gripper;
+  gripper.name = "gripper";
+  gripper.kind = MeasurementKind::kSlip;
+  gripper.sensor = sensor_path_;  // five lines
+  gripper.source = "sim:slip_sequence";
+  EXPECT_NE(testing::ErrorMessageOf([&] { Station station(Config({gripper})); }).find("needs a one-line sensor"), std::string::npos);
+}
+
+TEST(JudgeResult, PassesWithinEveryBandOnly) {
+  const nlohmann::json ok = {{"status", "ok"}, {"gap_mm", 4.1}, {"flush_mm", -0.2}};
+  EXPECT_EQ(JudgeResult(ok, {{"gap_mm", 4.0, 0.2}}), "pass");
+  EXPECT_EQ(JudgeResult(ok, {{"gap_mm", 4.0, 0.2}, {"flush_mm", 0.0, 0.1}}), "fail");
+  EXPECT_EQ(JudgeResult(ok, {}), "none");
+  EXPECT_EQ(JudgeResult({{"status", "inconsistent"}, {"gap_mm", 4.0}}, {{"gap_mm", 4.0, 0.2}}), "none");
+  EXPECT_EQ(JudgeResult({{"status", "ok"}}, {{"gap_mm", 4.0, 0.2}}), "fail");
+}
+
+TEST(IsoTime, WritesAndReadsUtc) {
+  EXPECT_EQ(IsoTime(0), "1970-01-01T00:00:00.000Z");
+  EXPECT_EQ(IsoTime(1797400000250), "2026-12-16T05:46:40.250Z");
+  EXPECT_EQ(ParseIsoTime("2026-12-16T05:46:40.250Z"), 1797400000250);
+  EXPECT_EQ(ParseIsoTime("2026-12-16T05:46:40Z"), 1797400000000);
+  EXPECT_NE(testing::ErrorMessageOf([] { ParseIsoTime("yesterday"); }).find("since must be a UTC time"), std::string::npos);
+  EXPECT_NE(testing::ErrorMessageOf([] { ParseIsoTime("2026-13-01T00:00:00Z"); }).find("since must be"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace monosl::station
