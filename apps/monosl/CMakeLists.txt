@@ -29,3 +29,16 @@ if(MONOSL_TESTS)
   # The README's demo (`make demo` runs it after the build).
   add_test(NAME demo COMMAND sh -c "bash '${PROJECT_SOURCE_DIR}/scripts/demo' '${CMAKE_BINARY_DIR}' > '${CMAKE_BINARY_DIR}/demo.log' 2>&1 && grep -q 'ok, pass' '${CMAKE_BINARY_DIR}/demo.log'")
 endif()
+
+if(MONOSL_TESTS)
+  # The measurement station end to end (pytest): the API, access, durability
+  # under SIGKILL, MQTT and a headless browser. Each starts and stops its own
+  # servers on free ports in a temporary folder.
+  set(station_python /usr/bin/python3)
+  file(GLOB station_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/station/test_*.py)
+  foreach(test IN LISTS station_tests)
+    get_filename_component(name ${test} NAME_WE)
+    add_test(NAME cli_${name} COMMAND ${station_python} -m pytest -q -p no:cacheprovider ${test})
+    set_tests_properties(cli_${name} PROPERTIES TIMEOUT 600 ENVIRONMENT "MONOSL=$<TARGET_FILE:monosl>")
+  endforeach()
+endif()

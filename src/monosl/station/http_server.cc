@@ -111,7 +111,7 @@ StationServer::StationServer(Station& station, const std::string& listen, const 
   }
   // Event-stream clients each hold a thread for as long as they listen.
   server_->new_task_queue = [] { return new httplib::ThreadPool(64); };
-  server_->set_payload_max_length(station_.config().max_upload_bytes);
+  server_->set_payload_max_length(static_cast<size_t>(station_.config().max_upload_mb * 1e6));
   server_->set_read_timeout(10, 0);
   server_->set_write_timeout(10, 0);
   InstallRoutes();

@@ -149,6 +149,7 @@ void CheckStationConfig(const StationConfig& c, const std::string& where) {
   check.Range("keep_frames_mb", c.keep_frames_mb, 0, 1e6, "MB");
   check.Range("keep_overlays", c.keep_overlays, 0, 100000);
   check.Range("capability_window", c.capability_window, 2, 10000);
+  check.Range("max_upload_mb", c.max_upload_mb, 0.1, 1024, "MB");
   check.Rule(!c.listen.empty(), "listen", "an address, e.g. 127.0.0.1 or 0.0.0.0");
 }
 
@@ -156,7 +157,7 @@ StationConfig ParseStationConfig(const std::string& text, const std::string& whe
   const size_t first = text.find_first_not_of(" \t\r\n");
   const json root = ParseStructuredText(text, where, first != std::string::npos && text[first] == '{');
   const Section s(root, where, {"station", "listen", "port", "data", "db", "mqtt", "token_file", "keep_frames_mb", "keep_overlays",
-                                "capability_window", "modules"});
+                                "capability_window", "max_upload_mb", "modules"});
   StationConfig c;
   c.name = s.Text("station", c.name);
   c.listen = s.Text("listen", c.listen);
@@ -169,6 +170,7 @@ StationConfig ParseStationConfig(const std::string& text, const std::string& whe
   c.keep_frames_mb = s.Number("keep_frames_mb", c.keep_frames_mb);
   c.keep_overlays = s.Integer("keep_overlays", c.keep_overlays);
   c.capability_window = s.Integer("capability_window", c.capability_window);
+  c.max_upload_mb = s.Number("max_upload_mb", c.max_upload_mb);
   if (!s.Has("modules") || !s.Raw("modules").is_array()) throw Error(where + ": needs 'modules', a list of modules");
   const json& modules = s.Raw("modules");
   for (size_t i = 0; i < modules.size(); ++i) {

@@ -47,7 +47,7 @@ struct StationConfig {
   double keep_frames_mb = 0.0;    // frames kept beside their results, oldest removed beyond this; 0 keeps none
   int keep_overlays = 500;        // overlay images kept (the newest), 0…100000
   int capability_window = 50;     // results Cp/Cpk are computed over, 2…10000
-  size_t max_upload_bytes = 64u << 20;
+  double max_upload_mb = 64;       // larger requests are refused (413), 0.1…1024 MB
 };
 
 // Reads a station configuration (YAML or JSON, docs/station.md); paths in it
