@@ -27,3 +27,8 @@ monosl_bench(bench_circles_sweep monosl_circles monosl_io monosl_sim monosl_test
 monosl_bench(bench_formats monosl_gapflush monosl_io monosl_sim)
 monosl_bench(bench_stream monosl_gapflush monosl_sim)
 monosl_bench(bench_acquire monosl_acquire monosl_gapflush monosl_sim)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(BENCH_HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+monosl_bench(bench_station PkgConfig::BENCH_HTTPLIB)
+target_compile_definitions(bench_station PRIVATE MONOSL_CLI="$<TARGET_FILE:monosl>")
+add_dependencies(bench_station monosl)
