@@ -100,6 +100,7 @@ LoadResult Load(const Server& server, double seconds, double rate) {
     clients.emplace_back([&, k] {
       httplib::Client client("127.0.0.1", server.port);
       client.set_keep_alive(true);
+      client.set_tcp_nodelay(true);
       std::vector<double> mine;
       int errors = 0;
       for (long i = k; i < total; i += kClients) {
@@ -188,6 +189,9 @@ int main(int argc, char** argv) {
     const double first = rss[std::max<size_t>(1, rss.size() / 10)], last = rss.back();
     std::printf("server RSS %.1f MB → %.1f MB over %.0f s: %+.1f %%   (target: < 5 %% over 600 s)\n", first, last, main.seconds,
                 100.0 * (last - first) / first);
+    std::printf("server RSS every minute (MB):");
+    for (size_t i = 0; i < rss.size(); i += 12) std::printf(" %.1f", rss[i]);
+    std::printf("\n");
   }
   std::filesystem::remove_all(folder);
   return 0;

@@ -1,4 +1,6 @@
 // monosl serve — the measurement station: modules, web page, results store, MQTT.
+#include <malloc.h>
+
 #include <csignal>
 #include <cstdio>
 #include <memory>
@@ -38,6 +40,11 @@ station::StationConfig ConfigOf(const ServeCliOptions& o) {
 
 void Run(const ServeCliOptions& o) {
   const station::StationConfig config = ConfigOf(o);
+  // A station runs for months: frames (megabytes each) are given back to the
+  // system when freed, rather than glibc raising its mmap threshold and
+  // keeping them in heaps that fragment and creep upwards.
+  mallopt(M_MMAP_THRESHOLD, 1 << 20);
+  mallopt(M_ARENA_MAX, 4);
   const std::string token = config.token_file.empty() ? "" : station::ReadTokenFile(config.token_file);
   // SIGINT and SIGTERM are taken by one thread, which stops the server;
   // every other thread (made after this) has them blocked.

@@ -1,5 +1,7 @@
 #include "monosl/station/http_server.h"
 
+#include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <iterator>
 #include <opencv2/imgcodecs.hpp>
@@ -83,8 +85,11 @@ cv::Mat UploadedImage(const Request& req, std::string* name) {
   } else if (req.get_header_value("Content-Type").rfind("image/", 0) == 0) {
     bytes = req.body;
     *name = req.has_param("name") ? req.get_param_value("name") : "image";
+  } else if (req.body.empty()) {
+    return cv::Mat();  // measure from the module's source
   } else {
-    return cv::Mat();
+    throw RequestError(415, "send the image with Content-Type image/png, image/jpeg or image/tiff, or as the 'image' field of a "
+                            "multipart form; an empty body measures from the module's source");
   }
   try {
     CheckImageUpload(bytes);
@@ -112,6 +117,7 @@ StationServer::StationServer(Station& station, const std::string& listen, const 
   // Event-stream clients each hold a thread for as long as they listen.
   server_->new_task_queue = [] { return new httplib::ThreadPool(64); };
   server_->set_payload_max_length(static_cast<size_t>(station_.config().max_upload_mb * 1e6));
+  server_->set_tcp_nodelay(true);  // without it a keep-alive client waits on delayed ACKs, 40 ms a request
   server_->set_read_timeout(10, 0);
   server_->set_write_timeout(10, 0);
   InstallRoutes();

@@ -76,7 +76,7 @@ class Station {
   std::unique_ptr<ResultsStore> store_;
   std::unique_ptr<sinks::MqttPublisher> mqtt_;
   std::vector<std::unique_ptr<StationModule>> modules_;
-  EventHub events_;
+  EventHub events_{256};  // a client further behind reads the store by id
   Metrics metrics_;
   std::unique_ptr<FrameKeeper> overlays_, frames_;
   std::atomic<bool> stopping_{false};

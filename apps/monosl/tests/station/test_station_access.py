@@ -4,6 +4,7 @@ stays up through all of them."""
 import http.client
 import json
 import os
+import socket
 import subprocess
 import urllib.parse
 
@@ -75,6 +76,17 @@ def test_bad_arguments_get_one_line_and_exit_2(folder):
         assert len(lines) == 1 and message in lines[0], (args, r.stderr)
 
 
+def test_a_port_in_use_is_a_clear_error(folder):
+    with socket.socket() as taken:
+        taken.bind(("127.0.0.1", 0))
+        taken.listen()
+        port = taken.getsockname()[1]
+        r = subprocess.run([MONOSL, "serve", "--demo", "--port", str(port), "--data", os.path.join(folder, "d")], capture_output=True,
+                           text=True, timeout=60)
+    assert r.returncode == 2
+    assert r.stderr.strip().splitlines() == [f"monosl: error: cannot listen on 127.0.0.1:{port} (in use, or not an address of this computer)"]
+
+
 def test_malformed_and_oversized_requests_get_4xx_and_the_server_stays_up(start_station, folder):
     with open(os.path.join(folder, "station.yaml"), "w") as f:
         f.write("max_upload_mb: 1\nmodules:\n  - {name: door, measure: gapflush, source: 'sim:gapflush'}\n")
@@ -84,6 +96,7 @@ def test_malformed_and_oversized_requests_get_4xx_and_the_server_stays_up(start_
         (station.post("/api/modules/door/measure", os.urandom(2_000_000), png), 413),
         (station.post("/api/modules/door/measure", b"GIF89a" + bytes(100), {"Content-Type": "image/gif"}), 415),
         (station.post("/api/modules/door/measure", b"not an image", png), 415),
+        (station.post("/api/modules/door/measure", b"\x89PNG", {"Content-Type": "application/octet-stream"}), 415),
         # A PNG whose header claims 100000 × 100000 pixels: refused before decoding.
         (station.post("/api/modules/door/measure", cv2.imencode(".png", np.zeros((8, 8), np.uint8))[1].tobytes()[:16] +
                       (100000).to_bytes(4, "big") * 2 + bytes(20), png), 415),

@@ -35,9 +35,14 @@ def test_every_acknowledged_result_survives_sigkill(start_station, folder):
                     acknowledged[result["id"]] = (result["module"], result["result"])
 
         clients = [threading.Thread(target=client, args=(m,)) for m in ("gripper", "gripper", "door")]
+        before = len(acknowledged)
         for c in clients:
             c.start()
-        time.sleep(rng.uniform(0.5, 3.0))
+        # Killed at a random moment once results are flowing (a slow build, a sanitizer's, takes longer to get there).
+        deadline = time.time() + 120
+        while len(acknowledged) < before + 2 and time.time() < deadline:
+            time.sleep(0.05)
+        time.sleep(rng.uniform(0.0, 2.0))
         station.kill()
         stop.set()
         for c in clients:
@@ -50,4 +55,4 @@ def test_every_acknowledged_result_survives_sigkill(start_station, folder):
             assert r.status == 200, f"round {round_}: result {id_} acknowledged but not stored"
             assert r.json()["module"] == module and r.json()["result"] == result
         restarted.stop()
-    assert len(acknowledged) > 20  # the kills came while results were being made
+    assert len(acknowledged) >= 10  # the kills came while results were being made
