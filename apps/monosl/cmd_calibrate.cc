@@ -30,12 +30,12 @@ struct TargetCli {
   void Add(CLI::App* command, const std::string& chessboard_flag, const std::string& chessboard_default) {
     chessboard = chessboard_default;
     command->add_option(chessboard_flag, chessboard, "a chessboard: inner corners COLSxROWS");
-    command->add_option("--square", square, "chessboard square size (mm)");
+    command->add_option("--square", square, "chessboard square size, 0.01…10000 mm");
     command->add_option("--circles", circles, "a symmetric grid of dark circles: COLSxROWS circles");
     command->add_option("--asymmetric-circles", asymmetric, "an asymmetric circle grid (OpenCV's layout): COLSxROWS circles");
-    command->add_option("--pitch", pitch, "circle grid: distance between neighbouring circle centres (mm)");
-    command->add_option("--circle-diameter", circle_diameter, "circle grid: circle diameter (mm; default half the pitch)");
-    command->add_option("--target-extent", extent, "how far the target's flat face reaches beyond its outermost corners or circles (mm; default two pitches)");
+    command->add_option("--pitch", pitch, "circle grid: distance between neighbouring circle centres, 0.01…10000 mm");
+    command->add_option("--circle-diameter", circle_diameter, "circle grid: circle diameter, less than the pitch (mm; default half the pitch)");
+    command->add_option("--target-extent", extent, "how far the target's flat face reaches beyond its outermost corners or circles, 0…100000 mm (default two pitches)");
   }
 
   calib::CalibrationTarget Target() const {
@@ -249,8 +249,8 @@ void AddCalibrateCommand(CLI::App& app) {
       ->allow_extra_args(false)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   laser->add_option("-o,--output", l->output, "sensor file to write")->capture_default_str();
-  laser->add_option("--lines", l->lines, "number of laser lines (default: the count most poses show)");
-  laser->add_option("--line-spacing", l->line_spacing, "the lines' angular spacing from the laser's datasheet (deg), held fixed");
+  laser->add_option("--lines", l->lines, "number of laser lines, 1…99 (default: the count most poses show)");
+  laser->add_option("--line-spacing", l->line_spacing, "the lines' angular spacing from the laser's datasheet, held fixed, in (0, 45)°");
   laser->add_option("--working-range", l->working_range, "working range along laser Z, min,max (mm), for the sensor file");
   laser->add_option("--direction", l->direction, "stripes run across or down the image (default: detected)");
   laser->add_flag("--no-refine", l->no_refine, "skip the joint refinement (plane fits only)");

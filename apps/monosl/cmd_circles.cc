@@ -64,13 +64,13 @@ void AddCirclesCommand(CLI::App& app) {
   auto o = std::make_shared<CirclesCliOptions>();
   CLI::App* command = app.add_subcommand("circles", "Find circular objects in an image");
   command->add_option("image", o->image, "the image (8- or 16-bit, mono or colour)")->required();
-  command->add_option("--min-radius", o->detector.min_radius_px, "smallest radius (px)")->capture_default_str();
+  command->add_option("--min-radius", o->detector.min_radius_px, "smallest radius, 2…100000 px")->capture_default_str();
   command->add_option("--max-radius", o->detector.max_radius_px, "largest radius (px); 0 = half the shorter image side")->capture_default_str();
   command->add_option("--min-score", o->detector.min_score, "share of the rim that must show an edge (0…1)")->capture_default_str();
   command->add_option("--min-axis-ratio", o->detector.min_axis_ratio,
                       "flatter rims are ellipses, not circles (minor/major axis, 0…1; lower it for round objects seen at a slant)")
       ->capture_default_str();
-  command->add_option("--canny", o->detector.canny_high, "Canny's upper threshold; the lower is 0.4× it")->capture_default_str()
+  command->add_option("--canny", o->detector.canny_high, "Canny's upper threshold, positive; the lower is 0.4× it")->capture_default_str()
       ->each([o](const std::string&) { o->detector.canny_low = 0.4 * o->detector.canny_high; });
   command->add_option("--overlay", o->overlay, "write a PNG with the circles drawn");
   command->add_flag("--json", o->json, "print one JSON object");

@@ -200,10 +200,10 @@ void AddGapFlushCommand(CLI::App& app) {
   command->add_option("--reference", o->reference, "reference panel: left or right (of the image)")->capture_default_str();
   command->add_option("--edge", o->edge, "edge shape: sharp, or radius=R for rounded edges of radius R mm")->capture_default_str();
   command->add_option("--window", o->window, "surface window on each panel, 1…100 mm (default 12)");
-  command->add_option("--nominal-gap", o->nominal_gap, "nominal gap (mm), with --tol-gap: a pass/fail verdict");
-  command->add_option("--tol-gap", o->tol_gap, "gap tolerance (mm)");
-  command->add_option("--nominal-flush", o->nominal_flush, "nominal flush (mm), with --tol-flush");
-  command->add_option("--tol-flush", o->tol_flush, "flush tolerance (mm)");
+  command->add_option("--nominal-gap", o->nominal_gap, "nominal gap, −1000…1000 mm; with --tol-gap: a pass/fail verdict");
+  command->add_option("--tol-gap", o->tol_gap, "gap tolerance, in (0, 1000] mm");
+  command->add_option("--nominal-flush", o->nominal_flush, "nominal flush, −1000…1000 mm; with --tol-flush");
+  command->add_option("--tol-flush", o->tol_flush, "flush tolerance, in (0, 1000] mm");
   command->add_flag("--no-range-check", o->no_range_check, "measure even outside the sensor's working range");
   command->add_option("--overlay", o->overlay, "write a PNG with the stripes, edge points and values");
   command->add_option("--truth", o->truth, "a simulator truth.json: print the errors against it");

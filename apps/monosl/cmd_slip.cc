@@ -111,7 +111,7 @@ void AddSlipCommand(CLI::App& app) {
   command->add_option("inputs", o->inputs, "frames (images, in order) or one video");
   AddSourceOptions(command, &o->stream);
   command->add_option("--sensor", o->sensor, "sensor.yaml or a built-in sensor")->capture_default_str();
-  command->add_option("--threshold", o->threshold, "a per-frame increment above this is a slip event (mm)")->capture_default_str();
+  command->add_option("--threshold", o->threshold, "a per-frame increment above this is a slip event, > 0 mm")->capture_default_str();
   command->add_flag("--json", o->json, "one JSON line per frame");
   command->add_option("--udp", o->udp, "also send each frame's JSON line to host:port (UDP)");
   command->add_option("--serial", o->serial, "also send it to a serial device, device[:baud] (default 115200)");

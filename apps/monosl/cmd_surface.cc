@@ -144,12 +144,12 @@ void AddSurfaceCommand(CLI::App& app) {
   command->add_option("--grid", o->grid_tiff, "write the height grid as a 32-bit float TIFF");
   command->add_option("--grid-png", o->grid_png, "write the height grid as a colour PNG");
   command->add_option("--grid-mesh", o->grid_mesh, "write the height grid as a PLY mesh");
-  command->add_option("--cell", o->cell, "grid cell (mm)")->capture_default_str();
-  command->add_option("--stiffness", o->stiffness, "grid stiffness τ (thesis eq. 6-9, relative)")->capture_default_str();
-  command->add_option("--footprint", o->footprint, "landing-site footprint side (mm): assess the ground within it");
-  command->add_option("--max-slope", o->max_slope, "landing: steepest safe slope (deg)")->capture_default_str();
-  command->add_option("--max-roughness", o->max_roughness, "landing: roughest safe ground, RMS (mm)")->capture_default_str();
-  command->add_option("--max-step", o->max_step, "landing: largest safe step (mm)")->capture_default_str();
+  command->add_option("--cell", o->cell, "grid cell, > 0 mm")->capture_default_str();
+  command->add_option("--stiffness", o->stiffness, "grid stiffness τ (thesis eq. 6-9, relative), > 0")->capture_default_str();
+  command->add_option("--footprint", o->footprint, "landing-site footprint side, > 0 mm: assess the ground within it");
+  command->add_option("--max-slope", o->max_slope, "landing: steepest safe slope, in (0, 90)°")->capture_default_str();
+  command->add_option("--max-roughness", o->max_roughness, "landing: roughest safe ground, RMS, > 0 mm")->capture_default_str();
+  command->add_option("--max-step", o->max_step, "landing: largest safe step, > 0 mm")->capture_default_str();
   command->add_flag("--no-range-check", o->no_range_check, "measure even outside the sensor's working range");
   command->add_flag("--json", o->json, "print one JSON object");
   command->callback([o] { Run(*o); });

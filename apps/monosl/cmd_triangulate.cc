@@ -27,7 +27,7 @@ void AddTriangulateCommand(CLI::App& app) {
   command->add_option("--sensor", options->sensor, "sensor.yaml or a built-in sensor name")->capture_default_str();
   command->add_option("pixel", options->pixel, "pixel as x,y (OpenCV convention: (0,0) is the top-left pixel's centre)")
       ->required();
-  command->add_option("--plane", options->plane, "laser plane index (default: every plane)");
+  command->add_option("--plane", options->plane, "laser plane index, 0…(planes − 1) (default: every plane)");
   command->add_flag("--json", options->json, "Print JSON lines instead of text");
   command->callback([options] {
     const Sensor sensor = LoadSensorArgument(options->sensor);

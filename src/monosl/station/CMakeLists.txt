@@ -20,10 +20,17 @@ add_custom_command(
   DEPENDS ${web_sources} ${PROJECT_SOURCE_DIR}/cmake/embed_web_assets.cmake
   COMMENT "Building the station page into the program")
 
+# What the station reads from outside before anything else sees it (its
+# configuration, request bodies' tolerances, upload headers): on core alone,
+# so that fuzz/fuzz_station builds without the rest.
+add_library(monosl_station_input STATIC station_config.cc access.cc)
+target_include_directories(monosl_station_input PUBLIC ${PROJECT_SOURCE_DIR}/src ${CMAKE_BINARY_DIR}/generated)
+target_link_libraries(monosl_station_input PUBLIC monosl_core)
+
 monosl_module(station
-  SOURCES station_config.cc measurer.cc gapflush_measurer.cc surface_measurer.cc slip_measurer.cc station_module.cc
+  SOURCES measurer.cc gapflush_measurer.cc surface_measurer.cc slip_measurer.cc station_module.cc
           results_store.cc sqlite_store.cc postgres_store.cc frame_keeper.cc event_hub.cc metrics.cc capability.cc
-          results_csv.cc access.cc station.cc http_server.cc ${web_assets_cc}
-  DEPS monosl_core monosl_acquire monosl_gapflush monosl_surface monosl_slip monosl_io monosl_sinks
+          results_csv.cc station.cc http_server.cc ${web_assets_cc}
+  DEPS monosl_station_input monosl_core monosl_acquire monosl_gapflush monosl_surface monosl_slip monosl_io monosl_sinks
        PkgConfig::HTTPLIB PkgConfig::SQLITE PkgConfig::PQXX PkgConfig::OPENSSL
   TEST_DEPS monosl_testing)

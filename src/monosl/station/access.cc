@@ -47,7 +47,7 @@ ImageHeader JpegHeader(const std::string& b) {
 
 ImageHeader TiffHeader(const std::string& b) {
   const bool little = b[0] == 'I';
-  const uint32_t ifd = Read32(b, 4, little);
+  const size_t ifd = Read32(b, 4, little);  // size_t: an offset near 2³² must not wrap round when added to
   if (ifd + 2 > b.size()) throw Error("the TIFF upload's first directory lies beyond its end");
   const uint16_t entries = Read16(b, ifd, little);
   ImageHeader h{"tiff", 0, 0};

@@ -43,6 +43,13 @@ TEST(ImageUpload, RefusesWhatIsNotAnImageOrTooLarge) {
   EXPECT_NE(ErrorMessageOf([] { CheckImageUpload(std::string("\xff\xd8\xff\xe0\x00\x02", 6)); }).find("JPEG"), std::string::npos);
 }
 
+// Found by fuzz/fuzz_station: a directory offset of 0xfffffffe wrapped round
+// in 32-bit arithmetic and the header was read far beyond the upload.
+TEST(ImageUpload, ATiffDirectoryOffsetNearTwoToThe32IsRefused) {
+  const std::string tiff("II*\0\xfe\xff\xff\xff\x08\0\0\0", 12);
+  EXPECT_NE(ErrorMessageOf([&] { CheckImageUpload(tiff); }).find("first directory lies beyond its end"), std::string::npos);
+}
+
 TEST(Access, TellsLoopbackFromOtherAddresses) {
   EXPECT_TRUE(IsLoopbackAddress("127.0.0.1"));
   EXPECT_TRUE(IsLoopbackAddress("127.1.2.3"));
