@@ -3,9 +3,7 @@
 #include <cstdio>
 #include <iostream>
 #include <any>
-#include <map>
 #include <memory>
-#include <mutex>
 
 #include "cli_util.h"
 #include "monosl/core/file_checks.h"
@@ -36,14 +34,6 @@ struct GapFlushCliOptions {
   int combine = 5;
 };
 
-// Whether the target is in front of the sensor at all: a frame without
-// stripes, without a joint or outside the working range is not a measurement
-// of the joint, however it went.
-bool TargetInRange(const gapflush::GapFlushResult& r) {
-  return r.status != gapflush::GapFlushStatus::kNoStripes && r.status != gapflush::GapFlushStatus::kNoJoint &&
-         r.status != gapflush::GapFlushStatus::kOutOfRange;
-}
-
 // --trigger range: frames with the target in range are gathered, K at a time
 // (or fewer when the target leaves), and each group printed as one combined
 // result; frames without it are not printed.
@@ -56,7 +46,7 @@ Grouping RangeTrigger(const gapflush::GapFlushGauge& gauge, int k) {
   return [&gauge, k, group](StreamResult&& r, bool end) {
     std::vector<StreamResult> out;
     const auto* result = std::any_cast<gapflush::GapFlushResult>(&r.measurement);
-    const bool in_range = !end && result && TargetInRange(*result);
+    const bool in_range = !end && result && gapflush::TargetInRange(*result);
     if (in_range) {
       group->results.push_back(*result);
       group->sources.push_back(r.source);
@@ -120,25 +110,13 @@ void RunStream(const GapFlushCliOptions& o, const Sensor& sensor, const gapflush
   stream.inputs = o.images;
   stream.backgrounds = o.backgrounds;
   stream.json = o.json;
-  // A gauge per Bayer layout: a camera's raw frames carry theirs.
-  std::mutex mutex;
-  std::map<BayerPattern, std::unique_ptr<gapflush::GapFlushGauge>> gauges;
-  auto gauge_for = [&](BayerPattern bayer) -> const gapflush::GapFlushGauge& {
-    std::lock_guard<std::mutex> lock(mutex);
-    std::unique_ptr<gapflush::GapFlushGauge>& g = gauges[bayer];
-    if (!g) {
-      gapflush::GapFlushOptions with_bayer = options;
-      if (bayer != BayerPattern::kNone) with_bayer.stripes.bayer = bayer;
-      g = std::make_unique<gapflush::GapFlushGauge>(sensor, with_bayer);
-    }
-    return *g;
-  };
+  gapflush::GaugesByBayer gauges(sensor, options);
   if (o.trigger != "each" && o.trigger != "range") throw Error("--trigger must be each or range, got '" + o.trigger + "'");
-  const gapflush::GapFlushGauge& combining = gauge_for(BayerPattern::kNone);
+  const gapflush::GapFlushGauge& combining = gauges.For(BayerPattern::kNone);
   MeasureStream(
       stream,
       [&](const StreamFrame& frame) {
-        const gapflush::GapFlushResult r = gauge_for(frame.bayer).Measure(frame.image, frame.background);
+        const gapflush::GapFlushResult r = gauges.For(frame.bayer).Measure(frame.image, frame.background);
         return StreamResult{io::GapFlushToJson(r), io::GapFlushSummary(r), r, {}};
       },
       o.trigger == "range" ? RangeTrigger(combining, o.combine) : Grouping());

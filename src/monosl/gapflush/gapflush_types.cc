@@ -28,4 +28,8 @@ void GapFlushOptions::Check() const {
   stripes.Check();
 }
 
+bool TargetInRange(const GapFlushResult& r) {
+  return r.status != GapFlushStatus::kNoStripes && r.status != GapFlushStatus::kNoJoint && r.status != GapFlushStatus::kOutOfRange;
+}
+
 }  // namespace monosl::gapflush

@@ -93,4 +93,9 @@ struct GapFlushResult {
 
 const char* ToString(EdgeModel edge);
 
+// Whether a joint was in front of the sensor at all: a frame without
+// stripes, without a joint or outside the working range is not a
+// measurement of it, however it went (for triggers that wait for the target).
+bool TargetInRange(const GapFlushResult& result);
+
 }  // namespace monosl::gapflush

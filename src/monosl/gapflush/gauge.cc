@@ -264,4 +264,19 @@ GapFlushResult GapFlushGauge::Combine(const std::vector<GapFlushResult>& results
   return combined;
 }
 
+GaugesByBayer::GaugesByBayer(const Sensor& sensor, GapFlushOptions options) : sensor_(sensor), options_(std::move(options)) {
+  For(BayerPattern::kNone);  // checks the options now, not at the first frame
+}
+
+const GapFlushGauge& GaugesByBayer::For(BayerPattern bayer) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::unique_ptr<GapFlushGauge>& gauge = gauges_[bayer];
+  if (!gauge) {
+    GapFlushOptions options = options_;
+    if (bayer != BayerPattern::kNone) options.stripes.bayer = bayer;
+    gauge = std::make_unique<GapFlushGauge>(sensor_, options);
+  }
+  return *gauge;
+}
+
 }  // namespace monosl::gapflush

@@ -1,8 +1,12 @@
 #pragma once
 
 #include <opencv2/core.hpp>
+#include <map>
+#include <memory>
+#include <mutex>
 #include <vector>
 
+#include "monosl/core/bayer.h"
 #include "monosl/core/sensor.h"
 #include "monosl/gapflush/gapflush_types.h"
 
@@ -42,6 +46,21 @@ class GapFlushGauge {
  private:
   const Sensor& sensor_;
   GapFlushOptions options_;
+};
+
+// One gauge per Bayer layout, made on first use: a camera's raw frames carry
+// their layout, and the stripe extractor needs it. Safe to use from several
+// threads; the sensor must outlive it.
+class GaugesByBayer {
+ public:
+  GaugesByBayer(const Sensor& sensor, GapFlushOptions options);  // throws monosl::Error for invalid options
+  const GapFlushGauge& For(BayerPattern bayer);
+
+ private:
+  const Sensor& sensor_;
+  GapFlushOptions options_;
+  std::mutex mutex_;
+  std::map<BayerPattern, std::unique_ptr<GapFlushGauge>> gauges_;
 };
 
 }  // namespace monosl::gapflush

@@ -1,6 +1,4 @@
 // A gap & flush module: the gauge of gapflush/, frame by frame or combined.
-#include <map>
-
 #include "monosl/gapflush/gauge.h"
 #include "monosl/io/gapflush_output.h"
 #include "monosl/io/overlay.h"
@@ -11,18 +9,11 @@ namespace {
 
 class GapFlushMeasurer : public Measurer {
  public:
-  GapFlushMeasurer(const ModuleConfig& config, const Sensor& sensor) : sensor_(sensor) {
-    options_.reference = config.reference == "right" ? gapflush::ReferenceSide::kRight : gapflush::ReferenceSide::kLeft;
-    if (config.edge_radius_mm > 0) {
-      options_.edge = gapflush::EdgeModel::kRadius;
-      options_.edge_radius_mm = config.edge_radius_mm;
-    }
-    GaugeFor(BayerPattern::kNone);  // checks the options now, not at the first frame
-  }
+  GapFlushMeasurer(const ModuleConfig& config, const Sensor& sensor) : sensor_(sensor), gauges_(sensor_, OptionsOf(config)) {}
 
   Measurement Measure(const acquire::Frame& frame) override {
-    const gapflush::GapFlushResult r = GaugeFor(frame.bayer).Measure(frame.image, frame.background);
-    Measurement m{io::GapFlushToJson(r), InRange(r), io::OverlayCanvas(frame.image), r};
+    const gapflush::GapFlushResult r = gauges_.For(frame.bayer).Measure(frame.image, frame.background);
+    Measurement m{io::GapFlushToJson(r), gapflush::TargetInRange(r), io::OverlayCanvas(frame.image), r};
     io::DrawGapFlush(&m.overlay, r);
     return m;
   }
@@ -30,32 +21,25 @@ class GapFlushMeasurer : public Measurer {
   Measurement Combine(const std::vector<acquire::Frame>& /*frames*/, const std::vector<Measurement>& parts) override {
     std::vector<gapflush::GapFlushResult> results;
     for (const Measurement& part : parts) results.push_back(std::any_cast<gapflush::GapFlushResult>(part.raw));
-    const gapflush::GapFlushResult r = GaugeFor(BayerPattern::kNone).Combine(results);
-    return Measurement{io::GapFlushToJson(r), InRange(r), parts.back().overlay.clone(), r};
+    const gapflush::GapFlushResult r = gauges_.For(BayerPattern::kNone).Combine(results);
+    return Measurement{io::GapFlushToJson(r), gapflush::TargetInRange(r), parts.back().overlay.clone(), r};
   }
 
   std::vector<std::string> ValueNames() const override { return {"gap_mm", "flush_mm"}; }
 
  private:
-  static bool InRange(const gapflush::GapFlushResult& r) {
-    using S = gapflush::GapFlushStatus;
-    return r.status != S::kNoStripes && r.status != S::kNoJoint && r.status != S::kOutOfRange;
-  }
-
-  // A gauge per Bayer layout: a camera's raw frames carry theirs.
-  const gapflush::GapFlushGauge& GaugeFor(BayerPattern bayer) {
-    std::unique_ptr<gapflush::GapFlushGauge>& gauge = gauges_[bayer];
-    if (!gauge) {
-      gapflush::GapFlushOptions options = options_;
-      if (bayer != BayerPattern::kNone) options.stripes.bayer = bayer;
-      gauge = std::make_unique<gapflush::GapFlushGauge>(sensor_, options);
+  static gapflush::GapFlushOptions OptionsOf(const ModuleConfig& config) {
+    gapflush::GapFlushOptions options;
+    options.reference = config.reference == "right" ? gapflush::ReferenceSide::kRight : gapflush::ReferenceSide::kLeft;
+    if (config.edge_radius_mm > 0) {
+      options.edge = gapflush::EdgeModel::kRadius;
+      options.edge_radius_mm = config.edge_radius_mm;
     }
-    return *gauge;
+    return options;
   }
 
   Sensor sensor_;  // the gauges hold a reference to it
-  gapflush::GapFlushOptions options_;
-  std::map<BayerPattern, std::unique_ptr<gapflush::GapFlushGauge>> gauges_;
+  gapflush::GaugesByBayer gauges_;
 };
 
 }  // namespace
