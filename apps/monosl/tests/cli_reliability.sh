@@ -89,6 +89,10 @@ fails "camera or laser option" "$monosl" simulate ball_sequence --colour=0.9,0.1
 # An image file cut short: one line, before the decoder complains on its own.
 head -c 3000 g1/image.png >cut.png
 fails "the PNG file is incomplete" "$monosl" stripes cut.png
+# One byte changed inside the pixel data: the chunk's checksum, not libpng's message.
+cp g1/image.png damaged.png
+printf '\377' | dd of=damaged.png bs=1 seek=2000 conv=notrunc 2>/dev/null
+fails "the PNG file is damaged (chunk" "$monosl" stripes damaged.png
 
 # Truth files and JSON scenes: the file, the key and the problem named.
 printf '{"gap_mm": "four", "flush_mm": 0}' >string_truth.json
