@@ -58,9 +58,11 @@ ChessboardDetection DetectChessboard(const cv::Mat& image, BoardSize board) {
   const int sb_flags = cv::CALIB_CB_NORMALIZE_IMAGE | cv::CALIB_CB_EXHAUSTIVE | cv::CALIB_CB_ACCURACY;
   std::vector<cv::Point2f> in_copy;
   // The quick check misses some boards the detectors find, so the
-  // sector-based detector on the copy has the last word.
-  const bool in_view = scale == 1 || cv::checkChessboard(small, pattern) || cv::findChessboardCornersSB(small, pattern, in_copy, sb_flags);
-  if (!in_view) return NotFound(board);
+  // sector-based detector (a fraction of a second on a frame without a
+  // board, where the classic one takes seconds) has the last word.
+  // Once a board is known to be there the classic detector runs first all
+  // the same: with its corner refinement it is the more accurate.
+  if (!cv::checkChessboard(small, pattern) && !cv::findChessboardCornersSB(small, pattern, in_copy, sb_flags)) return NotFound(board);
   if (cv::findChessboardCorners(grey, pattern, corners, cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE)) {
     // The refinement window follows the squares' size in the image, from 5×5 (as OpenCV's own test) up.
     double square_px = 1e9;
