@@ -8,6 +8,7 @@
 
 #include <cstdint>
 #include <cstring>
+#include <algorithm>
 #include <map>
 #include <memory>
 
@@ -28,7 +29,8 @@ const monosl::Sensor& SensorFor(int width, int height) {
     design.image_height = height;
     // The thesis module's field of view on fewer, larger pixels.
     design.pixel_pitch_um = 50.0;
-    design.focal_length_mm = 16.0 * 50.0 / (2.2 * 2590.0 / width);
+    // At least 52 px: the camera refuses a focal length under 50 px (the narrowest frames would have 45).
+    design.focal_length_mm = std::max(16.0 * 50.0 / (2.2 * 2590.0 / width), 2.6);
     s = std::make_unique<monosl::Sensor>(monosl::DesignSensor(design));
   }
   return *s;
