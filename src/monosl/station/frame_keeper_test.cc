@@ -4,23 +4,20 @@
 
 #include <filesystem>
 
+#include "monosl/testing/temporary_folder.h"
+
 namespace monosl::station {
 namespace {
 
 class FrameKeeperTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    folder_ = std::filesystem::temp_directory_path() / ("monosl-keeper-" + std::to_string(::getpid()) + "-" +
-                                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    std::filesystem::remove_all(folder_);
-  }
-  void TearDown() override { std::filesystem::remove_all(folder_); }
   size_t FilesInFolder() const {
     size_t n = 0;
     for (const auto& e : std::filesystem::directory_iterator(folder_)) n += e.is_regular_file();
     return n;
   }
-  std::filesystem::path folder_;
+  testing::TemporaryFolder temporary_{"monosl-keeper"};
+  std::filesystem::path folder_ = temporary_.path() / "kept";
   cv::Mat image_ = cv::Mat(40, 60, CV_8UC1, cv::Scalar(90));
 };
 

@@ -12,6 +12,7 @@
 #include "monosl/core/error.h"
 #include "monosl/testing/error_message.h"
 #include "monosl/testing/postgres_server.h"
+#include "monosl/testing/temporary_folder.h"
 
 namespace monosl::station {
 namespace {
@@ -56,14 +57,10 @@ class StoreTest : public ::testing::TestWithParam<std::string> {
       w.commit();
       db_ = postgres_->uri();
     } else {
-      folder_ = std::filesystem::temp_directory_path() / ("monosl-store-" + std::to_string(::getpid()) + "-" +
-                                                          ::testing::UnitTest::GetInstance()->current_test_info()->name());
-      std::filesystem::remove_all(folder_);
+      temporary_ = std::make_unique<testing::TemporaryFolder>("monosl-store");
+      folder_ = temporary_->path();
       db_ = (folder_ / "results.sqlite").string();
     }
-  }
-  void TearDown() override {
-    if (!folder_.empty()) std::filesystem::remove_all(folder_);
   }
   // Makes the store as the first version of the schema left it, with one row.
   void MakeVersionOneStore() {
@@ -78,7 +75,6 @@ class StoreTest : public ::testing::TestWithParam<std::string> {
       w.exec(row);
       w.commit();
     } else {
-      std::filesystem::create_directories(folder_);
       sqlite3* db = nullptr;
       sqlite3_open(db_.c_str(), &db);
       const std::string sql = std::string("CREATE TABLE schema_version (version INTEGER NOT NULL); INSERT INTO schema_version VALUES (1); ") +
@@ -103,6 +99,7 @@ class StoreTest : public ::testing::TestWithParam<std::string> {
   }
 
   static testing::PostgresServer* postgres_;
+  std::unique_ptr<testing::TemporaryFolder> temporary_;
   std::filesystem::path folder_;
   std::string db_;
 };

@@ -8,6 +8,7 @@
 #include "monosl/core/sensor_file.h"
 #include "monosl/testing/error_message.h"
 #include "monosl/testing/rendered_scene.h"
+#include "monosl/testing/temporary_folder.h"
 
 namespace monosl::station {
 namespace {
@@ -15,15 +16,7 @@ namespace {
 // A station of small simulated modules in a temporary folder.
 class StationTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    folder_ = std::filesystem::temp_directory_path() / ("monosl-station-" + std::to_string(::getpid()) + "-" +
-                                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    std::filesystem::remove_all(folder_);
-    std::filesystem::create_directories(folder_);
-    sensor_path_ = (folder_ / "small.yaml").string();
-    SaveSensor(testing::SmallTestSensor(), sensor_path_);
-  }
-  void TearDown() override { std::filesystem::remove_all(folder_); }
+  void SetUp() override { SaveSensor(testing::SmallTestSensor(), sensor_path_); }
 
   ModuleConfig Door(const std::string& source_settings = "gap=4.1&flush=0.3&frames=4&sweep=2") const {
     ModuleConfig door;
@@ -45,8 +38,9 @@ class StationTest : public ::testing::Test {
     return testing::RenderScene(testing::SmallTestSensor(), "gapflush", {{"gap", std::to_string(gap)}}).frame.image;
   }
 
-  std::filesystem::path folder_;
-  std::string sensor_path_;
+  testing::TemporaryFolder temporary_{"monosl-station"};
+  std::filesystem::path folder_ = temporary_.path();
+  std::string sensor_path_ = (folder_ / "small.yaml").string();
 };
 
 TEST_F(StationTest, MeasuresFromTheSourceJudgesAndStoresTheResult) {
