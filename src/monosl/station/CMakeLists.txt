@@ -23,7 +23,7 @@ add_custom_command(
 # What the station reads from outside before anything else sees it (its
 # configuration, request bodies' tolerances, upload headers): on core alone,
 # so that fuzz/fuzz_station builds without the rest.
-add_library(monosl_station_input STATIC station_config.cc access.cc)
+add_library(monosl_station_input STATIC station_config.cc access.cc iso_time.cc)
 target_include_directories(monosl_station_input PUBLIC ${PROJECT_SOURCE_DIR}/src ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(monosl_station_input PUBLIC monosl_core)
 

@@ -2,7 +2,7 @@
 
 #include <cstdio>
 
-#include "monosl/station/station.h"
+#include "monosl/station/iso_time.h"
 
 namespace monosl::station {
 namespace {

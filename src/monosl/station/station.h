@@ -14,6 +14,7 @@
 #include "monosl/sinks/mqtt_publisher.h"
 #include "monosl/station/event_hub.h"
 #include "monosl/station/frame_keeper.h"
+#include "monosl/station/iso_time.h"
 #include "monosl/station/metrics.h"
 #include "monosl/station/results_store.h"
 #include "monosl/station/station_config.h"
@@ -80,15 +81,12 @@ class Station {
   Metrics metrics_;
   std::unique_ptr<FrameKeeper> overlays_, frames_;
   std::atomic<bool> stopping_{false};
+  std::atomic<uint64_t> frames_kept_{0};  // numbers the kept frames' names
   std::vector<std::thread> threads_;
 };
 
 // The verdict of a result against the bands: pass, fail, or none (no bands,
 // or a status other than ok).
 std::string JudgeResult(const nlohmann::json& result, const std::vector<ToleranceBand>& bands);
-
-// Milliseconds since 1970 as ISO 8601 UTC ("2026-12-16T10:02:03.125Z"), and back (throws monosl::Error).
-std::string IsoTime(int64_t time_ms);
-int64_t ParseIsoTime(const std::string& text);
 
 }  // namespace monosl::station
