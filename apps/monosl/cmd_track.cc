@@ -50,8 +50,9 @@ void Run(const TrackCliOptions& o) {
     frame = next.image;
     if (frame.channels() == 4 && frame.depth() == CV_8U) cv::cvtColor(frame, frame, cv::COLOR_BGRA2BGR);  // PNGs with alpha
     if (frame.channels() != 3 || frame.depth() != CV_8U) {
-      throw Error("frame " + std::to_string(count) + ": tracking needs 8-bit colour frames (this one has " + std::to_string(frame.channels()) +
-                  " channel(s))");
+      const std::string bits = frame.depth() == CV_8U ? "8-bit" : frame.depth() == CV_16U ? "16-bit" : "non-8-bit";
+      throw Error("frame " + std::to_string(count) + ": tracking needs 8-bit colour frames; this one is " + bits + " with " +
+                  std::to_string(frame.channels()) + " channel(s) (convert it to 8-bit BGR)");
     }
     if (count == 0 && !o.init.empty()) {
       const std::vector<double> v = ParseNumberList(o.init, "--init", 3);

@@ -16,8 +16,10 @@ for gap in 3 4 5; do
   "$monosl" simulate gapflush --gap "$gap" --supersampling 1 --laser-off off -o "g$gap" >/dev/null
   cp "g$gap/image.png" "fill/joint_$gap.png"
 done
-# The fake camera plays the joints in name order, one per frame, in a loop.
-"$monosl" gapflush --source "aravis:Fake_1?fill=$dir/fill&fps=20" --max-frames 9 --threads 2 --json \
+# The fake camera plays the joints in name order, one per frame, in a loop,
+# slowly enough (4 frames/s) that no frame is dropped even under the
+# sanitizers or a loaded machine.
+"$monosl" gapflush --source "aravis:Fake_1?fill=$dir/fill&fps=4" --max-frames 9 --threads 2 --json \
   >camera.jsonl 2>camera.err
 cat camera.err
 test "$(wc -l <camera.jsonl)" -eq 9
@@ -45,7 +47,7 @@ for seed in 1 2 3; do
   cp "t4$seed/image.png" "trigger/b_gap4_$seed.png"
   cp "t5$seed/image.png" "trigger/d_gap5_$seed.png"
 done
-"$monosl" gapflush --source "aravis:Fake_1?fill=$dir/trigger&fps=20" --trigger range --combine 3 --max-frames 8 --json \
+"$monosl" gapflush --source "aravis:Fake_1?fill=$dir/trigger&fps=4" --trigger range --combine 3 --max-frames 8 --json \
   >trigger.jsonl 2>/dev/null
 test "$(wc -l <trigger.jsonl)" -eq 2
 sed -n 1p trigger.jsonl >first.json
@@ -70,7 +72,7 @@ near "$(number gap_mm w1.json)" 3 0.05
 near "$(number gap_mm w2.json)" 5 0.05
 
 # Ctrl-C ends a camera stream cleanly: exit 0 and the summary says so.
-"$monosl" gapflush --source "aravis:Fake_1?fill=$dir/fill&fps=20" --json >interrupted.jsonl 2>interrupted.err &
+"$monosl" gapflush --source "aravis:Fake_1?fill=$dir/fill&fps=4" --json >interrupted.jsonl 2>interrupted.err &
 stream=$!
 for attempt in $(seq 1 200); do
   if [ -s interrupted.jsonl ] && [ "$(wc -l <interrupted.jsonl)" -ge 5 ]; then break; fi

@@ -74,6 +74,17 @@ PinholeCamera::PinholeCamera(int width, int height, const Eigen::Matrix3d& camer
                 std::to_string(distortion_.size()));
   }
   k_inverse_ = k_.inverse();
+  // The lens model must be invertible out to the image's border: a pixel no
+  // ray reaches (the model folds back before it) means coefficients that
+  // describe no lens, often a calibration that ran away.
+  for (int u : {0, width / 2, width - 1}) {
+    for (int v : {0, height / 2, height - 1}) {
+      if (!Undistort(Eigen::Vector2d(u, v))) {
+        throw Error("camera: the distortion coefficients fold the image back on itself before pixel (" + std::to_string(u) + ", " +
+                    std::to_string(v) + "): no ray reaches it; recalibrate, or give coefficients of a real lens");
+      }
+    }
+  }
 }
 
 bool PinholeCamera::has_distortion() const {
@@ -133,11 +144,20 @@ std::optional<Eigen::Vector2d> PinholeCamera::Undistort(const Eigen::Vector2d& p
   // Newton's method on Distort(x) = target, started at the distorted point.
   // Converges to machine precision in a few steps wherever the model is
   // invertible; a tolerance of 1e-15 in normalised units is far below 1e-6 px.
+  // A root is the pixel's ray only on the lens's own branch: where the
+  // model is orientation-preserving (det J > 0, not past a fold) and on the
+  // pixel's side of the axis (a folding model also maps points through it).
+  const auto on_the_lens_branch = [&](const Eigen::Vector2d& x) -> std::optional<Eigen::Vector2d> {
+    Eigen::Matrix2d jacobian;
+    Distort(x, &jacobian);
+    if (!(jacobian.determinant() > 0.0) || x.dot(target) < 0.0) return std::nullopt;
+    return x;
+  };
   Eigen::Vector2d x = target;
   for (int iteration = 0; iteration < 100; ++iteration) {
     Eigen::Matrix2d jacobian;
     const Eigen::Vector2d residual = Distort(x, &jacobian) - target;
-    if (residual.norm() < 1e-15) return x;
+    if (residual.norm() < 1e-15) return on_the_lens_branch(x);
     const double det = jacobian.determinant();
     if (!std::isfinite(det) || std::abs(det) < 1e-12) return std::nullopt;
     Eigen::Vector2d step = jacobian.inverse() * residual;
@@ -148,7 +168,7 @@ std::optional<Eigen::Vector2d> PinholeCamera::Undistort(const Eigen::Vector2d& p
     if (!x.allFinite()) return std::nullopt;
   }
   const Eigen::Vector2d residual = Distort(x) - target;
-  if (residual.norm() < 1e-12) return x;
+  if (residual.norm() < 1e-12) return on_the_lens_branch(x);
   return std::nullopt;
 }
 

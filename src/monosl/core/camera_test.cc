@@ -132,6 +132,12 @@ TEST(PinholeCamera, RefusesImplausibleParameters) {
   EXPECT_NE(message(1e9, 324, {}).find("focal lengths"), std::string::npos);
   EXPECT_NE(message(1800, 324, {1e9, 0, 0, 0, 0}).find("distortion"), std::string::npos);
   EXPECT_NE(message(1800, 324, {NAN, 0, 0, 0, 0}).find("distortion"), std::string::npos);
+  // Strong barrel distortion that still reaches the corners (r = 0.225,
+  // where r(1 − 2r²) still rises), and one that folds back before them
+  // (r(1 − 50r²) peaks at r = 0.082).
+  EXPECT_NO_THROW(camera(1800, 324, {-2, 0, 0, 0, 0}));
+  const std::string folding = message(1800, 324, {-50, 0, 0, 0, 0});
+  EXPECT_NE(folding.find("fold the image back on itself before pixel (0, 0)"), std::string::npos) << folding;
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <netdb.h>
 #include <sys/socket.h>
+#include <sys/stat.h>
 #include <termios.h>
 #include <unistd.h>
 
@@ -120,13 +121,18 @@ std::unique_ptr<LineSink> OpenSerialSink(const std::string& device_and_baud) {
     }
   }
   const speed_t speed = BaudConstant(baud);
-  const int fd = ::open(device.c_str(), O_WRONLY | O_NOCTTY);
+  // A FIFO or a file would block or fill up; only a terminal device is a serial port.
+  struct stat info {};
+  if (::stat(device.c_str(), &info) != 0) throw Error("serial: cannot open " + device + ": " + std::strerror(errno));
+  if (!S_ISCHR(info.st_mode)) throw Error("serial: " + device + " is not a serial device (give one such as /dev/ttyUSB0)");
+  // O_NONBLOCK: opening a port whose modem lines are down would otherwise wait for carrier.
+  const int fd = ::open(device.c_str(), O_WRONLY | O_NOCTTY | O_NONBLOCK);
   if (fd < 0) {
     throw Error("serial: cannot open " + device + ": " + std::strerror(errno) +
                 (errno == EACCES ? " (add yourself to the 'dialout' group)" : ""));
   }
   termios tty{};
-  if (::tcgetattr(fd, &tty) != 0) {
+  if (::tcgetattr(fd, &tty) != 0 || ::fcntl(fd, F_SETFL, ::fcntl(fd, F_GETFL) & ~O_NONBLOCK) != 0) {
     ::close(fd);
     throw Error("serial: " + device + " is not a serial device");
   }

@@ -4,8 +4,8 @@
 #include <cmath>
 #include <fstream>
 #include <iterator>
-#include <opencv2/imgcodecs.hpp>
 
+#include "monosl/core/image_file.h"
 #include "monosl/core/number_parsing.h"
 #include "monosl/core/json_parsing.h"
 #include "monosl/core/version.h"
@@ -96,14 +96,11 @@ cv::Mat UploadedImage(const Request& req, std::string* name) {
   } catch (const Error& e) {
     throw RequestError(415, e.what());
   }
-  std::vector<uint8_t> data(bytes.begin(), bytes.end());
-  cv::Mat image;
   try {
-    image = cv::imdecode(data, cv::IMREAD_UNCHANGED);
-  } catch (const cv::Exception&) {
+    return DecodeImage(std::vector<uint8_t>(bytes.begin(), bytes.end()), "the uploaded image");
+  } catch (const Error& e) {
+    throw RequestError(415, e.what());
   }
-  if (image.empty()) throw RequestError(415, "the uploaded image cannot be decoded");
-  return image;
 }
 
 }  // namespace

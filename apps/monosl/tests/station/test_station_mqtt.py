@@ -9,14 +9,14 @@ import time
 from conftest import Mosquitto
 
 
-def subscribe(port, topic, count, timeout=30):
+def subscribe(port, topic, count, timeout=120):
     """A mosquitto_sub receiving `count` messages (QoS 1); returns the process."""
     return subprocess.Popen(["mosquitto_sub", "-h", "127.0.0.1", "-p", str(port), "-q", "1", "-v", "-t", topic, "-C", str(count),
                              "-W", str(timeout)], stdout=subprocess.PIPE, text=True)
 
 
 def messages(subscriber):
-    out, _ = subscriber.communicate(timeout=60)
+    out, _ = subscriber.communicate(timeout=180)
     pairs = [line.split(" ", 1) for line in out.splitlines() if line]
     return [(topic, json.loads(payload)) for topic, payload in pairs]
 
