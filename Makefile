@@ -23,12 +23,12 @@ test: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 	./scripts/fuzz --check
 
-# The whole test suite built with AddressSanitizer and UndefinedBehaviorSanitizer (build-asan/).
+# The whole test suite built with AddressSanitizer (leaks included) and UndefinedBehaviorSanitizer (build-asan/).
 # Optimised (-O2), with line tables only (-g1): reports keep their files and lines, and the build is quicker than with full debug information.
 sanitize: deps
-	cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Release "-DCMAKE_CXX_FLAGS_RELEASE=-O2 -g1 -DNDEBUG" -DMONOSL_SANITIZE=ON -DMONOSL_PYTHON=OFF -DMONOSL_BENCH=OFF
+	cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Release "-DCMAKE_CXX_FLAGS_RELEASE=-O2 -g1 -DNDEBUG" -DMONOSL_SANITIZE=ON -DMONOSL_BENCH=OFF
 	cmake --build build-asan -j $(JOBS)
-	cd build-asan && ASAN_OPTIONS=detect_leaks=0 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 ctest --output-on-failure -j $(JOBS) --timeout 1500
+	cd build-asan && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 ctest --output-on-failure -j $(JOBS) --timeout 1500
 
 # The readers of untrusted input under libFuzzer with ASan and UBSan (build-fuzz/).
 fuzz: deps

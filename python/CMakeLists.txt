@@ -28,12 +28,22 @@ set(MONOSL_PYTHON_INSTALL_DIR "lib/python${Python3_VERSION_MAJOR}.${Python3_VERS
     CACHE STRING "install folder of the monosl Python package, relative to the prefix")
 install(DIRECTORY ${package_dir} DESTINATION ${MONOSL_PYTHON_INSTALL_DIR} PATTERN "__pycache__" EXCLUDE)
 
+# Under the sanitizers the extension needs their runtimes loaded before
+# python3, which is not built with them; CPython's own allocations at exit
+# are not leaks of monosl's, so leak checking is left to the C++ tests.
+set(python_test_environment "PYTHONPATH=${CMAKE_BINARY_DIR}/python" "MONOSL_CLI=$<TARGET_FILE:monosl>")
+if(MONOSL_SANITIZE)
+  execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so OUTPUT_VARIABLE asan_runtime OUTPUT_STRIP_TRAILING_WHITESPACE)
+  execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libubsan.so OUTPUT_VARIABLE ubsan_runtime OUTPUT_STRIP_TRAILING_WHITESPACE)
+  list(APPEND python_test_environment "LD_PRELOAD=${asan_runtime}:${ubsan_runtime}" "ASAN_OPTIONS=detect_leaks=0")
+endif()
+
 if(MONOSL_TESTS)
   file(GLOB python_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_*.py)
   foreach(test IN LISTS python_tests)
     get_filename_component(name ${test} NAME_WE)
     add_test(NAME python_${name} COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${test})
     set_tests_properties(python_${name} PROPERTIES TIMEOUT 600
-      ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;MONOSL_CLI=$<TARGET_FILE:monosl>")
+      ENVIRONMENT "${python_test_environment}")
   endforeach()
 endif()

@@ -72,9 +72,14 @@ class SqliteStore : public ResultsStore {
       throw Error(path + ": cannot open the results store: " + message);
     }
     sqlite3_busy_timeout(db_, 5000);
-    Exec("PRAGMA journal_mode=WAL");
-    Exec("PRAGMA synchronous=FULL");  // a committed result survives a power cut too, not only a killed process
-    Migrate();
+    try {
+      Exec("PRAGMA journal_mode=WAL");
+      Exec("PRAGMA synchronous=FULL");  // a committed result survives a power cut too, not only a killed process
+      Migrate();
+    } catch (...) {  // a store refused (a newer schema, a damaged file) is closed: the destructor will not run
+      sqlite3_close(db_);
+      throw;
+    }
   }
   ~SqliteStore() override { sqlite3_close(db_); }
 
