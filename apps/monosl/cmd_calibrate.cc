@@ -43,12 +43,12 @@ struct TargetCli {
     if (given > 1) throw Error("give --circles or --asymmetric-circles, not both");
     calib::CalibrationTarget t;
     if (given == 1) {
-      if (!(pitch > 0)) throw Error("give the circle grid's pitch with --pitch (mm between circle centres)");
+      if (pitch == 0) throw Error("give the circle grid's pitch with --pitch (mm between circle centres)");
       t = calib::CalibrationTarget::Circles(calib::ParseBoardSize(circles.empty() ? asymmetric : circles), pitch, !asymmetric.empty());
       t.circle_diameter_mm = circle_diameter;
     } else {
       if (chessboard.empty()) throw Error("give the target: --chessboard COLSxROWS --square S, or --circles COLSxROWS --pitch P");
-      if (!(square > 0)) throw Error("give the chessboard's square size with --square (mm)");
+      if (square == 0) throw Error("give the chessboard's square size with --square (mm)");
       t = calib::CalibrationTarget::Chessboard(calib::ParseBoardSize(chessboard), square);
     }
     t.extent_mm = extent;

@@ -64,5 +64,20 @@ fails "give the camera calibration with --camera" "$monosl" calibrate laser --re
   --pair rectangle/pose_00.png rectangle/pose_00_off.png
 fails "no 7×5 chessboard found" "$monosl" calibrate intrinsics --board 7x5 --square 6 -o none.yaml \
   rectangle/pose_00.png rectangle/pose_01.png
-test ! -e one.yaml && test ! -e none.yaml
+# Views that cannot support a calibration: refused with the reason, no file written.
+set -- boards/board_00.png
+fails "boards/board_00.png: the same view as boards/board_00.png: a repeated view adds no information" \
+  "$monosl" calibrate intrinsics --board 7x5 --square 6 -o repeated.yaml "$1" "$1" "$1" "$1" "$1" "$1"
+fails "no 9×6 chessboard found" "$monosl" calibrate intrinsics --board 9x6 --square 6 -o wrong.yaml boards/board_*.png
+fails "pitch_mm (the square size) must be 0.01…10000 mm, got -5" "$monosl" calibrate intrinsics --board 7x5 --square -5 \
+  -o negative.yaml boards/board_00.png
+set --
+for k in 0 1 2 3; do set -- "$@" --pair "rectangle/pose_0$k.png" "rectangle/pose_0${k}_off.png"; done
+fails "4 of 4 poses show 5 laser lines, but 3 were asked for" "$monosl" calibrate laser --camera rectangle/sensor.yaml \
+  --rectangle 30x20 --lines 3 "$@" -o three.yaml
+set --
+for k in 0 1 2; do set -- "$@" --pair "rectangle/pose_0${k}_off.png" "rectangle/pose_0${k}_off.png"; done
+fails "0 usable poses, at least 3 needed: rectangle/pose_00_off.png: no laser line found on the target; rectangle/pose_01_off.png" \
+  "$monosl" calibrate laser --camera rectangle/sensor.yaml --rectangle 30x20 "$@" -o dark.yaml
+test ! -e one.yaml && test ! -e none.yaml && test ! -e repeated.yaml && test ! -e wrong.yaml && test ! -e three.yaml && test ! -e dark.yaml
 echo "cli calibrate: ok"

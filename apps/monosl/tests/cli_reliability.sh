@@ -115,6 +115,8 @@ fails "one of the inputs" "$monosl" gapflush --overlay in.png in.png
 fails "one of the inputs" "$monosl" calibrate intrinsics --board 9x6 --square 5 -o in.png in.png
 cmp in.png g1/image.png
 touch a_file
+fails "-o /dev/null/x: cannot make the folder (Not a directory)" "$monosl" simulate plane -o /dev/null/x
+fails "--window: 1 required FLOAT missing" "$monosl" gapflush --window
 fails "is a file, not a folder" "$monosl" simulate plane -o a_file
 fails "is a file, not a folder" "$monosl" slip --sensor slip --overlay-dir a_file g1/image.png
 
