@@ -147,17 +147,15 @@ std::optional<Eigen::Vector2d> PinholeCamera::Undistort(const Eigen::Vector2d& p
   // A root is the pixel's ray only on the lens's own branch: where the
   // model is orientation-preserving (det J > 0, not past a fold) and on the
   // pixel's side of the axis (a folding model also maps points through it).
-  const auto on_the_lens_branch = [&](const Eigen::Vector2d& x) -> std::optional<Eigen::Vector2d> {
-    Eigen::Matrix2d jacobian;
-    Distort(x, &jacobian);
+  const auto on_the_lens_branch = [&](const Eigen::Vector2d& x, const Eigen::Matrix2d& jacobian) -> std::optional<Eigen::Vector2d> {
     if (!(jacobian.determinant() > 0.0) || x.dot(target) < 0.0) return std::nullopt;
     return x;
   };
   Eigen::Vector2d x = target;
+  Eigen::Matrix2d jacobian;
   for (int iteration = 0; iteration < 100; ++iteration) {
-    Eigen::Matrix2d jacobian;
     const Eigen::Vector2d residual = Distort(x, &jacobian) - target;
-    if (residual.norm() < 1e-15) return on_the_lens_branch(x);
+    if (residual.norm() < 1e-15) return on_the_lens_branch(x, jacobian);
     const double det = jacobian.determinant();
     if (!std::isfinite(det) || std::abs(det) < 1e-12) return std::nullopt;
     Eigen::Vector2d step = jacobian.inverse() * residual;
@@ -167,8 +165,8 @@ std::optional<Eigen::Vector2d> PinholeCamera::Undistort(const Eigen::Vector2d& p
     x -= step;
     if (!x.allFinite()) return std::nullopt;
   }
-  const Eigen::Vector2d residual = Distort(x) - target;
-  if (residual.norm() < 1e-12) return on_the_lens_branch(x);
+  const Eigen::Vector2d residual = Distort(x, &jacobian) - target;
+  if (residual.norm() < 1e-12) return on_the_lens_branch(x, jacobian);
   return std::nullopt;
 }
 

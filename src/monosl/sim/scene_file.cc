@@ -67,10 +67,9 @@ class Entry {
     if (c.minCoeff() < 0.0 || c.maxCoeff() > 1.0) throw Error(where_ + " must lie in 0…1");
     return c;
   }
-  // This entry, checked to be a map of keys; `holding` names what the keys are.
-  const Entry& Map(const std::string& holding) const {
+  // Refuses an entry that is not a map of keys; `holding` names what the keys are.
+  void RequireMap(const std::string& holding) const {
     if (!value_.is_object()) throw Error(where_ + " must be a map of keys (" + holding + "), got " + value_.type_name());
-    return *this;
   }
   const json& raw() const { return value_; }
   const std::string& where() const { return where_; }
@@ -84,7 +83,7 @@ Eigen::Isometry3d ReadPose(const Entry& e) {
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
   if (!e.Has("pose")) return pose;
   const Entry p = e["pose"];
-  p.Map("matrix, or translation and rotation_deg");
+  p.RequireMap("matrix, or translation and rotation_deg");
   if (p.Has("matrix")) {
     const json& m = p["matrix"].raw();
     if (!m.is_array() || m.size() != 4) throw Error(p.where() + ".matrix must be 4 rows of 4 numbers");
@@ -110,14 +109,14 @@ Material ReadMaterial(const Entry& e) {
   Material m;
   if (!e.Has("material")) return m;
   const Entry me = e["material"];
-  me.Map("albedo, specular, shininess, texture");
+  me.RequireMap("albedo, specular, shininess, texture");
   if (me.Has("albedo")) m.albedo = me["albedo"].Colour();
   m.specular = me.Number("specular", 0.0);
   m.shininess = me.Number("shininess", m.shininess);
   if (m.specular < 0 || m.shininess <= 0) throw Error(me.where() + ": specular must be ≥ 0 and shininess > 0");
   if (me.Has("texture")) {
     const Entry t = me["texture"];
-    t.Map("type and its parameters");
+    t.RequireMap("type and its parameters");
     const std::string type = t.Text("type", "none");
     Texture& tx = m.texture;
     if (t.Has("albedo2")) tx.albedo2 = t["albedo2"].Colour();
@@ -148,7 +147,7 @@ Material ReadMaterial(const Entry& e) {
 }
 
 Primitive ReadPrimitive(const Entry& e, int index) {
-  e.Map("type, size, pose, material");
+  e.RequireMap("type, size, pose, material");
   const std::string type = e.Text("type", "");
   const std::string name = e.Text("name", type + "_" + std::to_string(index));
   const Eigen::Isometry3d pose = ReadPose(e);
@@ -229,7 +228,7 @@ Scene SceneFromJson(const json& description, const std::string& where) {
     if (!spots.is_array()) throw Error(where + ".stray_spots must be a list");
     for (size_t i = 0; i < spots.size(); ++i) {
       const Entry s(spots[i], where + ".stray_spots[" + std::to_string(i) + "]");
-      s.Map("pixel, radius, intensity, in_laser_off");
+      s.RequireMap("pixel, radius, intensity, in_laser_off");
       StraySpot spot;
       const auto pixel = s["pixel"].Numbers(2);
       spot.pixel = Eigen::Vector2d(pixel[0], pixel[1]);
