@@ -18,7 +18,8 @@ function(monosl_module name)
       target_compile_definitions(${target}_tests PRIVATE
         MONOSL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
         MONOSL_OPENCV_SAMPLES="/usr/share/doc/opencv-doc/examples/data")
-      gtest_discover_tests(${target}_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+      math(EXPR timeout "300 * ${MONOSL_TEST_TIME_SCALE}")
+      gtest_discover_tests(${target}_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${timeout})
     endif()
   endif()
 endfunction()

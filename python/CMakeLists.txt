@@ -39,11 +39,14 @@ if(MONOSL_SANITIZE)
 endif()
 
 if(MONOSL_TESTS)
+  math(EXPR timeout "600 * ${MONOSL_TEST_TIME_SCALE}")
   file(GLOB python_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_*.py)
   foreach(test IN LISTS python_tests)
     get_filename_component(name ${test} NAME_WE)
     add_test(NAME python_${name} COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${test})
-    set_tests_properties(python_${name} PROPERTIES TIMEOUT 600
+    set_tests_properties(python_${name} PROPERTIES TIMEOUT ${timeout}
       ENVIRONMENT "${python_test_environment}")
   endforeach()
+  # Seconds under the sanitizers: the longest start first (see apps/monosl/CMakeLists.txt).
+  set_tests_properties(python_test_objects python_test_examples PROPERTIES COST 120)
 endif()

@@ -35,10 +35,21 @@ if(MONOSL_TESTS)
   # under SIGKILL, MQTT and a headless browser. Each starts and stops its own
   # servers on free ports in a temporary folder.
   set(station_python /usr/bin/python3)
+  math(EXPR timeout "600 * ${MONOSL_TEST_TIME_SCALE}")
   file(GLOB station_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/station/test_*.py)
   foreach(test IN LISTS station_tests)
     get_filename_component(name ${test} NAME_WE)
     add_test(NAME cli_${name} COMMAND ${station_python} -m pytest -q -p no:cacheprovider ${test})
-    set_tests_properties(cli_${name} PROPERTIES TIMEOUT 600 ENVIRONMENT "MONOSL=$<TARGET_FILE:monosl>")
+    set_tests_properties(cli_${name} PROPERTIES TIMEOUT ${timeout} ENVIRONMENT "MONOSL=$<TARGET_FILE:monosl>")
   endforeach()
+endif()
+
+if(MONOSL_TESTS)
+  # The longest tests start first, so that the cores finish together: ctest
+  # orders by COST (seconds under the sanitizers) until it has timings of its own.
+  set_tests_properties(cli_test_station_api PROPERTIES COST 460)
+  set_tests_properties(cli_calibrate cli_camera cli_measure PROPERTIES COST 130)
+  set_tests_properties(cli_test_station_mqtt PROPERTIES COST 110)
+  set_tests_properties(demo PROPERTIES COST 90)
+  set_tests_properties(cli_reliability cli_test_station_durability cli_slip_sequence cli_stream PROPERTIES COST 50)
 endif()

@@ -34,7 +34,7 @@ class Response:
         return json.loads(self.body)
 
 
-def request(url, method="GET", body=None, headers=None, timeout=60):
+def request(url, method="GET", body=None, headers=None, timeout=300):
     """The response, whatever its status (no exception for 4xx/5xx)."""
     data = body if body is not None else (b"" if method in ("POST", "PUT") else None)
     req = urllib.request.Request(url, data=data, method=method, headers=headers or {})

@@ -9,21 +9,26 @@ import time
 from conftest import Mosquitto
 
 
-def subscribe(port, topic, count, timeout=120):
+# How long a subscriber waits for its messages. It leaves as soon as they are all in, so the
+# limit only matters on failure; it is generous because a sanitized station measures slowly.
+PATIENCE_S = 600
+
+
+def subscribe(port, topic, count, timeout=PATIENCE_S):
     """A mosquitto_sub receiving `count` messages (QoS 1); returns the process."""
     return subprocess.Popen(["mosquitto_sub", "-h", "127.0.0.1", "-p", str(port), "-q", "1", "-v", "-t", topic, "-C", str(count),
                              "-W", str(timeout)], stdout=subprocess.PIPE, text=True)
 
 
 def messages(subscriber):
-    out, _ = subscriber.communicate(timeout=180)
+    out, _ = subscriber.communicate(timeout=PATIENCE_S + 60)
     pairs = [line.split(" ", 1) for line in out.splitlines() if line]
     return [(topic, json.loads(payload)) for topic, payload in pairs]
 
 
 def wait_connected(port):
     """Until the station's retained "online" is on the broker (it connects in the background)."""
-    status = messages(subscribe(port, "monosl/demo/status", 1, timeout=20))
+    status = messages(subscribe(port, "monosl/demo/status", 1))
     assert status and status[0][1]["state"] == "online"
 
 
@@ -38,7 +43,7 @@ def test_each_result_is_published_and_the_status_retained(start_station, mosquit
     assert all(topic == "monosl/demo/door/result" for topic, _ in received)
     assert all(m["status"] == "ok" and abs(m["values"]["gap_mm"] - 4.1) < 0.05 for _, m in received)
     # A subscriber arriving later gets each module's retained status at once.
-    status = messages(subscribe(mosquitto.port, "monosl/demo/+/status", 3, timeout=10))
+    status = messages(subscribe(mosquitto.port, "monosl/demo/+/status", 3))
     assert sorted(m["module"] for _, m in status) == ["door", "gripper", "panel"]
 
 
