@@ -1,8 +1,9 @@
 // Frames of any size, format and content through the measuring entry
 // points: stripe extraction, gap & flush and surface measurement, on a
 // sensor designed for the frame's size. The input's first bytes choose the
-// size (16…128 px a side) and the format (mono, colour or Bayer, 8 or 16
-// bits, with or without a laser-off frame); the rest are the pixels.
+// size (16…128 px a side), the format (mono, colour or Bayer, 8 or 16 bits,
+// with or without a laser-off frame) and the entry point (one per input, so
+// that each input costs one measurement); the rest are the pixels.
 // Every frame is a result (with whatever status) or one monosl::Error.
 #include <opencv2/core.hpp>
 
@@ -56,20 +57,23 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   monosl::stripe::StripeOptions stripes;
   if (kind == 4) stripes.bayer = monosl::BayerPattern::kRGGB;
   try {
-    monosl::stripe::StripeExtractor(stripes, &sensor).Extract(image, background);
-  } catch (const monosl::Error&) {
-  }
-  try {
-    monosl::gapflush::GapFlushOptions options;
-    options.stripes = stripes;
-    monosl::gapflush::GapFlushGauge(sensor, options).Measure(image, background);
-  } catch (const monosl::Error&) {
-  }
-  try {
-    monosl::surface::SurfaceOptions options;
-    options.stripes = stripes;
-    const std::vector<cv::Mat> backgrounds = background.empty() ? std::vector<cv::Mat>{} : std::vector<cv::Mat>{background};
-    monosl::surface::MeasureSurface(sensor, {image}, backgrounds, {}, options);
+    switch (data[2] / 7 % 3) {
+      case 0:
+        monosl::stripe::StripeExtractor(stripes, &sensor).Extract(image, background);
+        break;
+      case 1: {
+        monosl::gapflush::GapFlushOptions options;
+        options.stripes = stripes;
+        monosl::gapflush::GapFlushGauge(sensor, options).Measure(image, background);
+        break;
+      }
+      default: {
+        monosl::surface::SurfaceOptions options;
+        options.stripes = stripes;
+        const std::vector<cv::Mat> backgrounds = background.empty() ? std::vector<cv::Mat>{} : std::vector<cv::Mat>{background};
+        monosl::surface::MeasureSurface(sensor, {image}, backgrounds, {}, options);
+      }
+    }
   } catch (const monosl::Error&) {
   }
   return 0;

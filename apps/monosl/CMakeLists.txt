@@ -40,11 +40,15 @@ if(MONOSL_TESTS)
   foreach(test IN LISTS station_tests)
     get_filename_component(name ${test} NAME_WE)
     add_test(NAME cli_${name} COMMAND ${station_python} -m pytest -q -p no:cacheprovider ${test})
-    set_tests_properties(cli_${name} PROPERTIES TIMEOUT ${timeout} ENVIRONMENT "MONOSL=$<TARGET_FILE:monosl>")
+    set_tests_properties(cli_${name} PROPERTIES TIMEOUT ${timeout}
+      ENVIRONMENT "MONOSL=$<TARGET_FILE:monosl>;MONOSL_TEST_TIME_SCALE=${MONOSL_TEST_TIME_SCALE}")
   endforeach()
 endif()
 
 if(MONOSL_TESTS)
+  # The scripts' time limits, longer under the sanitizers.
+  set_tests_properties(cli_slip_sequence cli_circles cli_track cli_measure cli_calibrate cli_reliability cli_camera cli_stream
+    PROPERTIES ENVIRONMENT "MONOSL_TEST_TIME_SCALE=${MONOSL_TEST_TIME_SCALE}")
   # The longest tests start first, so that the cores finish together: ctest
   # orders by COST (seconds under the sanitizers) until it has timings of its own.
   set_tests_properties(cli_test_station_api PROPERTIES COST 460)

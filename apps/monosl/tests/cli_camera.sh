@@ -65,7 +65,7 @@ test "$(grep -c '"status":"ok"' folder.jsonl)" -eq 3
 # A watched folder: images measured as they appear.
 mkdir watched
 (sleep 0.5; cp fill/joint_3.png watched/a.png; sleep 0.3; cp fill/joint_5.png watched/b.png) &
-timeout 30 "$monosl" gapflush --source "dir:$dir/watched?watch=1" --max-frames 2 --json >watched.jsonl 2>/dev/null
+timeout $((30 * scale)) "$monosl" gapflush --source "dir:$dir/watched?watch=1" --max-frames 2 --json >watched.jsonl 2>/dev/null
 sed -n 1p watched.jsonl >w1.json
 sed -n 2p watched.jsonl >w2.json
 near "$(number gap_mm w1.json)" 3 0.05
@@ -74,7 +74,7 @@ near "$(number gap_mm w2.json)" 5 0.05
 # Ctrl-C ends a camera stream cleanly: exit 0 and the summary says so.
 "$monosl" gapflush --source "aravis:Fake_1?fill=$dir/fill&fps=4" --json >interrupted.jsonl 2>interrupted.err &
 stream=$!
-for attempt in $(seq 1 200); do
+for attempt in $(seq 1 $((200 * scale))); do
   if [ -s interrupted.jsonl ] && [ "$(wc -l <interrupted.jsonl)" -ge 5 ]; then break; fi
   sleep 0.1
 done
@@ -113,7 +113,7 @@ for attempt in 1 2 3 4 5 6 7 8 9 10; do
 done
 test "$found" = yes
 set +e
-timeout 30 "$monosl" gapflush --source "aravis:Aravis-Fake-GV01?exposure=2000&gain=2&timeout=1" --max-frames 2 --json >gv.jsonl 2>gv.err
+timeout $((30 * scale)) "$monosl" gapflush --source "aravis:Aravis-Fake-GV01?exposure=2000&gain=2&timeout=1" --max-frames 2 --json >gv.jsonl 2>gv.err
 rc=$?
 set -e
 cat gv.err

@@ -3,6 +3,9 @@
 # It makes $dir, a temporary folder removed on exit.
 dir=$(mktemp -d)
 trap 'rm -rf "$dir"' EXIT
+# A sanitized build runs several times slower: CMake sets MONOSL_TEST_TIME_SCALE,
+# and every time limit is that many times longer.
+scale=${MONOSL_TEST_TIME_SCALE:-1}
 
 # number KEY FILE: the first number under "KEY" in a JSON file.
 number() { sed -n "s/.*\"$1\":\([-0-9.e]*\).*/\1/p" "$2" | head -1; }
@@ -20,7 +23,7 @@ fails() {
   pattern="$1"
   shift
   set +e
-  timeout 60 "$@" >"$dir/fails.out" 2>"$dir/fails.err"
+  timeout $((60 * scale)) "$@" >"$dir/fails.out" 2>"$dir/fails.err"
   rc=$?
   set -e
   if [ "$rc" -ne 2 ]; then echo "exit $rc, not 2: $*"; cat "$dir/fails.err"; exit 1; fi

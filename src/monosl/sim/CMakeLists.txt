@@ -4,3 +4,11 @@ monosl_module(sim
           flat_image.cc flat_scenes.cc
           scene_file.cc simulation_output.cc
   DEPS monosl_core opencv::imgproc opencv::imgcodecs nlohmann_json::nlohmann_json yaml-cpp)
+
+if(MONOSL_SANITIZE)
+  # UBSan's alignment and null checks on every reference in Eigen's expression
+  # templates make the ray tracer twice as slow, and the sanitized test suite
+  # renders most of its frames. AddressSanitizer and UBSan's other checks still
+  # cover the simulator; the measuring code, and the fuzzers, keep every check.
+  target_compile_options(monosl_sim PRIVATE -fno-sanitize=alignment,null)
+endif()

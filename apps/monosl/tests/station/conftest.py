@@ -17,6 +17,14 @@ import urllib.request
 import pytest
 
 MONOSL = os.environ.get("MONOSL", "monosl")
+# A sanitized build runs several times slower: CMake sets MONOSL_TEST_TIME_SCALE, and
+# every wait for something to happen is that many times longer.
+TIME_SCALE = float(os.environ.get("MONOSL_TEST_TIME_SCALE", "1"))
+
+
+def patience(seconds):
+    """How long to wait for what takes at most `seconds` in a normal build."""
+    return seconds * TIME_SCALE
 PG_BIN = "/usr/lib/postgresql/15/bin"
 
 
@@ -34,7 +42,7 @@ class Response:
         return json.loads(self.body)
 
 
-def request(url, method="GET", body=None, headers=None, timeout=300):
+def request(url, method="GET", body=None, headers=None, timeout=patience(60)):
     """The response, whatever its status (no exception for 4xx/5xx)."""
     data = body if body is not None else (b"" if method in ("POST", "PUT") else None)
     req = urllib.request.Request(url, data=data, method=method, headers=headers or {})
@@ -54,7 +62,7 @@ class Station:
         self.process = subprocess.Popen([MONOSL, "serve", "--port", str(port), "--data", os.path.join(folder, "data"), *args],
                                         cwd=folder, stdout=subprocess.PIPE, stderr=self.log)
         self.url = None
-        deadline = time.time() + 60
+        deadline = time.time() + patience(60)
         while time.time() < deadline:
             line = self.process.stdout.readline().decode()
             if not line:
@@ -81,7 +89,7 @@ class Station:
         if self.process.poll() is None:
             self.process.send_signal(signal.SIGTERM)
             try:
-                self.process.wait(timeout=30)
+                self.process.wait(timeout=patience(30))
             except subprocess.TimeoutExpired:
                 self.process.kill()
                 self.process.wait()

@@ -12,7 +12,7 @@ import cv2
 import numpy as np
 import pytest
 
-from conftest import MONOSL, request
+from conftest import MONOSL, patience, request
 
 TOKEN = "test-token-0123456789abcdef"
 
@@ -29,7 +29,7 @@ def guarded(start_station, folder):
 def raw_get(station, path):
     """GET with the path sent exactly as given (no client-side clean-up of ../)."""
     parts = urllib.parse.urlsplit(station.url)
-    connection = http.client.HTTPConnection(parts.hostname, parts.port, timeout=30)
+    connection = http.client.HTTPConnection(parts.hostname, parts.port, timeout=patience(30))
     connection.putrequest("GET", path, skip_accept_encoding=True)
     connection.endheaders()
     response = connection.getresponse()
@@ -51,7 +51,7 @@ def test_beyond_localhost_the_token_is_required_to_change_anything(guarded):
 
 def test_listening_beyond_localhost_without_a_token_is_refused(folder):
     r = subprocess.run([MONOSL, "serve", "--demo", "--listen", "0.0.0.0", "--port", "0", "--data", os.path.join(folder, "d")],
-                       capture_output=True, text=True, timeout=60)
+                       capture_output=True, text=True, timeout=patience(60))
     assert r.returncode == 2
     lines = r.stderr.strip().splitlines()
     assert len(lines) == 1 and "needs --token-file" in lines[0], r.stderr
@@ -70,7 +70,7 @@ def test_bad_arguments_get_one_line_and_exit_2(folder):
         (["--demo", "--keep-frames-mb", "-1"], "keep_frames_mb must be 0…1e+06 MB, got -1"),
     ]:
         r = subprocess.run([MONOSL, "serve", "--port", "0", "--data", "d", *args], cwd=folder, capture_output=True, text=True,
-                           timeout=60)
+                           timeout=patience(60))
         assert r.returncode == 2, (args, r.stderr)
         lines = r.stderr.strip().splitlines()
         assert len(lines) == 1 and message in lines[0], (args, r.stderr)
@@ -82,7 +82,7 @@ def test_a_port_in_use_is_a_clear_error(folder):
         taken.listen()
         port = taken.getsockname()[1]
         r = subprocess.run([MONOSL, "serve", "--demo", "--port", str(port), "--data", os.path.join(folder, "d")], capture_output=True,
-                           text=True, timeout=60)
+                           text=True, timeout=patience(60))
     assert r.returncode == 2
     assert r.stderr.strip().splitlines() == [f"monosl: error: cannot listen on 127.0.0.1:{port} (in use, or not an address of this computer)"]
 

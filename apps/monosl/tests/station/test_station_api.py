@@ -10,7 +10,7 @@ import urllib.request
 import cv2
 import numpy as np
 
-from conftest import request, simulate
+from conftest import patience, request, simulate
 
 
 def measure(station, module, **kw):
@@ -116,7 +116,7 @@ def test_the_event_stream_announces_each_new_result(demo):
     seen, ready = [], threading.Event()
 
     def listen():
-        with urllib.request.urlopen(demo.url + "/api/events", timeout=60) as stream:
+        with urllib.request.urlopen(demo.url + "/api/events", timeout=patience(60)) as stream:
             ready.set()
             event = None
             for raw in stream:
@@ -132,10 +132,10 @@ def test_the_event_stream_announces_each_new_result(demo):
 
     listener = threading.Thread(target=listen, daemon=True)
     listener.start()
-    assert ready.wait(10)
+    assert ready.wait(patience(10))
     time.sleep(0.2)
     ids = [measure(demo, "door")["id"] for _ in range(2)]
-    listener.join(30)
+    listener.join(patience(30))
     assert seen == ids
 
 
@@ -186,7 +186,7 @@ def test_a_configuration_file_with_a_watched_folder(start_station, folder):
     station = start_station("--config", os.path.join(folder, "station.yaml"))
     joint = simulate(folder, "gapflush", "--gap", "4.5")
     os.rename(os.path.join(joint, "image.png"), os.path.join(frames, "joint1.png"))
-    deadline = time.time() + 30
+    deadline = time.time() + patience(30)
     while time.time() < deadline and not station.get("/api/results").json()["results"]:
         time.sleep(0.2)
     results = station.get("/api/results").json()["results"]

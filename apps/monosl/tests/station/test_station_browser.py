@@ -14,6 +14,8 @@ from selenium.webdriver.common.by import By  # noqa: E402
 from selenium.webdriver.support.ui import WebDriverWait  # noqa: E402
 from selenium.common.exceptions import StaleElementReferenceException  # noqa: E402
 
+from conftest import patience  # noqa: E402
+
 CHROMIUM, CHROMEDRIVER = "/usr/bin/chromium", "/usr/bin/chromedriver"
 
 
@@ -28,7 +30,7 @@ def browser(folder):
         options.add_argument(argument)
     options.set_capability("goog:loggingPrefs", {"browser": "ALL"})
     driver = webdriver.Chrome(service=Service(CHROMEDRIVER), options=options)
-    driver.set_script_timeout(30)
+    driver.set_script_timeout(patience(30))
     yield driver
     driver.quit()
 
@@ -49,7 +51,7 @@ def click(driver, selector="#panel-door button.measure"):
 
 def test_measure_from_the_page(demo, browser):
     browser.get(demo.url + "/")
-    wait = WebDriverWait(browser, 30)
+    wait = WebDriverWait(browser, patience(30))
     wait.until(lambda d: d.find_elements(By.CSS_SELECTOR, "#panel-door button.measure"))
     wait.until(lambda d: text(d, "#connection") == "live")
     points = lambda d: int(d.execute_script("return document.getElementById('trend-door-gap_mm').dataset.points"))

@@ -8,7 +8,7 @@ import sqlite3
 import threading
 import time
 
-from conftest import request
+from conftest import patience, request
 
 
 def test_every_acknowledged_result_survives_sigkill(start_station, folder):
@@ -27,7 +27,7 @@ def test_every_acknowledged_result_survives_sigkill(start_station, folder):
         def client(module):
             while not stop.is_set():
                 try:
-                    r = request(station.url + f"/api/modules/{module}/measure", "POST", timeout=10)
+                    r = request(station.url + f"/api/modules/{module}/measure", "POST", timeout=patience(10))
                 except OSError:
                     return  # the server is gone
                 if r.status == 201:
@@ -38,15 +38,15 @@ def test_every_acknowledged_result_survives_sigkill(start_station, folder):
         before = len(acknowledged)
         for c in clients:
             c.start()
-        # Killed at a random moment once results are flowing (a slow build, a sanitizer's, takes longer to get there).
-        deadline = time.time() + 120
+        # Killed at a random moment once results are flowing.
+        deadline = time.time() + patience(30)
         while len(acknowledged) < before + 2 and time.time() < deadline:
             time.sleep(0.05)
         time.sleep(rng.uniform(0.0, 2.0))
         station.kill()
         stop.set()
         for c in clients:
-            c.join(30)
+            c.join(patience(30))
         with sqlite3.connect(store) as db:
             assert db.execute("PRAGMA integrity_check").fetchone()[0] == "ok"
         restarted = start_station("--config", config)

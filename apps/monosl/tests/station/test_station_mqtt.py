@@ -6,12 +6,12 @@ import os
 import subprocess
 import time
 
-from conftest import Mosquitto
+from conftest import Mosquitto, patience
 
 
-# How long a subscriber waits for its messages. It leaves as soon as they are all in, so the
-# limit only matters on failure; it is generous because a sanitized station measures slowly.
-PATIENCE_S = 600
+# How long a subscriber waits for its messages (it leaves as soon as they are all in): the
+# station's start and four measurements.
+PATIENCE_S = patience(150)
 
 
 def subscribe(port, topic, count, timeout=PATIENCE_S):
