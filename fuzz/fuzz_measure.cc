@@ -21,20 +21,26 @@
 
 namespace {
 
-const monosl::Sensor& SensorFor(int width, int height) {
+// The sensor designed for the frame's size, or null where that design cannot
+// see its laser lines (a frame far taller than it is wide): the design is
+// refused with a monosl::Error, and there is nothing to measure.
+const monosl::Sensor* SensorFor(int width, int height) {
   static std::map<std::pair<int, int>, std::unique_ptr<monosl::Sensor>> sensors;
-  auto& s = sensors[{width, height}];
-  if (!s) {
-    monosl::SensorDesign design;
-    design.image_width = width;
-    design.image_height = height;
-    // The thesis module's field of view on fewer, larger pixels.
-    design.pixel_pitch_um = 50.0;
-    // At least 52 px: the camera refuses a focal length under 50 px (the narrowest frames would have 45).
-    design.focal_length_mm = std::max(16.0 * 50.0 / (2.2 * 2590.0 / width), 2.6);
-    s = std::make_unique<monosl::Sensor>(monosl::DesignSensor(design));
+  const auto found = sensors.find({width, height});
+  if (found != sensors.end()) return found->second.get();
+  monosl::SensorDesign design;
+  design.image_width = width;
+  design.image_height = height;
+  // The thesis module's field of view on fewer, larger pixels.
+  design.pixel_pitch_um = 50.0;
+  // At least 52 px: the camera refuses a focal length under 50 px (the narrowest frames would have 45).
+  design.focal_length_mm = std::max(16.0 * 50.0 / (2.2 * 2590.0 / width), 2.6);
+  std::unique_ptr<monosl::Sensor> sensor;
+  try {
+    sensor = std::make_unique<monosl::Sensor>(monosl::DesignSensor(design));
+  } catch (const monosl::Error&) {
   }
-  return *s;
+  return (sensors[{width, height}] = std::move(sensor)).get();
 }
 
 cv::Mat Pixels(const uint8_t* data, size_t size, int width, int height, int type) {
@@ -51,7 +57,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const int width = 16 + data[0] % 113, height = 16 + data[1] % 113;
   const int kind = data[2] % 7;
   static const int types[] = {CV_8UC1, CV_16UC1, CV_8UC3, CV_16UC3, CV_8UC1, CV_8UC1, CV_8UC4};
-  const monosl::Sensor& sensor = SensorFor(width, height);
+  const monosl::Sensor* design = SensorFor(width, height);
+  if (!design) return 0;
+  const monosl::Sensor& sensor = *design;
   const cv::Mat image = Pixels(data + 3, size - 3, width, height, types[kind]);
   const cv::Mat background = kind == 5 ? Pixels(data + 3 + (size - 3) / 2, (size - 3) / 2, width, height, CV_8UC1) : cv::Mat();
   monosl::stripe::StripeOptions stripes;
