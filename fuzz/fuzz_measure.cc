@@ -57,9 +57,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const int width = 16 + data[0] % 113, height = 16 + data[1] % 113;
   const int kind = data[2] % 7;
   static const int types[] = {CV_8UC1, CV_16UC1, CV_8UC3, CV_16UC3, CV_8UC1, CV_8UC1, CV_8UC4};
-  const monosl::Sensor* design = SensorFor(width, height);
-  if (!design) return 0;
-  const monosl::Sensor& sensor = *design;
+  const monosl::Sensor* designed = SensorFor(width, height);
+  if (!designed) return 0;
+  const monosl::Sensor& sensor = *designed;
   const cv::Mat image = Pixels(data + 3, size - 3, width, height, types[kind]);
   const cv::Mat background = kind == 5 ? Pixels(data + 3 + (size - 3) / 2, (size - 3) / 2, width, height, CV_8UC1) : cv::Mat();
   monosl::stripe::StripeOptions stripes;

@@ -17,6 +17,7 @@ import urllib.request
 import pytest
 
 MONOSL = os.environ.get("MONOSL", "monosl")
+PG_BIN = "/usr/lib/postgresql/15/bin"
 # A sanitized build runs several times slower: CMake sets MONOSL_TEST_TIME_SCALE, and
 # every wait for something to happen is that many times longer.
 TIME_SCALE = float(os.environ.get("MONOSL_TEST_TIME_SCALE", "1"))
@@ -25,7 +26,6 @@ TIME_SCALE = float(os.environ.get("MONOSL_TEST_TIME_SCALE", "1"))
 def patience(seconds):
     """How long to wait for what takes at most `seconds` in a normal build."""
     return seconds * TIME_SCALE
-PG_BIN = "/usr/lib/postgresql/15/bin"
 
 
 def free_port():
