@@ -1,6 +1,6 @@
 #!/bin/sh
 # Live acquisition end to end: Aravis's in-process fake camera playing
-# simulated joints of known gaps, measured frame by frame at 20 frames/s; a
+# simulated joints of known gaps, measured frame by frame; a
 # folder as a stream; a camera that delivers nothing; and Aravis's fake
 # GigE Vision camera on the loopback interface, reached over the network.
 set -eu
@@ -17,9 +17,10 @@ for gap in 3 4 5; do
   cp "g$gap/image.png" "fill/joint_$gap.png"
 done
 # The fake camera plays the joints in name order, one per frame, in a loop,
-# slowly enough (4 frames/s) that no frame is dropped even under the
-# sanitizers or a loaded machine.
-"$monosl" gapflush --source "aravis:Fake_1?fill=$dir/fill&fps=4" --max-frames 9 --threads 2 --json \
+# slowly enough that no frame is dropped on a loaded machine: 4 frames/s, and
+# 1 frame/s under the sanitizers.
+fps=$((4 / scale > 0 ? 4 / scale : 1))
+"$monosl" gapflush --source "aravis:Fake_1?fill=$dir/fill&fps=$fps" --max-frames 9 --threads 2 --json \
   >camera.jsonl 2>camera.err
 cat camera.err
 test "$(wc -l <camera.jsonl)" -eq 9
@@ -47,7 +48,7 @@ for seed in 1 2 3; do
   cp "t4$seed/image.png" "trigger/b_gap4_$seed.png"
   cp "t5$seed/image.png" "trigger/d_gap5_$seed.png"
 done
-"$monosl" gapflush --source "aravis:Fake_1?fill=$dir/trigger&fps=4" --trigger range --combine 3 --max-frames 8 --json \
+"$monosl" gapflush --source "aravis:Fake_1?fill=$dir/trigger&fps=$fps" --trigger range --combine 3 --max-frames 8 --json \
   >trigger.jsonl 2>/dev/null
 test "$(wc -l <trigger.jsonl)" -eq 2
 sed -n 1p trigger.jsonl >first.json
@@ -72,7 +73,7 @@ near "$(number gap_mm w1.json)" 3 0.05
 near "$(number gap_mm w2.json)" 5 0.05
 
 # Ctrl-C ends a camera stream cleanly: exit 0 and the summary says so.
-"$monosl" gapflush --source "aravis:Fake_1?fill=$dir/fill&fps=4" --json >interrupted.jsonl 2>interrupted.err &
+"$monosl" gapflush --source "aravis:Fake_1?fill=$dir/fill&fps=$fps" --json >interrupted.jsonl 2>interrupted.err &
 stream=$!
 for attempt in $(seq 1 $((200 * scale))); do
   if [ -s interrupted.jsonl ] && [ "$(wc -l <interrupted.jsonl)" -ge 5 ]; then break; fi
@@ -105,9 +106,9 @@ grep -q 'no frame within 0.30 s' stalled.err
 # with a clear error rather than a hang.
 arv-fake-gv-camera-0.8 -i 127.0.0.1 >gv.log 2>&1 &
 gv=$!
-trap 'kill $gv 2>/dev/null; rm -rf "$dir"' EXIT
+also_on_exit="kill $gv 2>/dev/null"
 found=no
-for attempt in 1 2 3 4 5 6 7 8 9 10; do
+for attempt in $(seq 1 $((10 * scale))); do
   if "$monosl" camera list | grep -q '^aravis:Aravis-Fake-GV01 .*GigEVision 127.0.0.1'; then found=yes; break; fi
   sleep 0.5
 done

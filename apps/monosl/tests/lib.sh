@@ -1,8 +1,24 @@
 # Helpers shared by the command-line tests. Source it after setting $monosl:
 #   . "$(dirname "$0")/lib.sh"
-# It makes $dir, a temporary folder removed on exit.
+# It makes $dir, a temporary folder removed on exit, and traces each command
+# (with the test's own stderr) into $dir/trace: a failing test prints the
+# trace's end, so the log names the command that failed. A test that starts
+# a server sets $also_on_exit to the command that stops it.
 dir=$(mktemp -d)
-trap 'rm -rf "$dir"' EXIT
+exec 2>"$dir/trace"
+set -x
+also_on_exit=""
+finish() {
+  rc=$?
+  set +x
+  if [ "$rc" -ne 0 ]; then
+    echo "$(basename "$0") failed (exit $rc); its last commands:"
+    tail -n 30 "$dir/trace"
+  fi
+  eval "$also_on_exit"
+  rm -rf "$dir"
+}
+trap finish EXIT
 # A sanitized build runs several times slower: CMake sets MONOSL_TEST_TIME_SCALE,
 # and every time limit is that many times longer.
 scale=${MONOSL_TEST_TIME_SCALE:-1}
