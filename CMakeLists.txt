@@ -32,7 +32,13 @@ if(MONOSL_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
     message(FATAL_ERROR "MONOSL_FUZZ needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++")
   endif()
-  add_compile_options(-fsanitize=fuzzer-no-link "-fsanitize-coverage-ignorelist=${PROJECT_SOURCE_DIR}/fuzz/coverage_ignorelist.txt")
+  set(ignorelist ${PROJECT_SOURCE_DIR}/fuzz/coverage_ignorelist.txt)
+  add_compile_options(-fsanitize=fuzzer-no-link "-fsanitize-coverage-ignorelist=${ignorelist}")
+  # The build tools do not see the ignorelist as an input: its hash in the
+  # flags rebuilds everything when it changes.
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${ignorelist})
+  file(SHA1 ${ignorelist} ignorelist_hash)
+  add_compile_definitions(MONOSL_COVERAGE_IGNORELIST_SHA1=${ignorelist_hash})
 endif()
 
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
