@@ -17,6 +17,12 @@ option(MONOSL_TESTS "Build the unit tests" ON)
 option(MONOSL_PYTHON "Build the Python package (build/python/monosl)" ON)
 option(MONOSL_FUZZ "Build the libFuzzer targets in fuzz/ (clang; everything with ASan and UBSan)" OFF)
 
+# Objects already compiled with the same flags (another build folder, a rebuild after a clean) come from ccache.
+find_program(MONOSL_CCACHE ccache)
+if(MONOSL_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${MONOSL_CCACHE})
+endif()
+
 add_compile_options(-Wall -Wextra)
 if(MONOSL_SANITIZE OR MONOSL_FUZZ)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)

@@ -45,7 +45,9 @@ function renderPanel(module) {
   button.addEventListener("click", () => measure(module.name, button));
   panel.append(element("h3", {}, element("span", { text: `${module.name} · ${module.measure}` }), verdictBadge(result)));
   panel.append(element("div", { class: "meta", text: `trigger ${module.trigger} · ${module.state} · sensor ${module.sensor.image_width}×${module.sensor.image_height}, ${module.sensor.laser_lines} line(s), calibrated ${module.sensor.calibrated}` }));
-  panel.append(element("img", { alt: `last frame of ${module.name}`, src: result ? result.overlay : "" }));
+  // Only an overlay the station still keeps is shown: never a broken image.
+  panel.append(result && result.overlay ? element("img", { alt: `last frame of ${module.name}`, src: result.overlay })
+    : element("div", { class: "no-overlay", text: result ? "no overlay kept" : "no result yet" }));
   const table = element("table", { class: "values" });
   for (const name of module.values) {
     const band = module.tolerances[name];
@@ -105,7 +107,7 @@ async function renderTable() {
       element("td", {}, element("a", { href: `/api/results/${r.id}`, text: r.id })), element("td", { text: r.time }),
       element("td", { text: r.module }), element("td", { text: r.status }), element("td", { text: r.verdict }),
       element("td", { text: Object.entries(r.values).map(([k, v]) => `${k} ${format(v)}`).join(", ") }),
-      element("td", {}, element("a", { href: r.overlay, text: r.frame_name }))));
+      element("td", {}, r.overlay ? element("a", { href: r.overlay, text: r.frame_name }) : r.frame_name)));
   $("#results-table tbody").replaceChildren(...rows);
 }
 

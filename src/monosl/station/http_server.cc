@@ -209,7 +209,8 @@ void StationServer::InstallResultRoutes() {
     SendJson(res, station.RecordJson(*r));
   });
   server_->Get(R"(/api/results/(\d{1,15})/overlay.png)", [&station](const Request& req, Response& res) {
-    const std::filesystem::path file = station.OverlayFile(std::stoll(req.matches[1]));
+    const std::optional<ResultRecord> r = station.store().Get(std::stoll(req.matches[1]));
+    const std::filesystem::path file = r ? station.OverlayFile(*r) : std::filesystem::path();
     if (file.empty()) throw RequestError(404, "no overlay kept for result " + std::string(req.matches[1]));
     res.set_content(FileContents(file), "image/png");
   });

@@ -10,7 +10,7 @@
 namespace monosl::station {
 namespace {
 
-constexpr const char* kColumns = "id, module, time_ms, status, verdict, result::text, sensor_hash, software_version, frame_name, frame_file";
+constexpr const char* kColumns = "id, module, time_ms, status, verdict, result::text, sensor_hash, software_version, frame_name, frame_file, overlay_file";
 
 ResultRecord ReadRecord(const pqxx::row& row) {
   ResultRecord r;
@@ -24,6 +24,7 @@ ResultRecord ReadRecord(const pqxx::row& row) {
   r.software_version = row[7].as<std::string>();
   r.frame_name = row[8].as<std::string>();
   r.frame_file = row[9].as<std::string>();
+  r.overlay_file = row[10].as<std::string>();
   return r;
 }
 
@@ -71,10 +72,10 @@ class PostgresStore : public ResultsStore {
   int64_t Insert(const ResultRecord& r) override {
     return Run([&](pqxx::work& w) {
       return w
-          .exec_params1("INSERT INTO results (module, time_ms, status, verdict, result, sensor_hash, software_version, frame_name, frame_file) "
-                        "VALUES ($1, $2, $3, $4, $5::jsonb, $6, $7, $8, $9) RETURNING id",
+          .exec_params1("INSERT INTO results (module, time_ms, status, verdict, result, sensor_hash, software_version, frame_name, frame_file, "
+                        "overlay_file) VALUES ($1, $2, $3, $4, $5::jsonb, $6, $7, $8, $9, $10) RETURNING id",
                         r.module, r.time_ms, r.status, r.verdict, r.result.dump(), r.sensor_hash, r.software_version, r.frame_name,
-                        r.frame_file)[0]
+                        r.frame_file, r.overlay_file)[0]
           .as<int64_t>();
     });
   }

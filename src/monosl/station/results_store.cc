@@ -19,6 +19,8 @@ const std::vector<SchemaStep>& SchemaSteps() {
       {2, "CREATE INDEX results_by_module ON results (module, id)", "CREATE INDEX results_by_module ON results (module, id)"},
       {3, "ALTER TABLE results ADD COLUMN frame_file TEXT NOT NULL DEFAULT ''",
        "ALTER TABLE results ADD COLUMN frame_file TEXT NOT NULL DEFAULT ''"},
+      {4, "ALTER TABLE results ADD COLUMN overlay_file TEXT NOT NULL DEFAULT ''",
+       "ALTER TABLE results ADD COLUMN overlay_file TEXT NOT NULL DEFAULT ''"},
   };
   return steps;
 }

@@ -21,6 +21,7 @@ struct ResultRecord {
   std::string software_version;  // monosl's version
   std::string frame_name;        // what it was measured from ("sim:gapflush#3", "upload:part.png")
   std::string frame_file;        // the kept frame, relative to the data folder; empty when not kept
+  std::string overlay_file;      // the overlay's file in its module's overlay folder; empty when none was kept
 };
 
 struct ResultQuery {

@@ -43,7 +43,7 @@ class Statement {
   std::string where_;
 };
 
-constexpr const char* kColumns = "id, module, time_ms, status, verdict, result, sensor_hash, software_version, frame_name, frame_file";
+constexpr const char* kColumns = "id, module, time_ms, status, verdict, result, sensor_hash, software_version, frame_name, frame_file, overlay_file";
 
 ResultRecord ReadRecord(const Statement& s, const std::string& where) {
   ResultRecord r;
@@ -57,6 +57,7 @@ ResultRecord ReadRecord(const Statement& s, const std::string& where) {
   r.software_version = s.Text(7);
   r.frame_name = s.Text(8);
   r.frame_file = s.Text(9);
+  r.overlay_file = s.Text(10);
   return r;
 }
 
@@ -86,8 +87,8 @@ class SqliteStore : public ResultsStore {
   int64_t Insert(const ResultRecord& r) override {
     std::lock_guard<std::mutex> lock(mutex_);
     Statement s(db_,
-                "INSERT INTO results (module, time_ms, status, verdict, result, sensor_hash, software_version, frame_name, frame_file) "
-                "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)",
+                "INSERT INTO results (module, time_ms, status, verdict, result, sensor_hash, software_version, frame_name, frame_file, "
+                "overlay_file) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
                 where_);
     s.Bind(1, r.module);
     s.Bind(2, r.time_ms);
@@ -98,6 +99,7 @@ class SqliteStore : public ResultsStore {
     s.Bind(7, r.software_version);
     s.Bind(8, r.frame_name);
     s.Bind(9, r.frame_file);
+    s.Bind(10, r.overlay_file);
     s.Step();  // one statement outside a transaction is its own transaction
     return sqlite3_last_insert_rowid(db_);
   }

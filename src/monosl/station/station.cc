@@ -36,9 +36,11 @@ Station::Station(StationConfig config) : config_(std::move(config)) {
   CheckStationConfig(config_, "the station configuration");
   const std::filesystem::path data(config_.data_dir);
   store_ = OpenResultsStore(config_.db.empty() ? (data / "results.sqlite").string() : config_.db);
-  overlays_ = std::make_unique<FrameKeeper>(data / "overlays", static_cast<size_t>(config_.keep_overlays), UINT64_MAX);
   frames_ = std::make_unique<FrameKeeper>(data / "frames", SIZE_MAX, static_cast<uint64_t>(config_.keep_frames_mb * 1e6));
-  for (const ModuleConfig& m : config_.modules) modules_.push_back(std::make_unique<StationModule>(m));
+  for (const ModuleConfig& m : config_.modules) {
+    modules_.push_back(std::make_unique<StationModule>(m));
+    overlays_[m.name] = std::make_unique<FrameKeeper>(data / "overlays" / m.name, static_cast<size_t>(config_.keep_overlays), UINT64_MAX);
+  }
   if (!config_.mqtt.empty()) {
     mqtt_ = std::make_unique<sinks::MqttPublisher>(config_.mqtt, "monosl-" + config_.name + "-" + std::to_string(NowMs()),
                                                    "monosl/" + config_.name + "/status", R"({"state":"offline"})");
@@ -120,12 +122,15 @@ ResultRecord Station::Record(StationModule& module, ModuleResult&& r) {
   record.sensor_hash = module.sensor_hash();
   record.software_version = kVersion;
   record.frame_name = r.frame_name;
-  if (config_.keep_frames_mb > 0 && !r.last_frame.image.empty()) {
-    const std::string name = record.module + "-" + std::to_string(record.time_ms) + "-" + std::to_string(frames_kept_++) + ".png";
-    if (frames_->Keep(name, r.last_frame.image)) record.frame_file = name;
+  const std::string image_name = record.module + "-" + std::to_string(record.time_ms) + "-" + std::to_string(images_kept_++) + ".png";
+  if (config_.keep_frames_mb > 0 && !r.last_frame.image.empty() && frames_->Keep(image_name, r.last_frame.image)) {
+    record.frame_file = image_name;
+  }
+  // Written before the record is stored: whoever can read the record can fetch its overlay.
+  if (!r.measurement.overlay.empty() && overlays_.at(record.module)->Keep(image_name, ShrinkForPage(r.measurement.overlay))) {
+    record.overlay_file = image_name;
   }
   record.id = store_->Insert(record);  // the result is safe from here on
-  if (!r.measurement.overlay.empty()) overlays_->Keep(std::to_string(record.id) + ".png", ShrinkForPage(r.measurement.overlay));
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - r.started).count();
   metrics_.CountFrames(record.module, r.frames);
   metrics_.CountMeasurement(record.module, record.status, seconds);
@@ -161,7 +166,7 @@ nlohmann::json Station::RecordJson(const ResultRecord& r) const {
                         {"frame_kept", !r.frame_file.empty()},
                         {"sensor_hash", r.sensor_hash},
                         {"software_version", r.software_version},
-                        {"overlay", "/api/results/" + std::to_string(r.id) + "/overlay.png"},
+                        {"overlay", OverlayFile(r).empty() ? nlohmann::json() : nlohmann::json("/api/results/" + std::to_string(r.id) + "/overlay.png")},
                         {"result", r.result}};
   return out;
 }
@@ -203,7 +208,11 @@ nlohmann::json Station::ModulesJson() {
   return modules;
 }
 
-std::filesystem::path Station::OverlayFile(int64_t id) const { return overlays_->Find(std::to_string(id) + ".png"); }
+std::filesystem::path Station::OverlayFile(const ResultRecord& record) const {
+  const auto keeper = overlays_.find(record.module);
+  if (keeper == overlays_.end() || record.overlay_file.empty()) return {};
+  return keeper->second->Find(record.overlay_file);
+}
 
 std::filesystem::path Station::FrameFile(const ResultRecord& record) const { return frames_->Find(record.frame_file); }
 

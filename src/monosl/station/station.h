@@ -2,6 +2,7 @@
 
 #include <atomic>
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <nlohmann/json.hpp>
@@ -59,7 +60,7 @@ class Station {
   // The record as the API gives it: its fields, values, verdict and links.
   nlohmann::json RecordJson(const ResultRecord& record) const;
   // The overlay or kept frame of a result, inside the data folder; empty when there is none.
-  std::filesystem::path OverlayFile(int64_t id) const;
+  std::filesystem::path OverlayFile(const ResultRecord& record) const;
   std::filesystem::path FrameFile(const ResultRecord& record) const;
 
   StationModule* FindModule(const std::string& name);
@@ -79,9 +80,11 @@ class Station {
   std::vector<std::unique_ptr<StationModule>> modules_;
   EventHub events_{256};  // a client further behind reads the store by id
   Metrics metrics_;
-  std::unique_ptr<FrameKeeper> overlays_, frames_;
+  // Overlays per module, so that a busy module never pushes out another's.
+  std::map<std::string, std::unique_ptr<FrameKeeper>> overlays_;
+  std::unique_ptr<FrameKeeper> frames_;
   std::atomic<bool> stopping_{false};
-  std::atomic<uint64_t> frames_kept_{0};  // numbers the kept frames' names
+  std::atomic<uint64_t> images_kept_{0};  // numbers the kept frames' and overlays' names
   std::vector<std::thread> threads_;
 };
 

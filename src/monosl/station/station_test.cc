@@ -55,13 +55,29 @@ TEST_F(StationTest, MeasuresFromTheSourceJudgesAndStoresTheResult) {
   const std::optional<ResultRecord> stored = station.store().Get(r.id);
   ASSERT_TRUE(stored);
   EXPECT_EQ(stored->result, r.result);
-  EXPECT_FALSE(station.OverlayFile(r.id).empty());
-  const cv::Mat overlay = cv::imread(station.OverlayFile(r.id).string());
+  EXPECT_FALSE(station.OverlayFile(r).empty());
+  const cv::Mat overlay = cv::imread(station.OverlayFile(r).string());
   EXPECT_EQ(overlay.cols, 648);
   uint64_t last = 0;
   const std::vector<Event> events = station.events().WaitAfter(&last, std::chrono::milliseconds(0));
   EXPECT_TRUE(std::any_of(events.begin(), events.end(), [](const Event& e) { return e.type == "result"; }));
   EXPECT_NE(station.metrics().Prometheus().find("monosl_measurements_total{module=\"door\",status=\"ok\"} 1"), std::string::npos);
+}
+
+TEST_F(StationTest, EachModuleKeepsItsOwnOverlaysAndNoLinkPointsAtOneThatIsGone) {
+  ModuleConfig other = Door();
+  other.name = "other";
+  StationConfig config = Config({Door(), other});
+  config.keep_overlays = 2;
+  Station station(config);
+  const ResultRecord first = station.Measure("door");
+  for (int i = 0; i < 4; ++i) station.Measure("other");
+  EXPECT_FALSE(station.OverlayFile(first).empty()) << "a busy module pushed out another module's overlay";
+  EXPECT_TRUE(station.RecordJson(first)["overlay"].is_string());
+  station.Measure("door");
+  station.Measure("door");
+  EXPECT_TRUE(station.OverlayFile(first).empty());
+  EXPECT_TRUE(station.RecordJson(first)["overlay"].is_null()) << "the record links to an overlay that is gone";
 }
 
 TEST_F(StationTest, AChangedToleranceChangesTheVerdictOfTheNextResult) {
