@@ -24,6 +24,7 @@ if(MONOSL_TESTS)
   add_test(NAME cli_measure COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/tests/cli_measure.sh $<TARGET_FILE:monosl>)
   add_test(NAME cli_calibrate COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/tests/cli_calibrate.sh $<TARGET_FILE:monosl>)
   add_test(NAME cli_reliability COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/tests/cli_reliability.sh $<TARGET_FILE:monosl>)
+  add_test(NAME cli_inputs COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/tests/cli_inputs.sh $<TARGET_FILE:monosl>)
   add_test(NAME cli_camera COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/tests/cli_camera.sh $<TARGET_FILE:monosl>)
   add_test(NAME cli_stream COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/tests/cli_stream.sh $<TARGET_FILE:monosl>)
   # The README's demo (`make demo` runs it after the build).
@@ -47,7 +48,7 @@ endif()
 
 if(MONOSL_TESTS)
   # The scripts' time limits, longer under the sanitizers.
-  set_tests_properties(cli_slip_sequence cli_circles cli_track cli_measure cli_calibrate cli_reliability cli_camera cli_stream
+  set_tests_properties(cli_slip_sequence cli_circles cli_track cli_measure cli_calibrate cli_reliability cli_inputs cli_camera cli_stream
     PROPERTIES ENVIRONMENT "MONOSL_TEST_TIME_SCALE=${MONOSL_TEST_TIME_SCALE}")
   # The longest tests start first, so that the cores finish together: ctest
   # orders by COST (seconds under the sanitizers) until it has timings of its own.

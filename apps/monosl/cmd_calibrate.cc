@@ -180,6 +180,10 @@ void RunLaser(const LaserCli& o) {
       throw Error("give --rectangle, or a chessboard or circle grid, not both");
     }
     if (o.pairs.empty()) throw Error("give the laser-on/laser-off images as --pair ON OFF, one per target pose");
+    if (o.pairs.size() % 2 != 0) {
+      throw Error("--pair takes two images, the laser-on and the laser-off view of one pose: " + o.pairs.back() +
+                  " has no laser-off image after it");
+    }
     std::string text = o.rectangle;
     std::replace(text.begin(), text.end(), 'x', ',');
     const auto size = ParseNumberList(text, "--rectangle (WxH in mm)", 2);

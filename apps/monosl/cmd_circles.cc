@@ -24,6 +24,12 @@ struct CirclesCliOptions {
 // Prints the detections' score against a simulator truth file to stderr.
 void ReportAgainstTruth(const std::vector<circles::Circle>& found, const std::string& path) {
   const nlohmann::json truth = ReadTruthFile(path);
+  if (!truth.contains("circles") || !truth["circles"].is_array()) throw Error(path + ": the truth has no circles (make it with `monosl simulate circles`)");
+  for (size_t i = 0; i < truth["circles"].size(); ++i) {
+    const std::string where = path + " circles[" + std::to_string(i) + "]";
+    for (const char* key : {"x", "y", "r"}) TruthNumber(truth["circles"][i], key, where);
+    TruthFlag(truth["circles"][i], "expected", where);
+  }
   testing::CircleScore score;
   testing::MatchCirclesToTruth(found, truth, 1.0, &score);
   std::fprintf(stderr, "against the truth (centre within 1 px): %d of %d expected circles found, %d false; mean centre error %.3f px\n",

@@ -31,7 +31,7 @@ struct GapFlushCliOptions {
   bool each = false;
   StreamOptions stream;  // --threads, --source, --max-frames, --duration
   std::string trigger = "each";
-  int combine = 5;
+  std::optional<int> combine;  // with --trigger range; 5 when not given
 };
 
 // --trigger range: frames with the target in range are gathered, K at a time
@@ -112,6 +112,10 @@ void RunStream(const GapFlushCliOptions& o, const Sensor& sensor, const gapflush
   stream.json = o.json;
   gapflush::GaugesByBayer gauges(sensor, options);
   if (o.trigger != "each" && o.trigger != "range") throw Error("--trigger must be each or range, got '" + o.trigger + "'");
+  if (o.combine && o.trigger != "range") {
+    throw Error("--combine goes with --trigger range (K frames with the joint in range combined into each result); without it every "
+                "frame is measured on its own");
+  }
   const gapflush::GapFlushGauge& combining = gauges.For(BayerPattern::kNone);
   MeasureStream(
       stream,
@@ -119,7 +123,7 @@ void RunStream(const GapFlushCliOptions& o, const Sensor& sensor, const gapflush
         const gapflush::GapFlushResult r = gauges.For(frame.bayer).Measure(frame.image, frame.background);
         return StreamResult{io::GapFlushToJson(r), io::GapFlushSummary(r), r, {}};
       },
-      o.trigger == "range" ? RangeTrigger(combining, o.combine) : Grouping());
+      o.trigger == "range" ? RangeTrigger(combining, o.combine.value_or(5)) : Grouping());
 }
 
 void Run(const GapFlushCliOptions& o) {
@@ -134,6 +138,7 @@ void Run(const GapFlushCliOptions& o) {
   }
   if (o.images.empty()) throw Error("give the image(s) to measure, or a stream with --source");
   if (o.trigger != "each") throw Error("--trigger is for a stream (--source, a video or --each)");
+  if (o.combine) throw Error("--combine is for a stream with --trigger range; the images given here are all combined into one result");
   RequireNoStreamOptions(o.stream);
   const gapflush::GapFlushGauge gauge(sensor, options);
   if (!o.backgrounds.empty() && o.backgrounds.size() != o.images.size()) {
@@ -169,7 +174,7 @@ void AddGapFlushCommand(CLI::App& app) {
   AddSourceOptions(command, &o->stream);
   command->add_option("--trigger", o->trigger, "in a stream: each (every frame), or range (only with the joint in the working range, K frames combined)")
       ->capture_default_str();
-  command->add_option("--combine", o->combine, "with --trigger range: frames combined into one result, K")->check(CLI::Range(1, 100))->capture_default_str();
+  command->add_option("--combine", o->combine, "with --trigger range: frames combined into one result, K (default 5)")->check(CLI::Range(1, 100));
   command->add_option("--sensor", o->sensor, "sensor.yaml or a built-in sensor")->capture_default_str();
   command->add_option("--background", o->backgrounds, "laser-off image to subtract (repeat once per image)")
       ->expected(1)

@@ -192,8 +192,16 @@ void MeasureStream(const StreamOptions& o, const std::function<StreamResult(cons
     for (StreamResult& r : grouping(StreamResult{}, true)) print(std::move(r));
   }
   if (terminal) std::fprintf(stderr, "\n");
-  PrintSummary(*source, stats, threads);
-  if (error) std::rethrow_exception(error);
+  if (!error) {
+    PrintSummary(*source, stats, threads);
+    return;
+  }
+  // One line: the error, naming the frame, and where the stream stopped.
+  try {
+    std::rethrow_exception(error);
+  } catch (const Error& e) {
+    throw Error(std::string(e.what()) + "; the stream stopped there, after " + std::to_string(stats.measured) + " frame(s) measured");
+  }
 }
 
 }  // namespace monosl::cli

@@ -99,7 +99,7 @@ set +e
 rc=$?
 set -e
 test "$rc" -eq 2
-grep -q 'no frame within 0.30 s' stalled.err
+contains 'no frame within 0.30 s' stalled.err
 
 # The fake GigE Vision camera on the loopback interface: found by discovery,
 # its features set, and a stream that delivers nothing over loopback ends

@@ -34,6 +34,15 @@ near() {
   fi
 }
 
+# contains PATTERN FILE: FILE holds PATTERN (grep -q); otherwise FILE is printed, so the log shows what it held.
+contains() {
+  if ! grep -q -- "$1" "$2"; then
+    echo "$2 lacks '$1'; it holds:"
+    cat "$2"
+    return 1
+  fi
+}
+
 # fails PATTERN COMMAND…: exit code exactly 2 and one line on stderr holding PATTERN.
 fails() {
   pattern="$1"

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <cstring>
 #include <map>
 #include <mutex>
@@ -238,12 +239,7 @@ class AravisCamera : public FrameSource {
       arv_camera_set_pixel_format(camera_, found->second.first, &error);
       ThrowOn(error, device_, "set the pixel format " + found->first);
     }
-    if (s.Has("roi")) {
-      const std::vector<double> roi = ParseNumberList(s.values.at("roi"), "aravis setting roi (x,y,width,height)", 4);
-      arv_camera_set_region(camera_, static_cast<gint>(roi[0]), static_cast<gint>(roi[1]), static_cast<gint>(roi[2]),
-                            static_cast<gint>(roi[3]), &error);
-      ThrowOn(error, device_, "set the region of interest");
-    }
+    if (s.Has("roi")) SetRegion(s.values.at("roi"));
     if (s.Has("exposure")) {
       arv_camera_set_exposure_time(camera_, s.Number("exposure", 1, 1e7), &error);
       ThrowOn(error, device_, "set the exposure time");
@@ -285,6 +281,35 @@ class AravisCamera : public FrameSource {
       }
       ArvFakeCamera* fake = arv_fake_device_get_fake_camera(ARV_FAKE_DEVICE(arv_camera_get_device(camera_)));
       arv_fake_camera_set_fill_pattern(fake, FillFromFrames, fill_.get());
+    }
+  }
+
+  // roi=x,y,width,height: whole numbers inside the sensor, and the camera must take it as given
+  // (a camera that rounds it to its own steps would deliver frames of another size).
+  void SetRegion(const std::string& text) {
+    const std::vector<double> roi = ParseNumberList(text, "aravis setting roi (x,y,width,height)", 4);
+    GError* error = nullptr;
+    gint sensor_width = 0, sensor_height = 0;
+    arv_camera_get_sensor_size(camera_, &sensor_width, &sensor_height, &error);
+    ThrowOn(error, device_, "read the sensor size");
+    const std::string size = std::to_string(sensor_width) + "×" + std::to_string(sensor_height);
+    for (double v : roi) {
+      if (v != std::floor(v) || v < 0 || v > 1e6) throw Error("aravis setting roi: x,y,width,height must be whole pixels ≥ 0, got " + text);
+    }
+    if (roi[2] < 1 || roi[3] < 1 || roi[0] + roi[2] > sensor_width || roi[1] + roi[3] > sensor_height) {
+      throw Error("aravis setting roi: " + text + " does not lie inside the " + size + " sensor of camera " + device_ +
+                  "; give x,y,width,height with width, height ≥ 1, x + width ≤ " + std::to_string(sensor_width) + " and y + height ≤ " +
+                  std::to_string(sensor_height));
+    }
+    const gint want[4] = {static_cast<gint>(roi[0]), static_cast<gint>(roi[1]), static_cast<gint>(roi[2]), static_cast<gint>(roi[3])};
+    arv_camera_set_region(camera_, want[0], want[1], want[2], want[3], &error);
+    ThrowOn(error, device_, "set the region of interest");
+    gint got[4] = {0, 0, 0, 0};
+    arv_camera_get_region(camera_, &got[0], &got[1], &got[2], &got[3], &error);
+    ThrowOn(error, device_, "read the region of interest");
+    if (!std::equal(want, want + 4, got)) {
+      throw Error("aravis setting roi: camera " + device_ + " took " + text + " as " + std::to_string(got[0]) + "," + std::to_string(got[1]) +
+                  "," + std::to_string(got[2]) + "," + std::to_string(got[3]) + "; give a region on its own steps of position and size");
     }
   }
 

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cstdlib>
 #include <filesystem>
 #include <map>
 #include <set>
@@ -48,12 +49,24 @@ class ImageFiles : public FrameSource {
   size_t next_ = 0;
 };
 
+// FFmpeg reports a damaged video on stderr before monosl can say what is wrong
+// in one line. OpenCV reads this variable when it first loads FFmpeg; a level
+// the user set is kept.
+void QuietenFfmpeg() {
+  static const bool once = [] { return setenv("OPENCV_FFMPEG_LOGLEVEL", "-8", 0) == 0; }();  // AV_LOG_QUIET
+  (void)once;
+}
+
 class VideoFile : public FrameSource {
  public:
   explicit VideoFile(const std::string& path) : path_(path) {
     RequireInputFile(path, "video", kMaxImageBytes * 64);
+    QuietenFfmpeg();
     video_.open(path);
-    if (!video_.isOpened()) throw Error(path + ": cannot open the video (unsupported codec?); extract its frames as PNG instead");
+    if (!video_.isOpened()) {
+      throw Error(path + ": cannot open the video: it is damaged, cut short, or in a format this FFmpeg does not read; "
+                         "extract its frames as PNG instead");
+    }
   }
 
   bool Next(Frame* frame) override {
@@ -180,6 +193,14 @@ std::unique_ptr<FrameSource> OpenFiles(const std::vector<std::string>& inputs, b
   return std::make_unique<ImageFiles>(inputs, decode_later, std::to_string(inputs.size()) + " image file(s)");
 }
 
+namespace {
+
+[[noreturn]] void UnknownSource(const std::string& uri) {
+  throw Error("unknown frame source '" + uri + "'; give dir:FOLDER, a video file, sim:SCENE or aravis:DEVICE (monosl camera list shows the cameras)");
+}
+
+}  // namespace
+
 std::unique_ptr<FrameSource> OpenSource(const std::string& uri) {
   auto rest = [&](size_t n) { return uri.substr(n); };
   if (uri.rfind("dir:", 0) == 0) return OpenFolder(rest(4));
@@ -187,7 +208,20 @@ std::unique_ptr<FrameSource> OpenSource(const std::string& uri) {
   if (uri.rfind("aravis:", 0) == 0) return OpenAravisCamera(rest(7));
   if (uri.rfind("sim:", 0) == 0) return OpenSimulation(rest(4));
   if (IsVideo(uri)) return std::make_unique<VideoFile>(uri);
-  throw Error("unknown frame source '" + uri + "'; give dir:FOLDER, a video file, sim:SCENE or aravis:DEVICE (monosl camera list shows the cameras)");
+  UnknownSource(uri);
+}
+
+void CheckSourceUri(const std::string& uri) {
+  if (uri.rfind("dir:", 0) == 0 || uri.rfind("video:", 0) == 0 || IsVideo(uri)) return;
+  if (uri.rfind("aravis:", 0) == 0) {
+    ParseSourceUri("aravis", uri.substr(7));
+    return;
+  }
+  if (uri.rfind("sim:", 0) == 0) {
+    ParseSourceUri("sim", uri.substr(4));
+    return;
+  }
+  UnknownSource(uri);
 }
 
 }  // namespace monosl::acquire

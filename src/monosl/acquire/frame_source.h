@@ -49,6 +49,9 @@ bool IsVideo(const std::string& path);
 //                        (aravis:Fake_1 is Aravis's in-process fake camera)
 // Throws monosl::Error naming what is wrong with the URI.
 std::unique_ptr<FrameSource> OpenSource(const std::string& uri);
+// The same URI checked without opening anything (a camera may not be up yet):
+// a known kind of source and settings in the form key=value. Throws monosl::Error.
+void CheckSourceUri(const std::string& uri);
 
 // Image files in the order given, or one video. With `decode_later` image
 // files come as their bytes (Frame::encoded) for a measuring thread to decode.

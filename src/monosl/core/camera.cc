@@ -7,6 +7,7 @@
 #include <string>
 
 #include "monosl/core/error.h"
+#include "monosl/core/file_checks.h"
 
 namespace monosl {
 namespace {
@@ -51,6 +52,11 @@ PinholeCamera::PinholeCamera(int width, int height, const Eigen::Matrix3d& camer
                 std::to_string(height));
   }
   if (width > 1000000 || height > 1000000) throw Error("camera: the image size must be at most 1000000 px a side");
+  if (static_cast<long long>(width) * height > kMaxImagePixels) {
+    throw Error("camera: the image is " + std::to_string(width) + " × " + std::to_string(height) + " = " +
+                std::to_string(static_cast<long long>(width) * height) + " pixels; at most " + std::to_string(kMaxImagePixels) +
+                " (e.g. 16384 × 16384) are supported");
+  }
   if (!k_.allFinite()) throw Error("camera: the camera matrix must hold finite numbers");
   // A lens that sees one pixel as more than about 1° (fx < 50 px), or its
   // whole image as less than 0.06° (fx over 1000 image widths), is no

@@ -10,6 +10,8 @@ namespace monosl {
 // JSON, CSV) that are parsed whole.
 inline constexpr uintmax_t kMaxImageBytes = uintmax_t{1} << 30;
 inline constexpr uintmax_t kMaxStructuredBytes = uintmax_t{16} << 20;
+// The largest frame monosl's buffers are made for: 2^28 pixels (a 16384 × 16384 sensor).
+inline constexpr long long kMaxImagePixels = 1LL << 28;
 
 // Checks that `path` names a regular file of at most `max_bytes` — not a
 // folder, a FIFO or a device, which would block a read or mean nothing.

@@ -7,6 +7,7 @@
 #include <initializer_list>
 
 #include "monosl/core/error.h"
+#include "monosl/core/file_checks.h"
 
 namespace monosl {
 namespace {
@@ -51,6 +52,37 @@ void RequireWholePng(const Bytes& bytes, const std::string& path) {
     }
     at += 12 + length;
     if (type == "IEND") return;
+  }
+}
+
+// The size IHDR states: 1 pixel or more, within kMaxImagePixels, and image
+// data enough for it. zlib packs at most about 1032:1, so fewer compressed
+// bytes than that cannot hold the rows (a damaged file or a decompression bomb).
+void RequirePngSize(const Bytes& bytes, const std::string& path) {
+  if (bytes.size() < 33 || Big32(bytes, 8) != 13 || !std::equal(bytes.begin() + 12, bytes.begin() + 16, "IHDR")) {
+    throw Error(path + ": the PNG file is damaged (it does not begin with its IHDR header)");
+  }
+  const uint32_t width = Big32(bytes, 16), height = Big32(bytes, 20);
+  const int bit_depth = bytes[24], colour_type = bytes[25];
+  if (width == 0 || height == 0) {
+    throw Error(path + ": the PNG header states an image of " + std::to_string(width) + " × " + std::to_string(height) + " pixels");
+  }
+  const long long pixels = static_cast<long long>(width) * height;
+  if (pixels > kMaxImagePixels) {
+    throw Error(path + ": the PNG header states " + std::to_string(width) + " × " + std::to_string(height) + " pixels, more than the " +
+                std::to_string(kMaxImagePixels) + " monosl reads");
+  }
+  const int channels = colour_type == 2 ? 3 : colour_type == 4 ? 2 : colour_type == 6 ? 4 : 1;
+  const long long row_bytes = (static_cast<long long>(width) * channels * bit_depth + 7) / 8 + 1;
+  long long compressed = 0;
+  for (size_t at = 8; at + 12 <= bytes.size();) {
+    const size_t length = Big32(bytes, at);
+    if (std::equal(bytes.begin() + static_cast<long>(at) + 4, bytes.begin() + static_cast<long>(at) + 8, "IDAT")) compressed += length;
+    at += 12 + length;
+  }
+  if (compressed * 1032 < row_bytes * height) {
+    throw Error(path + ": the PNG file holds " + std::to_string(compressed) + " bytes of image data, too few for the " + std::to_string(width) +
+                " × " + std::to_string(height) + " pixels its header states (damaged, or a decompression bomb)");
   }
 }
 
@@ -133,7 +165,10 @@ bool IsPnm(const Bytes& b) { return b.size() >= 3 && b[0] == 'P' && b[1] >= '1' 
 }  // namespace
 
 void RequireWholeImage(const Bytes& bytes, const std::string& path) {
-  if (StartsWith(bytes, {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'})) return RequireWholePng(bytes, path);
+  if (StartsWith(bytes, {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'})) {
+    RequireWholePng(bytes, path);
+    return RequirePngSize(bytes, path);
+  }
   if (StartsWith(bytes, {0xff, 0xd8, 0xff})) return RequireWholeJpeg(bytes, path);
   if (StartsWith(bytes, {'B', 'M'})) return RequireWholeBmp(bytes, path);
   if (IsPnm(bytes)) return RequireWholePnm(bytes, path);

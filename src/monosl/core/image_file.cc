@@ -1,6 +1,10 @@
 #include "monosl/core/image_file.h"
 
 #include <opencv2/imgcodecs.hpp>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <iterator>
 
@@ -32,14 +36,23 @@ cv::Mat DecodeImage(const std::vector<uint8_t>& bytes, const std::string& path) 
 
 cv::Mat ReadImage(const std::string& path) { return DecodeImage(ReadImageBytes(path), path); }
 
+// Encoded in memory and written here, so that a file that cannot be made is
+// reported in monosl's words (with the system's reason), not by the codec.
 void WriteImage(const std::string& path, const cv::Mat& image) {
-  bool ok = false;
+  const std::string extension = std::filesystem::path(path).extension().string();
+  std::vector<uint8_t> bytes;
+  bool encoded = false;
   try {
-    ok = cv::imwrite(path, image);
+    encoded = !extension.empty() && cv::imencode(extension, image, bytes);
   } catch (const cv::Exception& e) {
     throw Error(path + ": cannot write the image (" + e.err + ")");
   }
-  if (!ok) throw Error(path + ": cannot write the image (does the folder exist, and is the extension .png or .tiff?)");
+  if (!encoded) throw Error(path + ": cannot write an image of this kind; give a .png or .tiff file name");
+  std::FILE* file = std::fopen(path.c_str(), "wb");
+  if (!file) throw Error(path + ": cannot write the image (" + std::strerror(errno) + ")");
+  const bool written = std::fwrite(bytes.data(), 1, bytes.size(), file) == bytes.size();
+  const int error = errno;
+  if (std::fclose(file) != 0 || !written) throw Error(path + ": cannot write the image (" + std::strerror(written ? errno : error) + ")");
 }
 
 }  // namespace monosl

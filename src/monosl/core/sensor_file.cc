@@ -238,7 +238,11 @@ PinholeCamera ReadCamera(const Reader& reader) {
                   std::to_string(n));
     }
   }
-  return PinholeCamera(width, height, camera_matrix, distortion);
+  try {
+    return PinholeCamera(width, height, camera_matrix, distortion);
+  } catch (const Error& e) {
+    throw Error(where + ": " + e.what());
+  }
 }
 
 void WriteMatrix(cv::FileStorage& fs, const std::string& key, const Eigen::MatrixXd& m) {

@@ -190,6 +190,11 @@ Eigen::Isometry3d CameraFromWorld(const Sensor& sensor, const Scene& scene) {
 Renderer::Renderer(const Sensor& sensor, const Scene& scene, RenderOptions options)
     : sensor_(sensor), scene_(scene), options_(std::move(options)), camera_from_world_(CameraFromWorld(sensor, scene)) {
   options_.Check();
+  const size_t factors = options_.laser.line_power.size(), lines = static_cast<size_t>(sensor_.plane_count());
+  if (factors != 0 && factors != lines) {
+    throw Error("simulated laser: line_power gives " + std::to_string(factors) + " factor(s) for a sensor with " + std::to_string(lines) +
+                " laser line(s); give one factor per line");
+  }
 }
 
 void Renderer::RenderRadiance(uint64_t seed, cv::Mat* ambient_out, cv::Mat* laser_out) const {

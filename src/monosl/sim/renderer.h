@@ -15,7 +15,7 @@ struct LaserOptions {
   bool on = true;
   double power = 0.8;               // peak irradiance of a line on a surface facing the emitter at the
                                     // nominal distance; a white (albedo 1) surface then reads `power` of full scale
-  std::vector<double> line_power;   // per-line factors; empty = all 1
+  std::vector<double> line_power;   // per-line factors, one per laser line; empty = all 1
   Eigen::Vector3d colour{1.0, 0.08, 0.04};  // RGB of the laser light (colour cameras)
   double sheet_sigma_mm = 0.05;     // Gaussian σ of each sheet's thickness at the nominal distance
   double divergence_mrad = 0.2;     // σ grows (or shrinks) by this much per mm of range from the nominal distance

@@ -80,6 +80,7 @@ void CheckTolerances(const std::vector<ToleranceBand>& bands, const std::vector<
 
 StationModule::StationModule(const ModuleConfig& config) : config_(config), sensor_(LoadModuleSensor(config)) {
   try {
+    acquire::CheckSourceUri(config_.source);  // at start, not at the first measurement
     measurer_ = MakeMeasurer(config_, sensor_);
   } catch (const Error& e) {
     throw Error("module " + config_.name + ": " + e.what());

@@ -47,6 +47,14 @@ std::vector<FramePose> ReadPoses(const std::string& path) {
     }
     std::vector<double> v;
     for (size_t i = 1; i < fields.size(); ++i) v.push_back(ParseNumber(fields[i], where + ", " + header[i]));
+    // Beyond a kilometre, or a turn of more than a whole revolution, is a typing error, and
+    // would lose the precision of the points it moves.
+    for (size_t i = 0; i < 3; ++i) {
+      if (!(std::abs(v[i]) <= 1e6)) throw Error(where + ": " + header[i + 1] + " must be within ±1000000 mm, got " + fields[i + 1]);
+    }
+    if (vector && !(Eigen::Vector3d(v[3], v[4], v[5]).norm() <= 360.0)) {
+      throw Error(where + ": the rotation vector (rx, ry, rz) is a turn of more than 360°; give the angle of the turn, 0…360°");
+    }
     FramePose pose;
     pose.image = fields[0];
     pose.world_from_laser.translation() = Eigen::Vector3d(v[0], v[1], v[2]);
