@@ -1,8 +1,10 @@
 // The station page: a panel per module, trend charts, the results table;
-// kept up to date from the server's event stream (/api/events).
+// kept up to date from the server's event stream (/api/events). Everything
+// is built once and then updated in place, so a button keeps its state and
+// a press is never lost to a redraw.
 "use strict";
 
-const state = { modules: [], history: {}, token: sessionStorage.getItem("monosl-token") || "" };
+const state = { modules: [], history: {}, panels: {}, busy: {}, token: sessionStorage.getItem("monosl-token") || "" };
 const $ = (selector, root = document) => root.querySelector(selector);
 
 function element(tag, attributes = {}, ...children) {
@@ -31,84 +33,166 @@ async function getJson(url) {
 
 function format(v) { return typeof v === "number" ? v.toFixed(4) : "–"; }
 
-function verdictBadge(result) {
-  if (!result) return element("span", { class: "badge none", text: "no result yet" });
-  const kind = result.status !== "ok" ? "other" : result.verdict;
-  const text = result.status !== "ok" ? result.status : result.verdict === "none" ? "ok" : result.verdict;
-  return element("span", { class: `badge ${kind}`, text });
+// Calls `f` at most once per `ms`, the last call always honoured.
+function throttle(f, ms) {
+  let timer = null, again = false;
+  const run = () => {
+    timer = setTimeout(() => { timer = null; if (again) { again = false; run(); } }, ms);
+    Promise.resolve(f()).catch((e) => showMessage(e.message));
+  };
+  return () => { if (timer) again = true; else run(); };
 }
 
-function renderPanel(module) {
-  const result = module.last_result;
-  const panel = element("article", { class: "panel", id: `panel-${module.name}`, "data-last-id": result ? result.id : "" });
-  const button = element("button", { class: "measure", "data-module": module.name, text: "Measure" });
-  button.addEventListener("click", () => measure(module.name, button));
-  panel.append(element("h3", {}, element("span", { text: `${module.name} · ${module.measure}` }), verdictBadge(result)));
-  panel.append(element("div", { class: "meta", text: `trigger ${module.trigger} · ${module.state} · sensor ${module.sensor.image_width}×${module.sensor.image_height}, ${module.sensor.laser_lines} line(s), calibrated ${module.sensor.calibrated}` }));
-  // Only an overlay the station still keeps is shown: never a broken image.
-  panel.append(result && result.overlay ? element("img", { alt: `last frame of ${module.name}`, src: result.overlay })
-    : element("div", { class: "no-overlay", text: result ? "no overlay kept" : "no result yet" }));
+function badgeOf(result) {
+  if (!result) return { kind: "none", text: "no result yet" };
+  if (result.status !== "ok") return { kind: "other", text: result.status };
+  return { kind: result.verdict, text: result.verdict === "none" ? "ok" : result.verdict };
+}
+
+// A module's panel, made once; updatePanel fills it.
+function buildPanel(module) {
+  const p = {};
+  p.root = element("article", { class: "panel", id: `panel-${module.name}`, "data-last-id": "" });
+  p.badge = element("span", { class: "badge none" });
+  p.meta = element("div", { class: "meta" });
+  p.image = element("img", { alt: `last frame of ${module.name}`, hidden: "" });
+  p.placeholder = element("div", { class: "no-overlay", text: "no result yet" });
+  // An overlay can be removed after the page asked for it: then the placeholder, never a broken image.
+  p.image.addEventListener("error", () => { p.image.hidden = true; p.placeholder.hidden = false; p.placeholder.textContent = "overlay no longer kept"; });
+  p.image.addEventListener("load", () => { p.image.hidden = false; p.placeholder.hidden = true; });
+  p.values = {};
   const table = element("table", { class: "values" });
   for (const name of module.values) {
-    const band = module.tolerances[name];
-    const cap = module.capability[name];
-    const value = result && result.values ? result.values[name] : undefined;
-    const tolerance = band ? `${band.nominal} ± ${band.tolerance}` : "";
-    const capability = cap && cap.cp != null ? `Cp ${cap.cp.toFixed(2)} · Cpk ${cap.cpk.toFixed(2)} (n ${cap.count})` : "";
-    table.append(element("tr", { "data-value": name }, element("td", { text: name }), element("td", { class: "value", text: format(value) }),
-      element("td", { text: tolerance }), element("td", { class: "capability", text: capability })));
+    const row = { value: element("td", { class: "value", text: "–" }), tolerance: element("td"), capability: element("td", { class: "capability" }) };
+    table.append(element("tr", { "data-value": name }, element("td", { text: name }), row.value, row.tolerance, row.capability));
+    p.values[name] = row;
   }
-  panel.append(table);
-  panel.append(element("div", { class: "meta", text: result ? `#${result.id} ${result.time} · ${result.frame_name}` : "" }));
-  panel.append(button);
-  return panel;
+  p.last = element("div", { class: "meta" });
+  p.button = element("button", { class: "measure", "data-module": module.name, text: "Measure" });
+  p.button.addEventListener("click", () => measure(module.name));
+  p.root.append(element("h3", {}, element("span", { text: `${module.name} · ${module.measure}` }), p.badge), p.meta, p.image, p.placeholder,
+    table, p.last, p.button);
+  return p;
 }
 
-function renderModules() {
+function updatePanel(module) {
+  const p = state.panels[module.name];
+  const result = module.last_result;
+  const badge = badgeOf(result);
+  p.badge.className = `badge ${badge.kind}`;
+  p.badge.textContent = badge.text;
+  p.meta.textContent = `trigger ${module.trigger} · ${module.state} · sensor ${module.sensor.image_width}×${module.sensor.image_height}, ` +
+    `${module.sensor.laser_lines} line(s), calibrated ${module.sensor.calibrated}`;
+  p.root.dataset.lastId = result ? result.id : "";
+  if (result && result.overlay) {
+    if (p.image.getAttribute("src") !== result.overlay) p.image.src = result.overlay;  // shown once loaded
+  } else {
+    p.image.removeAttribute("src");
+    p.image.hidden = true;
+    p.placeholder.hidden = false;
+    p.placeholder.textContent = result ? "no overlay kept" : "no result yet";
+  }
+  for (const [name, row] of Object.entries(p.values)) {
+    const band = module.tolerances[name], cap = module.capability[name];
+    row.value.textContent = format(result && result.values ? result.values[name] : undefined);
+    row.tolerance.textContent = band ? `${band.nominal} ± ${band.tolerance}` : "";
+    row.capability.textContent = cap && cap.cp != null ? `Cp ${cap.cp.toFixed(2)} · Cpk ${cap.cpk.toFixed(2)} (n ${cap.count})` : "";
+  }
+  p.last.textContent = result ? `#${result.id} ${result.time} · ${result.frame_name}` : "";
+  p.button.disabled = !!state.busy[module.name];
+}
+
+function buildModules() {
   const box = $("#modules");
-  box.replaceChildren(...state.modules.map(renderPanel));
-  const select = $("#filter-module");
-  if (select.options.length === 1) for (const m of state.modules) select.append(element("option", { text: m.name }));
+  for (const module of state.modules) {
+    state.panels[module.name] = buildPanel(module);
+    box.append(state.panels[module.name].root);
+    $("#filter-module").append(element("option", { text: module.name }));
+  }
+  state.modules.forEach(updatePanel);
 }
 
-function renderTrends() {
+// The modules' state, tolerances and capability afresh (after new results).
+async function refreshModules() {
+  const modules = await getJson("/api/modules");
+  for (const fresh of modules) {
+    const module = state.modules.find((m) => m.name === fresh.name);
+    if (!module) continue;
+    // A result announced after this answer was made stays the last one.
+    const keep = module.last_result && (!fresh.last_result || fresh.last_result.id < module.last_result.id) ? module.last_result : fresh.last_result;
+    Object.assign(module, fresh, { last_result: keep });
+    updatePanel(module);
+  }
+  drawTrends();
+}
+
+function buildTrends() {
   const box = $("#trends");
-  box.replaceChildren();
   for (const module of state.modules) {
-    const results = (state.history[module.name] || []).filter((r) => r.status === "ok").slice(-module.capability_window);
     for (const name of module.values) {
-      const band = module.tolerances[name];
       const canvas = element("canvas", { id: `trend-${module.name}-${name}`, width: 420, height: 140 });
-      const cap = module.capability[name];
-      const caption = `${module.name} · ${name}` + (cap && cap.cp != null ? ` · Cp ${cap.cp.toFixed(2)}, Cpk ${cap.cpk.toFixed(2)}` : "");
-      box.append(element("div", { class: "trend" }, element("div", { class: "caption", text: caption }), canvas));
-      TrendChart.draw(canvas, results.map((r) => r.values[name]).filter((v) => typeof v === "number"), band);
+      box.append(element("div", { class: "trend" }, element("div", { class: "caption", id: `caption-${module.name}-${name}` }), canvas));
     }
   }
 }
 
+function drawTrends() {
+  for (const module of state.modules) {
+    const results = (state.history[module.name] || []).filter((r) => r.status === "ok").slice(-module.capability_window);
+    for (const name of module.values) {
+      const cap = module.capability[name];
+      $(`#caption-${module.name}-${name}`).textContent =
+        `${module.name} · ${name}` + (cap && cap.cp != null ? ` · Cp ${cap.cp.toFixed(2)}, Cpk ${cap.cpk.toFixed(2)}` : "");
+      TrendChart.draw($(`#trend-${module.name}-${name}`), results.map((r) => r.values[name]).filter((v) => typeof v === "number"),
+        module.tolerances[name]);
+    }
+  }
+}
+
+// The filters as the API takes them; the table and the CSV export use the same.
 function filterQuery() {
   const q = new URLSearchParams();
   if ($("#filter-module").value) q.set("module", $("#filter-module").value);
-  if ($("#filter-since").value) q.set("since", new Date($("#filter-since").value).toISOString().replace(/\.\d+Z$/, "Z"));
-  q.set("limit", $("#filter-limit").value || "50");
+  if ($("#filter-status").value) q.set("status", $("#filter-status").value);
+  if ($("#filter-verdict").value) q.set("verdict", $("#filter-verdict").value);
+  if ($("#filter-since").value) q.set("since", new Date($("#filter-since").value).toISOString());
   return q;
+}
+
+function rowLimit() { return Math.min(10000, Math.max(1, parseInt($("#filter-limit").value, 10) || 50)); }
+
+function matchesFilters(r) {
+  const q = filterQuery();
+  if (q.has("module") && r.module !== q.get("module")) return false;
+  if (q.get("status") === "ok" && r.status !== "ok") return false;
+  if (q.get("status") === "not-ok" && r.status === "ok") return false;
+  if (q.has("verdict") && r.verdict !== q.get("verdict")) return false;
+  if (q.has("since") && r.time_ms < Date.parse(q.get("since"))) return false;
+  return true;
+}
+
+function tableRow(r) {
+  return element("tr", { "data-id": r.id },
+    element("td", {}, element("a", { href: `/api/results/${r.id}`, text: r.id })), element("td", { text: r.time }),
+    element("td", { text: r.module }), element("td", { text: r.status }), element("td", { text: r.verdict }),
+    element("td", { text: Object.entries(r.values).map(([k, v]) => `${k} ${format(v)}`).join(", ") }),
+    element("td", {}, r.overlay ? element("a", { href: r.overlay, text: r.frame_name }) : r.frame_name));
 }
 
 async function renderTable() {
   const q = filterQuery();
-  $("#export-csv").href = `/api/results.csv?${q}`;
+  $("#export-csv").href = `/api/results.csv?${q}`;  // every result the filters select, not only the rows shown
+  q.set("limit", String(rowLimit()));
   const { results } = await getJson(`/api/results?${q}`);
-  const status = $("#filter-status").value, verdict = $("#filter-verdict").value;
-  const rows = results
-    .filter((r) => !status || (status === "ok") === (r.status === "ok"))
-    .filter((r) => !verdict || r.verdict === verdict)
-    .map((r) => element("tr", { "data-id": r.id },
-      element("td", {}, element("a", { href: `/api/results/${r.id}`, text: r.id })), element("td", { text: r.time }),
-      element("td", { text: r.module }), element("td", { text: r.status }), element("td", { text: r.verdict }),
-      element("td", { text: Object.entries(r.values).map(([k, v]) => `${k} ${format(v)}`).join(", ") }),
-      element("td", {}, r.overlay ? element("a", { href: r.overlay, text: r.frame_name }) : r.frame_name)));
-  $("#results-table tbody").replaceChildren(...rows);
+  $("#results-table tbody").replaceChildren(...results.map(tableRow));
+}
+
+function addToTable(r) {
+  if (!matchesFilters(r)) return;
+  const body = $("#results-table tbody");
+  if (body.querySelector(`tr[data-id="${r.id}"]`)) return;
+  body.prepend(tableRow(r));
+  while (body.rows.length > rowLimit()) body.deleteRow(-1);
 }
 
 async function loadHistory() {
@@ -118,15 +202,41 @@ async function loadHistory() {
   }
 }
 
-async function refresh() {
-  state.modules = await getJson("/api/modules");
-  renderModules();
-  renderTrends();
+// Everything afresh: after the station restarted, or the page fell behind.
+async function reloadAll() {
+  await loadHistory();
+  await refreshModules();
   await renderTable();
 }
 
-async function measure(name, button) {
-  button.disabled = true;
+const refreshSoon = throttle(refreshModules, 1000);
+const drawSoon = throttle(drawTrends, 500);
+
+function onResult(r) {
+  const module = state.modules.find((m) => m.name === r.module);
+  if (!module) return;
+  const history = (state.history[r.module] = state.history[r.module] || []);
+  if (history.length && history[history.length - 1].id >= r.id) return;  // already seen
+  history.push(r);
+  if (history.length > 2 * module.capability_window) history.splice(0, history.length - module.capability_window);
+  module.last_result = r;
+  updatePanel(module);
+  addToTable(r);
+  drawSoon();
+  refreshSoon();  // Cp/Cpk over the new window
+}
+
+function onStatus(s) {
+  const module = state.modules.find((m) => m.name === s.module);
+  if (!module) return;
+  module.state = s.state;
+  updatePanel(module);
+}
+
+async function measure(name) {
+  if (state.busy[name]) return;  // one measurement at a time per module
+  state.busy[name] = true;
+  state.panels[name].button.disabled = true;
   try {
     const headers = state.token ? { Authorization: `Bearer ${state.token}` } : {};
     let response = await fetch(`/api/modules/${name}/measure`, { method: "POST", headers });
@@ -136,27 +246,63 @@ async function measure(name, button) {
       response = await fetch(`/api/modules/${name}/measure`, { method: "POST", headers: { Authorization: `Bearer ${state.token}` } });
     }
     const body = await response.json();
-    if (!response.ok) showMessage(`${name}: ${body.error}`);
+    if (!response.ok) showMessage(`${name}: ${body.error}`); else onResult(body);
   } catch (e) {
     showMessage(`${name}: ${e.message}`);
   } finally {
-    button.disabled = false;
+    state.busy[name] = false;
+    state.panels[name].button.disabled = false;
   }
 }
 
-// New results arrive as events: the history grows and the page is redrawn.
+// The connection badge: live, reconnecting, or stalled (a stream that
+// stopped delivering even its pings). Never "live" on a stream that is not.
+function showConnection(kind, text) {
+  const badge = $("#connection");
+  badge.className = `connection ${kind}`;
+  badge.textContent = text;
+}
+
+// Each connection to the event stream begins with the station run's epoch:
+// a page that reconnects (the station restarted, or it was away) or is told
+// to resync (it fell behind) loads everything afresh.
 function listen() {
-  const events = new EventSource("/api/events");
-  let pending = null;
-  events.onopen = () => { $("#connection").className = "connection live"; $("#connection").textContent = "live"; };
-  events.onerror = () => { $("#connection").className = "connection offline"; $("#connection").textContent = "offline"; };
-  const redraw = () => { clearTimeout(pending); pending = setTimeout(() => refresh().catch((e) => showMessage(e.message)), 150); };
-  events.addEventListener("result", (e) => {
-    const r = JSON.parse(e.data);
-    (state.history[r.module] = state.history[r.module] || []).push(r);
-    redraw();
-  });
-  events.addEventListener("status", redraw);
+  // heard: when the stream last spoke; live: it said hello and has not failed since.
+  let events = null, heard = 0, live = false, interval = 5, epoch = null;
+  const spoke = () => { heard = Date.now(); };
+  const reload = () => reloadAll().catch((e) => showMessage(e.message));
+  const open = () => {
+    if (events) events.close();
+    events = new EventSource("/api/events");
+    events.addEventListener("hello", (e) => {
+      spoke();
+      live = true;
+      const hello = JSON.parse(e.data);
+      interval = hello.interval_s || interval;
+      if (epoch !== null) reload();  // a new connection may have missed events
+      epoch = hello.epoch;
+      showConnection("live", "live");
+    });
+    events.addEventListener("resync", reload);
+    events.addEventListener("ping", spoke);
+    events.addEventListener("result", (e) => { spoke(); onResult(JSON.parse(e.data)); });
+    events.addEventListener("status", (e) => { spoke(); onStatus(JSON.parse(e.data)); });
+    events.onerror = () => {
+      live = false;
+      showConnection("offline", "offline · reconnecting");
+      if (events.readyState === EventSource.CLOSED) setTimeout(open, 3000);  // the browser gave up: try again ourselves
+    };
+  };
+  // A stream that is open but silent past its pings is broken (a stalled
+  // server, a proxy holding it): say so, and open a new one.
+  setInterval(() => {
+    if (live && Date.now() - heard > 2.5 * interval * 1000) {
+      live = false;
+      showConnection("stalled", `stalled · no updates since ${new Date(heard).toLocaleTimeString()}`);
+      open();
+    }
+  }, 1000);
+  open();
 }
 
 async function start() {
@@ -166,8 +312,9 @@ async function start() {
   document.title = `monosl · ${station.station}`;
   state.modules = await getJson("/api/modules");
   await loadHistory();
-  renderModules();
-  renderTrends();
+  buildModules();
+  buildTrends();
+  drawTrends();
   await renderTable();
   for (const id of ["#filter-module", "#filter-status", "#filter-verdict", "#filter-since", "#filter-limit"]) {
     $(id).addEventListener("change", () => renderTable().catch((e) => showMessage(e.message)));

@@ -3,6 +3,15 @@
 "use strict";
 
 const TrendChart = {
+  // An axis label for `v` on an axis from lo to hi: as many decimals as the
+  // span needs, no trailing zeros, no "-0" (-0.0008, not -0.0008000).
+  axisLabel(v, lo, hi) {
+    const span = Math.abs(hi - lo) || Math.abs(v) || 1;
+    const decimals = Math.min(6, Math.max(0, Math.ceil(-Math.log10(span)) + 2));
+    const rounded = Number(v.toFixed(decimals));
+    return String(Object.is(rounded, -0) ? 0 : rounded);
+  },
+
   draw(canvas, values, band) {
     const ctx = canvas.getContext("2d");
     const w = canvas.width, h = canvas.height, pad = 34;
@@ -30,8 +39,9 @@ const TrendChart = {
     }
     ctx.fillStyle = "#6e7781";
     ctx.font = "10px sans-serif";
-    ctx.fillText(hi.toPrecision(4), 2, 10);
-    ctx.fillText(lo.toPrecision(4), 2, h - 4);
+    canvas.dataset.axis = `${this.axisLabel(lo, lo, hi)} ${this.axisLabel(hi, lo, hi)}`;
+    ctx.fillText(this.axisLabel(hi, lo, hi), 2, 10);
+    ctx.fillText(this.axisLabel(lo, lo, hi), 2, h - 4);
     ctx.strokeStyle = "#0969da";
     ctx.beginPath();
     values.forEach((v, i) => (i ? ctx.lineTo(x(i), y(v)) : ctx.moveTo(x(i), y(v))));

@@ -58,8 +58,8 @@ void Run(const ServeCliOptions& o) {
   station::StationServer server(station, config.listen, token);
   const int port = server.Bind(config.port);
   station.Start();
-  std::printf("monosl serve: station %s, %zu modules, results in %s\n", config.name.c_str(), config.modules.size(),
-              station.store().description().c_str());
+  std::printf("monosl serve: station %s, %zu module%s, results in %s\n", config.name.c_str(), config.modules.size(),
+              config.modules.size() == 1 ? "" : "s", station.store().description().c_str());
   std::printf("monosl serve: open http://%s:%d/\n", config.listen.find(':') == std::string::npos ? config.listen.c_str() : ("[" + config.listen + "]").c_str(), port);
   std::fflush(stdout);
   std::thread watcher([&] {

@@ -30,7 +30,7 @@ target_link_libraries(monosl_station_input PUBLIC monosl_core)
 monosl_module(station
   SOURCES measurer.cc gapflush_measurer.cc surface_measurer.cc slip_measurer.cc station_module.cc
           results_store.cc sqlite_store.cc postgres_store.cc frame_keeper.cc event_hub.cc metrics.cc capability.cc
-          results_csv.cc station.cc http_server.cc ${web_assets_cc}
+          results_csv.cc station.cc connection_threads.cc http_server.cc ${web_assets_cc}
   DEPS monosl_station_input monosl_core monosl_acquire monosl_gapflush monosl_surface monosl_slip monosl_io monosl_sinks
        PkgConfig::HTTPLIB PkgConfig::SQLITE PkgConfig::PQXX PkgConfig::OPENSSL
   TEST_DEPS monosl_testing)

@@ -52,8 +52,24 @@ TEST(EventHub, KeepsOnlyTheNewestWhenAClientFallsBehind) {
   EXPECT_EQ(last, 10u);
 }
 
-TEST(EventHub, WritesTheEventStreamFormat) {
-  EXPECT_EQ(FormatEvent({12, "result", "{\"a\":1}"}), "id: 12\nevent: result\ndata: {\"a\":1}\n\n");
+TEST(EventHub, WritesTheEventStreamFormatWithTheEpochInTheId) {
+  EXPECT_EQ(FormatEvent({12, "result", "{\"a\":1}"}, 777), "id: 777-12\nevent: result\ndata: {\"a\":1}\n\n");
+}
+
+TEST(EventHub, ResumesOnlyAnIdOfItsOwnRunWhoseFollowersItStillHas) {
+  EventHub hub(3, 500);
+  for (int i = 0; i < 5; ++i) hub.Publish("result", std::to_string(i));  // ids 1…5, 3…5 kept
+  EXPECT_EQ(hub.Resume("500-4"), std::optional<uint64_t>(4));
+  EXPECT_EQ(hub.Resume("500-2"), std::optional<uint64_t>(2));   // 3… are all there
+  EXPECT_EQ(hub.Resume("500-5"), std::optional<uint64_t>(5));   // up to date
+  EXPECT_FALSE(hub.Resume("500-1"));                            // 2 is gone
+  EXPECT_FALSE(hub.Resume("500-6"));                            // not yet sent: from another run
+  EXPECT_FALSE(hub.Resume("499-4"));                            // an earlier run of the station
+  EXPECT_FALSE(hub.Resume("43"));                               // a bare number, from before epochs
+  EXPECT_FALSE(hub.Resume("500-x"));
+  EXPECT_FALSE(hub.Resume(""));
+  EventHub later(3);
+  EXPECT_GT(later.epoch(), 1'000'000'000'000u);  // milliseconds since 1970
 }
 
 }  // namespace

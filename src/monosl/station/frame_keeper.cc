@@ -7,6 +7,11 @@
 #include "monosl/core/error.h"
 
 namespace monosl::station {
+namespace {
+
+constexpr int kJpegQuality = 85;
+
+}  // namespace
 
 bool IsPlainFileName(const std::string& name) {
   return !name.empty() && name.size() < 200 && name != "." && name != ".." && name.find('/') == std::string::npos &&
@@ -21,6 +26,10 @@ FrameKeeper::FrameKeeper(std::filesystem::path folder, size_t max_files, uint64_
   std::vector<std::pair<std::filesystem::file_time_type, Kept>> found;
   for (const auto& entry : std::filesystem::directory_iterator(folder_, ec)) {
     if (!entry.is_regular_file()) continue;
+    if (entry.path().extension() == ".part") {  // cut short by a crash: never renamed, never linked
+      std::filesystem::remove(entry.path(), ec);
+      continue;
+    }
     found.push_back({entry.last_write_time(), {entry.path().filename().string(), entry.file_size()}});
   }
   std::sort(found.begin(), found.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
@@ -34,9 +43,12 @@ FrameKeeper::FrameKeeper(std::filesystem::path folder, size_t max_files, uint64_
 
 bool FrameKeeper::Keep(const std::string& name, const cv::Mat& image) {
   if (!IsPlainFileName(name) || max_files_ == 0 || max_bytes_ == 0) return false;
+  // The name's extension says the format: .jpg (for the page: small, lossy) or .png (lossless).
+  const std::string extension = std::filesystem::path(name).extension().string();
+  const std::vector<int> settings = extension == ".jpg" ? std::vector<int>{cv::IMWRITE_JPEG_QUALITY, kJpegQuality} : std::vector<int>{};
   std::vector<uint8_t> png;
   try {
-    if (!cv::imencode(".png", image, png)) return false;
+    if (!cv::imencode(extension.empty() ? ".png" : extension, image, png, settings)) return false;
   } catch (const cv::Exception&) {
     return false;
   }

@@ -18,7 +18,8 @@ class FrameKeeper {
   // modification time). Throws monosl::Error when it cannot be made.
   FrameKeeper(std::filesystem::path folder, size_t max_files, uint64_t max_bytes);
 
-  // Writes the image as PNG; false when it cannot (the result stays stored without it).
+  // Writes the image in the format of the name's extension (.png, .jpg); false
+  // when it cannot (the result stays stored without it).
   bool Keep(const std::string& name, const cv::Mat& image);
   // The file of `name` if it is a plain name and the file is there; empty otherwise.
   std::filesystem::path Find(const std::string& name) const;

@@ -1,10 +1,13 @@
 #pragma once
 
+#include <atomic>
 #include <memory>
 #include <string>
 
 namespace httplib {
 class Server;
+struct Request;
+struct Response;
 }
 
 namespace monosl::station {
@@ -33,10 +36,16 @@ class StationServer {
   void InstallResultRoutes();
   void InstallModuleRoutes();
   void InstallPageRoutes();
+  // Why the request is refused before its body is read (405, 401, 413, 415),
+  // with res.status set; empty when it is not.
+  std::string Refusal(const httplib::Request& req, httplib::Response& res) const;
 
   Station& station_;
   std::string listen_, token_;
   std::unique_ptr<httplib::Server> server_;
+  int listening_socket_ = -1;
+  std::atomic<int> event_streams_{0};
+  static constexpr int kListenBacklog = 1024;
 };
 
 }  // namespace monosl::station

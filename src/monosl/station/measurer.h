@@ -41,7 +41,8 @@ std::unique_ptr<Measurer> MakeGapFlushMeasurer(const ModuleConfig& config, const
 std::unique_ptr<Measurer> MakeSurfaceMeasurer(const ModuleConfig& config, const Sensor& sensor);
 std::unique_ptr<Measurer> MakeSlipMeasurer(const ModuleConfig& config, const Sensor& sensor);
 
-// An overlay no wider than `max_width`, for storing and showing on a page.
-cv::Mat ShrinkForPage(const cv::Mat& overlay, int max_width = 1280);
+// An overlay no wider than `max_width`, for storing and showing on a page
+// (800 px: a module panel on a wide screen at twice the pixel density).
+cv::Mat ShrinkForPage(const cv::Mat& overlay, int max_width = 800);
 
 }  // namespace monosl::station

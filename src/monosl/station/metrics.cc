@@ -28,6 +28,11 @@ void Metrics::CountSourceError(const std::string& module) {
   ++source_errors_[module];
 }
 
+void Metrics::CountStoreError(const std::string& module) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  ++store_errors_[module];
+}
+
 std::string Metrics::Prometheus() const {
   std::lock_guard<std::mutex> lock(mutex_);
   std::ostringstream out;
@@ -39,6 +44,9 @@ std::string Metrics::Prometheus() const {
   }
   out << "# HELP monosl_source_errors_total Frames a module's source failed to deliver.\n# TYPE monosl_source_errors_total counter\n";
   for (const auto& [module, n] : source_errors_) out << "monosl_source_errors_total{module=\"" << module << "\"} " << n << "\n";
+  out << "# HELP monosl_store_errors_total Results or changes the results store could not take, by module.\n"
+         "# TYPE monosl_store_errors_total counter\n";
+  for (const auto& [module, n] : store_errors_) out << "monosl_store_errors_total{module=\"" << module << "\"} " << n << "\n";
   out << "# HELP monosl_measurement_seconds From the first frame to the stored result.\n# TYPE monosl_measurement_seconds histogram\n";
   for (const auto& [module, l] : latency_) {
     for (size_t i = 0; i < kLatencyBuckets.size(); ++i) {

@@ -16,6 +16,8 @@ class Metrics {
   void CountMeasurement(const std::string& module, const std::string& status, double seconds);
   void CountRequest(int http_status);
   void CountSourceError(const std::string& module);
+  // A result the store could not take (its database away or failing): not the source's fault.
+  void CountStoreError(const std::string& module);
   std::string Prometheus() const;
 
   // Upper bounds of the latency histogram's buckets, seconds.
@@ -28,7 +30,7 @@ class Metrics {
     double sum = 0;
   };
   mutable std::mutex mutex_;
-  std::map<std::string, uint64_t> frames_, source_errors_;
+  std::map<std::string, uint64_t> frames_, source_errors_, store_errors_;
   std::map<std::pair<std::string, std::string>, uint64_t> measurements_;
   std::map<std::string, Latency> latency_;
   std::map<int, uint64_t> requests_;

@@ -25,17 +25,22 @@ std::string Number(double v) {
 
 }  // namespace
 
-std::string ResultsCsv(const std::vector<ResultRecord>& records, const std::vector<std::string>& value_names) {
+std::string ResultsCsvHeader(const std::vector<CsvColumn>& columns) {
   std::string csv = "id,time,module,status,verdict,frame";
-  for (const std::string& name : value_names) csv += "," + Field(name);
-  csv += ",sensor_hash,software_version\r\n";
+  for (const CsvColumn& c : columns) csv += "," + Field(c.module + "." + c.value);
+  return csv + ",sensor_hash,software_version\r\n";
+}
+
+std::string ResultsCsvRows(const std::vector<ResultRecord>& records, const std::vector<CsvColumn>& columns) {
+  std::string csv;
   for (const ResultRecord& r : records) {
     csv += std::to_string(r.id) + "," + IsoTime(r.time_ms) + "," + Field(r.module) + "," + Field(r.status) + "," + Field(r.verdict) + "," +
            Field(r.frame_name);
-    for (const std::string& name : value_names) {
-      const auto it = r.result.find(name);
+    for (const CsvColumn& c : columns) {
       csv += ",";
-      if (it != r.result.end() && it->is_number()) csv += Number(it->get<double>());
+      if (c.module != r.module || !r.values.is_object()) continue;
+      const auto it = r.values.find(c.value);
+      if (it != r.values.end() && it->is_number()) csv += Number(it->get<double>());
     }
     csv += "," + Field(r.sensor_hash) + "," + Field(r.software_version) + "\r\n";
   }

@@ -5,7 +5,7 @@
 namespace monosl::station {
 namespace {
 
-TEST(ResultsCsv, OneRowPerRecordWithAColumnPerValue) {
+TEST(ResultsCsv, OneRowPerRecordWithAColumnPerModuleValue) {
   ResultRecord r;
   r.id = 7;
   r.module = "door";
@@ -13,20 +13,27 @@ TEST(ResultsCsv, OneRowPerRecordWithAColumnPerValue) {
   r.status = "ok";
   r.verdict = "pass";
   r.frame_name = "upload:a, \"b\".png";
-  r.result = {{"status", "ok"}, {"gap_mm", 4.0125}, {"flush_mm", -0.25}};
+  // The gap & flush result has a distance_mm of its own (the sensor's standoff): not a value of the module.
+  r.result = {{"status", "ok"}, {"gap_mm", 4.0125}, {"flush_mm", -0.25}, {"distance_mm", 220}};
+  r.values = {{"gap_mm", 4.0125}, {"flush_mm", -0.25}};
   r.sensor_hash = "ab";
   r.software_version = "1.0";
-  const std::string csv = ResultsCsv({r}, {"gap_mm", "flush_mm", "slip_mm"});
-  EXPECT_EQ(csv,
-            "id,time,module,status,verdict,frame,gap_mm,flush_mm,slip_mm,sensor_hash,software_version\r\n"
-            "7,2026-12-16T05:46:40.250Z,door,ok,pass,\"upload:a, \"\"b\"\".png\",4.0125,-0.25,,ab,1.0\r\n");
+  ResultRecord panel;
+  panel.id = 8;
+  panel.module = "panel";
+  panel.values = {{"distance_mm", 231.5}};
+  const std::vector<CsvColumn> columns = {{"door", "gap_mm"}, {"door", "flush_mm"}, {"panel", "distance_mm"}};
+  EXPECT_EQ(ResultsCsvHeader(columns) + ResultsCsvRows({r, panel}, columns),
+            "id,time,module,status,verdict,frame,door.gap_mm,door.flush_mm,panel.distance_mm,sensor_hash,software_version\r\n"
+            "7,2026-12-16T05:46:40.250Z,door,ok,pass,\"upload:a, \"\"b\"\".png\",4.0125,-0.25,,ab,1.0\r\n"
+            "8,1970-01-01T00:00:00.000Z,panel,,,,,,231.5,,\r\n");
 }
 
 TEST(ResultsCsv, DefusesTextASpreadsheetWouldRunAsAFormula) {
   ResultRecord r;
   r.frame_name = "=HYPERLINK(\"x\")";
   r.result = nlohmann::json::object();
-  const std::string csv = ResultsCsv({r}, {});
+  const std::string csv = ResultsCsvRows({r}, {});
   EXPECT_NE(csv.find(",\"'=HYPERLINK(\"\"x\"\")\","), std::string::npos) << csv;
 }
 

@@ -1,10 +1,46 @@
 #include "monosl/station/results_store.h"
 
+#include "monosl/core/error.h"
+#include "monosl/station/iso_time.h"
+
 namespace monosl::station {
 
-std::unique_ptr<ResultsStore> OpenResultsStore(const std::string& db) {
-  if (db.rfind("postgresql://", 0) == 0 || db.rfind("postgres://", 0) == 0) return OpenPostgresStore(db);
-  return OpenSqliteStore(db);
+void CheckStoreStationName(const std::string& station) {
+  // The name goes into schema steps and lock keys: only plain names.
+  if (station.empty() || station.size() > 32 || station.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789_-") != std::string::npos) {
+    throw Error("the results store: the station name must be 1…32 of a-z, 0-9, _ and -, got '" + station + "'");
+  }
+}
+
+std::unique_ptr<ResultsStore> OpenResultsStore(const std::string& db, const std::string& station) {
+  if (db.rfind("postgresql://", 0) == 0 || db.rfind("postgres://", 0) == 0) return OpenPostgresStore(db, station);
+  return OpenSqliteStore(db, station);
+}
+
+nlohmann::json StoredResultJson(const ResultRecord& r) {
+  return {{"station", r.station},
+          {"module", r.module},
+          {"time", IsoTime(r.time_ms)},
+          {"time_ms", r.time_ms},
+          {"status", r.status},
+          {"verdict", r.verdict},
+          {"values", r.values.is_null() ? nlohmann::json::object() : r.values},
+          {"tolerances", r.tolerances},
+          {"frame_name", r.frame_name},
+          {"frame_kept", !r.frame_file.empty()},
+          {"sensor_hash", r.sensor_hash},
+          {"software_version", r.software_version},
+          {"result", r.result}};
+}
+
+void ReadStoredResult(const nlohmann::json& stored, ResultRecord* r) {
+  if (!stored.is_object() || !stored.contains("result")) {  // not a judged result: take it as the measurement itself
+    r->result = stored;
+    return;
+  }
+  r->result = stored["result"];
+  if (stored.contains("values") && stored["values"].is_object()) r->values = stored["values"];
+  if (stored.contains("tolerances") && stored["tolerances"].is_object()) r->tolerances = stored["tolerances"];
 }
 
 const std::vector<SchemaStep>& SchemaSteps() {
@@ -21,8 +57,41 @@ const std::vector<SchemaStep>& SchemaSteps() {
        "ALTER TABLE results ADD COLUMN frame_file TEXT NOT NULL DEFAULT ''"},
       {4, "ALTER TABLE results ADD COLUMN overlay_file TEXT NOT NULL DEFAULT ''",
        "ALTER TABLE results ADD COLUMN overlay_file TEXT NOT NULL DEFAULT ''"},
+      // Results stored before stations were told apart belong to the station that upgrades the store.
+      {5,
+       "ALTER TABLE results ADD COLUMN station TEXT NOT NULL DEFAULT ''; UPDATE results SET station = '{station}'; "
+       "CREATE INDEX results_by_station ON results (station, module, id)",
+       "ALTER TABLE results ADD COLUMN station TEXT NOT NULL DEFAULT ''; UPDATE results SET station = '{station}'; "
+       "CREATE INDEX results_by_station ON results (station, module, id)"},
+      // The result column holds the judged result, with the measurement's own JSON inside it.
+      {6,
+       "UPDATE results SET result = json_object('station', station, 'module', module, 'time_ms', time_ms, 'status', status, "
+       "'verdict', verdict, 'frame_name', frame_name, 'sensor_hash', sensor_hash, 'software_version', software_version, "
+       "'result', json(result))",
+       "UPDATE results SET result = jsonb_build_object('station', station, 'module', module, 'time_ms', time_ms, 'status', status, "
+       "'verdict', verdict, 'frame_name', frame_name, 'sensor_hash', sensor_hash, 'software_version', software_version, "
+       "'result', result)"},
+      {7,
+       "CREATE TABLE tolerances (station TEXT NOT NULL, module TEXT NOT NULL, bands TEXT NOT NULL, configured TEXT NOT NULL, "
+       "time_ms INTEGER NOT NULL, PRIMARY KEY (station, module))",
+       "CREATE TABLE tolerances (station TEXT NOT NULL, module TEXT NOT NULL, bands JSONB NOT NULL, configured JSONB NOT NULL, "
+       "time_ms BIGINT NOT NULL, PRIMARY KEY (station, module))"},
   };
   return steps;
+}
+
+std::string StepSql(const char* sql, const std::string& station) {
+  std::string text = sql;
+  for (size_t at = text.find("{station}"); at != std::string::npos; at = text.find("{station}", at)) text.replace(at, 9, station);
+  return text;
+}
+
+std::string QuerySql(const std::string& columns, char placeholder, const ResultQuery& q) {
+  auto p = [placeholder](int n) { return std::string(1, placeholder) + std::to_string(n); };
+  return "SELECT " + columns + " FROM results WHERE station = " + p(1) + " AND (" + p(2) + " = '' OR module = " + p(2) +
+         ") AND time_ms >= " + p(3) + " AND id > " + p(4) + " AND id < " + p(5) + " AND (" + p(6) + " = '' OR (" + p(6) +
+         " = 'ok' AND status = 'ok') OR (" + p(6) + " = 'not-ok' AND status <> 'ok') OR status = " + p(6) + ") AND (" + p(7) +
+         " = '' OR verdict = " + p(7) + ") ORDER BY id " + (q.after_id ? "ASC" : "DESC") + " LIMIT " + p(8);
 }
 
 }  // namespace monosl::station

@@ -12,11 +12,14 @@ namespace monosl::station {
 // One stored result (docs/station.md "The results store").
 struct ResultRecord {
   int64_t id = 0;                // given by the store
+  std::string station;           // the station that measured it (several may share one database)
   std::string module;
   int64_t time_ms = 0;           // when it was measured, ms since 1970 (UTC)
   std::string status;            // the result's status: ok or why not
   std::string verdict;           // pass, fail or none (no tolerances, or not ok)
-  nlohmann::json result;         // the whole result object
+  nlohmann::json values;         // {value: number} of the module's values; null for a result stored before they were kept
+  nlohmann::json tolerances;     // {value: {nominal, tolerance}} that judged it; null when not known
+  nlohmann::json result;         // the measurement's own result (as `monosl gapflush --json` prints it)
   std::string sensor_hash;       // SHA-256 of the sensor file measured with
   std::string software_version;  // monosl's version
   std::string frame_name;        // what it was measured from ("sim:gapflush#3", "upload:part.png")
@@ -24,44 +27,77 @@ struct ResultRecord {
   std::string overlay_file;      // the overlay's file in its module's overlay folder; empty when none was kept
 };
 
+// The judged result as the store keeps it in its `result` column and the
+// API shows it (without the id and links, which the store and the station add).
+nlohmann::json StoredResultJson(const ResultRecord& record);
+// Takes the values, tolerances and the measurement's result from a stored `result` column.
+void ReadStoredResult(const nlohmann::json& stored, ResultRecord* record);
+
 struct ResultQuery {
-  std::string module;    // empty: every module
-  int64_t since_ms = 0;  // only results measured at or after this time
-  int64_t after_id = 0;  // only results with a larger id
-  int limit = 100;       // the newest this many, 1…10000
+  std::string module;                // empty: every module
+  int64_t since_ms = 0;              // only results measured at or after this time
+  std::optional<int64_t> after_id;   // only larger ids, and then the OLDEST `limit` of them, oldest first (for polling)
+  std::optional<int64_t> before_id;  // only smaller ids (for paging back)
+  std::string status;                // empty: any; "ok"; "not-ok"; or one status
+  std::string verdict;               // empty: any; pass, fail or none
+  int limit = 100;                   // 1…10000; without after_id the newest this many, newest first
 };
 
-// Where results are kept: one transaction per result, so a result the store
-// has acknowledged survives the process being killed.
+// The tolerances a module was given while running (PUT …/tolerances),
+// with the configuration's tolerances at the time: a later edit of the
+// configuration file wins over them.
+struct StoredTolerances {
+  nlohmann::json bands;       // {value: {nominal, tolerance}}
+  nlohmann::json configured;  // the configuration's, when they were set
+  int64_t time_ms = 0;
+};
+
+// Where one station's results are kept: one transaction per result, so a
+// result the store has acknowledged survives the process being killed.
+// Several stations may share one database: each sees only its own results.
 class ResultsStore {
  public:
   virtual ~ResultsStore() = default;
-  // Stores the record (its id is ignored) and returns the id it was given.
+  // Stores the record (its id is ignored, its station is this store's) and returns the id it was given.
   virtual int64_t Insert(const ResultRecord& record) = 0;
+  // The station's result of this id; none for another station's.
   virtual std::optional<ResultRecord> Get(int64_t id) = 0;
-  // Newest first.
   virtual std::vector<ResultRecord> Query(const ResultQuery& query) = 0;
   virtual int64_t Count() = 0;
+  virtual std::optional<StoredTolerances> LoadTolerances(const std::string& module) = 0;
+  virtual void SaveTolerances(const std::string& module, const StoredTolerances& tolerances) = 0;
   virtual int SchemaVersion() = 0;
   // "ok", or what is wrong with the stored data.
   virtual std::string IntegrityCheck() = 0;
   virtual std::string description() const = 0;
 };
 
-// The store named by `db`: a postgresql:// (or postgres://) URI, else an
-// SQLite file (made with its folder when missing). Brings the schema up to
-// date. Throws monosl::Error naming the store and the problem.
-std::unique_ptr<ResultsStore> OpenResultsStore(const std::string& db);
-std::unique_ptr<ResultsStore> OpenSqliteStore(const std::string& path);
-std::unique_ptr<ResultsStore> OpenPostgresStore(const std::string& uri);
+// The store named by `db` for the station `station`: a postgresql:// (or
+// postgres://) URI, else an SQLite file (made with its folder when missing).
+// Brings the schema up to date. Throws monosl::Error naming the store and
+// the problem (PostgreSQL: also when a station of that name already runs on it).
+std::unique_ptr<ResultsStore> OpenResultsStore(const std::string& db, const std::string& station = "station");
+std::unique_ptr<ResultsStore> OpenSqliteStore(const std::string& path, const std::string& station = "station");
+std::unique_ptr<ResultsStore> OpenPostgresStore(const std::string& uri, const std::string& station = "station");
 
 // The schema's steps, oldest first; a store at version N runs steps N+1….
-// SQLite and PostgreSQL hold the same tables and columns.
+// SQLite and PostgreSQL hold the same tables and columns. "{station}" in a
+// step stands for the name of the station that runs it (a-z 0-9 _ -).
 struct SchemaStep {
   int version;
   const char* sqlite;
   const char* postgres;
 };
 const std::vector<SchemaStep>& SchemaSteps();
+// Throws monosl::Error unless `station` is 1…32 of a-z 0-9 _ -.
+void CheckStoreStationName(const std::string& station);
+// The step's statements for `station`.
+std::string StepSql(const char* sql, const std::string& station);
+
+// The SELECT of a query, shared by both stores; `placeholder` is '?'
+// (SQLite) or '$' (PostgreSQL). Its parameters, in order: station, module,
+// since_ms, after_id (-1 for none), before_id (INT64_MAX for none), status,
+// verdict, limit.
+std::string QuerySql(const std::string& columns, char placeholder, const ResultQuery& query);
 
 }  // namespace monosl::station

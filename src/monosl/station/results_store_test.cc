@@ -14,6 +14,10 @@
 #include "monosl/testing/postgres_server.h"
 #include "monosl/testing/temporary_folder.h"
 
+// Queries are written with designated initializers, the other fields at
+// their defaults; GCC 12 warns of the fields left out all the same.
+#pragma GCC diagnostic ignored "-Wmissing-field-initializers"
+
 namespace monosl::station {
 namespace {
 
@@ -34,6 +38,8 @@ ResultRecord Sample(const std::string& module, int64_t time_ms, double gap) {
   r.software_version = "9.9.9";
   r.frame_name = "sim:gapflush#" + std::to_string(time_ms);
   r.frame_file = module == "door" ? "door-1.png" : "";
+  r.values = {{"gap_mm", gap}};
+  r.tolerances = {{"gap_mm", {{"nominal", 4.0}, {"tolerance", 0.2}}}};
   return r;
 }
 
@@ -53,7 +59,7 @@ class StoreTest : public ::testing::TestWithParam<std::string> {
       if (!postgres_) GTEST_SKIP() << "no PostgreSQL server programs (scripts/install-deps installs them)";
       pqxx::connection c(postgres_->uri());
       pqxx::work w(c);
-      w.exec("DROP TABLE IF EXISTS results; DROP TABLE IF EXISTS schema_version");
+      w.exec("DROP TABLE IF EXISTS results; DROP TABLE IF EXISTS schema_version; DROP TABLE IF EXISTS tolerances");
       w.commit();
       db_ = postgres_->uri();
     } else {
@@ -118,6 +124,9 @@ TEST_P(StoreTest, KeepsEveryFieldOfARecord) {
   EXPECT_EQ(out->status, "ok");
   EXPECT_EQ(out->verdict, "pass");
   EXPECT_EQ(out->result, in.result);
+  EXPECT_EQ(out->station, "station");
+  EXPECT_EQ(out->values, in.values);
+  EXPECT_EQ(out->tolerances, in.tolerances);
   EXPECT_EQ(out->sensor_hash, "ab12");
   EXPECT_EQ(out->software_version, "9.9.9");
   EXPECT_EQ(out->frame_name, in.frame_name);
@@ -131,17 +140,95 @@ TEST_P(StoreTest, QueriesByModuleTimeIdAndLimitNewestFirst) {
   auto store = OpenResultsStore(db_);
   std::vector<int64_t> ids;
   for (int i = 0; i < 10; ++i) ids.push_back(store->Insert(Sample(i % 2 ? "panel" : "door", 1000 + i, 4.0 + 0.01 * i)));
-  const std::vector<ResultRecord> doors = store->Query({"door", 0, 0, 100});
+  const std::vector<ResultRecord> doors = store->Query({.module = "door"});
   ASSERT_EQ(doors.size(), 5u);
   EXPECT_EQ(doors.front().id, ids[8]);
   EXPECT_EQ(doors.back().id, ids[0]);
-  EXPECT_EQ(store->Query({"", 1007, 0, 100}).size(), 3u);
-  EXPECT_EQ(store->Query({"", 0, ids[6], 100}).size(), 3u);
-  const std::vector<ResultRecord> two = store->Query({"", 0, 0, 2});
+  EXPECT_EQ(store->Query({.since_ms = 1007}).size(), 3u);
+  EXPECT_EQ(store->Query({.after_id = ids[6]}).size(), 3u);
+  const std::vector<ResultRecord> two = store->Query({.limit = 2});
   ASSERT_EQ(two.size(), 2u);
   EXPECT_EQ(two[0].id, ids[9]);
   EXPECT_EQ(two[1].id, ids[8]);
-  EXPECT_TRUE(store->Query({"gripper", 0, 0, 100}).empty());
+  EXPECT_TRUE(store->Query({.module = "gripper"}).empty());
+  const std::vector<ResultRecord> before = store->Query({.before_id = ids[3], .limit = 2});
+  ASSERT_EQ(before.size(), 2u);
+  EXPECT_EQ(before[0].id, ids[2]);
+  EXPECT_EQ(before[1].id, ids[1]);
+}
+
+// A poller asks for what follows its cursor: the oldest first, so that
+// paging on with the last id it got sees every result once.
+TEST_P(StoreTest, AfterAnIdGivesTheOldestThatFollowItOldestFirst) {
+  auto store = OpenResultsStore(db_);
+  std::vector<int64_t> ids;
+  for (int i = 0; i < 12; ++i) ids.push_back(store->Insert(Sample("door", 1000 + i, 4.0)));
+  const std::vector<ResultRecord> next = store->Query({.after_id = ids[2], .limit = 3});
+  ASSERT_EQ(next.size(), 3u);
+  EXPECT_EQ(next[0].id, ids[3]);
+  EXPECT_EQ(next[2].id, ids[5]);
+  std::vector<int64_t> seen;
+  for (int64_t cursor = 0;;) {
+    const std::vector<ResultRecord> page = store->Query({.after_id = cursor, .limit = 5});
+    if (page.empty()) break;
+    for (const ResultRecord& r : page) seen.push_back(r.id);
+    cursor = page.back().id;
+  }
+  EXPECT_EQ(seen, ids);
+}
+
+TEST_P(StoreTest, FiltersByStatusAndVerdict) {
+  auto store = OpenResultsStore(db_);
+  ResultRecord bad = Sample("door", 1, 4.0);
+  bad.status = "no_stripes";
+  bad.verdict = "none";
+  const int64_t not_ok = store->Insert(bad);
+  const int64_t pass = store->Insert(Sample("door", 2, 4.0));
+  const int64_t fail = store->Insert(Sample("door", 3, 4.5));
+  auto ids = [&](const ResultQuery& q) {
+    std::vector<int64_t> out;
+    for (const ResultRecord& r : store->Query(q)) out.push_back(r.id);
+    return out;
+  };
+  EXPECT_EQ(ids({.status = "ok"}), (std::vector<int64_t>{fail, pass}));
+  EXPECT_EQ(ids({.status = "not-ok"}), (std::vector<int64_t>{not_ok}));
+  EXPECT_EQ(ids({.status = "no_stripes"}), (std::vector<int64_t>{not_ok}));
+  EXPECT_EQ(ids({.verdict = "fail"}), (std::vector<int64_t>{fail}));
+  EXPECT_EQ(ids({.status = "ok", .verdict = "pass"}), (std::vector<int64_t>{pass}));
+}
+
+// Stations sharing one database each see their own results only.
+TEST_P(StoreTest, EachStationSeesOnlyItsOwnResults) {
+  auto line3 = OpenResultsStore(db_, "line3");
+  auto line4 = OpenResultsStore(db_, "line4");
+  const int64_t a = line3->Insert(Sample("door", 1, 4.0));
+  const int64_t b = line4->Insert(Sample("door", 2, 4.5));
+  EXPECT_EQ(line3->Count(), 1);
+  EXPECT_EQ(line4->Count(), 1);
+  ASSERT_EQ(line3->Query({.module = "door"}).size(), 1u);
+  EXPECT_EQ(line3->Query({.module = "door"})[0].id, a);
+  EXPECT_EQ(line3->Get(a)->station, "line3");
+  EXPECT_FALSE(line3->Get(b)) << "line3 reads line4's result";
+  EXPECT_EQ(line4->Query({.after_id = 0})[0].id, b);
+  line3->SaveTolerances("door", {{{"gap_mm", {{"nominal", 4}, {"tolerance", 0.1}}}}, nlohmann::json::object(), 5});
+  EXPECT_TRUE(line3->LoadTolerances("door"));
+  EXPECT_FALSE(line4->LoadTolerances("door"));
+}
+
+TEST_P(StoreTest, KeepsTheTolerancesSetWhileRunning) {
+  const nlohmann::json bands = {{"gap_mm", {{"nominal", 4.5}, {"tolerance", 0.1}}}};
+  const nlohmann::json configured = {{"gap_mm", {{"nominal", 4.0}, {"tolerance", 0.2}}}};
+  {
+    auto store = OpenResultsStore(db_, "line3");
+    EXPECT_FALSE(store->LoadTolerances("door"));
+    store->SaveTolerances("door", {nlohmann::json::object(), configured, 1});
+    store->SaveTolerances("door", {bands, configured, 2});  // the newest replaces it
+  }
+  const std::optional<StoredTolerances> kept = OpenResultsStore(db_, "line3")->LoadTolerances("door");
+  ASSERT_TRUE(kept);
+  EXPECT_EQ(kept->bands, bands);
+  EXPECT_EQ(kept->configured, configured);
+  EXPECT_EQ(kept->time_ms, 2);
 }
 
 TEST_P(StoreTest, SchemaIsCurrentAndReopeningKeepsTheData) {
@@ -155,10 +242,12 @@ TEST_P(StoreTest, MigratesAStoreOfTheFirstSchema) {
   MakeVersionOneStore();
   auto store = OpenResultsStore(db_);
   EXPECT_EQ(store->SchemaVersion(), SchemaSteps().back().version);
-  const std::vector<ResultRecord> old = store->Query({"door", 0, 0, 10});
+  const std::vector<ResultRecord> old = store->Query({.module = "door"});
   ASSERT_EQ(old.size(), 1u);
   EXPECT_EQ(old[0].result["gap_mm"], 4);
   EXPECT_EQ(old[0].frame_file, "");  // the column the third step added
+  EXPECT_EQ(old[0].station, "station");  // adopted by the station that upgraded the store
+  EXPECT_TRUE(old[0].values.is_null());  // not kept then: the station derives them
   const int64_t id = store->Insert(Sample("door", 6, 4.1));
   EXPECT_EQ(store->Get(id)->frame_file, "door-1.png");
 }
@@ -175,19 +264,31 @@ TEST_P(StoreTest, StationsWritingAtOnceLoseNothing) {
   std::vector<std::thread> stations;
   for (int s = 0; s < kStations; ++s) {
     stations.emplace_back([&, s] {
-      auto store = OpenResultsStore(db_);  // a connection of its own, as a second station has
-      for (int i = 0; i < kEach; ++i) store->Insert(Sample("m" + std::to_string(s), i, 4.0));
+      auto store = OpenResultsStore(db_, "line" + std::to_string(s));  // a connection of its own, as a second station has
+      for (int i = 0; i < kEach; ++i) store->Insert(Sample("door", i, 4.0));
     });
   }
   for (auto& t : stations) t.join();
-  auto store = OpenResultsStore(db_);
-  EXPECT_EQ(store->Count(), kStations * kEach);
-  for (int s = 0; s < kStations; ++s) EXPECT_EQ(store->Query({"m" + std::to_string(s), 0, 0, 1000}).size(), size_t{kEach});
-  EXPECT_EQ(store->IntegrityCheck(), "ok");
+  for (int s = 0; s < kStations; ++s) {
+    auto store = OpenResultsStore(db_, "line" + std::to_string(s));
+    EXPECT_EQ(store->Count(), kEach);
+    EXPECT_EQ(store->Query({.module = "door", .limit = 1000}).size(), size_t{kEach});
+    EXPECT_EQ(store->IntegrityCheck(), "ok");
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Stores, StoreTest, ::testing::Values("sqlite", "postgres"),
                          [](const ::testing::TestParamInfo<std::string>& p) { return p.param; });
+
+TEST(PostgresStore, RefusesASecondStationOfTheSameName) {
+  if (!testing::PostgresServer::Available()) GTEST_SKIP() << "no PostgreSQL server programs";
+  testing::PostgresServer server;
+  auto first = OpenPostgresStore(server.uri(), "line3");
+  ExpectError([&] { OpenPostgresStore(server.uri(), "line3"); }, "a station named 'line3' already runs on this database");
+  EXPECT_NO_THROW(OpenPostgresStore(server.uri(), "line4"));
+  first.reset();
+  EXPECT_NO_THROW(OpenPostgresStore(server.uri(), "line3"));  // free again once the first has gone
+}
 
 TEST(SqliteStore, ExplainsAFolderThatCannotHoldIt) {
   ExpectError([] { OpenSqliteStore("/proc/monosl/results.sqlite"); }, "cannot open the results store");

@@ -1,6 +1,7 @@
 // The results store in an SQLite file: WAL journal, one transaction per result.
 #include <sqlite3.h>
 
+#include <cstdint>
 #include <filesystem>
 #include <mutex>
 
@@ -43,27 +44,30 @@ class Statement {
   std::string where_;
 };
 
-constexpr const char* kColumns = "id, module, time_ms, status, verdict, result, sensor_hash, software_version, frame_name, frame_file, overlay_file";
+constexpr const char* kColumns =
+    "id, station, module, time_ms, status, verdict, result, sensor_hash, software_version, frame_name, frame_file, overlay_file";
 
 ResultRecord ReadRecord(const Statement& s, const std::string& where) {
   ResultRecord r;
   r.id = s.Integer(0);
-  r.module = s.Text(1);
-  r.time_ms = s.Integer(2);
-  r.status = s.Text(3);
-  r.verdict = s.Text(4);
-  r.result = ParseJsonText(s.Text(5), where + " result " + std::to_string(r.id));
-  r.sensor_hash = s.Text(6);
-  r.software_version = s.Text(7);
-  r.frame_name = s.Text(8);
-  r.frame_file = s.Text(9);
-  r.overlay_file = s.Text(10);
+  r.station = s.Text(1);
+  r.module = s.Text(2);
+  r.time_ms = s.Integer(3);
+  r.status = s.Text(4);
+  r.verdict = s.Text(5);
+  ReadStoredResult(ParseJsonText(s.Text(6), where + " result " + std::to_string(r.id)), &r);
+  r.sensor_hash = s.Text(7);
+  r.software_version = s.Text(8);
+  r.frame_name = s.Text(9);
+  r.frame_file = s.Text(10);
+  r.overlay_file = s.Text(11);
   return r;
 }
 
 class SqliteStore : public ResultsStore {
  public:
-  explicit SqliteStore(const std::string& path) : where_(path) {
+  SqliteStore(const std::string& path, const std::string& station) : where_(path), station_(station) {
+    CheckStoreStationName(station);
     const std::filesystem::path folder = std::filesystem::path(path).parent_path();
     std::error_code ec;
     if (!folder.empty()) std::filesystem::create_directories(folder, ec);
@@ -87,41 +91,46 @@ class SqliteStore : public ResultsStore {
   int64_t Insert(const ResultRecord& r) override {
     std::lock_guard<std::mutex> lock(mutex_);
     Statement s(db_,
-                "INSERT INTO results (module, time_ms, status, verdict, result, sensor_hash, software_version, frame_name, frame_file, "
-                "overlay_file) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
+                "INSERT INTO results (station, module, time_ms, status, verdict, result, sensor_hash, software_version, frame_name, "
+                "frame_file, overlay_file) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
                 where_);
-    s.Bind(1, r.module);
-    s.Bind(2, r.time_ms);
-    s.Bind(3, r.status);
-    s.Bind(4, r.verdict);
-    s.Bind(5, r.result.dump());
-    s.Bind(6, r.sensor_hash);
-    s.Bind(7, r.software_version);
-    s.Bind(8, r.frame_name);
-    s.Bind(9, r.frame_file);
-    s.Bind(10, r.overlay_file);
+    ResultRecord own = r;
+    own.station = station_;
+    s.Bind(1, station_);
+    s.Bind(2, r.module);
+    s.Bind(3, r.time_ms);
+    s.Bind(4, r.status);
+    s.Bind(5, r.verdict);
+    s.Bind(6, StoredResultJson(own).dump());
+    s.Bind(7, r.sensor_hash);
+    s.Bind(8, r.software_version);
+    s.Bind(9, r.frame_name);
+    s.Bind(10, r.frame_file);
+    s.Bind(11, r.overlay_file);
     s.Step();  // one statement outside a transaction is its own transaction
     return sqlite3_last_insert_rowid(db_);
   }
 
   std::optional<ResultRecord> Get(int64_t id) override {
     std::lock_guard<std::mutex> lock(mutex_);
-    Statement s(db_, std::string("SELECT ") + kColumns + " FROM results WHERE id = ?", where_);
+    Statement s(db_, std::string("SELECT ") + kColumns + " FROM results WHERE id = ? AND station = ?", where_);
     s.Bind(1, id);
+    s.Bind(2, station_);
     if (!s.Step()) return std::nullopt;
     return ReadRecord(s, where_);
   }
 
   std::vector<ResultRecord> Query(const ResultQuery& q) override {
     std::lock_guard<std::mutex> lock(mutex_);
-    Statement s(db_,
-                std::string("SELECT ") + kColumns +
-                    " FROM results WHERE (?1 = '' OR module = ?1) AND time_ms >= ?2 AND id > ?3 ORDER BY id DESC LIMIT ?4",
-                where_);
-    s.Bind(1, q.module);
-    s.Bind(2, q.since_ms);
-    s.Bind(3, q.after_id);
-    s.Bind(4, q.limit);
+    Statement s(db_, QuerySql(kColumns, '?', q), where_);
+    s.Bind(1, station_);
+    s.Bind(2, q.module);
+    s.Bind(3, q.since_ms);
+    s.Bind(4, q.after_id.value_or(-1));
+    s.Bind(5, q.before_id.value_or(INT64_MAX));
+    s.Bind(6, q.status);
+    s.Bind(7, q.verdict);
+    s.Bind(8, q.limit);
     std::vector<ResultRecord> out;
     while (s.Step()) out.push_back(ReadRecord(s, where_));
     return out;
@@ -129,9 +138,35 @@ class SqliteStore : public ResultsStore {
 
   int64_t Count() override {
     std::lock_guard<std::mutex> lock(mutex_);
-    Statement s(db_, "SELECT count(*) FROM results", where_);
+    Statement s(db_, "SELECT count(*) FROM results WHERE station = ?", where_);
+    s.Bind(1, station_);
     s.Step();
     return s.Integer(0);
+  }
+
+  std::optional<StoredTolerances> LoadTolerances(const std::string& module) override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    Statement s(db_, "SELECT bands, configured, time_ms FROM tolerances WHERE station = ? AND module = ?", where_);
+    s.Bind(1, station_);
+    s.Bind(2, module);
+    if (!s.Step()) return std::nullopt;
+    return StoredTolerances{ParseJsonText(s.Text(0), where_ + " tolerances of " + module),
+                            ParseJsonText(s.Text(1), where_ + " tolerances of " + module), s.Integer(2)};
+  }
+
+  void SaveTolerances(const std::string& module, const StoredTolerances& t) override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    Statement s(db_,
+                "INSERT INTO tolerances (station, module, bands, configured, time_ms) VALUES (?, ?, ?, ?, ?) "
+                "ON CONFLICT (station, module) DO UPDATE SET bands = excluded.bands, configured = excluded.configured, "
+                "time_ms = excluded.time_ms",
+                where_);
+    s.Bind(1, station_);
+    s.Bind(2, module);
+    s.Bind(3, t.bands.dump());
+    s.Bind(4, t.configured.dump());
+    s.Bind(5, t.time_ms);
+    s.Step();
   }
 
   int SchemaVersion() override {
@@ -173,7 +208,7 @@ class SqliteStore : public ResultsStore {
       Exec("BEGIN IMMEDIATE");
       try {
         if (CurrentVersion() < step.version) {
-          Exec(step.sqlite);
+          Exec(StepSql(step.sqlite, station_));
           Exec("INSERT INTO schema_version (version) VALUES (" + std::to_string(step.version) + ")");
         }
         Exec("COMMIT");
@@ -189,13 +224,15 @@ class SqliteStore : public ResultsStore {
     }
   }
 
-  std::string where_;
+  std::string where_, station_;
   sqlite3* db_ = nullptr;
   std::mutex mutex_;
 };
 
 }  // namespace
 
-std::unique_ptr<ResultsStore> OpenSqliteStore(const std::string& path) { return std::make_unique<SqliteStore>(path); }
+std::unique_ptr<ResultsStore> OpenSqliteStore(const std::string& path, const std::string& station) {
+  return std::make_unique<SqliteStore>(path, station);
+}
 
 }  // namespace monosl::station

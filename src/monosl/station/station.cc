@@ -1,7 +1,13 @@
 #include "monosl/station/station.h"
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <ctime>
 #include <iostream>
 
@@ -15,6 +21,8 @@ namespace {
 int64_t NowMs() {
   return std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
 }
+
+constexpr const char* kOffline = R"({"state":"offline"})";
 
 std::string ModuleTopic(const StationConfig& c, const std::string& module, const std::string& leaf) {
   return "monosl/" + c.name + "/" + module + "/" + leaf;
@@ -35,18 +43,67 @@ std::string JudgeResult(const nlohmann::json& result, const std::vector<Toleranc
 Station::Station(StationConfig config) : config_(std::move(config)) {
   CheckStationConfig(config_, "the station configuration");
   const std::filesystem::path data(config_.data_dir);
-  store_ = OpenResultsStore(config_.db.empty() ? (data / "results.sqlite").string() : config_.db);
+  data_lock_ = std::make_unique<DataFolderLock>(data);
+  store_ = OpenResultsStore(config_.db.empty() ? (data / "results.sqlite").string() : config_.db, config_.name);
   frames_ = std::make_unique<FrameKeeper>(data / "frames", SIZE_MAX, static_cast<uint64_t>(config_.keep_frames_mb * 1e6));
   for (const ModuleConfig& m : config_.modules) {
     modules_.push_back(std::make_unique<StationModule>(m));
     overlays_[m.name] = std::make_unique<FrameKeeper>(data / "overlays" / m.name, static_cast<size_t>(config_.keep_overlays), UINT64_MAX);
+    RestoreTolerances(*modules_.back());
   }
   if (!config_.mqtt.empty()) {
     mqtt_ = std::make_unique<sinks::MqttPublisher>(config_.mqtt, "monosl-" + config_.name + "-" + std::to_string(NowMs()),
-                                                   "monosl/" + config_.name + "/status", R"({"state":"offline"})");
-    mqtt_->Publish("monosl/" + config_.name + "/status", R"({"state":"online"})", true);
+                                                   "monosl/" + config_.name + "/status", kOffline);
+    mqtt_->Publish("monosl/" + config_.name + "/status", R"({"state":"online"})", true);  // again on every connection
   }
-  for (auto& m : modules_) PublishStatus(*m);
+  for (auto& m : modules_) {
+    StationModule* module = m.get();
+    module->OnStateChange([this, module] { PublishStatus(*module); });
+    PublishStatus(*module);
+  }
+}
+
+Station::DataFolderLock::DataFolderLock(const std::filesystem::path& data) {
+  std::error_code ec;
+  std::filesystem::create_directories(data, ec);
+  const std::string lock_file = (data / "station.lock").string();
+  fd_ = ::open(lock_file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd_ < 0) throw Error(lock_file + ": cannot open the data folder's lock: " + std::strerror(errno));
+  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+    ::close(fd_);
+    throw Error("the data folder " + data.string() + " is used by another running station; give each station its own --data folder");
+  }
+}
+
+Station::DataFolderLock::~DataFolderLock() { ::close(fd_); }
+
+// Tolerances set while running outlive a restart, unless the configuration's
+// own tolerances for the module were edited since: then the file wins.
+void Station::RestoreTolerances(StationModule& module) {
+  const std::optional<StoredTolerances> stored = store_->LoadTolerances(module.config().name);
+  if (!stored || stored->configured != TolerancesJson(module.config().tolerances)) return;
+  try {
+    module.SetTolerances(ParseTolerances(stored->bands, "the stored tolerances of " + module.config().name));
+  } catch (const Error& e) {
+    std::cerr << "monosl serve: " << e.what() << "; using the configuration's\n";
+  }
+}
+
+void Station::SetTolerances(const std::string& name, std::vector<ToleranceBand> bands) {
+  StationModule* module = FindModule(name);
+  if (!module) throw RequestError(404, "no module named '" + name + "'");
+  try {
+    CheckTolerances(bands, module->value_names(), "tolerances");
+  } catch (const Error& e) {
+    throw RequestError(400, e.what());
+  }
+  try {
+    store_->SaveTolerances(name, {TolerancesJson(bands), TolerancesJson(module->config().tolerances), NowMs()});
+  } catch (const Error& e) {
+    metrics_.CountStoreError(name);
+    throw RequestError(503, std::string("the tolerances were not changed: ") + e.what());
+  }
+  module->SetTolerances(std::move(bands));
 }
 
 Station::~Station() { Stop(); }
@@ -64,6 +121,8 @@ void Station::Stop() {
   events_.Close();
   for (std::thread& t : threads_) t.join();
   threads_.clear();
+  // A goodbye: the retained status says offline (the broker's will is only for a station that vanished).
+  if (mqtt_) mqtt_->Close(kOffline, std::chrono::seconds(5));
 }
 
 StationModule* Station::FindModule(const std::string& name) {
@@ -82,63 +141,99 @@ ResultRecord Station::Measure(const std::string& name, const cv::Mat& upload, co
       result = module->MeasureFromSource();
     } catch (const Error& e) {
       metrics_.CountSourceError(name);
-      PublishStatus(*module);
       throw RequestError(503, e.what());
     }
   } else {
     try {
       result = module->MeasureImage(upload, "upload:" + upload_name);
     } catch (const Error& e) {
+      module->SetState("idle");
       throw RequestError(422, "module " + name + ": " + e.what());
     }
   }
-  return Record(*module, std::move(result));
+  try {
+    return Record(*module, std::move(result));
+  } catch (const Error& e) {
+    throw RequestError(503, e.what());
+  }
 }
 
 void Station::RunContinuously(StationModule* module) {
   const auto interval = std::chrono::duration<double>(module->config().interval_s);
+  const std::string& name = module->config().name;
   while (!stopping_) {
     const auto started = std::chrono::steady_clock::now();
+    std::optional<ModuleResult> result;
     try {
-      std::optional<ModuleResult> result = module->Step();
-      if (result) Record(*module, std::move(*result));
+      result = module->Step();
     } catch (const Error& e) {
-      metrics_.CountSourceError(module->config().name);
-      PublishStatus(*module);
+      metrics_.CountSourceError(name);
+      if (module->state() == "measuring") module->SetState("idle");  // a frame it could not measure
       std::cerr << "monosl serve: " << e.what() << "; trying again in 2 s\n";
-      for (int i = 0; i < 20 && !stopping_; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+      PauseUnlessStopping(std::chrono::seconds(2));
+    }
+    if (result) {
+      try {
+        Record(*module, std::move(*result));
+      } catch (const Error& e) {  // counted as a store error by Record
+        std::cerr << "monosl serve: " << e.what() << "; the result is lost, trying again in 2 s\n";
+        PauseUnlessStopping(std::chrono::seconds(2));
+      }
     }
     while (!stopping_ && std::chrono::steady_clock::now() - started < interval) std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
 }
 
+void Station::PauseUnlessStopping(std::chrono::milliseconds how_long) {
+  const auto until = std::chrono::steady_clock::now() + how_long;
+  while (!stopping_ && std::chrono::steady_clock::now() < until) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+}
+
 ResultRecord Station::Record(StationModule& module, ModuleResult&& r) {
   ResultRecord record;
+  record.station = config_.name;
   record.module = module.config().name;
   record.time_ms = NowMs();
   record.result = std::move(r.measurement.result);
   record.status = record.result.value("status", "unknown");
-  record.verdict = JudgeResult(record.result, module.tolerances());
+  const std::vector<ToleranceBand> bands = module.tolerances();  // the ones that judge it, stored with it
+  record.verdict = JudgeResult(record.result, bands);
+  record.tolerances = TolerancesJson(bands);
+  record.values = ValuesOf(module, record.result);
   record.sensor_hash = module.sensor_hash();
   record.software_version = kVersion;
   record.frame_name = r.frame_name;
-  const std::string image_name = record.module + "-" + std::to_string(record.time_ms) + "-" + std::to_string(images_kept_++) + ".png";
-  if (config_.keep_frames_mb > 0 && !r.last_frame.image.empty() && frames_->Keep(image_name, r.last_frame.image)) {
-    record.frame_file = image_name;
+  const std::string image_name = record.module + "-" + std::to_string(record.time_ms) + "-" + std::to_string(images_kept_++);
+  if (config_.keep_frames_mb > 0 && !r.last_frame.image.empty() && frames_->Keep(image_name + ".png", r.last_frame.image)) {
+    record.frame_file = image_name + ".png";
   }
   // Written before the record is stored: whoever can read the record can fetch its overlay.
-  if (!r.measurement.overlay.empty() && overlays_.at(record.module)->Keep(image_name, ShrinkForPage(r.measurement.overlay))) {
-    record.overlay_file = image_name;
+  if (!r.measurement.overlay.empty() && overlays_.at(record.module)->Keep(image_name + kOverlayExtension, ShrinkForPage(r.measurement.overlay))) {
+    record.overlay_file = image_name + kOverlayExtension;
   }
-  record.id = store_->Insert(record);  // the result is safe from here on
+  try {
+    record.id = store_->Insert(record);  // the result is safe from here on
+  } catch (const Error&) {
+    metrics_.CountStoreError(record.module);
+    module.SetState("idle");
+    throw;
+  }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - r.started).count();
   metrics_.CountFrames(record.module, r.frames);
   metrics_.CountMeasurement(record.module, record.status, seconds);
   const nlohmann::json announced = RecordJson(record);
   events_.Publish("result", announced.dump());
   if (mqtt_) mqtt_->Publish(ModuleTopic(config_, record.module, "result"), announced.dump());
-  PublishStatus(module);
+  module.SetState("idle");
   return record;
+}
+
+nlohmann::json Station::ValuesOf(const StationModule& module, const nlohmann::json& result) const {
+  nlohmann::json values = nlohmann::json::object();
+  for (const std::string& name : module.value_names()) {
+    if (result.contains(name) && result[name].is_number()) values[name] = result[name];
+  }
+  return values;
 }
 
 void Station::PublishStatus(StationModule& module) {
@@ -147,27 +242,21 @@ void Station::PublishStatus(StationModule& module) {
   if (mqtt_) mqtt_->Publish(ModuleTopic(config_, module.config().name, "status"), status.dump(), true);
 }
 
-nlohmann::json Station::RecordJson(const ResultRecord& r) const {
-  nlohmann::json values = nlohmann::json::object();
+void Station::CompleteValues(ResultRecord* r) const {
+  if (!r->values.is_null()) return;
   for (const auto& m : modules_) {
-    if (m->config().name != r.module) continue;
-    for (const std::string& name : m->value_names()) {
-      if (r.result.contains(name) && r.result[name].is_number()) values[name] = r.result[name];
-    }
+    if (m->config().name == r->module) r->values = ValuesOf(*m, r->result);
   }
-  nlohmann::json out = {{"id", r.id},
-                        {"module", r.module},
-                        {"time", IsoTime(r.time_ms)},
-                        {"time_ms", r.time_ms},
-                        {"status", r.status},
-                        {"verdict", r.verdict},
-                        {"values", values},
-                        {"frame_name", r.frame_name},
-                        {"frame_kept", !r.frame_file.empty()},
-                        {"sensor_hash", r.sensor_hash},
-                        {"software_version", r.software_version},
-                        {"overlay", OverlayFile(r).empty() ? nlohmann::json() : nlohmann::json("/api/results/" + std::to_string(r.id) + "/overlay.png")},
-                        {"result", r.result}};
+}
+
+nlohmann::json Station::RecordJson(const ResultRecord& record) const {
+  ResultRecord r = record;
+  CompleteValues(&r);
+  nlohmann::json out = StoredResultJson(r);
+  out["id"] = r.id;
+  const std::filesystem::path overlay = OverlayFile(r);
+  out["overlay"] = overlay.empty() ? nlohmann::json()
+                                   : nlohmann::json("/api/results/" + std::to_string(r.id) + "/overlay" + overlay.extension().string());
   return out;
 }
 
@@ -176,7 +265,10 @@ nlohmann::json Station::ModulesJson() {
   for (auto& m : modules_) {
     const ModuleConfig& c = m->config();
     nlohmann::json tolerances = nlohmann::json::object(), capability = nlohmann::json::object();
-    const std::vector<ResultRecord> recent = store_->Query({c.name, 0, 0, config_.capability_window});
+    ResultQuery window;
+    window.module = c.name;
+    window.limit = config_.capability_window;
+    const std::vector<ResultRecord> recent = store_->Query(window);
     for (const ToleranceBand& band : m->tolerances()) {
       tolerances[band.value] = {{"nominal", band.nominal}, {"tolerance", band.tolerance}};
       std::vector<double> values;

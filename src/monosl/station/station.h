@@ -54,11 +54,17 @@ class Station {
   // an image it cannot measure, 503 a source that cannot deliver).
   ResultRecord Measure(const std::string& module, const cv::Mat& upload = cv::Mat(), const std::string& upload_name = "");
 
+  // PUT …/tolerances: the module's tolerances from now on, kept in the store
+  // so that a restart keeps them. Throws RequestError (404, 400, 503).
+  void SetTolerances(const std::string& module, std::vector<ToleranceBand> bands);
+
   // GET /api/modules: each module's configuration, state, sensor, last
   // result and capability over the last results.
   nlohmann::json ModulesJson();
   // The record as the API gives it: its fields, values, verdict and links.
   nlohmann::json RecordJson(const ResultRecord& record) const;
+  // Fills in the values of a record stored before they were kept with it.
+  void CompleteValues(ResultRecord* record) const;
   // The overlay or kept frame of a result, inside the data folder; empty when there is none.
   std::filesystem::path OverlayFile(const ResultRecord& record) const;
   std::filesystem::path FrameFile(const ResultRecord& record) const;
@@ -70,11 +76,34 @@ class Station {
   const StationConfig& config() const { return config_; }
 
  private:
+  // Stores the result (overlay and frame first), announces and publishes
+  // it, and sets the module idle. Throws monosl::Error when the store fails.
   ResultRecord Record(StationModule& module, ModuleResult&& result);
   void PublishStatus(StationModule& module);
   void RunContinuously(StationModule* module);
+  void PauseUnlessStopping(std::chrono::milliseconds how_long);
+  void RestoreTolerances(StationModule& module);
+  // The module's values in a measurement's result.
+  nlohmann::json ValuesOf(const StationModule& module, const nlohmann::json& result) const;
+
+  // Overlays are for the page: JPEG, at most the width ShrinkForPage gives.
+  static constexpr const char* kOverlayExtension = ".jpg";
+
+  // One station per data folder: two would remove each other's overlays and
+  // frames. Held (an flock on <data>/station.lock) while the station runs.
+  class DataFolderLock {
+   public:
+    explicit DataFolderLock(const std::filesystem::path& data);  // throws monosl::Error when another station holds it
+    ~DataFolderLock();
+    DataFolderLock(const DataFolderLock&) = delete;
+    DataFolderLock& operator=(const DataFolderLock&) = delete;
+
+   private:
+    int fd_ = -1;
+  };
 
   StationConfig config_;
+  std::unique_ptr<DataFolderLock> data_lock_;
   std::unique_ptr<ResultsStore> store_;
   std::unique_ptr<sinks::MqttPublisher> mqtt_;
   std::vector<std::unique_ptr<StationModule>> modules_;

@@ -136,6 +136,12 @@ std::vector<ToleranceBand> ParseTolerances(const nlohmann::json& value, const st
   return bands;
 }
 
+nlohmann::json TolerancesJson(const std::vector<ToleranceBand>& bands) {
+  nlohmann::json out = nlohmann::json::object();
+  for (const ToleranceBand& band : bands) out[band.value] = {{"nominal", band.nominal}, {"tolerance", band.tolerance}};
+  return out;
+}
+
 void CheckStationConfig(const StationConfig& c, const std::string& where) {
   if (!IsPlainName(c.name)) throw Error(where + ": station must be 1…32 of a-z, 0-9, _ and -, got '" + c.name + "'");
   if (c.modules.empty()) throw Error(where + ": has no modules (a list under 'modules:')");
@@ -206,7 +212,10 @@ StationConfig DemoStationConfig() {
   gripper.source = "sim:slip_sequence?sensor=slip";
   gripper.trigger = Trigger::kContinuous;
   gripper.interval_s = 1.0;
-  gripper.tolerances = {{"slip_mm", 0.0, 0.5}};
+  // Judged as a gripper is: a step beyond the slip threshold in one frame is a
+  // slip event. The scene slips by 0.6 mm and 1 mm at its frames 20 and 40
+  // (and by less at 10 and 30): two red results in sixty.
+  gripper.tolerances = {{"increment_mm", 0.0, 0.5}};
   c.modules = {door, panel, gripper};
   return c;
 }

@@ -66,6 +66,8 @@ void CheckStationConfig(const StationConfig& config, const std::string& where);
 
 // {value: {nominal, tolerance}, …} as bands; throws monosl::Error naming `where`.
 std::vector<ToleranceBand> ParseTolerances(const nlohmann::json& value, const std::string& where);
+// The bands as {value: {nominal, tolerance}, …}, the form ParseTolerances reads.
+nlohmann::json TolerancesJson(const std::vector<ToleranceBand>& bands);
 
 const char* ToString(MeasurementKind kind);
 const char* ToString(Trigger trigger);

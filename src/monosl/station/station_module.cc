@@ -97,7 +97,6 @@ acquire::Frame StationModule::NextFrame() {
       if (source_->Next(&frame)) {
         if (frame.image.empty() && !frame.encoded.empty()) frame.image = DecodeImage(frame.encoded, frame.name);
         frame.encoded.clear();
-        SetState("measuring");
         return frame;
       }
       source_.reset();  // at its end: start again, with a new reference for what follows the object
@@ -120,12 +119,12 @@ ModuleResult StationModule::Finish(std::vector<acquire::Frame> frames, std::vect
   if (frames.size() > 1) out.frame_name += " … " + frames.back().name;
   out.measurement = frames.size() == 1 ? std::move(parts.front()) : measurer_->Combine(frames, parts);
   out.last_frame = std::move(frames.back());
-  SetState("idle");
   return out;
 }
 
 ModuleResult StationModule::MeasureFromSource() {
   std::lock_guard<std::mutex> lock(measuring_);
+  SetState("measuring");  // from the first frame asked for: a simulated or triggered frame takes its time too
   std::vector<acquire::Frame> frames;
   std::vector<Measurement> parts;
   for (int i = 0; i < config_.combine; ++i) {
@@ -137,6 +136,7 @@ ModuleResult StationModule::MeasureFromSource() {
 
 ModuleResult StationModule::MeasureImage(const cv::Mat& image, const std::string& name) {
   std::lock_guard<std::mutex> lock(measuring_);
+  SetState("measuring");
   acquire::Frame frame;
   frame.image = image;
   frame.name = name;
@@ -147,7 +147,8 @@ ModuleResult StationModule::MeasureImage(const cv::Mat& image, const std::string
 
 std::optional<ModuleResult> StationModule::Step() {
   std::lock_guard<std::mutex> lock(measuring_);
-  acquire::Frame frame = NextFrame();
+  acquire::Frame frame = NextFrame();  // waiting for a frame is not measuring
+  SetState("measuring");
   Measurement m = measurer_->Measure(frame);
   const bool counted = config_.trigger != Trigger::kRange || m.target_in_range;
   if (counted) {
@@ -182,8 +183,19 @@ std::string StationModule::state() const {
 }
 
 void StationModule::SetState(const std::string& state) {
+  std::function<void()> listener;
+  {
+    std::lock_guard<std::mutex> lock(state_mutex_);
+    if (state_ == state) return;
+    state_ = state;
+    listener = state_listener_;
+  }
+  if (listener) listener();
+}
+
+void StationModule::OnStateChange(std::function<void()> listener) {
   std::lock_guard<std::mutex> lock(state_mutex_);
-  state_ = state;
+  state_listener_ = std::move(listener);
 }
 
 }  // namespace monosl::station

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <chrono>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <nlohmann/json.hpp>
@@ -53,13 +54,16 @@ class StationModule {
   std::vector<ToleranceBand> tolerances() const;
   void SetTolerances(std::vector<ToleranceBand> bands);
 
-  // "idle", "measuring", or "source error: …".
+  // "idle", "measuring" (from the first frame asked for until the result
+  // is recorded: the station sets it back), or "source error: …".
   std::string state() const;
+  void SetState(const std::string& state);
+  // Called (outside any lock of the module) after each change of state.
+  void OnStateChange(std::function<void()> listener);
 
  private:
   acquire::Frame NextFrame();
   ModuleResult Finish(std::vector<acquire::Frame> frames, std::vector<Measurement> parts);
-  void SetState(const std::string& state);
 
   ModuleConfig config_;
   Sensor sensor_;
@@ -72,6 +76,7 @@ class StationModule {
   std::vector<Measurement> group_parts_;
   mutable std::mutex state_mutex_;  // state_ and the tolerances
   std::string state_ = "idle";
+  std::function<void()> state_listener_;
 };
 
 // Checks that each band names a value the measurement gives. Throws monosl::Error.

@@ -1,11 +1,16 @@
 #include "monosl/station/station.h"
 
 #include <gtest/gtest.h>
+#include <sqlite3.h>
+
 #include <opencv2/imgcodecs.hpp>
 
 #include <filesystem>
 
+#include "monosl/core/sensor_design.h"
 #include "monosl/core/sensor_file.h"
+#include "monosl/sim/builtin_scenes.h"
+#include "monosl/station/station_config.h"
 #include "monosl/testing/error_message.h"
 #include "monosl/testing/rendered_scene.h"
 #include "monosl/testing/temporary_folder.h"
@@ -86,6 +91,81 @@ TEST_F(StationTest, AChangedToleranceChangesTheVerdictOfTheNextResult) {
   EXPECT_EQ(station.Measure("door").verdict, "fail");
   EXPECT_NE(testing::ErrorMessageOf([&] { station.FindModule("door")->SetTolerances({{"angle_deg", 3.0, 0.2}}); })
                 .find("not a value of this measurement (gap_mm, flush_mm)"),
+            std::string::npos);
+}
+
+// Tolerances set while running are kept in the store: a restart keeps them,
+// until the configuration's own tolerances for the module are edited.
+TEST_F(StationTest, TolerancesSetWhileRunningSurviveARestartUntilTheFileChanges) {
+  const StationConfig config = Config({Door()});
+  {
+    Station station(config);
+    station.SetTolerances("door", {{"gap_mm", 3.0, 0.2}});
+    EXPECT_THROW(station.SetTolerances("door", {{"angle_deg", 3.0, 0.2}}), RequestError);
+  }
+  {
+    Station station(config);
+    ASSERT_EQ(station.FindModule("door")->tolerances().size(), 1u);
+    EXPECT_EQ(station.FindModule("door")->tolerances()[0].nominal, 3.0);
+    const ResultRecord r = station.Measure("door");
+    EXPECT_EQ(r.verdict, "fail");
+    // The result records the tolerances that judged it.
+    EXPECT_EQ(r.tolerances, (nlohmann::json{{"gap_mm", {{"nominal", 3.0}, {"tolerance", 0.2}}}}));
+    EXPECT_EQ(station.store().Get(r.id)->tolerances, r.tolerances);
+  }
+  StationConfig edited = config;
+  edited.modules[0].tolerances = {{"gap_mm", 4.1, 0.3}};
+  Station station(edited);
+  ASSERT_EQ(station.FindModule("door")->tolerances().size(), 1u);
+  EXPECT_EQ(station.FindModule("door")->tolerances()[0].nominal, 4.1) << "the edited file lost to an older change";
+}
+
+// The store's result column holds the judged result, not the measurement's own JSON.
+TEST_F(StationTest, TheStoredResultIsTheJudgedOne) {
+  Station station(Config({Door()}));
+  station.SetTolerances("door", {{"gap_mm", 3.0, 0.2}});
+  const ResultRecord r = station.Measure("door");
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open((folder_ / "data" / "results.sqlite").c_str(), &db), SQLITE_OK);
+  sqlite3_stmt* select = nullptr;
+  sqlite3_prepare_v2(db, "SELECT result, verdict FROM results WHERE id = ?", -1, &select, nullptr);
+  sqlite3_bind_int64(select, 1, r.id);
+  ASSERT_EQ(sqlite3_step(select), SQLITE_ROW);
+  const nlohmann::json stored = nlohmann::json::parse(reinterpret_cast<const char*>(sqlite3_column_text(select, 0)));
+  const std::string verdict = reinterpret_cast<const char*>(sqlite3_column_text(select, 1));
+  sqlite3_finalize(select);
+  sqlite3_close(db);
+  EXPECT_EQ(verdict, "fail");
+  EXPECT_EQ(stored["verdict"], verdict) << "the row and its result disagree";
+  EXPECT_EQ(stored["station"], "test");
+  EXPECT_EQ(stored["module"], "door");
+  EXPECT_EQ(stored["values"]["gap_mm"], r.result["gap_mm"]);
+  EXPECT_EQ(stored["tolerances"]["gap_mm"]["nominal"], 3.0);
+  EXPECT_EQ(stored["result"], r.result);  // the measurement's own JSON, inside
+  const nlohmann::json api = station.RecordJson(r);
+  for (const char* key : {"station", "module", "time", "status", "verdict", "values", "tolerances", "frame_name", "result"}) {
+    EXPECT_EQ(api[key], stored[key]) << key;
+  }
+}
+
+// The state says measuring from the first frame asked for until the result
+// is stored, and every change is announced.
+TEST_F(StationTest, TheStateIsMeasuringWhileAResultIsMadeAndEachChangeIsAnnounced) {
+  Station station(Config({Door()}));
+  std::vector<std::string> seen;
+  uint64_t last = station.events().last_id();
+  station.Measure("door");
+  for (const Event& e : station.events().WaitAfter(&last, std::chrono::milliseconds(0))) {
+    const nlohmann::json data = nlohmann::json::parse(e.data);
+    seen.push_back(e.type == "status" ? data["state"].get<std::string>() : e.type);
+  }
+  EXPECT_EQ(seen, (std::vector<std::string>{"measuring", "result", "idle"}));
+  EXPECT_EQ(station.FindModule("door")->state(), "idle");
+}
+
+TEST_F(StationTest, OneDataFolderServesOneStation) {
+  Station first(Config({Door()}));
+  EXPECT_NE(testing::ErrorMessageOf([&] { Station second(Config({Door()})); }).find("is used by another running station"),
             std::string::npos);
 }
 
@@ -176,6 +256,33 @@ TEST_F(StationTest, ASlipModuleFollowsItsObjectFromTheFirstFrame) {
   EXPECT_EQ(first.result["slip_mm"], 0.0);
   const ResultRecord second = station.Measure("gripper");
   EXPECT_EQ(second.result["frame"], 1);
+}
+
+// The demo's gripper is judged against what its scene does: the scene's
+// ground truth flags a slip event at frames 20 (0.6 mm) and 40 (1 mm) of
+// sixty, and the demo's tolerances fail those and no others.
+TEST_F(StationTest, TheDemoGripperFailsOnlyWhereItsSceneSlips) {
+  const StationConfig demo = DemoStationConfig();
+  const ModuleConfig& gripper = demo.modules[2];
+  ASSERT_EQ(gripper.source, "sim:slip_sequence?sensor=slip");
+  const sim::SimulationCase scene = sim::BuildBuiltinScene("slip_sequence", BuiltinSensor("slip"));
+  std::vector<int> events, failed;
+  for (const nlohmann::json& frame : scene.truth["frames"]) {
+    if (frame["event"].get<bool>()) events.push_back(frame["frame"].get<int>());
+    const nlohmann::json truth = {{"status", "ok"}, {"slip_mm", frame["slip_mm"]}, {"increment_mm", frame["increment_mm"]},
+                                  {"rotation_deg", frame["rotation_deg"]}};
+    if (JudgeResult(truth, gripper.tolerances) == "fail") failed.push_back(frame["frame"].get<int>());
+  }
+  EXPECT_EQ(events, (std::vector<int>{20, 40}));
+  EXPECT_EQ(failed, events);
+  // And as measured: the first frames, before any slip, pass.
+  StationConfig config = demo;
+  config.data_dir = (folder_ / "data").string();
+  config.modules = {gripper};
+  config.modules[0].trigger = Trigger::kRequest;
+  Station station(config);
+  EXPECT_EQ(station.Measure("gripper").verdict, "pass");
+  EXPECT_EQ(station.Measure("gripper").verdict, "pass");
 }
 
 TEST_F(StationTest, RefusesASensorThatCannotMeasureTheModule) {

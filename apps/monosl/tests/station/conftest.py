@@ -62,11 +62,13 @@ class Station:
         self.process = subprocess.Popen([MONOSL, "serve", "--port", str(port), "--data", os.path.join(folder, "data"), *args],
                                         cwd=folder, stdout=subprocess.PIPE, stderr=self.log)
         self.url = None
+        self.banner = []  # what it printed up to its address
         deadline = time.time() + patience(60)
         while time.time() < deadline:
             line = self.process.stdout.readline().decode()
             if not line:
                 break
+            self.banner.append(line.rstrip("\n"))
             found = re.search(r"open (http://\S+?)/?$", line.strip())
             if found:
                 self.url = found.group(1).replace("0.0.0.0", "127.0.0.1")
@@ -113,8 +115,9 @@ def folder():
 def start_station(folder):
     started = []
 
-    def start(*args, port=0):
-        s = Station(folder, list(args), port)
+    def start(*args, port=0, where=None):
+        """`where`: a folder of its own for the station's data and log (default: the test's)."""
+        s = Station(where or folder, list(args), port)
         started.append(s)
         return s
 
@@ -137,11 +140,15 @@ def simulate(folder, scene, *args):
 
 
 class Mosquitto:
-    def __init__(self, folder, port=None):
+    """A broker on loopback; with `keep` it keeps its sessions and retained messages
+    in that folder across a restart (saved when it stops)."""
+
+    def __init__(self, folder, port=None, keep=None):
         self.port = port or free_port()
         config = os.path.join(folder, f"mosquitto-{self.port}.conf")
         with open(config, "w") as f:
-            f.write(f"listener {self.port} 127.0.0.1\nallow_anonymous true\npersistence false\n")
+            f.write(f"listener {self.port} 127.0.0.1\nallow_anonymous true\n")
+            f.write(f"persistence true\npersistence_location {keep}/\n" if keep else "persistence false\n")
         self.process = subprocess.Popen(["mosquitto", "-c", config], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
         deadline = time.time() + 10
         while time.time() < deadline:
@@ -167,6 +174,18 @@ def mosquitto(folder):
         broker.stop()
 
 
+class PostgresUri(str):
+    """A throw-away PostgreSQL cluster's URI, with the means to stop and start it again."""
+
+    def stop(self):
+        subprocess.run(self.as_postgres + [f"{PG_BIN}/pg_ctl", "-D", f"{self.data}/db", "-m", "immediate", "stop"], capture_output=True)
+
+    def start(self):
+        subprocess.run(self.as_postgres + [f"{PG_BIN}/pg_ctl", "-D", f"{self.data}/db", "-w", "-l", f"{self.data}/server.log", "-o",
+                                           f"-p {self.port} -k {self.data} -c listen_addresses=127.0.0.1", "start"],
+                       check=True, capture_output=True)
+
+
 @pytest.fixture
 def postgres(folder):
     """A throw-away PostgreSQL cluster; yields its URI."""
@@ -181,8 +200,9 @@ def postgres(folder):
     port = free_port()
     subprocess.run(as_postgres + [f"{PG_BIN}/initdb", "-D", f"{data}/db", "-A", "trust", "-U", "postgres", "--no-sync"],
                    check=True, capture_output=True)
-    subprocess.run(as_postgres + [f"{PG_BIN}/pg_ctl", "-D", f"{data}/db", "-w", "-l", f"{data}/server.log", "-o",
-                                  f"-p {port} -k {data} -c listen_addresses=127.0.0.1", "start"], check=True, capture_output=True)
-    yield f"postgresql://postgres@127.0.0.1:{port}/postgres"
-    subprocess.run(as_postgres + [f"{PG_BIN}/pg_ctl", "-D", f"{data}/db", "-m", "immediate", "stop"], capture_output=True)
+    uri = PostgresUri(f"postgresql://postgres@127.0.0.1:{port}/postgres")
+    uri.data, uri.port, uri.as_postgres = data, port, as_postgres
+    uri.start()
+    yield uri
+    uri.stop()
     shutil.rmtree(data, ignore_errors=True)

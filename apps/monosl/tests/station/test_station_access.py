@@ -4,15 +4,19 @@ stays up through all of them."""
 import http.client
 import json
 import os
+import select
+import signal
 import socket
+import sqlite3
 import subprocess
+import time
 import urllib.parse
 
 import cv2
 import numpy as np
 import pytest
 
-from conftest import MONOSL, patience, request
+from conftest import MONOSL, free_port, patience, request
 
 TOKEN = "test-token-0123456789abcdef"
 
@@ -43,8 +47,12 @@ def test_beyond_localhost_the_token_is_required_to_change_anything(guarded):
     assert guarded.post("/api/modules/door/measure", headers={"Authorization": "Bearer wrong-token-0123456789"}).status == 401
     body = json.dumps({"gap_mm": {"nominal": 1, "tolerance": 1}}).encode()
     assert guarded.put("/api/modules/door/tolerances", body).status == 401
+    refused = guarded.post("/api/modules/door/measure")
+    assert refused.headers.get("WWW-Authenticate", "").startswith("Bearer"), refused.headers
     ok = guarded.post("/api/modules/door/measure", headers={"Authorization": f"Bearer {TOKEN}"})
     assert ok.status == 201, ok.body
+    # The scheme's name is not case-sensitive (RFC 7235).
+    assert guarded.post("/api/modules/door/measure", headers={"Authorization": f"bearer {TOKEN}"}).status == 201
     assert guarded.get("/api/results?module=door").status == 200  # reading needs no token
     assert guarded.get("/api/modules").json()[0]["tolerances"]["gap_mm"]["nominal"] == 4.0  # the refused change did not happen
 
@@ -84,7 +92,50 @@ def test_a_port_in_use_is_a_clear_error(folder):
         r = subprocess.run([MONOSL, "serve", "--demo", "--port", str(port), "--data", os.path.join(folder, "d")], capture_output=True,
                            text=True, timeout=patience(60))
     assert r.returncode == 2
-    assert r.stderr.strip().splitlines() == [f"monosl: error: cannot listen on 127.0.0.1:{port} (in use, or not an address of this computer)"]
+    lines = r.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith(f"monosl: error: cannot listen on 127.0.0.1:{port}: port {port} is in use"), lines
+
+
+def test_a_second_station_on_the_same_port_refuses_to_start(start_station, folder):
+    port = free_port()
+    first = start_station("--demo", port=port)
+    second = os.path.join(folder, "second")
+    os.makedirs(second)
+    r = subprocess.run([MONOSL, "serve", "--demo", "--port", str(port), "--data", os.path.join(second, "data")], cwd=second,
+                       capture_output=True, text=True, timeout=patience(60))
+    assert r.returncode == 2
+    lines = r.stderr.strip().splitlines()
+    assert len(lines) == 1 and f"port {port} is in use" in lines[0], r.stderr
+    # Every request reaches the first station: its store is the only one.
+    ids = [first.post("/api/modules/door/measure").json()["id"] for _ in range(3)]
+    with sqlite3.connect(os.path.join(second, "data", "results.sqlite")) as db:
+        assert db.execute("SELECT count(*) FROM results").fetchone()[0] == 0
+    for id_ in ids:
+        assert first.get(f"/api/results/{id_}").status == 200
+
+
+def test_a_burst_of_clients_is_queued_not_dropped(demo):
+    """With the station paused, the kernel completes each connection into the listening
+    socket's backlog; one of 5 would drop the rest, each retried a second or more later."""
+    port = int(demo.url.rsplit(":", 1)[1])
+    os.kill(demo.process.pid, signal.SIGSTOP)
+    clients = []
+    try:
+        for _ in range(100):
+            c = socket.socket()
+            c.setblocking(False)
+            c.connect_ex(("127.0.0.1", port))
+            clients.append(c)
+        pending, deadline = set(clients), time.time() + patience(5)
+        while pending and time.time() < deadline:
+            _, writable, _ = select.select([], list(pending), [], 0.1)
+            pending -= {c for c in writable if c.getsockopt(socket.SOL_SOCKET, socket.SO_ERROR) == 0}
+        assert not pending, f"{len(pending)} of 100 connections not accepted into the backlog"
+    finally:
+        for c in clients:
+            c.close()
+        os.kill(demo.process.pid, signal.SIGCONT)
+    assert demo.get("/api/station").status == 200
 
 
 def test_malformed_and_oversized_requests_get_4xx_and_the_server_stays_up(start_station, folder):
@@ -123,3 +174,83 @@ def test_malformed_and_oversized_requests_get_4xx_and_the_server_stays_up(start_
         assert b"root:" not in body, path
     assert station.get("/api/station").status == 200
     assert station.process.poll() is None
+
+
+def raw_exchange(station, head, body=b"", timeout=patience(30)):
+    """Sends `head` (and `body`) on a connection of its own; returns the status line and the rest."""
+    parts = urllib.parse.urlsplit(station.url)
+    with socket.create_connection((parts.hostname, parts.port), timeout=timeout) as s:
+        s.sendall(head + body)
+        answer = b""
+        while b"\r\n\r\n" not in answer:
+            chunk = s.recv(65536)
+            if not chunk:
+                break
+            answer += chunk
+        return answer
+
+
+def test_a_body_declared_too_large_is_refused_before_it_is_sent(demo):
+    head = (b"POST /api/modules/door/measure HTTP/1.1\r\nHost: x\r\nContent-Type: image/png\r\n"
+            b"Content-Length: 100000000000\r\n\r\n")
+    # No byte of the body is sent: the answer must not wait for it (the read timeout is 5 s).
+    answer = raw_exchange(demo, head, timeout=patience(3))
+    assert answer.startswith(b"HTTP/1.1 413"), answer[:200]
+    assert b"more than max_upload_mb allows" in answer or b"Connection: close" in answer
+
+
+def test_an_upload_that_does_not_say_it_is_an_image_is_told_so(demo, folder):
+    png = open(os.path.join(simulate_joint(folder), "image.png"), "rb").read()
+    for head in [b"POST /api/modules/door/measure HTTP/1.1\r\nHost: x\r\n",
+                 b"POST /api/modules/door/measure HTTP/1.1\r\nHost: x\r\nContent-Type: application/x-www-form-urlencoded\r\n"]:
+        answer = raw_exchange(demo, head + f"Content-Length: {len(png)}\r\n\r\n".encode(), png)
+        assert answer.startswith(b"HTTP/1.1 415"), answer[:300]
+        body = answer.split(b"\r\n\r\n", 1)[1]
+        assert b"Content-Type image/png" in answer and b"too large" not in body
+    # An empty body still measures from the module's source.
+    assert demo.post("/api/modules/door/measure", b"", {"Content-Type": "application/x-www-form-urlencoded"}).status == 201
+
+
+def test_a_request_of_the_wrong_method_is_405(demo):
+    for method, path, allowed in [("POST", "/api/results", "GET"), ("DELETE", "/api/results/1", "GET"), ("GET", "/api/modules/door/measure", "POST"),
+                                  ("POST", "/api/modules/door/tolerances", "PUT"), ("PUT", "/metrics", "GET")]:
+        r = request(demo.url + path, method, b"" if method != "GET" else None)
+        assert r.status == 405, (method, path, r.status, r.body)
+        assert allowed in r.headers["Allow"] and r.json()["error"]
+    assert demo.get("/api/nothing").status == 404
+
+
+def test_held_connections_do_not_starve_the_others(demo):
+    """Event streams, stalled uploads and idle connections, each more than a fixed pool of 64 threads;
+    the station still answers every other request, and refuses streams beyond its limit at once."""
+    parts = urllib.parse.urlsplit(demo.url)
+    held = []
+    try:
+        streams, refused = 0, 0
+        for _ in range(140):
+            s = socket.create_connection((parts.hostname, parts.port), timeout=patience(30))
+            s.sendall(b"GET /api/events HTTP/1.1\r\nHost: x\r\n\r\n")
+            head = s.recv(4096)
+            streams += head.startswith(b"HTTP/1.1 200")
+            refused += head.startswith(b"HTTP/1.1 503")
+            held.append(s)
+        assert streams == 128 and refused == 12, (streams, refused)
+        for _ in range(70):  # uploads that stop after their headers
+            s = socket.create_connection((parts.hostname, parts.port), timeout=patience(30))
+            s.sendall(b"POST /api/modules/door/measure HTTP/1.1\r\nHost: x\r\nContent-Type: image/png\r\nContent-Length: 100000\r\n\r\n\x89PNG")
+            held.append(s)
+        for _ in range(70):  # connections that never say anything
+            held.append(socket.create_connection((parts.hostname, parts.port), timeout=patience(30)))
+        for _ in range(5):
+            r = request(demo.url + "/api/station", timeout=patience(10))
+            assert r.status == 200
+        assert demo.post("/api/modules/door/measure").status == 201
+    finally:
+        for s in held:
+            s.close()
+
+
+def simulate_joint(folder):
+    out = os.path.join(folder, "joint")
+    subprocess.run([MONOSL, "simulate", "gapflush", "-o", out], check=True, capture_output=True)
+    return out

@@ -46,14 +46,18 @@ def test_a_measurement_is_judged_stored_and_listed(demo):
     assert modules["door"]["last_result"]["id"] == r["id"]
 
 
-def test_the_overlay_is_a_png_of_the_frame(demo):
+def test_the_overlay_is_a_small_jpeg_of_the_frame(demo):
     r = measure(demo, "panel")
     assert abs(r["values"]["angle_deg"] - 30.0) < 0.05
-    png = demo.get(r["overlay"])
-    assert png.status == 200 and png.headers["Content-Type"] == "image/png"
-    image = cv2.imdecode(np.frombuffer(png.body, np.uint8), cv2.IMREAD_COLOR)
-    assert image.shape[1] == 1280 and abs(image.shape[0] - 1280 * 1942 / 2590) < 2
-    assert demo.get("/api/results/999999/overlay.png").status == 404
+    assert r["overlay"].endswith(".jpg")
+    jpeg = demo.get(r["overlay"])
+    assert jpeg.status == 200 and jpeg.headers["Content-Type"] == "image/jpeg"
+    image = cv2.imdecode(np.frombuffer(jpeg.body, np.uint8), cv2.IMREAD_COLOR)
+    # The page's size: 800 px wide for a 2590 × 1942 frame, a tenth of the lossless 1280 px PNG it was.
+    assert image.shape[1] == 800 and abs(image.shape[0] - 800 * 1942 / 2590) < 2
+    assert len(jpeg.body) < 150_000, len(jpeg.body)
+    assert demo.get(r["overlay"].replace(".jpg", ".png")).status == 404
+    assert demo.get("/api/results/999999/overlay.jpg").status == 404
 
 
 def test_results_filter_by_module_time_id_and_limit(demo):
@@ -61,22 +65,69 @@ def test_results_filter_by_module_time_id_and_limit(demo):
     doors = demo.get("/api/results?module=door").json()["results"]
     assert [x["id"] for x in doors] == ids[::-1]
     assert [x["id"] for x in demo.get("/api/results?module=door&limit=2").json()["results"]] == ids[:0:-1]
-    assert [x["id"] for x in demo.get(f"/api/results?module=door&after={ids[0]}").json()["results"]] == ids[:0:-1]
+    # after= is for polling: the oldest that follow the cursor, oldest first.
+    assert [x["id"] for x in demo.get(f"/api/results?module=door&after={ids[0]}").json()["results"]] == ids[1:]
     since = doors[0]["time"]
     assert all(x["time"] >= since for x in demo.get(f"/api/results?since={since}").json()["results"])
     assert demo.get("/api/results?since=2999-01-01T00:00:00Z").json()["results"] == []
-    for bad in ["limit=0", "limit=abc", "after=-1", "since=yesterday", "module=roof"]:
+    for bad in ["limit=0", "limit=abc", "after=-1", "since=yesterday", "module=roof", "verdict=maybe", "status=OK!",
+                "since=2026-12-16T25:00:00Z", "since=2026-12-16T10:00:00Zjunk", "since=2026-12-16T10:00:00"]:
         r = demo.get(f"/api/results?{bad}")
         assert r.status == 400, bad
         assert r.json()["error"]
 
 
-def test_csv_export_has_a_row_per_result_with_its_values(demo):
+def test_a_poller_following_after_sees_every_result_once(demo):
+    ids = [measure(demo, "door")["id"] for _ in range(5)]
+    seen, cursor = [], ids[0] - 1
+    while True:
+        page = demo.get(f"/api/results?module=door&after={cursor}&limit=2").json()["results"]
+        if not page:
+            break
+        seen += [x["id"] for x in page]
+        cursor = page[-1]["id"]
+    assert seen == ids
+
+
+def test_since_takes_the_offset_of_its_zone(demo):
     r = measure(demo, "door")
+    when = r["time_ms"] // 1000 * 1000  # whole seconds
+    as_utc = time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime(when / 1000))
+    five_hours_east = time.strftime("%Y-%m-%dT%H:%M:%S+05:00", time.gmtime(when / 1000 + 5 * 3600))
+    ids = lambda since: [x["id"] for x in demo.get(f"/api/results?module=door&since={since}".replace("+", "%2B")).json()["results"]]
+    assert ids(as_utc) == [r["id"]]
+    assert ids(five_hours_east) == [r["id"]]  # the same moment
+    ahead = time.strftime("%Y-%m-%dT%H:%M:%S-05:00", time.gmtime(when / 1000 + 5 * 3600))
+    assert ids(ahead) == []  # ten hours later
+
+
+def test_csv_export_has_a_row_per_result_with_its_own_modules_values(demo):
+    r = measure(demo, "door")
+    panel = measure(demo, "panel")
     rows = list(csv.DictReader(io.StringIO(demo.get("/api/results.csv?module=door").body.decode())))
     assert [int(x["id"]) for x in rows] == [r["id"]]
-    assert abs(float(rows[0]["gap_mm"]) - r["values"]["gap_mm"]) < 1e-5
-    assert rows[0]["verdict"] == "pass" and rows[0]["angle_deg"] == ""
+    assert abs(float(rows[0]["door.gap_mm"]) - r["values"]["gap_mm"]) < 1e-5
+    assert rows[0]["verdict"] == "pass" and "panel.angle_deg" not in rows[0]
+    both = {int(x["id"]): x for x in csv.DictReader(io.StringIO(demo.get("/api/results.csv").body.decode()))}
+    # The door's result has a distance_mm of its own (the sensor's standoff): not the panel's column.
+    assert both[r["id"]]["panel.distance_mm"] == "" and "distance_mm" in r["result"]
+    assert abs(float(both[panel["id"]]["panel.distance_mm"]) - panel["values"]["distance_mm"]) < 1e-3
+    assert both[panel["id"]]["door.gap_mm"] == ""
+
+
+def test_csv_export_takes_the_status_and_verdict_filters_and_every_row(demo, folder):
+    joint = simulate(folder, "gapflush", "--gap", "3.0")
+    failing = measure(demo, "door", body=open(os.path.join(joint, "image.png"), "rb").read(), headers={"Content-Type": "image/png"})
+    assert failing["verdict"] == "fail"
+    passing = [measure(demo, "door")["id"] for _ in range(3)]
+    ids = lambda q: [int(x["id"]) for x in csv.DictReader(io.StringIO(demo.get(f"/api/results.csv?module=door&{q}").body.decode()))]
+    assert ids("verdict=fail") == [failing["id"]]
+    assert ids("verdict=pass&status=ok") == passing[::-1]
+    assert ids("status=not-ok") == []
+    assert ids("") == passing[::-1] + [failing["id"]]
+    assert ids("limit=2") == passing[:0:-1]
+    api = [x["id"] for x in demo.get("/api/results?module=door&verdict=pass").json()["results"]]
+    assert api == passing[::-1]
 
 
 def test_an_uploaded_image_is_measured(demo, folder):
@@ -91,6 +142,52 @@ def test_an_uploaded_image_is_measured(demo, folder):
             "Content-Type: image/png\r\n\r\n").encode() + png + f"\r\n--{boundary}--\r\n".encode()
     r = measure(demo, "door", body=form, headers={"Content-Type": f"multipart/form-data; boundary={boundary}"})
     assert r["frame_name"] == "upload:part7.png" and abs(r["values"]["gap_mm"] - 3.8) < 0.05
+
+
+def test_tolerances_set_while_running_survive_a_restart_and_are_stored_with_each_result(start_station):
+    first = start_station("--demo")
+    band = {"gap_mm": {"nominal": 5.0, "tolerance": 0.1}}
+    assert first.put("/api/modules/door/tolerances", json.dumps(band).encode(), {"Content-Type": "application/json"}).status == 200
+    assert first.stop() == 0
+    second = start_station("--demo")
+    modules = {m["name"]: m for m in second.get("/api/modules").json()}
+    assert modules["door"]["tolerances"] == band
+    r = measure(second, "door")
+    assert r["verdict"] == "fail" and r["tolerances"] == band
+    assert second.get(f"/api/results/{r['id']}").json()["tolerances"] == band
+
+
+def test_the_state_says_measuring_while_a_module_measures(demo):
+    """Announced on the event stream before the result, and seen by a poller meanwhile."""
+    announced, ready = [], threading.Event()
+
+    def listen():
+        with urllib.request.urlopen(demo.url + "/api/events", timeout=patience(60)) as stream:
+            ready.set()
+            event = None
+            for raw in stream:
+                line = raw.decode().rstrip("\n")
+                if line.startswith("event: "):
+                    event = line[7:]
+                elif line.startswith("data: ") and event in ("status", "result"):
+                    data = json.loads(line[6:])
+                    if data["module"] == "door":
+                        announced.append(data["state"] if event == "status" else "result")
+                        if event == "result":
+                            return
+
+    listener = threading.Thread(target=listen, daemon=True)
+    listener.start()
+    assert ready.wait(patience(10))
+    polled = set()
+    measuring = threading.Thread(target=lambda: measure(demo, "door"))
+    measuring.start()
+    while measuring.is_alive():
+        polled.add({m["name"]: m for m in demo.get("/api/modules").json()}["door"]["state"])
+    listener.join(patience(30))
+    assert announced[:2] == ["measuring", "result"], announced
+    assert "measuring" in polled, polled
+    assert {m["name"]: m for m in demo.get("/api/modules").json()}["door"]["state"] == "idle"
 
 
 def test_tolerances_change_while_running(demo):
@@ -149,6 +246,7 @@ def test_metrics_count_frames_measurements_and_latency(demo):
     assert 'monosl_measurement_seconds_bucket{module="door",le="+Inf"} 2' in text
     assert "# TYPE monosl_measurement_seconds histogram" in text
     assert 'monosl_http_requests_total{code="201"}' in text
+    assert "# TYPE monosl_store_errors_total counter" in text
     # The continuous module measures by itself.
     assert 'monosl_measurements_total{module="gripper",status="ok"}' in text
 
@@ -184,6 +282,7 @@ def test_a_configuration_file_with_a_watched_folder(start_station, folder):
         f.write("station: line1\nmodules:\n  - name: door\n    measure: gapflush\n    source: dir:incoming?watch=1\n"
                 "    trigger: continuous\n    tolerances: {gap_mm: {nominal: 4.5, tolerance: 0.1}}\n")
     station = start_station("--config", os.path.join(folder, "station.yaml"))
+    assert "station line1, 1 module, results in" in station.banner[0], station.banner
     joint = simulate(folder, "gapflush", "--gap", "4.5")
     os.rename(os.path.join(joint, "image.png"), os.path.join(frames, "joint1.png"))
     deadline = time.time() + patience(30)

@@ -4,7 +4,8 @@ result in the panel, the table and the chart, then exports the CSV."""
 import csv
 import io
 import os
-import shutil
+import signal
+import time
 
 import pytest
 
@@ -14,7 +15,7 @@ from selenium.webdriver.common.by import By  # noqa: E402
 from selenium.webdriver.support.ui import WebDriverWait  # noqa: E402
 from selenium.common.exceptions import StaleElementReferenceException  # noqa: E402
 
-from conftest import patience  # noqa: E402
+from conftest import free_port, patience  # noqa: E402
 
 CHROMIUM, CHROMEDRIVER = "/usr/bin/chromium", "/usr/bin/chromedriver"
 
@@ -71,9 +72,9 @@ def test_measure_from_the_page(demo, browser):
     assert abs(float(gap_text) - result["values"]["gap_mm"]) < 1e-4
     assert text(browser, "#panel-door .badge") == "pass"
     assert browser.execute_script("return document.querySelector('#panel-door img').src").endswith(
-        f"/api/results/{result_id}/overlay.png")
+        f"/api/results/{result_id}/overlay.jpg")
     wait.until(lambda d: d.execute_script("const i = document.querySelector('#panel-door img'); return i.complete && i.naturalWidth")
-               == 1280)
+               == 800)
 
     # The table and the chart.
     wait.until(lambda d: text(d, f'#results-table tr[data-id="{result_id}"]'))
@@ -90,7 +91,126 @@ def test_measure_from_the_page(demo, browser):
         "const done = arguments[0]; fetch(document.getElementById('export-csv').href).then(r => r.text()).then(done)")
     exported = list(csv.DictReader(io.StringIO(exported_csv)))
     assert [r["id"] for r in exported] == [result_id]
-    assert abs(float(exported[0]["gap_mm"]) - result["values"]["gap_mm"]) < 1e-5
+    assert abs(float(exported[0]["door.gap_mm"]) - result["values"]["gap_mm"]) < 1e-5
 
+    assert not broken_images(browser)
     errors = [e for e in browser.get_log("browser") if e["level"] == "SEVERE"]
     assert not errors, errors
+
+
+def broken_images(driver):
+    """The images on the page that are shown but did not load."""
+    return driver.execute_script(
+        "return [...document.images].filter(i => !i.hidden && i.getAttribute('src') && i.complete && !i.naturalWidth).map(i => i.src)")
+
+
+def test_before_any_result_a_panel_shows_no_image_at_all(demo, browser):
+    browser.get(demo.url + "/")
+    wait = WebDriverWait(browser, patience(30))
+    wait.until(lambda d: text(d, "#connection") == "live")
+    assert text(browser, "#panel-door .no-overlay") == "no result yet"
+    assert browser.execute_script("return document.querySelector('#panel-door img').hidden")
+    assert not broken_images(browser)
+    # Axis labels as a person writes them.
+    labels = browser.execute_script("return [TrendChart.axisLabel(-0.0008, -0.0008, 0.0008), TrendChart.axisLabel(4.3, 3.7, 4.3),"
+                                    " TrendChart.axisLabel(-0.00001, -0.45, 0.45)]")
+    assert labels == ["-0.0008", "4.3", "0"]
+
+
+def test_the_page_updates_in_place(demo, browser):
+    """Events update the panels; they do not rebuild them: an element the page holds stays the same one."""
+    browser.get(demo.url + "/")
+    wait = WebDriverWait(browser, patience(30))
+    wait.until(lambda d: text(d, "#connection") == "live")
+    browser.execute_script("document.querySelector('#panel-door button.measure').marked = true;"
+                           "document.querySelector('#panel-door img').marked = true")
+    seen = int(panel_last_id(browser, "gripper") or 0)
+    wait.until(lambda d: int(panel_last_id(d, "gripper") or 0) >= seen + 2)  # two results of the continuous module since
+    assert browser.execute_script("return document.querySelector('#panel-door button.measure').marked === true")
+    assert browser.execute_script("return document.querySelector('#panel-door img').marked === true")
+
+
+def test_measure_stays_disabled_while_it_runs_whatever_arrives_meanwhile(demo, browser):
+    browser.get(demo.url + "/")
+    wait = WebDriverWait(browser, patience(30))
+    wait.until(lambda d: text(d, "#connection") == "live")
+    button = "#panel-door button.measure"
+    disabled = lambda d: d.execute_script("return document.querySelector(arguments[0]).disabled", button)
+    for attempt in range(20):
+        gripper, door = panel_last_id(browser, "gripper"), panel_last_id(browser, "door")
+        browser.find_element(By.CSS_SELECTOR, button).click()
+        assert disabled(browser)
+        # Until either the door's result or another result of the gripper has come.
+        wait.until(lambda d: panel_last_id(d, "gripper") != gripper or panel_last_id(d, "door") != door)
+        if panel_last_id(browser, "door") == door:  # the gripper's result came while the door measured
+            assert disabled(browser), "an event re-enabled a Measure button whose measurement is running"
+            wait.until(lambda d: not disabled(d))
+            break
+        wait.until(lambda d: not disabled(d))
+    else:
+        pytest.fail("the door always measured faster than the gripper's next result")
+
+
+def test_every_press_of_measure_is_one_result(demo, browser):
+    """Eight presses, a quarter of a second after the button comes back, as a person presses."""
+    browser.get(demo.url + "/")
+    wait = WebDriverWait(browser, patience(30))
+    wait.until(lambda d: text(d, "#connection") == "live")
+    count = lambda: len(demo.get("/api/results?module=door&limit=100").json()["results"])
+    before = count()
+    button = "#panel-door button.measure"
+    enabled = lambda d: not d.execute_script("return document.querySelector(arguments[0]).disabled", button)
+    for _ in range(8):
+        wait.until(enabled)
+        time.sleep(0.25)
+        browser.find_element(By.CSS_SELECTOR, button).click()
+    wait.until(lambda d: count() >= before + 8 and enabled(d))
+    assert count() == before + 8
+    assert not broken_images(browser)
+
+
+def one_module_station(folder, trigger="request"):
+    """A station of one quick module (the small simulated slip sensor), for tests that count events."""
+    path = os.path.join(folder, "station.yaml")
+    with open(path, "w") as f:
+        f.write("station: demo\nmodules:\n  - {name: gripper, measure: slip, sensor: slip, source: 'sim:slip_sequence?sensor=slip', "
+                f"trigger: {trigger}}}\n")
+    return path
+
+
+def panel_last_id(driver, module):
+    return driver.execute_script("const p = document.getElementById(arguments[0]); return p ? p.dataset.lastId : null",
+                                 f"panel-{module}")
+
+
+def test_a_page_open_across_a_restart_follows_the_new_run(start_station, folder, browser):
+    """Event numbers start again with the station; the page must not wait for the old ones."""
+    config, port = one_module_station(folder), free_port()
+    first = start_station("--config", config, port=port)
+    browser.get(first.url + "/")
+    wait = WebDriverWait(browser, patience(30))
+    wait.until(lambda d: text(d, "#connection") == "live")
+    ids = [first.post("/api/modules/gripper/measure").json()["id"] for _ in range(10)]
+    wait.until(lambda d: panel_last_id(d, "gripper") == str(ids[-1]))
+    assert first.stop() == 0
+    wait.until(lambda d: text(d, "#connection") != "live")
+    second = start_station("--config", config, port=port)
+    new_id = second.post("/api/modules/gripper/measure").json()["id"]
+    assert new_id == ids[-1] + 1
+    wait.until(lambda d: panel_last_id(d, "gripper") == str(new_id))
+    wait.until(lambda d: text(d, "#connection") == "live")
+    newer = second.post("/api/modules/gripper/measure").json()["id"]
+    wait.until(lambda d: panel_last_id(d, "gripper") == str(newer))
+
+
+def test_a_stalled_stream_is_shown_as_stalled(demo, browser):
+    """A stream that stays open but says nothing (here: the station paused) is not "live"."""
+    browser.get(demo.url + "/")
+    WebDriverWait(browser, patience(30)).until(lambda d: text(d, "#connection") == "live")
+    os.kill(demo.process.pid, signal.SIGSTOP)
+    try:
+        # The station pings every 5 s; the page calls a stream stalled after 2.5 pings of silence.
+        WebDriverWait(browser, patience(40)).until(lambda d: text(d, "#connection").startswith("stalled"))
+    finally:
+        os.kill(demo.process.pid, signal.SIGCONT)
+    WebDriverWait(browser, patience(30)).until(lambda d: text(d, "#connection") == "live")
