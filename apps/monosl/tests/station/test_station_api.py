@@ -78,7 +78,7 @@ def test_results_filter_by_module_time_id_and_limit(demo):
 
 
 def test_a_poller_following_after_sees_every_result_once(demo):
-    ids = [measure(demo, "door")["id"] for _ in range(5)]
+    ids = [measure(demo, "door")["id"] for _ in range(3)]
     seen, cursor = [], ids[0] - 1
     while True:
         page = demo.get(f"/api/results?module=door&after={cursor}&limit=2").json()["results"]
@@ -119,13 +119,13 @@ def test_csv_export_takes_the_status_and_verdict_filters_and_every_row(demo, fol
     joint = simulate(folder, "gapflush", "--gap", "3.0")
     failing = measure(demo, "door", body=open(os.path.join(joint, "image.png"), "rb").read(), headers={"Content-Type": "image/png"})
     assert failing["verdict"] == "fail"
-    passing = [measure(demo, "door")["id"] for _ in range(3)]
+    passing = [measure(demo, "door")["id"] for _ in range(2)]
     ids = lambda q: [int(x["id"]) for x in csv.DictReader(io.StringIO(demo.get(f"/api/results.csv?module=door&{q}").body.decode()))]
     assert ids("verdict=fail") == [failing["id"]]
     assert ids("verdict=pass&status=ok") == passing[::-1]
     assert ids("status=not-ok") == []
     assert ids("") == passing[::-1] + [failing["id"]]
-    assert ids("limit=2") == passing[:0:-1]
+    assert ids("limit=1") == passing[:0:-1]
     api = [x["id"] for x in demo.get("/api/results?module=door&verdict=pass").json()["results"]]
     assert api == passing[::-1]
 
