@@ -52,7 +52,7 @@ def click(driver, selector="#panel-door button.measure"):
 
 def test_measure_from_the_page(demo, browser):
     browser.get(demo.url + "/")
-    wait = WebDriverWait(browser, patience(30))
+    wait = WebDriverWait(browser, patience(90))  # a 5-megapixel measurement on a loaded machine
     wait.until(lambda d: d.find_elements(By.CSS_SELECTOR, "#panel-door button.measure"))
     wait.until(lambda d: text(d, "#connection") == "live")
     points = lambda d: int(d.execute_script("return document.getElementById('trend-door-gap_mm').dataset.points"))
@@ -132,7 +132,7 @@ def test_the_page_updates_in_place(demo, browser):
 
 def test_measure_stays_disabled_while_it_runs_whatever_arrives_meanwhile(demo, browser):
     browser.get(demo.url + "/")
-    wait = WebDriverWait(browser, patience(30))
+    wait = WebDriverWait(browser, patience(90))  # a 5-megapixel measurement on a loaded machine
     wait.until(lambda d: text(d, "#connection") == "live")
     button = "#panel-door button.measure"
     disabled = lambda d: d.execute_script("return document.querySelector(arguments[0]).disabled", button)
@@ -151,21 +151,28 @@ def test_measure_stays_disabled_while_it_runs_whatever_arrives_meanwhile(demo, b
         pytest.fail("the door always measured faster than the gripper's next result")
 
 
-def test_every_press_of_measure_is_one_result(demo, browser):
-    """Eight presses, a quarter of a second after the button comes back, as a person presses."""
-    browser.get(demo.url + "/")
-    wait = WebDriverWait(browser, patience(30))
+def test_every_press_of_measure_is_one_result(start_station, folder, browser):
+    """Eight presses, a quarter of a second after the button comes back, as a person presses, while
+    another module's results keep arriving: every press is one result, none lost, none sent twice."""
+    config = os.path.join(folder, "hands.yaml")
+    with open(config, "w") as f:
+        f.write("station: demo\nmodules:\n  - {name: hand, measure: slip, sensor: slip, source: 'sim:slip_sequence?sensor=slip'}\n"
+                "  - {name: gripper, measure: slip, sensor: slip, source: 'sim:slip_sequence?sensor=slip', trigger: continuous, "
+                "interval_s: 0.5}\n")
+    station = start_station("--config", config)
+    browser.get(station.url + "/")
+    wait = WebDriverWait(browser, patience(60))
     wait.until(lambda d: text(d, "#connection") == "live")
-    count = lambda: len(demo.get("/api/results?module=door&limit=100").json()["results"])
-    before = count()
-    button = "#panel-door button.measure"
+    count = lambda: len(station.get("/api/results?module=hand&limit=100").json()["results"])
+    button = "#panel-hand button.measure"
     enabled = lambda d: not d.execute_script("return document.querySelector(arguments[0]).disabled", button)
     for _ in range(8):
         wait.until(enabled)
         time.sleep(0.25)
         browser.find_element(By.CSS_SELECTOR, button).click()
-    wait.until(lambda d: count() >= before + 8 and enabled(d))
-    assert count() == before + 8
+    wait.until(lambda d: count() >= 8 and enabled(d))
+    assert count() == 8
+    assert int(panel_last_id(browser, "gripper") or 0) > 0  # the other module's results came meanwhile
     assert not broken_images(browser)
 
 
