@@ -99,8 +99,9 @@ class PostgresStore : public ResultsStore {
 
   std::vector<ResultRecord> Query(const ResultQuery& q) override {
     return Run([&](pqxx::work& w) {
-      const pqxx::result rows = w.exec_params(QuerySql(kColumns, '$', q), station_, q.module, q.since_ms, q.after_id.value_or(-1),
-                                              q.before_id.value_or(INT64_MAX), q.status, q.verdict, q.limit);
+      // Numbers go as text too: the server takes each parameter's type from where it stands.
+      const QuerySqlText query = QuerySql(kColumns, '$', station_, q);
+      const pqxx::result rows = w.exec_params(query.sql, pqxx::prepare::make_dynamic_params(query.texts));
       std::vector<ResultRecord> out;
       for (const pqxx::row& row : rows) out.push_back(ReadRecord(row));
       return out;

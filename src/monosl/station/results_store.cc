@@ -33,14 +33,14 @@ nlohmann::json StoredResultJson(const ResultRecord& r) {
           {"result", r.result}};
 }
 
-void ReadStoredResult(const nlohmann::json& stored, ResultRecord* r) {
+void ReadStoredResult(nlohmann::json stored, ResultRecord* r) {
   if (!stored.is_object() || !stored.contains("result")) {  // not a judged result: take it as the measurement itself
-    r->result = stored;
+    r->result = std::move(stored);
     return;
   }
-  r->result = stored["result"];
-  if (stored.contains("values") && stored["values"].is_object()) r->values = stored["values"];
-  if (stored.contains("tolerances") && stored["tolerances"].is_object()) r->tolerances = stored["tolerances"];
+  r->result = std::move(stored["result"]);
+  if (stored.contains("values") && stored["values"].is_object()) r->values = std::move(stored["values"]);
+  if (stored.contains("tolerances") && stored["tolerances"].is_object()) r->tolerances = std::move(stored["tolerances"]);
 }
 
 const std::vector<SchemaStep>& SchemaSteps() {
@@ -60,9 +60,9 @@ const std::vector<SchemaStep>& SchemaSteps() {
       // Results stored before stations were told apart belong to the station that upgrades the store.
       {5,
        "ALTER TABLE results ADD COLUMN station TEXT NOT NULL DEFAULT ''; UPDATE results SET station = '{station}'; "
-       "CREATE INDEX results_by_station ON results (station, module, id)",
+       "CREATE INDEX results_by_station ON results (station, id); CREATE INDEX results_by_station_module ON results (station, module, id)",
        "ALTER TABLE results ADD COLUMN station TEXT NOT NULL DEFAULT ''; UPDATE results SET station = '{station}'; "
-       "CREATE INDEX results_by_station ON results (station, module, id)"},
+       "CREATE INDEX results_by_station ON results (station, id); CREATE INDEX results_by_station_module ON results (station, module, id)"},
       // The result column holds the judged result, with the measurement's own JSON inside it.
       {6,
        "UPDATE results SET result = json_object('station', station, 'module', module, 'time_ms', time_ms, 'status', status, "
@@ -86,12 +86,30 @@ std::string StepSql(const char* sql, const std::string& station) {
   return text;
 }
 
-std::string QuerySql(const std::string& columns, char placeholder, const ResultQuery& q) {
-  auto p = [placeholder](int n) { return std::string(1, placeholder) + std::to_string(n); };
-  return "SELECT " + columns + " FROM results WHERE station = " + p(1) + " AND (" + p(2) + " = '' OR module = " + p(2) +
-         ") AND time_ms >= " + p(3) + " AND id > " + p(4) + " AND id < " + p(5) + " AND (" + p(6) + " = '' OR (" + p(6) +
-         " = 'ok' AND status = 'ok') OR (" + p(6) + " = 'not-ok' AND status <> 'ok') OR status = " + p(6) + ") AND (" + p(7) +
-         " = '' OR verdict = " + p(7) + ") ORDER BY id " + (q.after_id ? "ASC" : "DESC") + " LIMIT " + p(8);
+QuerySqlText QuerySql(const std::string& columns, char placeholder, const std::string& station, const ResultQuery& q) {
+  QuerySqlText out;
+  auto add = [&](const std::string& condition, const std::string& value, bool numeric) {
+    out.texts.push_back(value);
+    out.numeric.push_back(numeric);
+    out.sql += condition + std::string(1, placeholder) + std::to_string(out.texts.size());
+  };
+  out.sql = "SELECT " + columns + " FROM results WHERE ";
+  add("station = ", station, false);
+  if (!q.module.empty()) add(" AND module = ", q.module, false);
+  if (q.since_ms > 0) add(" AND time_ms >= ", std::to_string(q.since_ms), true);
+  if (q.after_id) add(" AND id > ", std::to_string(*q.after_id), true);
+  if (q.before_id) add(" AND id < ", std::to_string(*q.before_id), true);
+  if (q.status == "ok") {
+    out.sql += " AND status = 'ok'";
+  } else if (q.status == "not-ok") {
+    out.sql += " AND status <> 'ok'";
+  } else if (!q.status.empty()) {
+    add(" AND status = ", q.status, false);
+  }
+  if (!q.verdict.empty()) add(" AND verdict = ", q.verdict, false);
+  out.sql += std::string(" ORDER BY id ") + (q.after_id ? "ASC" : "DESC");
+  add(" LIMIT ", std::to_string(q.limit), true);
+  return out;
 }
 
 }  // namespace monosl::station

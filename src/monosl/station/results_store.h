@@ -31,7 +31,7 @@ struct ResultRecord {
 // API shows it (without the id and links, which the store and the station add).
 nlohmann::json StoredResultJson(const ResultRecord& record);
 // Takes the values, tolerances and the measurement's result from a stored `result` column.
-void ReadStoredResult(const nlohmann::json& stored, ResultRecord* record);
+void ReadStoredResult(nlohmann::json stored, ResultRecord* record);
 
 struct ResultQuery {
   std::string module;                // empty: every module
@@ -94,10 +94,16 @@ void CheckStoreStationName(const std::string& station);
 // The step's statements for `station`.
 std::string StepSql(const char* sql, const std::string& station);
 
-// The SELECT of a query, shared by both stores; `placeholder` is '?'
-// (SQLite) or '$' (PostgreSQL). Its parameters, in order: station, module,
-// since_ms, after_id (-1 for none), before_id (INT64_MAX for none), status,
-// verdict, limit.
-std::string QuerySql(const std::string& columns, char placeholder, const ResultQuery& query);
+// The SELECT of a query for `station`, shared by both stores: only the
+// conditions the query sets, so that the indexes (station, id) and
+// (station, module, id) serve its order without a sort. `placeholder` is
+// '?' (SQLite) or '$' (PostgreSQL); the parameters are in `texts` (each as
+// text; `numeric` says which are numbers).
+struct QuerySqlText {
+  std::string sql;
+  std::vector<std::string> texts;
+  std::vector<bool> numeric;
+};
+QuerySqlText QuerySql(const std::string& columns, char placeholder, const std::string& station, const ResultQuery& query);
 
 }  // namespace monosl::station

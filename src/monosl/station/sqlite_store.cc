@@ -122,15 +122,15 @@ class SqliteStore : public ResultsStore {
 
   std::vector<ResultRecord> Query(const ResultQuery& q) override {
     std::lock_guard<std::mutex> lock(mutex_);
-    Statement s(db_, QuerySql(kColumns, '?', q), where_);
-    s.Bind(1, station_);
-    s.Bind(2, q.module);
-    s.Bind(3, q.since_ms);
-    s.Bind(4, q.after_id.value_or(-1));
-    s.Bind(5, q.before_id.value_or(INT64_MAX));
-    s.Bind(6, q.status);
-    s.Bind(7, q.verdict);
-    s.Bind(8, q.limit);
+    const QuerySqlText query = QuerySql(kColumns, '?', station_, q);
+    Statement s(db_, query.sql, where_);
+    for (size_t i = 0; i < query.texts.size(); ++i) {
+      if (query.numeric[i]) {
+        s.Bind(static_cast<int>(i + 1), static_cast<int64_t>(std::stoll(query.texts[i])));
+      } else {
+        s.Bind(static_cast<int>(i + 1), query.texts[i]);
+      }
+    }
     std::vector<ResultRecord> out;
     while (s.Step()) out.push_back(ReadRecord(s, where_));
     return out;

@@ -81,12 +81,19 @@ Station::DataFolderLock::~DataFolderLock() { ::close(fd_); }
 // own tolerances for the module were edited since: then the file wins.
 void Station::RestoreTolerances(StationModule& module) {
   const std::optional<StoredTolerances> stored = store_->LoadTolerances(module.config().name);
-  if (!stored || stored->configured != TolerancesJson(module.config().tolerances)) return;
+  if (!stored || stored->configured != TolerancesJson(ConfiguredTolerances(module.config().name))) return;
   try {
     module.SetTolerances(ParseTolerances(stored->bands, "the stored tolerances of " + module.config().name));
   } catch (const Error& e) {
     std::cerr << "monosl serve: " << e.what() << "; using the configuration's\n";
   }
+}
+
+const std::vector<ToleranceBand>& Station::ConfiguredTolerances(const std::string& module) const {
+  for (const ModuleConfig& m : config_.modules) {
+    if (m.name == module) return m.tolerances;
+  }
+  throw Error("no module named '" + module + "'");
 }
 
 void Station::SetTolerances(const std::string& name, std::vector<ToleranceBand> bands) {
@@ -98,7 +105,7 @@ void Station::SetTolerances(const std::string& name, std::vector<ToleranceBand> 
     throw RequestError(400, e.what());
   }
   try {
-    store_->SaveTolerances(name, {TolerancesJson(bands), TolerancesJson(module->config().tolerances), NowMs()});
+    store_->SaveTolerances(name, {TolerancesJson(bands), TolerancesJson(ConfiguredTolerances(name)), NowMs()});
   } catch (const Error& e) {
     metrics_.CountStoreError(name);
     throw RequestError(503, std::string("the tolerances were not changed: ") + e.what());
@@ -249,10 +256,13 @@ void Station::CompleteValues(ResultRecord* r) const {
   }
 }
 
-nlohmann::json Station::RecordJson(const ResultRecord& record) const {
-  ResultRecord r = record;
-  CompleteValues(&r);
+nlohmann::json Station::RecordJson(const ResultRecord& r) const {
   nlohmann::json out = StoredResultJson(r);
+  if (r.values.is_null()) {  // stored before the values were kept with it
+    for (const auto& m : modules_) {
+      if (m->config().name == r.module) out["values"] = ValuesOf(*m, r.result);
+    }
+  }
   out["id"] = r.id;
   const std::filesystem::path overlay = OverlayFile(r);
   out["overlay"] = overlay.empty() ? nlohmann::json()

@@ -83,6 +83,8 @@ class Station {
   void RunContinuously(StationModule* module);
   void PauseUnlessStopping(std::chrono::milliseconds how_long);
   void RestoreTolerances(StationModule& module);
+  // The module's tolerances as the configuration gives them (a module's own change with PUT aside).
+  const std::vector<ToleranceBand>& ConfiguredTolerances(const std::string& module) const;
   // The module's values in a measurement's result.
   nlohmann::json ValuesOf(const StationModule& module, const nlohmann::json& result) const;
 

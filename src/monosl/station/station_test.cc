@@ -100,7 +100,8 @@ TEST_F(StationTest, TolerancesSetWhileRunningSurviveARestartUntilTheFileChanges)
   const StationConfig config = Config({Door()});
   {
     Station station(config);
-    station.SetTolerances("door", {{"gap_mm", 3.0, 0.2}});
+    station.SetTolerances("door", {{"gap_mm", 2.0, 0.2}});
+    station.SetTolerances("door", {{"gap_mm", 3.0, 0.2}});  // the newest change is the one kept
     EXPECT_THROW(station.SetTolerances("door", {{"angle_deg", 3.0, 0.2}}), RequestError);
   }
   {

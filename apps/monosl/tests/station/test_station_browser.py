@@ -87,6 +87,11 @@ def test_measure_from_the_page(demo, browser):
     wait.until(lambda d: "module=door" in d.find_element(By.ID, "export-csv").get_attribute("href"))
     rows = browser.execute_script("return [...document.querySelectorAll('#results-table tbody tr')].map(r => r.textContent)")
     assert rows and all("door" in r for r in rows)
+    # The export takes every filter, and every row they select, not the 50 shown.
+    browser.execute_script("const s = document.getElementById('filter-verdict'); s.value = 'pass'; s.dispatchEvent(new Event('change'))")
+    wait.until(lambda d: "verdict=pass" in d.find_element(By.ID, "export-csv").get_attribute("href"))
+    href = browser.find_element(By.ID, "export-csv").get_attribute("href")
+    assert "module=door" in href and "limit" not in href
     exported_csv = browser.execute_async_script(
         "const done = arguments[0]; fetch(document.getElementById('export-csv').href).then(r => r.text()).then(done)")
     exported = list(csv.DictReader(io.StringIO(exported_csv)))
