@@ -77,11 +77,21 @@ def test_results_filter_by_module_time_id_and_limit(demo):
         assert r.json()["error"]
 
 
-def test_a_poller_following_after_sees_every_result_once(demo):
-    ids = [measure(demo, "door")["id"] for _ in range(3)]
-    seen, cursor = [], ids[0] - 1
+def quick_station(start_station, folder):
+    """A station of one quick request-triggered module (the small simulated slip sensor)."""
+    config = os.path.join(folder, "quick.yaml")
+    with open(config, "w") as f:
+        f.write("station: quick\nmodules:\n  - {name: hand, measure: slip, sensor: slip, source: 'sim:slip_sequence?sensor=slip', "
+                "tolerances: {increment_mm: {nominal: 0, tolerance: 0.5}}}\n")
+    return start_station("--config", config)
+
+
+def test_a_poller_following_after_sees_every_result_once(start_station, folder):
+    quick = quick_station(start_station, folder)
+    ids = [measure(quick, "hand")["id"] for _ in range(5)]
+    seen, cursor = [], 0
     while True:
-        page = demo.get(f"/api/results?module=door&after={cursor}&limit=2").json()["results"]
+        page = quick.get(f"/api/results?after={cursor}&limit=2").json()["results"]
         if not page:
             break
         seen += [x["id"] for x in page]
@@ -89,12 +99,13 @@ def test_a_poller_following_after_sees_every_result_once(demo):
     assert seen == ids
 
 
-def test_since_takes_the_offset_of_its_zone(demo):
-    r = measure(demo, "door")
+def test_since_takes_the_offset_of_its_zone(start_station, folder):
+    demo = quick_station(start_station, folder)
+    r = measure(demo, "hand")
     when = r["time_ms"] // 1000 * 1000  # whole seconds
     as_utc = time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime(when / 1000))
     five_hours_east = time.strftime("%Y-%m-%dT%H:%M:%S+05:00", time.gmtime(when / 1000 + 5 * 3600))
-    ids = lambda since: [x["id"] for x in demo.get(f"/api/results?module=door&since={since}".replace("+", "%2B")).json()["results"]]
+    ids = lambda since: [x["id"] for x in demo.get(f"/api/results?since={since}".replace("+", "%2B")).json()["results"]]
     assert ids(as_utc) == [r["id"]]
     assert ids(five_hours_east) == [r["id"]]  # the same moment
     ahead = time.strftime("%Y-%m-%dT%H:%M:%S-05:00", time.gmtime(when / 1000 + 5 * 3600))
@@ -115,18 +126,26 @@ def test_csv_export_has_a_row_per_result_with_its_own_modules_values(demo):
     assert both[panel["id"]]["door.gap_mm"] == ""
 
 
-def test_csv_export_takes_the_status_and_verdict_filters_and_every_row(demo, folder):
-    joint = simulate(folder, "gapflush", "--gap", "3.0")
-    failing = measure(demo, "door", body=open(os.path.join(joint, "image.png"), "rb").read(), headers={"Content-Type": "image/png"})
+def test_csv_export_takes_the_status_and_verdict_filters_and_every_row(start_station, folder):
+    quick = quick_station(start_station, folder)
+    strict = b'{"increment_mm": {"nominal": 0.5, "tolerance": 0.01}}'
+    assert quick.put("/api/modules/hand/tolerances", strict, {"Content-Type": "application/json"}).status == 200
+    failing = measure(quick, "hand")
     assert failing["verdict"] == "fail"
-    passing = [measure(demo, "door")["id"] for _ in range(2)]
-    ids = lambda q: [int(x["id"]) for x in csv.DictReader(io.StringIO(demo.get(f"/api/results.csv?module=door&{q}").body.decode()))]
+    assert quick.put("/api/modules/hand/tolerances", b'{}', {"Content-Type": "application/json"}).status == 200
+    unjudged = measure(quick, "hand")
+    assert unjudged["verdict"] == "none"
+    loose = b'{"increment_mm": {"nominal": 0, "tolerance": 0.5}}'
+    assert quick.put("/api/modules/hand/tolerances", loose, {"Content-Type": "application/json"}).status == 200
+    passing = [measure(quick, "hand")["id"] for _ in range(2)]
+    ids = lambda q: [int(x["id"]) for x in csv.DictReader(io.StringIO(quick.get(f"/api/results.csv?{q}").body.decode()))]
     assert ids("verdict=fail") == [failing["id"]]
+    assert ids("verdict=none") == [unjudged["id"]]
     assert ids("verdict=pass&status=ok") == passing[::-1]
     assert ids("status=not-ok") == []
-    assert ids("") == passing[::-1] + [failing["id"]]
+    assert ids("") == passing[::-1] + [unjudged["id"], failing["id"]]
     assert ids("limit=1") == passing[:0:-1]
-    api = [x["id"] for x in demo.get("/api/results?module=door&verdict=pass").json()["results"]]
+    api = [x["id"] for x in quick.get("/api/results?verdict=pass").json()["results"]]
     assert api == passing[::-1]
 
 
@@ -144,15 +163,15 @@ def test_an_uploaded_image_is_measured(demo, folder):
     assert r["frame_name"] == "upload:part7.png" and abs(r["values"]["gap_mm"] - 3.8) < 0.05
 
 
-def test_tolerances_set_while_running_survive_a_restart_and_are_stored_with_each_result(start_station):
-    first = start_station("--demo")
-    band = {"gap_mm": {"nominal": 5.0, "tolerance": 0.1}}
-    assert first.put("/api/modules/door/tolerances", json.dumps(band).encode(), {"Content-Type": "application/json"}).status == 200
+def test_tolerances_set_while_running_survive_a_restart_and_are_stored_with_each_result(start_station, folder):
+    first = quick_station(start_station, folder)
+    band = {"increment_mm": {"nominal": 0.5, "tolerance": 0.01}}
+    assert first.put("/api/modules/hand/tolerances", json.dumps(band).encode(), {"Content-Type": "application/json"}).status == 200
     assert first.stop() == 0
-    second = start_station("--demo")
+    second = quick_station(start_station, folder)
     modules = {m["name"]: m for m in second.get("/api/modules").json()}
-    assert modules["door"]["tolerances"] == band
-    r = measure(second, "door")
+    assert modules["hand"]["tolerances"] == band
+    r = measure(second, "hand")
     assert r["verdict"] == "fail" and r["tolerances"] == band
     assert second.get(f"/api/results/{r['id']}").json()["tolerances"] == band
 
