@@ -177,17 +177,30 @@ def test_malformed_and_oversized_requests_get_4xx_and_the_server_stays_up(start_
 
 
 def raw_exchange(station, head, body=b"", timeout=patience(30)):
-    """Sends `head` (and `body`) on a connection of its own; returns the status line and the rest."""
+    """Sends `head` (and `body`) on a connection of its own; returns the answer's head and as much
+    of its body as its Content-Length declares (a body may arrive in a later segment than the head)."""
     parts = urllib.parse.urlsplit(station.url)
     with socket.create_connection((parts.hostname, parts.port), timeout=timeout) as s:
         s.sendall(head + body)
         answer = b""
-        while b"\r\n\r\n" not in answer:
+        while not answer_complete(answer):
             chunk = s.recv(65536)
             if not chunk:
                 break
             answer += chunk
         return answer
+
+
+def answer_complete(answer):
+    """True once `answer` holds a whole head and the body its Content-Length declares."""
+    if b"\r\n\r\n" not in answer:
+        return False
+    head, body = answer.split(b"\r\n\r\n", 1)
+    for line in head.split(b"\r\n")[1:]:
+        name, _, value = line.partition(b":")
+        if name.strip().lower() == b"content-length":
+            return len(body) >= int(value.strip())
+    return True
 
 
 def test_a_body_declared_too_large_is_refused_before_it_is_sent(demo):
@@ -230,7 +243,12 @@ def test_held_connections_do_not_starve_the_others(demo):
         for _ in range(140):
             s = socket.create_connection((parts.hostname, parts.port), timeout=patience(30))
             s.sendall(b"GET /api/events HTTP/1.1\r\nHost: x\r\n\r\n")
-            head = s.recv(4096)
+            head = b""
+            while b"\r\n" not in head:  # the status line, however the answer is segmented
+                chunk = s.recv(4096)
+                if not chunk:
+                    break
+                head += chunk
             streams += head.startswith(b"HTTP/1.1 200")
             refused += head.startswith(b"HTTP/1.1 503")
             held.append(s)
