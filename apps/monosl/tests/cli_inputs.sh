@@ -51,23 +51,30 @@ fails "roi: 0,0,5000,5000 does not lie inside the 2048×2048 sensor" \
   "$monosl" gapflush --source "aravis:Fake_1?roi=0,0,5000,5000" --max-frames 1
 fails "roi: x,y,width,height must be whole pixels" "$monosl" gapflush --source "aravis:Fake_1?roi=0,0,100.5,100" --max-frames 1
 
+# A start circle that no frame can hold is named as such, not taken for a colourless target.
+fails "the initial circle's radius 5000 px does not fit the" "$monosl" track --init 100,100,5000 circles/image.png
+fails "the initial circle's radius 1e+308 px does not fit the" "$monosl" track --init 100,100,1e308 circles/image.png
+
 # Damaged files: monosl's line alone, not libpng's or FFmpeg's before it.
 python3 - <<'PY'
 import struct, zlib
 def chunk(kind, data):
     return struct.pack(">I", len(data)) + kind + data + struct.pack(">I", zlib.crc32(kind + data) & 0xffffffff)
-def png(width, height, data):
-    header = struct.pack(">IIBBBBB", width, height, 8, 0, 0, 0, 0)
+def png(width, height, data, colour_type=0):
+    header = struct.pack(">IIBBBBB", width, height, 8, colour_type, 0, 0, 0)
     return b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", header) + chunk(b"IDAT", zlib.compress(data)) + chunk(b"IEND", b"")
 open("zero_width.png", "wb").write(png(0, 10, b"\0" * 10))
 open("huge_header.png", "wb").write(png(60000, 60000, b"\0" * 100))
 open("bomb.png", "wb").write(png(16000, 16000, b"\0" * 1000))
+open("one_pixel.png", "wb").write(png(1, 1, b"\0\x20\x40\x80", colour_type=2))
 open("cut.mp4", "wb").write(b"\0\0\0\x18ftypisom" + bytes(range(256)) * 4)
 open("cut.mkv", "wb").write(b"\x1a\x45\xdf\xa3" + bytes(range(256)) * 4)
 PY
 fails "zero_width.png: the PNG header states an image of 0 × 10 pixels" "$monosl" stripes zero_width.png
 fails "huge_header.png: the PNG header states 60000 × 60000 pixels" "$monosl" stripes huge_header.png
 fails "bomb.png: the PNG file holds .* bytes of image data, too few" "$monosl" stripes bomb.png
+fails "a 1×1 frame cannot show a circle of the smallest radius looked for (5 px): frames must be at least 11×11 px" \
+  "$monosl" track one_pixel.png one_pixel.png
 fails "cut.mp4: cannot open the video: it is damaged, cut short" "$monosl" gapflush --sensor g1/sensor.yaml cut.mp4
 fails "cut.mkv: cannot open the video: it is damaged, cut short" "$monosl" gapflush --sensor g1/sensor.yaml cut.mkv
 

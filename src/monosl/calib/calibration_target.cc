@@ -75,6 +75,7 @@ TargetDetection DetectTarget(const cv::Mat& image, const CalibrationTarget& targ
     out.points = d.corners;
     out.detector = d.detector;
     out.reason = d.reason;
+    out.larger_target_in_view = d.larger_board_in_view;
     return out;
   }
   const cv::Mat grey = Grey8(image);

@@ -22,6 +22,8 @@ BoardSize ParseBoardSize(const std::string& text) {
   throw Error("board size must be the inner corners as COLSxROWS (e.g. 9x6), got '" + text + "'");
 }
 
+std::string ToString(BoardSize board) { return std::to_string(board.columns) + "×" + std::to_string(board.rows); }
+
 std::vector<cv::Point3f> BoardPoints(BoardSize board, double square_mm) {
   std::vector<cv::Point3f> points;
   for (int j = 0; j < board.rows; ++j)
@@ -33,10 +35,24 @@ namespace {
 
 ChessboardDetection NotFound(BoardSize board) {
   ChessboardDetection out;
-  out.reason = "no " + std::to_string(board.columns) + "×" + std::to_string(board.rows) +
-               " chessboard found (partly out of view, occluded, blurred, or another board size)";
+  out.reason = "no " + ToString(board) + " chessboard found (partly out of view, occluded, blurred, or another board size)";
   return out;
 }
+
+// The chessboard in view, whatever its size: the sector-based detector grows
+// the smallest pattern to the whole board (CALIB_CB_LARGER) and reports its
+// size. Written in the order of `asked` (the longer side first if it is so).
+std::optional<BoardSize> BoardInView(const cv::Mat& grey, BoardSize asked) {
+  std::vector<cv::Point2f> corners;
+  cv::Mat meta;
+  if (!cv::findChessboardCornersSB(grey, cv::Size(3, 3), corners, cv::CALIB_CB_NORMALIZE_IMAGE | cv::CALIB_CB_LARGER, meta)) {
+    return std::nullopt;
+  }
+  const int longer = std::max(meta.cols, meta.rows), shorter = std::min(meta.cols, meta.rows);
+  return asked.columns >= asked.rows ? BoardSize{longer, shorter} : BoardSize{shorter, longer};
+}
+
+bool Contains(BoardSize outer, BoardSize inner) { return outer.columns >= inner.columns && outer.rows >= inner.rows; }
 
 }  // namespace
 
@@ -62,7 +78,26 @@ ChessboardDetection DetectChessboard(const cv::Mat& image, BoardSize board) {
   // board, where the classic one takes seconds) has the last word.
   // Once a board is known to be there the classic detector runs first all
   // the same: with its corner refinement it is the more accurate.
-  if (!cv::checkChessboard(small, pattern) && !cv::findChessboardCornersSB(small, pattern, in_copy, sb_flags)) return NotFound(board);
+  //
+  // Where the quick check sees no board, the board in view is measured
+  // first: a larger board holds the pattern asked for many times over, and
+  // the detectors would take one of its parts for the board (or search it for
+  // minutes) instead of saying that the size given is wrong.
+  if (!cv::checkChessboard(small, pattern)) {
+    const std::optional<BoardSize> in_view = BoardInView(small, board);
+    const bool other_size = in_view && !(in_view->columns == board.columns && in_view->rows == board.rows);
+    // A smaller board may be the one asked for, partly seen by the quick
+    // search: the exhaustive one has the last word.
+    if (other_size && (Contains(*in_view, board) || !cv::findChessboardCornersSB(small, pattern, in_copy, sb_flags))) {
+      ChessboardDetection other;
+      other.board_in_view = in_view;
+      other.larger_board_in_view = Contains(*in_view, board);
+      other.reason = "a " + ToString(*in_view) + " chessboard is in view, not " + ToString(board) +
+                     (other.larger_board_in_view ? " (give its size with --board)" : " (another board, or partly out of view)");
+      return other;
+    }
+    if (!in_view && !cv::findChessboardCornersSB(small, pattern, in_copy, sb_flags)) return NotFound(board);
+  }
   if (cv::findChessboardCorners(grey, pattern, corners, cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE)) {
     // The refinement window follows the squares' size in the image, from 5×5 (as OpenCV's own test) up.
     double square_px = 1e9;

@@ -63,7 +63,8 @@ int SameViewAs(const std::vector<std::vector<cv::Point2f>>& found, const std::ve
   return -1;
 }
 
-// Finds the target in every view; repeated views and views of another size are reported, not used.
+// Finds the target in every view; repeated views are reported, not used. A view of another image
+// size, or of a larger board than the target given, is an error.
 // Returns the points of the views found, with each one's index in `views` in `view_of`.
 std::vector<std::vector<cv::Point2f>> DetectViews(const std::vector<cv::Mat>& images, const std::vector<std::string>& names,
                                                   const CalibrationTarget& target, std::vector<ViewReport>* views,
@@ -74,9 +75,13 @@ std::vector<std::vector<cv::Point2f>> DetectViews(const std::vector<cv::Mat>& im
     ViewReport view;
     view.name = k < names.size() ? names[k] : "view " + std::to_string(k);
     if (images[k].size() != size) {
-      view.reason = "image size differs from the first image";
+      // Intrinsics hold for one image size: a view of another is another camera, or another mode of it.
+      throw Error(view.name + ": " + std::to_string(images[k].cols) + "×" + std::to_string(images[k].rows) + " pixels, where " +
+                  (names.empty() ? "the first view" : names.front()) + " has " + std::to_string(size.width) + "×" +
+                  std::to_string(size.height) + ": give views of one camera at one resolution");
     } else {
       const TargetDetection d = DetectTarget(images[k], target);
+      if (d.larger_target_in_view) throw Error(view.name + ": " + d.reason);
       view.detector = d.detector;
       const int repeated = d.found ? SameViewAs(found, d.points) : -1;
       if (repeated >= 0) {

@@ -6,26 +6,23 @@
 #include "monosl/core/error.h"
 
 namespace monosl {
-namespace {
 
-std::string Number(double value) {
+std::string FormatNumber(double value) {
   char text[32];
   std::snprintf(text, sizeof text, "%.6g", value);
   return text;
 }
 
-}  // namespace
-
 void OptionCheck::Range(std::string_view field, double value, double lo, double hi, std::string_view unit) const {
   if (value >= lo && value <= hi) return;
-  std::string rule = Number(lo);
-  rule.append("…").append(Number(hi));
+  std::string rule = FormatNumber(lo);
+  rule.append("…").append(FormatNumber(hi));
   if (!unit.empty()) rule.append(" ").append(unit);
-  Fail(field, rule, Number(value));
+  Fail(field, rule, FormatNumber(value));
 }
 
 void OptionCheck::Rule(bool ok, std::string_view field, double value, std::string_view rule) const {
-  if (!ok) Fail(field, rule, Number(value));
+  if (!ok) Fail(field, rule, FormatNumber(value));
 }
 
 void OptionCheck::Rule(bool ok, std::string_view field, std::string_view rule) const {

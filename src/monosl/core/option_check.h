@@ -5,6 +5,9 @@
 
 namespace monosl {
 
+// A number as messages show it: six significant digits, no trailing zeros ("5000", "1e+308").
+std::string FormatNumber(double value);
+
 // The one way every Options::Check() states its rules. Each failed rule
 // throws monosl::Error "<owner>: <field> must be <rule>, got <value>", so a
 // message always names the field, its allowed range and what it was given.

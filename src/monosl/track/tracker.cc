@@ -116,9 +116,25 @@ double CircleTracker::ShapeRho(const cv::Mat& frame, const circles::Circle& circ
   return std::min(1.0, rho) * RadiusAgreement(circle.radius, shape_model_.radius);
 }
 
-void CircleTracker::Initialise(const cv::Mat& frame, const circles::Circle& target) {
+void CircleTracker::CheckFrame(const cv::Mat& frame) const {
   if (frame.empty() || frame.type() != CV_8UC3) throw Error("tracker: frames must be 8-bit colour (BGR) images");
+  const int least = 2 * static_cast<int>(std::ceil(options_.detector.min_radius_px)) + 1;
+  if (frame.cols < least || frame.rows < least) {
+    throw Error("tracker: a " + std::to_string(frame.cols) + "×" + std::to_string(frame.rows) + " frame cannot show a circle of the " +
+                "smallest radius looked for (" + FormatNumber(options_.detector.min_radius_px) + " px): frames must be at least " +
+                std::to_string(least) + "×" + std::to_string(least) + " px");
+  }
+}
+
+void CircleTracker::Initialise(const cv::Mat& frame, const circles::Circle& target) {
+  CheckFrame(frame);
   if (!(target.radius >= 2)) throw Error("tracker: the initial circle needs a radius of at least 2 px");
+  // A circle is seen whole or in part only while its radius is below the frame's half diagonal.
+  const double largest = 0.5 * std::hypot(frame.cols, frame.rows);
+  if (!(target.radius <= largest)) {
+    throw Error("tracker: the initial circle's radius " + FormatNumber(target.radius) + " px does not fit the " + std::to_string(frame.cols) +
+                "×" + std::to_string(frame.rows) + " frame (at most " + FormatNumber(std::floor(largest)) + " px)");
+  }
   if (!(target.centre.x() >= 0 && target.centre.y() >= 0 && target.centre.x() <= frame.cols - 1 && target.centre.y() <= frame.rows - 1)) {
     throw Error("tracker: the initial circle's centre lies outside the " + std::to_string(frame.cols) + "×" + std::to_string(frame.rows) +
                 " frame");
@@ -388,7 +404,7 @@ TrackState CircleTracker::Detect(const cv::Mat& frame) {
 }
 
 TrackState CircleTracker::Update(const cv::Mat& frame) {
-  if (frame.empty() || frame.type() != CV_8UC3) throw Error("tracker: frames must be 8-bit colour (BGR) images");
+  CheckFrame(frame);
   if (initialised_ && frame.size() != size_) {
     throw Error("tracker: the frame size changed from " + std::to_string(size_.width) + "×" + std::to_string(size_.height) + " to " +
                 std::to_string(frame.cols) + "×" + std::to_string(frame.rows));

@@ -88,6 +88,8 @@ class CircleTracker {
     double radius = 0.0, rho = 0.0;
     cv::Rect window;
   };
+  // Throws monosl::Error for a frame that is not 8-bit colour or too small to show a circle.
+  void CheckFrame(const cv::Mat& frame) const;
   Estimate ColourEstimate(const cv::Mat& frame, const cv::Rect& search, const cv::Mat& hsv) const;
   Estimate ShapeEstimate(const cv::Mat& frame, const cv::Rect& search, const Eigen::Vector2d& predicted) const;
   double ColourRho(const cv::Mat& frame, const Eigen::Vector2d& centre, double radius, HueHistogram* histogram = nullptr) const;
