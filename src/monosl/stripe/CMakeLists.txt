@@ -1,5 +1,5 @@
 monosl_module(stripe
-  SOURCES stripe_types.cc laser_signal.cc statistics.cc roi.cc segments.cc centre.cc linking.cc piece_ends.cc pieces.cc chains.cc line_identity.cc
+  SOURCES stripe_types.cc laser_signal.cc statistics.cc line_contrast.cc roi.cc segments.cc centre.cc linking.cc piece_ends.cc pieces.cc chains.cc line_identity.cc
           extractor.cc
   DEPS monosl_core monosl_triangulate opencv::imgproc
   TEST_DEPS monosl_testing monosl_sim)

@@ -10,6 +10,7 @@
 #include "monosl/stripe/centre.h"
 #include "monosl/stripe/chains.h"
 #include "monosl/stripe/laser_signal.h"
+#include "monosl/stripe/line_contrast.h"
 #include "monosl/stripe/line_identity.h"
 #include "monosl/stripe/linking.h"
 #include "monosl/stripe/pieces.h"
@@ -23,8 +24,9 @@ namespace {
 constexpr int kSigmaSamples = 256;         // columns sampled to measure the stripes' width
 constexpr double kWideCandidate = 4.0;     // centres wider than this many σ are blobs, not stripes
 constexpr double kMinContrastShare = 0.5;  // a centre's peak must stand this share of the threshold above its surroundings
-constexpr double kFaintContrast = 20.0;    // stripes fainter than this many noise σ are detected on a smoothed copy
-constexpr int kSmoothAlong = 7, kSmoothAcross = 3;
+constexpr double kFaintContrast = 20.0;    // stripes fainter than this many noise σ are detected averaged along them …
+constexpr int kSmoothAlong = 7;            // … over this many columns
+constexpr double kSameCentrePx = 1.0;      // centres of one column this close are one line's
 constexpr double kAmbiguousShare = 0.25;   // an undecided group with this share of the stripe points makes the frame ambiguous
 
 template <typename T>
@@ -65,34 +67,60 @@ void ProfileMaxima(const cv::Mat& m, const ColumnSegment& s, double sigma, std::
 }
 
 // Where the stripes are and how bright: levels, threshold, region of
-// interest, and the image they are detected in (a smoothed copy for faint stripes).
+// interest, and the image they are detected in.
 struct Detection {
-  FrameLevels levels;
-  double threshold = 0;
+  FrameLevels levels;    // of the laser signal
+  cv::Mat image;         // the stripes are found in this: the signal's line contrast (the thesis's rule: the signal)
+  double threshold = 0;  // in the units of `image`
+  double min_rise = 0;   // a centre stands at least this far above its sides (in `image`, or the signal for the thesis's rule)
   cv::Rect roi;
-  cv::Mat smoothed;  // empty: detect in the signal itself
 };
 
-Detection Detect(const cv::Mat& signal, const StripeOptions& options) {
+// The thesis's rule (5.3.2 step 3): the brightest share of the ROI in the signal itself.
+Detection DetectByBrightness(const cv::Mat& signal, bool clipped, const StripeOptions& options) {
   Detection d;
   const cv::Rect full(0, 0, signal.cols, signal.rows);
-  d.levels = MeasureLevels(signal, full, options.bright_fraction);
+  d.levels = MeasureLevels(signal, full, options.bright_fraction, clipped);
+  d.image = signal;
   d.threshold = ChooseThreshold(d.levels, options);
   d.roi = full;
   if (options.use_roi) {
     d.roi = SelectRoi(signal, d.threshold, options.roi_window_fraction);
-    if (d.roi != full && options.threshold_rule == ThresholdRule::kThesis) {
-      d.levels = MeasureLevels(signal, d.roi, options.bright_fraction);  // the thesis's rule is relative to the ROI
+    if (d.roi != full) {
+      d.levels = MeasureLevels(signal, d.roi, options.bright_fraction, clipped);  // the rule is relative to the ROI
       d.threshold = ChooseThreshold(d.levels, options);
     }
   }
-  // Faint stripes (black paint, high gain) are found on a copy smoothed along
-  // and across them; their centres still come from the signal itself.
-  if (d.levels.peak - d.levels.background < kFaintContrast * d.levels.noise) {
-    d.smoothed = cv::Mat::zeros(signal.size(), signal.type());
-    cv::blur(signal(d.roi), d.smoothed(d.roi), cv::Size(kSmoothAlong, kSmoothAcross), cv::Point(-1, -1), cv::BORDER_REPLICATE);
-    d.threshold = ChooseThreshold(MeasureLevels(d.smoothed, d.roi, options.bright_fraction), options);
+  d.min_rise = kMinContrastShare * (d.threshold - d.levels.background);
+  return d;
+}
+
+// The adaptive rule: the stripes are found in the signal's line contrast
+// (line_contrast.h), which a stray light, a lamp, a lit patch of room or
+// the edge of a bright square does not reach. Its threshold is set by the
+// noise and by the stripes' own level, not by the brightest thing in the
+// frame. Faint stripes (black paint, high gain) are found in the line
+// contrast of the signal averaged along them; their centres still come
+// from the signal itself.
+Detection Detect(const cv::Mat& signal, bool clipped, const StripeOptions& options) {
+  if (options.threshold_rule == ThresholdRule::kThesis) return DetectByBrightness(signal, clipped, options);
+  Detection d;
+  const cv::Rect full(0, 0, signal.cols, signal.rows);
+  d.levels = MeasureLevels(signal, full, options.bright_fraction, clipped);
+  const double sigma = options.stripe_sigma_px > 0 ? options.stripe_sigma_px : GuessStripeSigma(signal);
+  const int reach = LineContrastReach(sigma);
+  d.image = LineContrast(signal, reach, 1);
+  FrameLevels lines = MeasureLevels(d.image, full, options.bright_fraction);
+  double line_noise = std::sqrt(2.0) * d.levels.noise;  // of a difference of two pixels
+  if (lines.peak - lines.background < kFaintContrast * d.levels.noise) {
+    d.image = LineContrast(signal, reach, kSmoothAlong);
+    lines = MeasureLevels(d.image, full, options.bright_fraction);
+    line_noise = std::sqrt(2.0 / kSmoothAlong) * d.levels.noise;
   }
+  const double contrast = std::max(0.0, lines.peak - lines.background);
+  d.threshold = std::max({options.noise_factor * line_noise, options.contrast_fraction * contrast, 1.0});
+  d.roi = options.use_roi ? SelectRoi(d.image, d.threshold, options.roi_window_fraction) : full;
+  d.min_rise = kMinContrastShare * d.threshold;
   return d;
 }
 
@@ -111,6 +139,16 @@ double StripeSigma(const cv::Mat& signal, const SegmentSet& segments, const Stri
   return sigma > 0.0 ? sigma : 1.5;
 }
 
+// The largest value of a single-channel image within a row of y in column x.
+double NearestRowsMax(const cv::Mat& m, int x, double y) {
+  const int row = static_cast<int>(std::lround(y));
+  double top = 0;
+  for (int r = std::max(0, row - 1); r <= std::min(m.rows - 1, row + 1); ++r) {
+    top = std::max(top, m.depth() == CV_8U ? static_cast<double>(m.ptr<uint8_t>(r)[x]) : static_cast<double>(m.ptr<uint16_t>(r)[x]));
+  }
+  return top;
+}
+
 // Sub-pixel centres of every segment's maxima that stand out like a stripe.
 std::vector<Candidate> FindCentres(const cv::Mat& signal, const SegmentSet& segments, const Detection& d, double sigma,
                                    const CentreEstimator& estimator) {
@@ -118,17 +156,27 @@ std::vector<Candidate> FindCentres(const cv::Mat& signal, const SegmentSet& segm
   candidates.reserve(segments.segments.size());
   VerticalSumCache cache;
   std::vector<int> peaks;
-  const double min_contrast = kMinContrastShare * (d.threshold - d.levels.background);
+  const bool by_line_contrast = d.image.data != signal.data;
   // A stripe cut by the image border has half a profile: its centres would be pulled off the line.
   const double border = std::max(2.0, 2.0 * sigma);
   for (const ColumnSegment& s : segments.segments) {
     ProfileMaxima(signal, s, sigma, &peaks);
     for (int peak : peaks) {
       Centre c = estimator.Estimate(signal, s.x, peak, peak, &cache);
-      // A stripe stands out of its surroundings; a bump on a bright patch (a
-      // glint, a lamp) or a blob wider than a stripe does not.
-      if (!c.ok || c.width > kWideCandidate * sigma + 1.0 || c.intensity < min_contrast) continue;
+      if (!c.ok || c.width > kWideCandidate * sigma + 1.0) continue;  // a blob wider than a stripe
+      // A stripe stands above both of its sides; a bump on a bright patch (a
+      // glint, a lamp) or the bright side of an edge (a chessboard's square)
+      // does not. A saturated peak's height is unknown: it need only stand
+      // above the mean of its sides (a line across a saturating lamp).
+      const double rise = by_line_contrast && !c.saturated ? NearestRowsMax(d.image, s.x, c.y) : c.intensity;
+      if (rise < d.min_rise) continue;
       if (c.y < border || c.y > signal.rows - 1 - border) continue;
+      // A column's profile split by a dark pixel gives two segments, and both
+      // the same centre: one line, one centre (the stronger).
+      if (!candidates.empty() && candidates.back().column == s.x && std::abs(candidates.back().centre.y - c.y) < kSameCentrePx) {
+        if (c.intensity > candidates.back().centre.intensity) candidates.back().centre = c;
+        continue;
+      }
       candidates.push_back({s.x, c});
     }
   }
@@ -250,14 +298,13 @@ StripeResult StripeExtractor::ExtractAlong(const cv::Mat& image, const cv::Mat& 
   result.laser_colour = laser.colour;
   const cv::Mat& signal = laser.signal;
 
-  const Detection detection = Detect(signal, options_);
+  const Detection detection = Detect(signal, laser.clipped, options_);
   result.background = detection.levels.background;
   result.noise = detection.levels.noise;
   result.threshold = detection.threshold;
   const cv::Rect& roi = detection.roi;
   result.roi = RoiInImage(laser, roi);
-  const SegmentSet segments = FindSegments(detection.smoothed.empty() ? signal : detection.smoothed, roi, detection.threshold,
-                                           options_.min_region_area_px);
+  const SegmentSet segments = FindSegments(detection.image, roi, detection.threshold, options_.min_region_area_px);
   const double sigma = StripeSigma(signal, segments, options_);
   result.stripe_sigma_px = sigma * laser.scale;
 

@@ -30,6 +30,7 @@ std::string Describe(const cv::Mat& m) {
 enum class Rule {
   kDifference,  // the laser colour's value minus its laser-off value
   kChromatic,   // the laser colour's value minus the brighter of the other two, the room light's colour balanced out
+                // (with a laser-off frame: of the light that came with the laser, unbalanced)
   kWhite,       // the mean of the three, minus their laser-off mean
 };
 
@@ -188,20 +189,24 @@ Balance MeasureBalance(const Frame& f) {
 }
 
 // The colours a colour or Bayer frame's laser may be, the likeliest first:
-// those whose light stands out, or white when several hold it alike (with a
-// laser-off image) or none stands out of the noise.
+// those whose light stands out of the other two colours' (a laser's light is
+// mostly its own colour), or white when none does. A white lamp, a glint or
+// a stray light is bright in all three colours and counts for none of them,
+// however bright: it cannot make the choice (with a laser-off frame, the
+// colours of the light that came with the laser are compared).
 template <typename T>
-std::vector<LaserColour> CandidateColours(const Frame& f, Rule rule) {
+std::vector<LaserColour> CandidateColours(const Frame& f) {
   struct Candidate {
     LaserColour colour;
     Contrast contrast;
   };
   std::vector<Candidate> candidates;
-  for (LaserColour c : {LaserColour::kRed, LaserColour::kGreen, LaserColour::kBlue}) candidates.push_back({c, MeasureContrast<T>(f, rule, c)});
+  for (LaserColour c : {LaserColour::kRed, LaserColour::kGreen, LaserColour::kBlue}) {
+    candidates.push_back({c, MeasureContrast<T>(f, Rule::kChromatic, c)});
+  }
   std::sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) { return a.contrast.level > b.contrast.level; });
   const Candidate& best = candidates[0];
   if (best.contrast.level < kColourNoise * best.contrast.noise) return {LaserColour::kWhite};  // grey light
-  if (rule == Rule::kDifference && candidates[1].contrast.level > 0.6 * best.contrast.level) return {LaserColour::kWhite};
   // A coloured object (a hand, a red part) stands out too: every colour that does is a candidate.
   std::vector<LaserColour> out;
   for (const Candidate& c : candidates) {
@@ -259,10 +264,11 @@ LaserSignal Prepare(Frame f, LaserColour requested, bool transpose) {
   if (!f.colour()) {
     colour = LaserColour::kWhite;
   } else if (colour == LaserColour::kAuto) {
-    colour = CandidateColours<T>(f, rule).front();
+    colour = CandidateColours<T>(f).front();
   }
   if (colour == LaserColour::kWhite) rule = Rule::kWhite;
   out.colour = colour;
+  out.clipped = !f.background.empty() || rule == Rule::kChromatic;
 
   const int width = f.work_width(), height = f.work_height();
   cv::Mat signal;
@@ -301,13 +307,12 @@ LaserSignal Prepare(Frame f, LaserColour requested, bool transpose) {
 std::vector<LaserColour> LaserColourCandidates(const cv::Mat& image, const cv::Mat& background, BayerPattern bayer) {
   if (image.empty() || (image.channels() == 1 && bayer == BayerPattern::kNone)) return {LaserColour::kWhite};
   Frame f{image, background, bayer, {}};
-  const Rule rule = background.empty() ? Rule::kChromatic : Rule::kDifference;
   if (image.depth() == CV_8U) {
-    if (rule == Rule::kChromatic) f.balance = MeasureBalance<uint8_t>(f);
-    return CandidateColours<uint8_t>(f, rule);
+    if (background.empty()) f.balance = MeasureBalance<uint8_t>(f);
+    return CandidateColours<uint8_t>(f);
   }
-  if (rule == Rule::kChromatic) f.balance = MeasureBalance<uint16_t>(f);
-  return CandidateColours<uint16_t>(f, rule);
+  if (background.empty()) f.balance = MeasureBalance<uint16_t>(f);
+  return CandidateColours<uint16_t>(f);
 }
 
 Eigen::Vector2d LaserSignal::ToImage(double work_x, double work_y) const {

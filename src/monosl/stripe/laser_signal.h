@@ -25,6 +25,7 @@ struct LaserSignal {
   Eigen::Vector2d site{0, 0};      // image position of the first cell's sample (Bayer)
   int max_value = 255;             // saturation level of the input
   LaserColour colour = LaserColour::kWhite;  // the light that was taken
+  bool clipped = false;            // a difference clipped at 0: a laser-off frame subtracted, or a colour's excess
 
   // Image pixel of a work-image position (column, row of the work image).
   Eigen::Vector2d ToImage(double work_x, double work_y) const;
@@ -35,7 +36,8 @@ struct LaserSignal {
 // Throws monosl::Error for empty images, unsupported types, a background
 // that does not match the image, and a Bayer layout on a colour frame.
 // `colour` kAuto picks, for colour and Bayer frames, the colour whose light
-// stands out most; on a frame whose channels hold the same light it takes white.
+// stands out most from the other two colours'; on a frame whose channels hold
+// the same light it takes white.
 LaserSignal PrepareLaserSignal(const cv::Mat& image, const cv::Mat& background, LaserColour colour, BayerPattern bayer,
                                bool transpose);
 

@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <set>
+
 #include "monosl/core/sensor_design.h"
 #include "monosl/stripe/extractor.h"
 #include "monosl/testing/rendered_scene.h"
@@ -23,9 +25,11 @@ sim::RenderOptions Options() {
 }
 
 // Every assigned piece lies on a true stripe of its plane; returns how many
-// pieces lie on panel tops (the real measurement) per plane.
+// chains lie on panel tops (the real measurement) per plane. A chain may hold
+// several pieces: a stripe across a saturating lamp is lost there, its
+// position unknown, and the chain bridges the break.
 std::map<int, int> CheckAssignments(const RenderedScene& scene, const StripeResult& result) {
-  std::map<int, int> on_panels;
+  std::map<int, std::set<int>> chains_on_panels;
   const sim::Scene& s = scene.simulation.views[0].scene;
   for (const StripePiece& piece : result.pieces) {
     if (piece.plane < 0) continue;
@@ -34,15 +38,17 @@ std::map<int, int> CheckAssignments(const RenderedScene& scene, const StripeResu
                               << piece.points[piece.points.size() / 2].pixel.transpose() << ")";
     if (!truth) continue;
     const std::string& surface = s.primitives[truth->points[truth->points.size() / 2].primitive].name;
-    if (surface.find("_top") != std::string::npos) ++on_panels[piece.plane];
+    if (surface.find("_top") != std::string::npos) chains_on_panels[piece.plane].insert(piece.chain);
   }
+  std::map<int, int> on_panels;
+  for (const auto& [plane, chains] : chains_on_panels) on_panels[plane] = static_cast<int>(chains.size());
   return on_panels;
 }
 
 void ExpectBothPanelsOnEveryPlane(const std::map<int, int>& on_panels, int planes) {
   for (int p = 0; p < planes; ++p) {
     const auto it = on_panels.find(p);
-    EXPECT_TRUE(it != on_panels.end() && it->second == 2) << "plane " << p << " should have one piece on each panel";
+    EXPECT_TRUE(it != on_panels.end() && it->second == 2) << "plane " << p << " should have one chain on each panel";
   }
 }
 

@@ -35,6 +35,18 @@ double Amplitude(const cv::Mat& m, int x, double y, int half) {
   return sum - (2 * half + 1) * background;
 }
 
+// The same on one side of the stripe only, from its centre row away from
+// `side` (+1: rows below the centre are left out, −1: rows above): light that
+// leaves the course towards that side (a lit wall beyond a corner) is not counted.
+template <typename T>
+double SideAmplitude(const cv::Mat& m, int x, double y, int half, int side) {
+  const int centre = static_cast<int>(std::lround(y));
+  double sum = 0;
+  for (int k = 0; k <= half; ++k) sum += Value<T>(m, x, centre - side * k);
+  const double background = 0.5 * (Value<T>(m, x, centre - side * (half + 1)) + Value<T>(m, x, centre - side * (half + 2)));
+  return sum - (half + 1) * background;
+}
+
 // y = a + b·x through the given points.
 void FitLine(const std::vector<Centre>& p, size_t first, size_t count, double* a, double* b) {
   double sx = 0, sy = 0, sxx = 0, sxy = 0;
@@ -84,15 +96,43 @@ std::optional<Eigen::Vector2d> Corner(const cv::Mat& m, double sigma, const std:
   double wa, wb;
   FitLine(wall_points, 0, wall_points.size(), &wa, &wb);
   if (std::abs(wb - b) < kMinBend) return std::nullopt;
-  double x = std::abs(wb - b) > 1e-9 ? (a - wa) / (wb - b) : p[onset].x();
-  x = std::clamp(x, std::min(p[onset - 1].x(), p[onset].x()), std::max(p[onset - 1].x(), p[onset].x()));
-  // The light on the surface's course must end at the corner; a wandering centre (speckle) leaves it on.
   const int half = std::max(1, static_cast<int>(std::ceil(1.2 * sigma)));
   std::vector<double> plateau;
   for (size_t i = course_begin; i < course_end; ++i) {
     plateau.push_back(Amplitude<T>(m, static_cast<int>(std::lround(p[i].x())), a + b * p[i].x(), half));
   }
   const double level = 0.5 * Median(std::move(plateau));
+  // The corner is where the light on the surface's course falls to half its
+  // level, on the side of the stripe away from the wall (smoothed along the
+  // course against speckle). The centres between the onset and the corner
+  // are pulled towards the wall by the blur: lines fitted through them meet
+  // a few pixels inside the panel, which is only the fallback.
+  const int wall_side = sign > 0 ? 1 : -1;
+  std::vector<double> side_plateau;
+  for (size_t i = course_begin; i < course_end; ++i) {
+    side_plateau.push_back(SideAmplitude<T>(m, static_cast<int>(std::lround(p[i].x())), a + b * p[i].x(), half, wall_side));
+  }
+  const double side_level = 0.5 * Median(std::move(side_plateau));
+  auto light = [&](int x) {
+    return 0.25 * (SideAmplitude<T>(m, x - 1, a + b * (x - 1), half, wall_side) + 2.0 * SideAmplitude<T>(m, x, a + b * x, half, wall_side) +
+                   SideAmplitude<T>(m, x + 1, a + b * (x + 1), half, wall_side));
+  };
+  double x = std::abs(wb - b) > 1e-9 ? (a - wa) / (wb - b) : p[onset].x();
+  x = std::clamp(x, std::min(p[onset - 1].x(), p[onset].x()), std::max(p[onset - 1].x(), p[onset].x()));
+  const int from = static_cast<int>(std::lround(p[onset - 1].x())) - 2 * direction;
+  const int to = static_cast<int>(std::lround(p[n - 1].x())) + kSearchOutside * direction;
+  if (from >= 1 && from < m.cols - 1 && side_level > 0 && light(from) >= side_level) {
+    double previous = light(from);
+    for (int column = from + direction; direction * (to - column) >= 0 && column >= 1 && column < m.cols - 1; column += direction) {
+      const double value = light(column);
+      if (value < side_level) {
+        x = column - direction + direction * (previous - side_level) / (previous - value);
+        break;
+      }
+      previous = value;
+    }
+  }
+  // The light on the surface's course must end at the corner; a wandering centre (speckle) leaves it on.
   const int beyond = static_cast<int>(std::lround(x)) + direction * kLightGone;
   if (beyond < 0 || beyond >= m.cols || !(Amplitude<T>(m, beyond, a + b * beyond, half) < level)) return std::nullopt;
   *wall = n - onset;

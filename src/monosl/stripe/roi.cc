@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <vector>
 
 namespace monosl::stripe {
@@ -9,6 +10,7 @@ namespace {
 
 constexpr int kBlock = 16;
 constexpr int kBrightCount = 1;  // sampled pixels above the threshold that make a block bright
+constexpr int kMinRunBlocks = 4; // bright structures shorter than this many blocks along the stripes are not stripes
 // How far (fraction of the image side) beyond its border the window looks for more stripes.
 constexpr double kReachFraction = 0.25;
 
@@ -28,13 +30,49 @@ std::vector<int> BrightCounts(const cv::Mat& signal, double threshold, int block
   return counts;
 }
 
+// Leaves bright only the blocks of bright structures that run at least
+// kMinRunBlocks along the stripes (8-connected blocks): a lamp, a glint or a
+// speck of texture does not, and cannot draw the window from the stripes.
+void KeepStripeLikeBlocks(int bx, int by, std::vector<int>* counts) {
+  std::vector<int> parent(counts->size());
+  for (size_t i = 0; i < parent.size(); ++i) parent[i] = static_cast<int>(i);
+  std::function<int(int)> find = [&](int a) { return parent[a] == a ? a : parent[a] = find(parent[a]); };
+  auto bright = [&](int i, int j) { return (*counts)[static_cast<size_t>(j) * bx + i] >= kBrightCount; };
+  for (int j = 0; j < by; ++j) {
+    for (int i = 0; i < bx; ++i) {
+      if (!bright(i, j)) continue;
+      const int here = j * bx + i;
+      for (const auto& [di, dj] : {std::pair{-1, 0}, std::pair{-1, -1}, std::pair{0, -1}, std::pair{1, -1}}) {
+        const int ni = i + di, nj = j + dj;
+        if (ni >= 0 && ni < bx && nj >= 0 && bright(ni, nj)) parent[find(here)] = find(nj * bx + ni);
+      }
+    }
+  }
+  std::vector<int> low(counts->size(), bx), high(counts->size(), -1);
+  for (int j = 0; j < by; ++j) {
+    for (int i = 0; i < bx; ++i) {
+      if (!bright(i, j)) continue;
+      const int root = find(j * bx + i);
+      low[root] = std::min(low[root], i);
+      high[root] = std::max(high[root], i);
+    }
+  }
+  for (int j = 0; j < by; ++j) {
+    for (int i = 0; i < bx; ++i) {
+      const int root = find(j * bx + i);
+      if (bright(i, j) && high[root] - low[root] + 1 < kMinRunBlocks) (*counts)[static_cast<size_t>(j) * bx + i] = 0;
+    }
+  }
+}
+
 }  // namespace
 
 cv::Rect SelectRoi(const cv::Mat& signal, double threshold, double window_fraction) {
   const cv::Rect full(0, 0, signal.cols, signal.rows);
   const int bx = (signal.cols + kBlock - 1) / kBlock, by = (signal.rows + kBlock - 1) / kBlock;
-  const std::vector<int> counts = signal.depth() == CV_8U ? BrightCounts<uint8_t>(signal, threshold, bx, by)
-                                                          : BrightCounts<uint16_t>(signal, threshold, bx, by);
+  std::vector<int> counts = signal.depth() == CV_8U ? BrightCounts<uint8_t>(signal, threshold, bx, by)
+                                                    : BrightCounts<uint16_t>(signal, threshold, bx, by);
+  KeepStripeLikeBlocks(bx, by, &counts);
   auto bright = [&](int i, int j) { return counts[static_cast<size_t>(j) * bx + i] >= kBrightCount; };
 
   // Window in block units: [x0, x1) × [y0, y1).

@@ -8,8 +8,11 @@ namespace monosl::stripe {
 // 5-2): a window, started at the image centre, moves to the centroid of the
 // bright pixels inside it until it stops; it then grows while bright pixels
 // lie within a quarter of the image beyond its border, so it holds every line
-// of the fan near the densest region and leaves out remote noise. Returns the
-// full image when nothing is bright.
+// of the fan near the densest region and leaves out remote noise. Unlike the
+// thesis, only bright structures that run some way along the stripes count:
+// one bright lamp near the image centre would otherwise draw the window to
+// itself and away from the stripes. Returns the full image when nothing is
+// bright.
 cv::Rect SelectRoi(const cv::Mat& signal, double threshold, double window_fraction);
 
 }  // namespace monosl::stripe

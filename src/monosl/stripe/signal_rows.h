@@ -132,15 +132,19 @@ inline uint32_t Scaled(uint8_t value, uint32_t gain) {
 inline uint32_t Scaled(uint16_t value, uint32_t gain) { return (value * gain) >> 8; }
 
 // The laser's colour minus the brighter of the other two, each scaled by its
-// gain (FixedGain, at most 4), clamped to [0, max_value].
+// gain (FixedGain, at most 4), clamped to [0, max_value]. Where another colour
+// saturates, its true level is unknown: the light there is white (a lamp, a
+// glint, a saturating stray light), not the laser's, and the value is 0.
 template <typename T>
 MONOSL_ROW_KERNEL void Chromatic(const T* laser, const T* other1, const T* other2, const uint32_t gains[3], int width,
                                  int max_value, T* out) {
   const uint32_t g0 = gains[0], g1 = gains[1], g2 = gains[2], top = static_cast<uint32_t>(max_value);
+  const T saturated = static_cast<T>(max_value);
   for (int i = 0; i < width; ++i) {
     const uint32_t l = Scaled(laser[i], g0);
     const uint32_t o = std::max(Scaled(other1[i], g1), Scaled(other2[i], g2));
-    out[i] = static_cast<T>(std::min<uint32_t>(l > o ? l - o : 0, top));
+    const bool white = std::max(other1[i], other2[i]) >= saturated;
+    out[i] = static_cast<T>(white ? 0 : std::min<uint32_t>(l > o ? l - o : 0, top));
   }
 }
 

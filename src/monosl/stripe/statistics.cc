@@ -7,8 +7,10 @@
 namespace monosl::stripe {
 namespace {
 
+constexpr double kClippedBackground = 1.0;  // a median this low is the floor of a signal clipped at 0
+
 template <typename T>
-FrameLevels Measure(const cv::Mat& signal, const cv::Rect& region, double bright_fraction) {
+FrameLevels Measure(const cv::Mat& signal, const cv::Rect& region, double bright_fraction, bool clipped) {
   const int max_value = sizeof(T) == 1 ? 255 : 65535;
   ValueHistogram values(max_value), differences(max_value);
   // About 150 000 samples whatever the size; rows every `step`, pairs of neighbours every `step` columns.
@@ -29,6 +31,10 @@ FrameLevels Measure(const cv::Mat& signal, const cv::Rect& region, double bright
   // |a − b| of two pixels with noise σ has median 0.954 σ (half-normal of σ√2).
   const double median_difference = differences.Quantile(0.5);
   out.noise = std::max(0.5, median_difference / 0.954);
+  // A signal clipped at 0 holds zeros where its noise went negative, and most
+  // neighbours' differences vanish: where its median is at the floor, the
+  // upper quartile is 0.674 σ of the half that stayed.
+  if (clipped && out.background <= kClippedBackground) out.noise = std::max(out.noise, values.Quantile(0.75) / 0.674);
   return out;
 }
 
@@ -44,9 +50,9 @@ double ValueHistogram::Quantile(double q) const {
   return 0.0;
 }
 
-FrameLevels MeasureLevels(const cv::Mat& signal, const cv::Rect& region, double bright_fraction) {
-  return signal.depth() == CV_8U ? Measure<uint8_t>(signal, region, bright_fraction)
-                                 : Measure<uint16_t>(signal, region, bright_fraction);
+FrameLevels MeasureLevels(const cv::Mat& signal, const cv::Rect& region, double bright_fraction, bool clipped) {
+  return signal.depth() == CV_8U ? Measure<uint8_t>(signal, region, bright_fraction, clipped)
+                                 : Measure<uint16_t>(signal, region, bright_fraction, clipped);
 }
 
 double ChooseThreshold(const FrameLevels& levels, const StripeOptions& options) {
