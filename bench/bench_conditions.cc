@@ -3,8 +3,13 @@
 // 16-bit and colour cameras) under speckle, texture, blur, room light, stray
 // light, poses inside and beyond the working range and stripes leaving the
 // frame. Every frame is scored against its truth; "wrong but ok" is the
-// worst outcome a gauge can have.
-//   build/bench/bench_conditions [--frames DIR] [--cli PROGRAM] [--sensors N] [--gapflush N] [--planes N] [--verbose]
+// worst outcome a gauge can have. Two image models make the frames: the
+// simulator's own renderer, and the photo model (photo_model.h: the
+// simulator's laser light on real photographs, with saturating stray lights
+// per exposure, colour leakage, dark paint at high gain and bright rooms).
+//   build/bench/bench_conditions [--model simulator|photographs|both] [--frames DIR] [--photo-frames DIR]
+//                                [--photos DIR] [--cli PROGRAM] [--sensors N] [--gapflush N] [--planes N] [--identity N]
+//                                [--photo-sensors N] [--photo-gapflush N] [--photo-planes N] [--verbose]
 // --cli measures the same frames with another monosl program's command line
 // (an older build, say) instead of this library, so the two can be compared.
 #include <chrono>
@@ -43,9 +48,13 @@ constexpr double kWrongMm = 3 * kToleranceMm, kWrongDeg = 3 * kToleranceDeg;
 constexpr double kFinePixelMm = 0.05;  // designs fine enough for micrometre gap and flush
 
 struct Arguments {
+  std::string model = "both";
   std::string frames = "build/conditions";
+  std::string photo_frames = "build/conditions_photo";
+  std::string photos = "/usr/share/doc/opencv-doc/examples/data";
   std::string cli;
   int sensors = 25, gapflush = 12, planes = 4, identity = 12;
+  int photo_sensors = 25, photo_gapflush = 10, photo_planes = 6;
   bool verbose = false;
 };
 
@@ -54,14 +63,23 @@ Arguments Parse(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     const std::string k = argv[i];
     auto value = [&] { return bench::OptionValue(argc, argv, &i); };
-    if (k == "--frames") a.frames = value();
+    if (k == "--model") a.model = value();
+    else if (k == "--frames") a.frames = value();
+    else if (k == "--photo-frames") a.photo_frames = value();
+    else if (k == "--photos") a.photos = value();
     else if (k == "--cli") a.cli = value();
     else if (k == "--sensors") a.sensors = std::stoi(value());
     else if (k == "--gapflush") a.gapflush = std::stoi(value());
     else if (k == "--planes") a.planes = std::stoi(value());
     else if (k == "--identity") a.identity = std::stoi(value());
+    else if (k == "--photo-sensors") a.photo_sensors = std::stoi(value());
+    else if (k == "--photo-gapflush") a.photo_gapflush = std::stoi(value());
+    else if (k == "--photo-planes") a.photo_planes = std::stoi(value());
     else if (k == "--verbose") a.verbose = true;
     else throw std::runtime_error("unknown argument " + k);
+  }
+  if (a.model != "both" && a.model != "simulator" && a.model != "photographs") {
+    throw std::runtime_error("--model must be simulator, photographs or both, got " + a.model);
   }
   return a;
 }
@@ -107,6 +125,12 @@ struct Tally {
   std::vector<std::string> notes;           // one line per frame that went wrong
 };
 
+// Per condition class: the frames with a unique answer measured right, wrong but ok, and the time.
+struct ClassTally {
+  int frames = 0, unique = 0, measured = 0, wrong_but_ok = 0;
+  std::vector<double> times;
+};
+
 bool Right(const json& truth, const json& result, double* a, double* b) {
   if (truth["kind"] == "gapflush") {
     *a = std::abs(Value(result, "gap_mm") - truth["gap_mm"].get<double>());
@@ -119,7 +143,7 @@ bool Right(const json& truth, const json& result, double* a, double* b) {
 }
 
 // `pixel_mm`: what one pixel spans at the frame's depth, facing the camera.
-void Score(const json& truth, const json& result, const std::string& name, double pixel_mm, Tally* t) {
+void Score(const json& truth, const json& result, const std::string& name, double pixel_mm, Tally* t, ClassTally* c) {
   ++t->frames;
   const std::string expected = truth["expected"];
   ++t->expected[expected];
@@ -138,9 +162,16 @@ void Score(const json& truth, const json& result, const std::string& name, doubl
   };
   char values[120];
   std::snprintf(values, sizeof values, gapflush ? "errors %.3f / %.3f mm" : "errors %.3f° / %.3f mm", a, b);
+  ++c->frames;
+  c->times.push_back(Value(result, "milliseconds"));
   if (ok && !right) {
     ++t->wrong_but_ok;
+    ++c->wrong_but_ok;
     note(std::string("WRONG BUT OK, ") + values);
+  }
+  if (expected == "measure") {
+    ++c->unique;
+    c->measured += right;
   }
   if (right && (gapflush ? std::max(a, b) > kToleranceMm : (a > kToleranceDeg || b > kToleranceMm))) ++t->ok_beyond_tolerance;
   if (expected == "measure") {
@@ -242,6 +273,17 @@ void Report(const char* title, const Tally& t, bool gapflush, bool verbose) {
   }
 }
 
+void ReportClasses(const std::map<std::string, ClassTally>& classes) {
+  std::printf("\n== per condition class (gap & flush and planes)\n");
+  std::printf("  %-26s %7s | %-22s | %12s | %s\n", "class", "frames", "measured right (unique)", "wrong but ok", "time median / 95 % ms");
+  for (const auto& [name, c] : classes) {
+    std::vector<double> times = c.times;
+    std::sort(times.begin(), times.end());
+    std::printf("  %-26s %7d | %4d / %-4d %6.1f %%    | %12d | %.1f / %.1f\n", name.c_str(), c.frames, c.measured, c.unique,
+                Share(c.measured, c.unique), c.wrong_but_ok, Median(times), times.empty() ? NAN : times[static_cast<size_t>(0.95 * (times.size() - 1))]);
+  }
+}
+
 // How well geometry tells a plane's true line assignment from the shifted
 // ones when an outer line has left the frame: per frame, the decision and the
 // bends of the true and the least bent other assignment.
@@ -311,46 +353,61 @@ void ReportIdentity(const IdentityStudy& t) {
   for (const auto& line : t.notes) std::printf("%s\n", line.c_str());
 }
 
+// Renders (or finds in the cache) and measures one image model's frames, and reports them.
+void RunModel(const Arguments& a, bench::ImageModel model, const std::vector<bench::DrawnSensor>& sensors,
+              const std::vector<bench::DrawnFrame>& frames, const std::string& root) {
+  std::printf("\n######## image model: %s — %zu sensors, %zu frames in %s, measured by %s\n", bench::ToString(model), sensors.size(),
+              frames.size(), root.c_str(), a.cli.empty() ? "this library" : a.cli.c_str());
+  for (const auto& s : sensors) std::printf("  sensor %2d: %s\n", s.index, s.summary.c_str());
+  Tally gapflush, planes;
+  std::map<std::string, ClassTally> classes;
+  for (size_t k = 0; k < frames.size(); ++k) {
+    char name[32];
+    std::snprintf(name, sizeof name, "%04zu", k);
+    const std::string folder = root + "/" + name;
+    bench::RenderFrame(sensors[frames[k].sensor], frames[k], folder);
+    const json truth = json::parse(Slurp(folder + "/truth.json"));
+    json result;
+    try {
+      result = a.cli.empty() ? MeasureHere(folder, frames[k].kind) : MeasureWithCli(a.cli, folder, frames[k].kind);
+    } catch (const std::exception& e) {
+      result = {{"status", "error"}, {"reason", e.what()}};
+    }
+    const double pixel_mm = bench::Value(truth, "depth_mm") / sensors[frames[k].sensor].sensor.camera().fx();
+    Score(truth, result, std::string(name) + " " + frames[k].kind, pixel_mm, frames[k].kind == "gapflush" ? &gapflush : &planes,
+          &classes[frames[k].condition_class]);
+    if ((k + 1) % 50 == 0) std::fprintf(stderr, "  %s: %zu of %zu frames\n", bench::ToString(model), k + 1, frames.size());
+  }
+  Report("gap & flush", gapflush, true, a.verbose);
+  Report("planes", planes, false, a.verbose);
+  ReportClasses(classes);
+  if (model == bench::ImageModel::kSimulator && a.identity > 0 && a.cli.empty()) {
+    IdentityStudy study;
+    const auto identity_frames = bench::DrawIdentityFrames(sensors, a.identity, 2026);
+    for (size_t k = 0; k < identity_frames.size(); ++k) {
+      const std::string folder = root + "/identity_" + std::to_string(k);
+      bench::RenderFrame(sensors[identity_frames[k].sensor], identity_frames[k], folder);
+      StudyIdentity(folder, json::parse(Slurp(folder + "/truth.json")), &study);
+    }
+    ReportIdentity(study);
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   try {
     const Arguments a = Parse(argc, argv);
-    const auto sensors = bench::DrawSensors(a.sensors, 2026);
-    const auto frames = bench::DrawFrames(sensors, a.gapflush, a.planes, 2026);
-    std::printf("condition sweep: %zu sensors, %zu frames in %s, measured by %s\n", sensors.size(), frames.size(),
-                a.frames.c_str(), a.cli.empty() ? "this library" : a.cli.c_str());
-    for (const auto& s : sensors) std::printf("  sensor %2d: %s\n", s.index, s.summary.c_str());
-    Tally gapflush, planes;
-    for (size_t k = 0; k < frames.size(); ++k) {
-      char name[32];
-      std::snprintf(name, sizeof name, "%04zu", k);
-      const std::string folder = a.frames + "/" + name;
-      bench::RenderFrame(sensors[frames[k].sensor], frames[k], folder);
-      const json truth = json::parse(Slurp(folder + "/truth.json"));
-      json result;
-      try {
-        result = a.cli.empty() ? MeasureHere(folder, frames[k].kind) : MeasureWithCli(a.cli, folder, frames[k].kind);
-      } catch (const std::exception& e) {
-        result = {{"status", "error"}, {"reason", e.what()}};
-      }
-      const double pixel_mm = bench::Value(truth, "depth_mm") / sensors[frames[k].sensor].sensor.camera().fx();
-      Score(truth, result, std::string(name) + " " + frames[k].kind, pixel_mm, frames[k].kind == "gapflush" ? &gapflush : &planes);
-      if ((k + 1) % 50 == 0) {
-        std::fprintf(stderr, "  %zu of %zu frames\n", k + 1, frames.size());
-      }
+    if (a.model != "photographs") {
+      const auto sensors = bench::DrawSensors(a.sensors, 2026);
+      RunModel(a, bench::ImageModel::kSimulator, sensors, bench::DrawFrames(sensors, a.gapflush, a.planes, 2026), a.frames);
     }
-    Report("gap & flush", gapflush, true, a.verbose);
-    Report("planes", planes, false, a.verbose);
-    if (a.identity > 0 && a.cli.empty()) {
-      IdentityStudy study;
-      const auto identity_frames = bench::DrawIdentityFrames(sensors, a.identity, 2026);
-      for (size_t k = 0; k < identity_frames.size(); ++k) {
-        const std::string folder = a.frames + "/identity_" + std::to_string(k);
-        bench::RenderFrame(sensors[identity_frames[k].sensor], identity_frames[k], folder);
-        StudyIdentity(folder, json::parse(Slurp(folder + "/truth.json")), &study);
-      }
-      ReportIdentity(study);
+    if (a.model != "simulator") {
+      // Sensors of their own: the photo model is not tried on the designs the simulator's frames were.
+      const auto sensors = bench::DrawSensors(a.photo_sensors, 3031);
+      const auto photographs = bench::Photographs(a.photos);
+      RunModel(a, bench::ImageModel::kPhotographs, sensors,
+               bench::DrawPhotoFrames(sensors, a.photo_gapflush, a.photo_planes, 3031, photographs), a.photo_frames);
     }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bench_conditions: %s\n", e.what());

@@ -24,8 +24,10 @@ using nlohmann::json;
 
 constexpr int kWidth = 1280, kHeight = 960;
 constexpr double kMinVisiblePx = 64.0;  // a line counts as in view when this much of it (5 % of the image) is seen on the specimen
+// Bump when the drawing changes, so cached frames are rendered again.
 constexpr int kFormatVersion = 6;
-constexpr double kMinLineSpacingPx = 30.0;       // bump when the drawing changes, so cached frames are rendered again
+constexpr int kPhotoFormatVersion = 2;
+constexpr double kMinLineSpacingPx = 30.0;  // a multi-line design's lines lie at least this far apart in the image
 
 // Field of view along the image width at a distance (mm).
 double FieldWidth(const DrawnSensor& s, double distance) {
@@ -60,6 +62,14 @@ void DrawRendering(const DrawnSensor& s, Draw& d, DrawnFrame* frame, double albe
   std::snprintf(text, sizeof text, "speckle %.2f blur %.2f albedo %.2f%s%s", o.camera.speckle_contrast, o.camera.blur_sigma_px,
                 albedo, frame->laser_off ? " +off" : "", s.colour ? " room-light" : "");
   frame->conditions = text;
+}
+
+// The class of a simulator frame: its hardest condition.
+std::string SimulatorClass(const DrawnSensor& s, const DrawnFrame& f, double albedo) {
+  if (albedo < 0.12) return "dark paint";
+  if (f.scene.count("stray_spots") && f.scene.at("stray_spots") != "0") return "stray spots";
+  if (s.colour) return f.laser_off ? "colour, laser-off" : "colour, room light";
+  return f.laser_off ? "mono, laser-off" : "mono";
 }
 
 void DrawLighting(const DrawnSensor& s, Draw& d, DrawnFrame* frame) {
@@ -100,6 +110,7 @@ DrawnFrame DrawGapFlush(const DrawnSensor& s, uint64_t seed, uint64_t stream) {
   DrawLighting(s, d, &f);
   DrawRendering(s, d, &f, albedo);
   f.scene["laser_off"] = f.laser_off ? "on" : "off";
+  f.condition_class = SimulatorClass(s, f, albedo);
   return f;
 }
 
@@ -122,7 +133,23 @@ DrawnFrame DrawPlane(const DrawnSensor& s, uint64_t seed, uint64_t stream) {
   DrawLighting(s, d, &f);
   DrawRendering(s, d, &f, albedo);
   f.scene["laser_off"] = f.laser_off ? "on" : "off";
+  f.condition_class = SimulatorClass(s, f, albedo);
   return f;
+}
+
+// A frame of the photo model from a simulator frame's scene.
+void MakePhotoFrame(const DrawnSensor& s, const std::vector<std::string>& photographs, DrawnFrame* f) {
+  f->model = ImageModel::kPhotographs;
+  f->photo = DrawPhotoConditions(s, f->seed, photographs);
+  Draw d(f->seed, 515151);
+  if (f->kind == "plane") f->scene["angle"] = Number(d.Uniform(0.0, 45.0));
+  if (std::isfinite(f->photo.albedo)) f->scene["albedo"] = Number(f->photo.albedo);
+  f->scene["texture"] = "0";
+  if (f->kind == "gapflush") f->scene["stray_spots"] = "0";
+  f->laser_off = f->photo.laser_off;
+  f->scene["laser_off"] = f->laser_off ? "on" : "off";
+  f->condition_class = ToString(f->photo.condition);
+  f->conditions = f->photo.Describe() + (f->laser_off ? " +off" : "");
 }
 
 DrawnFrame DrawIdentityPlane(const DrawnSensor& s, uint64_t seed, uint64_t stream) {
@@ -160,6 +187,8 @@ std::set<int> VisiblePlanes(const std::vector<sim::TruthPiece>& truth, const sim
 json Planes(const std::set<int>& planes) { return json(std::vector<int>(planes.begin(), planes.end())); }
 
 }  // namespace
+
+const char* ToString(ImageModel model) { return model == ImageModel::kSimulator ? "simulator" : "photographs"; }
 
 const char* ToString(Expected expected) {
   switch (expected) {
@@ -225,6 +254,13 @@ std::vector<DrawnFrame> DrawFrames(const std::vector<DrawnSensor>& sensors, int 
   return frames;
 }
 
+std::vector<DrawnFrame> DrawPhotoFrames(const std::vector<DrawnSensor>& sensors, int gapflush_per_sensor, int planes_per_sensor,
+                                        uint64_t seed, const std::vector<std::string>& photographs) {
+  std::vector<DrawnFrame> frames = DrawFrames(sensors, gapflush_per_sensor, planes_per_sensor, seed);
+  for (DrawnFrame& f : frames) MakePhotoFrame(sensors[f.sensor], photographs, &f);
+  return frames;
+}
+
 std::vector<DrawnFrame> DrawIdentityFrames(const std::vector<DrawnSensor>& sensors, int per_sensor, uint64_t seed) {
   std::vector<DrawnFrame> frames;
   for (const DrawnSensor& s : sensors) {
@@ -235,19 +271,34 @@ std::vector<DrawnFrame> DrawIdentityFrames(const std::vector<DrawnSensor>& senso
 }
 
 void RenderFrame(const DrawnSensor& s, const DrawnFrame& frame, const std::string& folder) {
-  if (IsCached(folder, kFormatVersion, frame.seed)) return;
+  const int version = frame.model == ImageModel::kSimulator ? kFormatVersion : kPhotoFormatVersion;
+  if (IsCached(folder, version, frame.seed)) return;
   FreshFolder(folder);
   const sim::SimulationCase simulation = sim::BuildBuiltinScene(frame.kind, s.sensor, frame.scene);
   const sim::SimView& view = simulation.views.front();
-  const sim::Renderer renderer(s.sensor, view.scene, frame.render);
-  const sim::RenderedFrame rendered = renderer.Render(frame.seed, frame.laser_off);
-  WriteImage(folder + "/image.png", rendered.image);
-  if (frame.laser_off) WriteImage(folder + "/image_off.png", rendered.laser_off);
+  if (frame.model == ImageModel::kSimulator) {
+    const sim::Renderer renderer(s.sensor, view.scene, frame.render);
+    const sim::RenderedFrame rendered = renderer.Render(frame.seed, frame.laser_off);
+    WriteImage(folder + "/image.png", rendered.image);
+    if (frame.laser_off) WriteImage(folder + "/image_off.png", rendered.laser_off);
+  } else {
+    // Only the laser's light on the specimen comes from the simulator, as one grey radiance.
+    sim::RenderOptions options = frame.render;
+    options.camera.colour = false;
+    const sim::Renderer renderer(s.sensor, view.scene, options);
+    cv::Mat ambient, laser, on, off;
+    renderer.RenderRadiance(frame.seed, &ambient, &laser);
+    ComposePhotoFrames(s, laser, frame.photo, frame.seed, &on, frame.laser_off ? &off : nullptr);
+    WriteImage(folder + "/image.png", on);
+    if (frame.laser_off) WriteImage(folder + "/image_off.png", off);
+  }
   SaveSensor(s.sensor, folder + "/sensor.yaml");
 
   const std::vector<sim::TruthPiece> stripes = sim::TraceStripes(s.sensor, view.scene);
   json truth = simulation.truth;
-  truth["format_version"] = kFormatVersion;
+  truth["format_version"] = version;
+  truth["image_model"] = ToString(frame.model);
+  truth["condition_class"] = frame.condition_class;
   truth["frame_seed"] = frame.seed;
   truth["kind"] = frame.kind;
   truth["sensor_index"] = s.index;

@@ -11,8 +11,15 @@
 #include "monosl/core/sensor.h"
 #include "monosl/core/sensor_design.h"
 #include "monosl/sim/renderer.h"
+#include "photo_model.h"
 
 namespace monosl::bench {
+
+// How a frame's image is made from its scene: by the simulator's renderer
+// alone, or by the photo model (photo_model.h), which takes only the laser's
+// light from the simulator and makes the rest itself.
+enum class ImageModel { kSimulator, kPhotographs };
+const char* ToString(ImageModel model);
 
 // A drawn sensor and how its camera delivers frames.
 struct DrawnSensor {
@@ -42,6 +49,9 @@ struct DrawnFrame {
   sim::RenderOptions render;
   bool laser_off = false;                    // a laser-off image comes with the frame
   std::string conditions;                    // a short description for the report
+  std::string condition_class;               // what makes the frame hard, for the per-class report
+  ImageModel model = ImageModel::kSimulator;
+  PhotoConditions photo;                     // the photo model's conditions
 };
 
 // The drawn sensors (fixed seeds) and frames per sensor of each kind.
@@ -49,14 +59,20 @@ std::vector<DrawnSensor> DrawSensors(int count, uint64_t seed);
 std::vector<DrawnFrame> DrawFrames(const std::vector<DrawnSensor>& sensors, int gapflush_per_sensor, int planes_per_sensor,
                                    uint64_t seed);
 
+// The photo model's frames: the same kinds of scene, planes tilted up to
+// 45°, each with its photo conditions (the paint's albedo and the laser-off
+// frame drawn with them); the simulator's own stray spots and texture are off.
+std::vector<DrawnFrame> DrawPhotoFrames(const std::vector<DrawnSensor>& sensors, int gapflush_per_sensor, int planes_per_sensor,
+                                        uint64_t seed, const std::vector<std::string>& photographs);
+
 // Planes just beyond either end of the working range, where the outer lines
 // leave the frame and shifted assignments fit too: for how well geometry
 // tells them apart. Sensors with four lines or more.
 std::vector<DrawnFrame> DrawIdentityFrames(const std::vector<DrawnSensor>& sensors, int per_sensor, uint64_t seed);
 
-// Renders a frame into `folder` (image.png, image_off.png, sensor.yaml,
-// truth.json with the frame's expected outcome and visible lines); skips
-// the work when the folder already holds this frame.
+// Renders a frame by its image model into `folder` (image.png,
+// image_off.png, sensor.yaml, truth.json with the frame's expected outcome
+// and visible lines); skips the work when the folder already holds this frame.
 void RenderFrame(const DrawnSensor& sensor, const DrawnFrame& frame, const std::string& folder);
 
 }  // namespace monosl::bench
