@@ -1,11 +1,13 @@
 #include "monosl/surface/surface_measurement.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 
 #include "monosl/core/error.h"
+#include "monosl/core/geometry.h"
 #include "monosl/core/option_check.h"
 #include "monosl/core/statistics.h"
 #include "monosl/stripe/extractor.h"
@@ -13,10 +15,36 @@
 namespace monosl::surface {
 namespace {
 
+constexpr double kMaxScatterPx = 1.5;  // stripes scattering more than this many pixels (RMS) about their plane are not one plane
+constexpr int kScatterSamples = 256;    // cloud points sampled to measure what a pixel moves a point
+
+// How far one pixel of stripe position, across the stripe, moves a point of
+// the cloud (mm, the median over a sample): the scale of what the stripes'
+// own noise can do to the plane's residuals.
+double PixelMm(const Sensor& sensor, const std::vector<CloudPoint>& cloud, const std::vector<Eigen::Isometry3d>& world_from_laser) {
+  const bool across = sensor.stripe_direction() == StripeDirection::kAcross;
+  const Eigen::Vector2d step = across ? Eigen::Vector2d(0, 0.5) : Eigen::Vector2d(0.5, 0);
+  const size_t stride = std::max<size_t>(1, cloud.size() / kScatterSamples);
+  std::vector<double> moves;
+  for (size_t i = 0; i < cloud.size(); i += stride) {
+    const CloudPoint& p = cloud[i];
+    const Eigen::Isometry3d world_from_camera =
+        (world_from_laser.empty() ? Eigen::Isometry3d::Identity() : world_from_laser[p.frame]) * sensor.laser_from_camera();
+    const Eigen::Vector2d pixel = sensor.camera().Project(world_from_camera.inverse() * p.position);
+    const Plane& laser_plane = sensor.laser_planes()[p.plane];
+    const auto a = PixelOnPlane(sensor.camera(), pixel - step, laser_plane), b = PixelOnPlane(sensor.camera(), pixel + step, laser_plane);
+    if (a && b) moves.push_back((*b - *a).norm());
+  }
+  return moves.empty() ? NAN : Median(std::move(moves));
+}
+
 // The plane's status once the stripes' own are known: a cloud that holds no
-// point because the lines are undecided is ambiguous, not empty; a plane
-// found outside the working range says so.
-void JudgePlane(const Sensor& sensor, const SurfaceOptions& options, const std::vector<SurfaceFrame>& frames, PlaneEstimate* plane) {
+// point because the lines are undecided is ambiguous, not empty; stripes
+// that do not lie on one plane (a line given the wrong laser plane, most
+// often) are ambiguous, not a plane; a plane found outside the working
+// range says so.
+void JudgePlane(const Sensor& sensor, const SurfaceOptions& options, const std::vector<SurfaceFrame>& frames,
+                const std::vector<CloudPoint>& cloud, const std::vector<Eigen::Isometry3d>& world_from_laser, PlaneEstimate* plane) {
   if (plane->status == PlaneStatus::kNoStripes) {
     for (const SurfaceFrame& f : frames) {
       if (f.stripe_status == stripe::StripeStatus::kAmbiguous) {
@@ -30,7 +58,19 @@ void JudgePlane(const Sensor& sensor, const SurfaceOptions& options, const std::
     }
     return;
   }
-  if (plane->status != PlaneStatus::kOk || !options.check_working_range || !sensor.working_range()) return;
+  if (plane->status != PlaneStatus::kOk) return;
+  const double pixel_mm = PixelMm(sensor, cloud, world_from_laser);
+  if (plane->rms_mm > kMaxScatterPx * pixel_mm) {
+    char text[320];
+    std::snprintf(text, sizeof text,
+                  "the %d stripes do not lie on one plane: they scatter %.3f mm RMS about the best one, %.1f px of stripe position "
+                  "(at most %.1f px from the stripes' noise); a stripe's laser line is likely wrong, or the surface is not flat",
+                  plane->stripes, plane->rms_mm, plane->rms_mm / pixel_mm, kMaxScatterPx);
+    plane->status = PlaneStatus::kAmbiguous;
+    plane->reason = text;
+    return;
+  }
+  if (!options.check_working_range || !sensor.working_range()) return;
   for (const SurfaceFrame& f : frames) {
     if (f.points > 0 && !sensor.working_range()->Contains(f.depth_mm)) {
       char text[200];
@@ -106,7 +146,7 @@ SurfaceMeasurement MeasureSurface(const Sensor& sensor, const std::vector<cv::Ma
     AddToCloud(points, world_from_laser.empty() ? Eigen::Isometry3d::Identity() : world_from_laser[k], &m.cloud);
   }
   m.plane = EstimatePlane(m.cloud, options.plane);
-  JudgePlane(sensor, options, m.frames, &m.plane);
+  JudgePlane(sensor, options, m.frames, m.cloud, world_from_laser, &m.plane);
   if (options.grid && m.cloud.size() >= 3) {
     // Heights along −axis (towards the sensor) over the plane square to it.
     const Eigen::Isometry3d grid_from_cloud = GridFromCloud(options.plane.reference_axis);

@@ -7,6 +7,7 @@
 #include <set>
 
 #include "monosl/core/error.h"
+#include "monosl/core/sensor_design.h"
 #include "monosl/core/units.h"
 #include "monosl/sim/builtin_scenes.h"
 #include "monosl/sim/renderer.h"
@@ -17,6 +18,7 @@
 #include "monosl/surface/plane_estimate.h"
 #include "monosl/surface/point_cloud.h"
 #include "monosl/surface/poses.h"
+#include "monosl/surface/surface_measurement.h"
 
 namespace monosl::surface {
 namespace {
@@ -84,6 +86,49 @@ TEST(PlaneEstimate, StatusesInsteadOfGuesses) {
   EXPECT_EQ(EstimatePlane(line).status, PlaneStatus::kOneStripe);
   line.resize(10);
   EXPECT_EQ(EstimatePlane(line).status, PlaneStatus::kTooFewPoints);
+}
+
+// A three-line sensor with a wide baseline, 648×486, 172–268 mm.
+Sensor ThreeLineSensor() {
+  SensorDesign design;
+  design.image_width = 648;
+  design.image_height = 486;
+  design.pixel_pitch_um = 2.2 * 2590.0 / 648.0;
+  design.line_count = 3;
+  return DesignSensor(design);
+}
+
+// Planes steep to laser Z (39°) seen by three lines: an answer that is ok
+// is right. And a stripe triangulated with the wrong laser plane (its plane
+// turned 0.5° about the laser's X axis, a line given another line's
+// plane in miniature) leaves the stripes off one plane: not ok, and said why.
+TEST(SurfaceMeasurement, SteepPlaneSeenByThreeLinesIsRightOrNotOk) {
+  const Sensor sensor = ThreeLineSensor();
+  int ok = 0;
+  cv::Mat middle;
+  for (const std::string distance : {"185", "220", "255"}) {
+    for (const std::string axis : {"0", "90"}) {
+      SCOPED_TRACE("distance " + distance + " mm, tilt axis at " + axis + "°");
+      const sim::SimulationCase plane = sim::BuildBuiltinScene("plane", sensor, {{"angle", "39"}, {"axis", axis}, {"distance", distance}});
+      const cv::Mat image = sim::Renderer(sensor, plane.views[0].scene, Options()).Render(5).image;
+      if (distance == "220" && axis == "0") middle = image;
+      const SurfaceMeasurement m = MeasureSurface(sensor, {image}, {}, {}, {});
+      if (m.plane.status != PlaneStatus::kOk) continue;
+      ++ok;
+      EXPECT_NEAR(m.plane.angle_deg, plane.truth["angle_deg"].get<double>(), 0.3);
+      EXPECT_NEAR(m.plane.distance_mm, plane.truth["distance_mm"].get<double>(), 0.3);
+    }
+  }
+  EXPECT_GE(ok, 3) << "most of these planes are within reach of the sensor";
+
+  SensorParts parts = sensor.parts();
+  const Eigen::Vector3d axis = sensor.camera_from_laser().linear() * Eigen::Vector3d::UnitX();
+  const Eigen::Vector3d origin = sensor.camera_from_laser().translation();
+  parts.laser_planes[1] = Plane::ThroughPoint(Eigen::AngleAxisd(0.5 * kRadPerDeg, axis) * parts.laser_planes[1].normal, origin);
+  const Sensor wrong = Sensor::FromParts(parts);
+  const SurfaceMeasurement m = MeasureSurface(wrong, {middle}, {}, {}, {});
+  EXPECT_NE(m.plane.status, PlaneStatus::kOk) << "angle " << m.plane.angle_deg << "°, RMS " << m.plane.rms_mm << " mm";
+  EXPECT_NE(m.plane.reason.find("do not lie on one plane"), std::string::npos) << m.plane.reason;
 }
 
 // Frames of a scan fused with their poses land on the true steps.
