@@ -166,5 +166,16 @@ TEST(StripeDistractors, VisibilityRuleEdge) {
   }
 }
 
+// A frame with no laser line but two saturating lamps: no stripes, and the
+// reason says what was bright and set aside.
+TEST(StripeDistractors, LampsWithoutALineAreNamedInTheReason) {
+  cv::Mat image = MakeSyntheticStripes(640, 400, {}, 30.0, 3.0, 41, CV_8U);
+  AddGlow(&image, {150, 120}, 12.0, 600.0);
+  AddGlow(&image, {480, 300}, 20.0, 600.0);
+  const StripeResult r = StripeExtractor().Extract(image);
+  EXPECT_EQ(r.status, StripeStatus::kNoStripes);
+  EXPECT_NE(r.reason.find("2 bright spot(s) or patch(es) without a thin line ignored"), std::string::npos) << r.reason;
+}
+
 }  // namespace
 }  // namespace monosl::stripe

@@ -322,6 +322,12 @@ StripeResult StripeExtractor::ExtractAlong(const cv::Mat& image, const cv::Mat& 
   const double min_chain_px = MinimumChainLength(result.direction == StripeDirection::kAcross ? image.cols : image.rows, options_);
   if (sensor_ && !result.pieces.empty()) DecideLaserLines(*sensor_, options_, &result);
   SetStatus(detection.levels, min_chain_px, sensor_ != nullptr, &result);
+  if (result.status == StripeStatus::kNoStripes) {
+    // Say what was bright and set aside: it is not what a frame without stripes lacks.
+    const double level = detection.levels.background + std::max(detection.threshold, options_.noise_factor * detection.levels.noise);
+    const int spots = CountBrightSpots(signal, level, detection.image, detection.threshold);
+    if (spots > 0) result.reason += "; " + std::to_string(spots) + " bright spot(s) or patch(es) without a thin line ignored (not laser stripes)";
+  }
   return result;
 }
 

@@ -30,14 +30,13 @@ std::vector<int> BrightCounts(const cv::Mat& signal, double threshold, int block
   return counts;
 }
 
-// Leaves bright only the blocks of bright structures that run at least
-// kMinRunBlocks along the stripes (8-connected blocks): a lamp, a glint or a
-// speck of texture does not, and cannot draw the window from the stripes.
-void KeepStripeLikeBlocks(int bx, int by, std::vector<int>* counts) {
-  std::vector<int> parent(counts->size());
+// The 8-connected components of the bright blocks: per block, its
+// component's root (−1 for a dark block).
+std::vector<int> BlockComponents(int bx, int by, const std::vector<int>& counts) {
+  std::vector<int> parent(counts.size());
   for (size_t i = 0; i < parent.size(); ++i) parent[i] = static_cast<int>(i);
   std::function<int(int)> find = [&](int a) { return parent[a] == a ? a : parent[a] = find(parent[a]); };
-  auto bright = [&](int i, int j) { return (*counts)[static_cast<size_t>(j) * bx + i] >= kBrightCount; };
+  auto bright = [&](int i, int j) { return counts[static_cast<size_t>(j) * bx + i] >= kBrightCount; };
   for (int j = 0; j < by; ++j) {
     for (int i = 0; i < bx; ++i) {
       if (!bright(i, j)) continue;
@@ -48,21 +47,34 @@ void KeepStripeLikeBlocks(int bx, int by, std::vector<int>* counts) {
       }
     }
   }
+  std::vector<int> root(counts.size(), -1);
+  for (int j = 0; j < by; ++j)
+    for (int i = 0; i < bx; ++i)
+      if (bright(i, j)) root[static_cast<size_t>(j) * bx + i] = find(j * bx + i);
+  return root;
+}
+
+// Leaves bright only the blocks of bright structures that run at least
+// kMinRunBlocks along the stripes (8-connected blocks): a lamp, a glint or a
+// speck of texture does not, and cannot draw the window from the stripes.
+void KeepStripeLikeBlocks(int bx, int by, std::vector<int>* counts) {
+  const std::vector<int> root = BlockComponents(bx, by, *counts);
   std::vector<int> low(counts->size(), bx), high(counts->size(), -1);
   for (int j = 0; j < by; ++j) {
     for (int i = 0; i < bx; ++i) {
-      if (!bright(i, j)) continue;
-      const int root = find(j * bx + i);
-      low[root] = std::min(low[root], i);
-      high[root] = std::max(high[root], i);
+      const int r = root[static_cast<size_t>(j) * bx + i];
+      if (r < 0) continue;
+      low[r] = std::min(low[r], i);
+      high[r] = std::max(high[r], i);
     }
   }
-  for (int j = 0; j < by; ++j) {
-    for (int i = 0; i < bx; ++i) {
-      const int root = find(j * bx + i);
-      if (bright(i, j) && high[root] - low[root] + 1 < kMinRunBlocks) (*counts)[static_cast<size_t>(j) * bx + i] = 0;
-    }
+  for (size_t k = 0; k < counts->size(); ++k) {
+    if (root[k] >= 0 && high[root[k]] - low[root[k]] + 1 < kMinRunBlocks) (*counts)[k] = 0;
   }
+}
+
+std::vector<int> Counts(const cv::Mat& m, double threshold, int bx, int by) {
+  return m.depth() == CV_8U ? BrightCounts<uint8_t>(m, threshold, bx, by) : BrightCounts<uint16_t>(m, threshold, bx, by);
 }
 
 }  // namespace
@@ -70,8 +82,7 @@ void KeepStripeLikeBlocks(int bx, int by, std::vector<int>* counts) {
 cv::Rect SelectRoi(const cv::Mat& signal, double threshold, double window_fraction) {
   const cv::Rect full(0, 0, signal.cols, signal.rows);
   const int bx = (signal.cols + kBlock - 1) / kBlock, by = (signal.rows + kBlock - 1) / kBlock;
-  std::vector<int> counts = signal.depth() == CV_8U ? BrightCounts<uint8_t>(signal, threshold, bx, by)
-                                                    : BrightCounts<uint16_t>(signal, threshold, bx, by);
+  std::vector<int> counts = Counts(signal, threshold, bx, by);
   KeepStripeLikeBlocks(bx, by, &counts);
   auto bright = [&](int i, int j) { return counts[static_cast<size_t>(j) * bx + i] >= kBrightCount; };
 
@@ -142,6 +153,25 @@ cv::Rect SelectRoi(const cv::Mat& signal, double threshold, double window_fracti
   y1 = std::min(by, y1 + 1);
   const cv::Rect roi(x0 * kBlock, y0 * kBlock, (x1 - x0) * kBlock, (y1 - y0) * kBlock);
   return roi & full;
+}
+
+int CountBrightSpots(const cv::Mat& signal, double level, const cv::Mat& line_contrast, double line_threshold) {
+  const int bx = (signal.cols + kBlock - 1) / kBlock, by = (signal.rows + kBlock - 1) / kBlock;
+  const std::vector<int> bright = Counts(signal, level, bx, by);
+  std::vector<int> lines = Counts(line_contrast, line_threshold, bx, by);
+  KeepStripeLikeBlocks(bx, by, &lines);  // a glow's rim holds specks of line contrast, not a line
+  const std::vector<int> root = BlockComponents(bx, by, bright);
+  std::vector<bool> holds_a_line(root.size(), false), seen(root.size(), false);
+  for (size_t k = 0; k < root.size(); ++k) {
+    if (root[k] >= 0 && lines[k] >= kBrightCount) holds_a_line[root[k]] = true;
+  }
+  int spots = 0;
+  for (size_t k = 0; k < root.size(); ++k) {
+    if (root[k] < 0 || seen[root[k]]) continue;
+    seen[root[k]] = true;
+    spots += !holds_a_line[root[k]];
+  }
+  return spots;
 }
 
 }  // namespace monosl::stripe

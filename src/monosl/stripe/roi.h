@@ -15,4 +15,10 @@ namespace monosl::stripe {
 // bright.
 cv::Rect SelectRoi(const cv::Mat& signal, double threshold, double window_fraction);
 
+// How many bright structures of the signal (above `level`) hold no thin
+// line (no run of `line_contrast` above `line_threshold` along the
+// stripes, as SelectRoi counts them): glows, lamps, lit patches. Counted
+// on 16-pixel blocks, for the reason of a frame without stripes.
+int CountBrightSpots(const cv::Mat& signal, double level, const cv::Mat& line_contrast, double line_threshold);
+
 }  // namespace monosl::stripe
