@@ -42,7 +42,7 @@ SimulationCase BuildBuiltinScene(const std::string& name, const Sensor& sensor,
 
 // Scene families, each in its own file.
 std::vector<BuiltinScene> PanelScenes();        // gapflush, sample_pattern
-std::vector<BuiltinScene> SurfaceScenes();      // plane, steps
+std::vector<BuiltinScene> SurfaceScenes();      // plane, steps, boxes
 std::vector<BuiltinScene> CalibrationScenes();  // calib_rectangle, calib_chessboard
 std::vector<BuiltinScene> SlipScenes();         // slip_sequence
 

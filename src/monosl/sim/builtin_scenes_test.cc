@@ -18,6 +18,7 @@ TEST(BuiltinScenes, EveryOneRendersWithItsTruth) {
       {"sample_pattern", {"gap_mm", "flush_mm", "stripes", "position"}},
       {"plane", {"normal", "angle_deg", "distance_mm", "range_mm"}},
       {"steps", {"cells", "laser_from_specimen"}},
+      {"boxes", {"boxes", "laser_from_specimen"}},
       {"calib_rectangle", {"laser_planes", "camera_from_laser", "poses", "rectangle_mm"}},
       {"calib_chessboard", {"laser_planes", "poses", "square_mm", "board_inner_corners"}},
       {"slip_sequence", {"frames", "label_mm", "frame_rate_hz"}},

@@ -1,5 +1,5 @@
-// Built-in scenes of surfaces: a tilted plane (thesis Table 6-1) and a
-// stepped surface (thesis Fig. 6-2 … 6-4).
+// Built-in scenes of surfaces: a tilted plane (thesis Table 6-1), a
+// stepped surface (thesis Fig. 6-2 … 6-4) and boxes standing on a plane.
 #include <cmath>
 
 #include "monosl/core/error.h"
@@ -116,6 +116,58 @@ SimulationCase BuildSteps(const Sensor&, const ParameterValues& p) {
   return result;
 }
 
+// Square boxes of known heights, sides and spins standing on a base plane,
+// `columns` to a row at `pitch` mm, the layout centred on the specimen origin.
+// Each box's truth: its centre (u, v), side, spin and height in the specimen frame.
+SimulationCase BuildBoxes(const Sensor&, const ParameterValues& p) {
+  SpecimenPlacement placement;
+  placement.distance_mm = p.Number("distance");
+  placement.tilt_x_deg = p.Number("tilt_x");
+  placement.tilt_y_deg = p.Number("tilt_y");
+  const Eigen::Isometry3d pose = placement.LaserFromSpecimen();
+  const std::vector<double> heights = p.Numbers("heights"), sides = p.Numbers("sides"), spins = p.Numbers("spins");
+  const int columns = p.Integer("columns");
+  const double pitch = p.Number("pitch");
+  if (heights.empty() || heights.size() > 100) throw Error("scene boxes: --heights needs 1…100 heights");
+  if (sides.empty() || spins.empty()) throw Error("scene boxes: --sides and --spins need at least one value each");
+  if (columns < 1 || columns > 100) throw Error("scene boxes: --columns must be 1…100");
+  if (!(pitch > 0.0 && pitch <= 1000.0)) throw Error("scene boxes: --pitch must be in (0, 1000] mm");
+  const int count = static_cast<int>(heights.size()), rows = (count + columns - 1) / columns;
+  const Material material = SurfaceMaterial(p);
+
+  SimView view;
+  view.laser_off_image = p.Flag("laser_off");
+  ApplyLighting(p, &view.scene);
+  json boxes = json::array();
+  std::vector<Eigen::Vector4d> extents;  // u0, u1, v0, v1 of each box's footprint
+  for (int k = 0; k < count; ++k) {
+    const double h = heights[k], side = sides[k % sides.size()], spin = spins[k % spins.size()] * kRadPerDeg;
+    if (!(h > 0.0 && h <= 200.0)) throw Error("scene boxes: every height must be in (0, 200] mm, got " + std::to_string(h));
+    if (!(side > 0.0 && side <= 500.0)) throw Error("scene boxes: every side must be in (0, 500] mm, got " + std::to_string(side));
+    const double u = (k % columns - 0.5 * (columns - 1)) * pitch, v = (k / columns - 0.5 * (rows - 1)) * pitch;
+    const double reach = 0.5 * side * (std::abs(std::cos(spin)) + std::abs(std::sin(spin)));
+    const Eigen::Vector4d extent(u - reach, u + reach, v - reach, v + reach);
+    for (const Eigen::Vector4d& other : extents) {
+      if (extent[0] < other[1] && other[0] < extent[1] && extent[2] < other[3] && other[2] < extent[3]) {
+        throw Error("scene boxes: box " + std::to_string(k) + " touches another; use a larger --pitch");
+      }
+    }
+    extents.push_back(extent);
+    const Eigen::Isometry3d box = pose * Eigen::Translation3d(u, v, 0.5 * h) * Eigen::AngleAxisd(spin, Eigen::Vector3d::UnitZ());
+    view.scene.primitives.push_back(Primitive::Box("box_" + std::to_string(k), box, Eigen::Vector3d(side, side, h), material));
+    boxes.push_back({{"centre_mm", {u, v}}, {"side_mm", side}, {"spin_deg", spins[k % spins.size()]}, {"height_mm", h}});
+  }
+  const double half_u = 0.5 * (columns - 1) * pitch + 60.0, half_v = 0.5 * (rows - 1) * pitch + 60.0;
+  AddSpecimenRectangle(&view.scene, pose, "base", -half_u, half_u, -half_v, half_v, 0.0, material);
+  SimulationCase result;
+  result.views.push_back(view);
+  result.truth["boxes"] = boxes;
+  result.truth["laser_from_specimen"] = JsonPose(pose);
+  result.truth["base_normal"] = JsonVector(pose.linear().col(2));
+  SweepViews(&result, p);
+  return result;
+}
+
 std::vector<SceneParameter> Common() {
   return {{"frames", "1", "views of a scan: the sensor steps along laser Y (poses in poses.csv)"},
           {"sweep", "0", "length of the scan along laser Y (mm)"},
@@ -151,6 +203,17 @@ std::vector<BuiltinScene> SurfaceScenes() {
              {"spin", "0", "rotation about the base normal (deg)"}},
             Common()),
        BuildSteps},
+      {"boxes", "square boxes of known heights, sides and spins standing on a base plane",
+       Join({{"heights", "1.2,2.5,4,6", "box heights above the base (mm), one box each"},
+             {"sides", "15", "box sides (mm), taken in turn"},
+             {"spins", "0", "box rotations about the base normal (deg), taken in turn"},
+             {"columns", "2", "boxes to a row (along u, laser X)"},
+             {"pitch", "28", "distance between box centres (mm)"},
+             {"distance", "225", "distance of the base plane along laser Z (mm)"},
+             {"tilt_x", "0", "tilt about laser X (deg)"},
+             {"tilt_y", "0", "tilt about laser Y (deg)"}},
+            Common()),
+       BuildBoxes},
   };
 }
 

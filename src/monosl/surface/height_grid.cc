@@ -1,21 +1,31 @@
 #include "monosl/surface/height_grid.h"
 
-#include <Eigen/SparseCholesky>
 #include <Eigen/IterativeLinearSolvers>
-#include <Eigen/SparseCore>
+#include <Eigen/SparseCholesky>
 #include <algorithm>
 #include <cmath>
 
 #include "monosl/core/error.h"
 #include "monosl/core/option_check.h"
+#include "monosl/core/statistics.h"
+#include "monosl/surface/grid_system.h"
 
 namespace monosl::surface {
+
+const char* ToString(GridSmoothing smoothing) { return smoothing == GridSmoothing::kQuadratic ? "quadratic" : "robust"; }
+
+GridSmoothing GridSmoothingFromString(const std::string& name) {
+  if (name == "quadratic") return GridSmoothing::kQuadratic;
+  if (name == "robust") return GridSmoothing::kRobust;
+  throw Error("unknown grid smoothing '" + name + "'; choose quadratic or robust");
+}
 
 void HeightGridOptions::Check() const {
   const OptionCheck check("height grid options");
   check.Rule(cell_mm > 0.0 && std::isfinite(cell_mm), "cell_mm", cell_mm, "a positive size in mm");
   check.Rule(stiffness > 0.0 && std::isfinite(stiffness), "stiffness", stiffness, "positive");
   check.Rule(margin_mm >= 0.0 && std::isfinite(margin_mm), "margin_mm", margin_mm, "≥ 0");
+  check.Rule(smoothing == GridSmoothing::kQuadratic || smoothing == GridSmoothing::kRobust, "smoothing", "quadratic or robust");
 }
 
 double HeightGrid::At(double x, double y) const {
@@ -30,140 +40,159 @@ double HeightGrid::At(double x, double y) const {
 
 namespace {
 
-// The normal equations of eq. 6-9 live on a 13-point stencil: the bilinear
-// rows couple the 3×3 nodes about each node, the second differences reach
-// two nodes along x and y. Slots in the order of increasing row index.
-constexpr int kSlots = 13;
-constexpr int kOffset[kSlots][2] = {{0, -2}, {-1, -1}, {0, -1}, {1, -1}, {-2, 0}, {-1, 0}, {0, 0},
-                                    {1, 0},  {2, 0},   {-1, 1}, {0, 1},  {1, 1},  {0, 2}};
+// Huber's thresholds in robust σ of the residuals: rows within them are
+// least squares, rows beyond pull with a bounded force. The data rows take
+// Huber's classic 1.345 (95 % of least squares' efficiency on Gaussian
+// noise); the smoothness rows carry the surface's own curvature as well as
+// noise, and keep least squares to 2σ.
+constexpr double kDataHuber = 1.345;
+constexpr double kSmoothHuber = 2.0;
+// A σ below this (mm) is noise-free input; it is not resolved further.
+constexpr double kSigmaFloorMm = 1e-4;
+// Reweighting converges linearly; each step goes this far beyond the
+// reweighted solution (over-relaxation), which halves the solves it takes.
+constexpr double kOverRelaxation = 1.5;
+// Reweighting stops once no node off the edges moves by more than this (mm) …
+constexpr double kConvergedMm = 1e-3;
+// … or after this many solves.
+constexpr int kMaxSolves = 12;
+// A cell whose points lie farther from the surface (RMS) than this many σ of all points is an edge cell.
+constexpr double kEdgeSigmas = 3.0;
+// An edge node is held within the heights measured this many cells around it, widened by kEdgeSigmas·σ.
+constexpr int kEdgeReachCells = 2;
 
-int SlotOf(int di, int dj) {
-  for (int s = 0; s < kSlots; ++s) {
-    if (kOffset[s][0] == di && kOffset[s][1] == dj) return s;
-  }
-  return -1;
+double HuberWeight(double residual, double threshold) {
+  const double a = std::abs(residual);
+  return a <= threshold ? 1.0 : threshold / a;
 }
 
-struct GridGeometry {
-  double x0 = 0, y0 = 0, cell = 1;
-  int nx = 2, ny = 2;
-  int Node(int i, int j) const { return j * nx + i; }
-};
+// Each point's height on the surface z less its measured height, in GridPoints' order.
+std::vector<double> PointResiduals(const GridPoints& points, const GridGeometry& g, const Eigen::VectorXd& z) {
+  std::vector<double> residuals = InterpolatePoints(points, g, z);
+  for (size_t k = 0; k < points.size(); ++k) residuals[k] -= points.z[k];
+  return residuals;
+}
 
-// (AᵀA + λ²LᵀL) z = Aᵀb for one grid.
-struct NormalEquations {
-  Eigen::SparseMatrix<double> matrix;
-  Eigen::VectorXd rhs;
-  double lambda = 0;
-};
-
-// λ is given, or (when negative) τ·‖A‖₁/‖L‖₁ as in gridfit.
-NormalEquations Assemble(const std::vector<Eigen::Vector3d>& points, const GridGeometry& g, double stiffness, double lambda) {
-  const int n = g.nx * g.ny;
-  std::vector<double> data(static_cast<size_t>(n) * kSlots, 0.0), smooth(static_cast<size_t>(n) * kSlots, 0.0);
-  std::vector<double> data_column_sum(n, 0.0), smooth_column_sum(n, 0.0);
-  Eigen::VectorXd rhs = Eigen::VectorXd::Zero(n);
-  // Adds c_a·c_b for the nodes (ia, ja), (ib, jb) of one row to column b.
-  auto add = [&](std::vector<double>& to, int ia, int ja, int ib, int jb, double value) {
-    to[static_cast<size_t>(g.Node(ib, jb)) * kSlots + SlotOf(ia - ib, ja - jb)] += value;
-  };
-  for (const Eigen::Vector3d& p : points) {
-    const double gx = (p.x() - g.x0) / g.cell, gy = (p.y() - g.y0) / g.cell;
-    const int i = std::clamp(static_cast<int>(gx), 0, g.nx - 2), j = std::clamp(static_cast<int>(gy), 0, g.ny - 2);
-    const double fx = gx - i, fy = gy - j;
-    const int ni[4] = {i, i + 1, i, i + 1}, nj[4] = {j, j, j + 1, j + 1};
-    const double w[4] = {(1 - fx) * (1 - fy), fx * (1 - fy), (1 - fx) * fy, fx * fy};
-    for (int a = 0; a < 4; ++a) {
-      rhs[g.Node(ni[a], nj[a])] += w[a] * p.z();
-      data_column_sum[g.Node(ni[a], nj[a])] += std::abs(w[a]);
-      for (int b = 0; b < 4; ++b) add(data, ni[a], nj[a], ni[b], nj[b], w[a] * w[b]);
-    }
-  }
-  // Second differences along x, then along y (eq. 6-8).
-  const double c[3] = {1.0, -2.0, 1.0};
-  for (int j = 0; j < g.ny; ++j) {
-    for (int i = 1; i + 1 < g.nx; ++i) {
-      for (int a = 0; a < 3; ++a) {
-        smooth_column_sum[g.Node(i - 1 + a, j)] += std::abs(c[a]);
-        for (int b = 0; b < 3; ++b) add(smooth, i - 1 + a, j, i - 1 + b, j, c[a] * c[b]);
-      }
-    }
-  }
+// Huber weights for the data rows and the smoothness rows of the surface z,
+// each family scaled by its own robust σ, re-estimated from z (the
+// smoothness rows' over the nodes with data, so empty margins do not shrink it).
+RowWeights RobustWeights(const GridPoints& points, const GridGeometry& g, const cv::Mat& support, const Eigen::VectorXd& z) {
+  RowWeights w;
+  const std::vector<double> residuals = PointResiduals(points, g, z);
+  const double data_threshold = kDataHuber * std::max(kSigmaFloorMm, RobustSigma(residuals));
+  w.points.resize(points.size());
+  for (size_t k = 0; k < points.size(); ++k) w.points[k] = HuberWeight(residuals[k], data_threshold);
+  std::vector<double> along_x, along_y, sampled;
+  SecondDifferences(z, g, &along_x, &along_y);
   for (int j = 1; j + 1 < g.ny; ++j) {
-    for (int i = 0; i < g.nx; ++i) {
-      for (int a = 0; a < 3; ++a) {
-        smooth_column_sum[g.Node(i, j - 1 + a)] += std::abs(c[a]);
-        for (int b = 0; b < 3; ++b) add(smooth, i, j - 1 + a, i, j - 1 + b, c[a] * c[b]);
-      }
+    const uint8_t* s = support.ptr<uint8_t>(j);
+    for (int i = 1; i + 1 < g.nx; ++i) {
+      if (!s[i]) continue;
+      sampled.push_back(along_x[g.Node(i, j)]);
+      sampled.push_back(along_y[g.Node(i, j)]);
     }
   }
-  const double data_norm = *std::max_element(data_column_sum.begin(), data_column_sum.end());
-  const double smooth_norm = *std::max_element(smooth_column_sum.begin(), smooth_column_sum.end());
-  if (lambda < 0) lambda = stiffness * data_norm / std::max(1e-12, smooth_norm);
-
-  NormalEquations out;
-  out.rhs = rhs;
-  out.lambda = lambda;
-  out.matrix.resize(n, n);
-  out.matrix.reserve(static_cast<Eigen::Index>(n) * kSlots);
-  for (int jc = 0; jc < g.ny; ++jc) {
-    for (int ic = 0; ic < g.nx; ++ic) {
-      const int column = g.Node(ic, jc);
-      out.matrix.startVec(column);
-      for (int s = 0; s < kSlots; ++s) {
-        const int i = ic + kOffset[s][0], j = jc + kOffset[s][1];
-        if (i < 0 || j < 0 || i >= g.nx || j >= g.ny) continue;
-        const size_t k = static_cast<size_t>(column) * kSlots + s;
-        out.matrix.insertBack(g.Node(i, j), column) = data[k] + lambda * lambda * smooth[k];
-      }
-    }
+  const double smooth_threshold = kSmoothHuber * std::max(kSigmaFloorMm, sampled.empty() ? 0.0 : RobustSigma(sampled));
+  w.along_x.resize(along_x.size());
+  w.along_y.resize(along_y.size());
+  for (size_t n = 0; n < along_x.size(); ++n) {
+    w.along_x[n] = HuberWeight(along_x[n], smooth_threshold);
+    w.along_y[n] = HuberWeight(along_y[n], smooth_threshold);
   }
-  out.matrix.finalize();
-  return out;
+  return w;
 }
 
-// Grids up to this many nodes are solved directly.
-constexpr int kDirectNodes = 64 * 64;
-// The share of nodes next to data above which a grid counts as covered.
-constexpr double kCoveredShare = 0.9;
+// Solves reweighted systems, each from the last answer: conjugate gradients,
+// which need few iterations for the local change a reweighting makes; the
+// factorisation (its pattern analysed once) where they do not converge.
+class Resolver {
+ public:
+  Eigen::VectorXd Solve(const NormalEquations& system, const Eigen::VectorXd& start) {
+    Eigen::VectorXd z = start;
+    if (!factorise_ && ConjugateGradients(system, 1e-8, 1000, &z)) return z;
+    factorise_ = true;  // a stiff system: factorise from now on
+    const Eigen::SparseMatrix<double> lower = system.matrix.LowerTriangle();
+    if (!analysed_) ldlt_.analyzePattern(lower);
+    analysed_ = true;
+    ldlt_.factorize(lower);
+    if (ldlt_.info() != Eigen::Success) throw Error("height grid: the least-squares system could not be factorised");
+    return ldlt_.solve(system.rhs);
+  }
 
-Eigen::VectorXd Factorised(const NormalEquations& system) {
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(system.matrix);
-  if (solver.info() != Eigen::Success) throw Error("height grid: the least-squares system could not be factorised");
-  return solver.solve(system.rhs);
+ private:
+  bool factorise_ = false;
+  bool analysed_ = false;
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower> ldlt_;
+};
+
+// The nodes of cells whose points' RMS distance from the surface exceeds
+// kEdgeSigmas·σ, σ the robust spread of all the points about it.
+cv::Mat EdgeNodes(const GridPoints& points, const GridGeometry& g, const Eigen::VectorXd& z, double* noise) {
+  const std::vector<double> residuals = PointResiduals(points, g, z);
+  *noise = residuals.empty() ? 0.0 : RobustSigma(residuals);
+  const double limit = kEdgeSigmas * std::max(kSigmaFloorMm, *noise);
+  cv::Mat edges = cv::Mat::zeros(g.ny, g.nx, CV_8U);
+  ForEachCell(points, g, [&](int, int corner, int begin, int end) {
+    double sum2 = 0;
+    for (int k = begin; k < end; ++k) sum2 += residuals[k] * residuals[k];
+    if (sum2 <= limit * limit * (end - begin)) return;
+    uint8_t* e = edges.data + corner;
+    e[0] = e[1] = e[g.nx] = e[g.nx + 1] = 255;
+  });
+  return edges;
 }
 
-// Coarse to fine: the same fit on a grid of twice the cell, interpolated,
-// starts conjugate gradients on this one, which then only has to remove
-// the fine detail (a cascadic multigrid). The smallest grid is factorised.
-// A second difference over cell h is h²·z'', summed over 1/h² nodes, so
-// λ/2 on the coarse grid asks for the same smoothness ∫z''² as λ here.
-// Where large parts of the grid hold no data, the smoothness rows alone
-// decide there and conjugate gradients crawl: `direct` factorises at once.
-Eigen::VectorXd Solve(const std::vector<Eigen::Vector3d>& points, const GridGeometry& g, double stiffness, double lambda, bool direct) {
-  const NormalEquations system = Assemble(points, g, stiffness, lambda);
-  const int n = g.nx * g.ny;
-  if (direct || n <= kDirectNodes || g.nx < 8 || g.ny < 8) return Factorised(system);
-  GridGeometry coarse = g;
-  coarse.cell = 2 * g.cell;
-  coarse.nx = (g.nx + 2) / 2;
-  coarse.ny = (g.ny + 2) / 2;
-  const Eigen::VectorXd zc = Solve(points, coarse, stiffness, 0.5 * system.lambda, false);
-  Eigen::VectorXd guess(n);
+// The lowest and highest height measured within kEdgeReachCells of each node (lo > hi: none).
+void MeasuredRange(const GridPoints& points, const GridGeometry& g, std::vector<double>* lo, std::vector<double>* hi) {
+  std::vector<double> cell_lo(g.Cells(), 1e300), cell_hi(g.Cells(), -1e300);
+  ForEachCell(points, g, [&](int c, int, int begin, int end) {
+    const auto [low, high] = std::minmax_element(points.z.begin() + begin, points.z.begin() + end);
+    cell_lo[c] = *low;
+    cell_hi[c] = *high;
+  });
+  lo->assign(g.Nodes(), 1e300);
+  hi->assign(g.Nodes(), -1e300);
   for (int j = 0; j < g.ny; ++j) {
     for (int i = 0; i < g.nx; ++i) {
-      const int ic = std::min(i / 2, coarse.nx - 2), jc = std::min(j / 2, coarse.ny - 2);
-      const double fx = 0.5 * i - ic, fy = 0.5 * j - jc;
-      guess[g.Node(i, j)] = (1 - fy) * ((1 - fx) * zc[coarse.Node(ic, jc)] + fx * zc[coarse.Node(ic + 1, jc)]) +
-                            fy * ((1 - fx) * zc[coarse.Node(ic, jc + 1)] + fx * zc[coarse.Node(ic + 1, jc + 1)]);
+      const int n = g.Node(i, j);
+      for (int cj = std::max(0, j - kEdgeReachCells); cj <= std::min(g.ny - 2, j + kEdgeReachCells - 1); ++cj) {
+        for (int ci = std::max(0, i - kEdgeReachCells); ci <= std::min(g.nx - 2, i + kEdgeReachCells - 1); ++ci) {
+          (*lo)[n] = std::min((*lo)[n], cell_lo[cj * g.CellsX() + ci]);
+          (*hi)[n] = std::max((*hi)[n], cell_hi[cj * g.CellsX() + ci]);
+        }
+      }
     }
   }
-  Eigen::ConjugateGradient<Eigen::SparseMatrix<double>, Eigen::Lower | Eigen::Upper> cg(system.matrix);
-  cg.setTolerance(1e-10);
-  cg.setMaxIterations(g.nx + g.ny);
-  const Eigen::VectorXd z = cg.solveWithGuess(system.rhs, guess);
-  // Rare (large holes make the system stiff): the exact factorisation.
-  return cg.info() == Eigen::Success ? z : Factorised(system);
+}
+
+// Iteratively reweighted least squares from the plain fit z: Huber weights
+// from the last surface, a solve, over-relaxed; until the nodes off the
+// edges settle. Least squares on the mixed heights of cells that straddle a
+// step lets an edge node swing beyond both levels (nothing pins it once its
+// smoothness rows give way); it is held within the heights measured around
+// it instead. Edge nodes may flip between the levels they straddle and are
+// not waited for. Returns the number of solves.
+int Reweight(const GridPoints& points, const GridGeometry& g, double stiffness, double lambda, const cv::Mat& support, Eigen::VectorXd* z) {
+  std::vector<double> lo, hi;
+  MeasuredRange(points, g, &lo, &hi);
+  Resolver resolver;
+  int solves = 1;
+  while (solves < kMaxSolves) {
+    const NormalEquations system = AssembleGrid(points, g, stiffness, lambda, RobustWeights(points, g, support, *z));
+    Eigen::VectorXd next = *z + kOverRelaxation * (resolver.Solve(system, *z) - *z);
+    ++solves;
+    double noise = 0;
+    const cv::Mat edges = EdgeNodes(points, g, next, &noise);
+    const double margin = kEdgeSigmas * std::max(kSigmaFloorMm, noise);
+    double moved = 0;
+    for (int n = 0; n < next.size(); ++n) {
+      if (edges.data[n] && lo[n] <= hi[n]) next[n] = std::clamp(next[n], lo[n] - margin, hi[n] + margin);
+      if (support.data[n] && !edges.data[n]) moved = std::max(moved, std::abs(next[n] - (*z)[n]));
+    }
+    *z = std::move(next);
+    if (moved <= kConvergedMm) break;
+  }
+  return solves;
 }
 
 }  // namespace
@@ -182,6 +211,7 @@ HeightGrid FitHeightGrid(const std::vector<Eigen::Vector3d>& points, const Heigh
   grid.cell = options.cell_mm;
   grid.x0 = xmin - options.margin_mm;
   grid.y0 = ymin - options.margin_mm;
+  grid.smoothing = options.smoothing;
   const int nx = std::max(2, static_cast<int>(std::ceil((xmax + options.margin_mm - grid.x0) / grid.cell)) + 1);
   const int ny = std::max(2, static_cast<int>(std::ceil((ymax + options.margin_mm - grid.y0) / grid.cell)) + 1);
   if (static_cast<double>(nx) * ny > 4e6) {
@@ -193,19 +223,21 @@ HeightGrid FitHeightGrid(const std::vector<Eigen::Vector3d>& points, const Heigh
   geometry.cell = grid.cell;
   geometry.nx = nx;
   geometry.ny = ny;
+  const GridPoints located = LocatePoints(points, geometry);
   grid.support = cv::Mat::zeros(ny, nx, CV_8U);
-  for (const Eigen::Vector3d& p : points) {
-    const int i = std::clamp(static_cast<int>((p.x() - grid.x0) / grid.cell), 0, nx - 2);
-    const int j = std::clamp(static_cast<int>((p.y() - grid.y0) / grid.cell), 0, ny - 2);
-    for (int dj = 0; dj <= 1; ++dj)
-      for (int di = 0; di <= 1; ++di) grid.support.at<uint8_t>(j + dj, i + di) = 255;
-  }
+  ForEachCell(located, geometry, [&](int, int corner, int, int) {
+    uint8_t* s = grid.support.data + corner;
+    s[0] = s[1] = s[nx] = s[nx + 1] = 255;
+  });
   // Mostly covered grids (a dense scan) go coarse to fine; sparse ones are factorised.
-  const bool sparse_data = cv::countNonZero(grid.support) < kCoveredShare * grid.support.total();
-  const Eigen::VectorXd z = Solve(points, geometry, options.stiffness, -1.0, sparse_data || options.always_factorise);
+  constexpr double kCoveredShare = 0.9;
+  const bool direct = options.always_factorise || cv::countNonZero(grid.support) < kCoveredShare * grid.support.total();
+  double lambda = 0;
+  Eigen::VectorXd z = SolveGrid(points, located, geometry, options.stiffness, direct, &lambda);
+  grid.solves = options.smoothing == GridSmoothing::kRobust ? Reweight(located, geometry, options.stiffness, lambda, grid.support, &z) : 1;
   grid.heights = cv::Mat(ny, nx, CV_32F);
-  for (int j = 0; j < ny; ++j)
-    for (int i = 0; i < nx; ++i) grid.heights.at<float>(j, i) = static_cast<float>(z[geometry.Node(i, j)]);
+  for (int n = 0; n < geometry.Nodes(); ++n) grid.heights.at<float>(n / nx, n % nx) = static_cast<float>(z[n]);
+  grid.edges = EdgeNodes(located, geometry, z, &grid.noise_mm);
   return grid;
 }
 
