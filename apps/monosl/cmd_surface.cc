@@ -18,7 +18,8 @@ struct SurfaceCliOptions {
   std::vector<std::string> backgrounds;
   std::string sensor = "thesis";
   std::string poses;
-  std::string ply, grid_tiff, grid_png, grid_mesh;
+  std::string ply, grid_tiff, grid_png, grid_mesh, grid_edges;
+  std::string smoothing = "robust";
   std::string reference_axis = "0,0,1";
   double cell = 1.0, stiffness = 1.0;
   std::optional<double> footprint;
@@ -34,10 +35,12 @@ surface::SurfaceOptions ToOptions(const SurfaceCliOptions& o) {
   const std::vector<double> axis = ParseNumberList(o.reference_axis, "--reference-axis", 3);
   s.plane.reference_axis = Eigen::Vector3d(axis[0], axis[1], axis[2]);
   s.check_working_range = !o.no_range_check;
-  if (!o.grid_tiff.empty() || !o.grid_png.empty() || !o.grid_mesh.empty() || o.footprint) {
+  const surface::GridSmoothing smoothing = surface::GridSmoothingFromString(o.smoothing);
+  if (!o.grid_tiff.empty() || !o.grid_png.empty() || !o.grid_mesh.empty() || !o.grid_edges.empty() || o.footprint) {
     surface::HeightGridOptions grid;
     grid.cell_mm = o.cell;
     grid.stiffness = o.stiffness;
+    grid.smoothing = smoothing;
     s.grid = grid;
   }
   if (o.footprint) {
@@ -61,12 +64,17 @@ void PrintSummary(const surface::SurfaceMeasurement& m, size_t images) {
   } else {
     std::printf("no plane: %s — %s\n", io::ToString(plane.status), plane.reason.c_str());
   }
+  if (m.grid) {
+    const surface::HeightGrid& g = *m.grid;
+    std::printf("height grid: %d×%d nodes of %.3g mm, %s smoothing (%d solve%s), points' σ about it %.4f mm, %d edge nodes\n", g.cols(),
+                g.rows(), g.cell, surface::ToString(g.smoothing), g.solves, g.solves == 1 ? "" : "s", g.noise_mm, cv::countNonZero(g.edges));
+  }
   if (m.landing) std::printf("landing site: %s — %s\n", io::ToString(m.landing->verdict), m.landing->reason.c_str());
 }
 
 // The plane (and landing site) of every image or video frame on its own, on several threads.
 void RunStream(const SurfaceCliOptions& o, const Sensor& sensor, const surface::SurfaceOptions& options) {
-  if (!o.poses.empty() || !o.ply.empty() || !o.grid_tiff.empty() || !o.grid_png.empty() || !o.grid_mesh.empty()) {
+  if (!o.poses.empty() || !o.ply.empty() || !o.grid_tiff.empty() || !o.grid_png.empty() || !o.grid_mesh.empty() || !o.grid_edges.empty()) {
     throw Error("--poses, --ply and the grid files are for one measurement; leave them out when measuring every frame");
   }
   StreamOptions stream = o.stream;
@@ -92,7 +100,8 @@ void RunStream(const SurfaceCliOptions& o, const Sensor& sensor, const surface::
 void Run(const SurfaceCliOptions& o) {
   std::vector<std::string> inputs = o.images;
   inputs.insert(inputs.end(), o.backgrounds.begin(), o.backgrounds.end());
-  for (const auto& [path, option] : {std::pair{o.ply, "--ply"}, {o.grid_tiff, "--grid"}, {o.grid_png, "--grid-png"}, {o.grid_mesh, "--grid-mesh"}}) {
+  for (const auto& [path, option] : {std::pair{o.ply, "--ply"}, {o.grid_tiff, "--grid"}, {o.grid_png, "--grid-png"}, {o.grid_mesh, "--grid-mesh"},
+                                       {o.grid_edges, "--grid-edges"}}) {
     if (!path.empty()) RequireOutputPath(path, inputs, option);
   }
   const Sensor sensor = LoadSensorArgument(o.sensor);
@@ -115,6 +124,7 @@ void Run(const SurfaceCliOptions& o) {
     if (!o.grid_tiff.empty()) io::WriteGridTiff(o.grid_tiff, *m.grid);
     if (!o.grid_png.empty()) io::WriteGridPng(o.grid_png, *m.grid);
     if (!o.grid_mesh.empty()) io::WriteGridMeshPly(o.grid_mesh, *m.grid);
+    if (!o.grid_edges.empty()) io::WriteGridEdges(o.grid_edges, *m.grid);
   }
   if (o.json) {
     PrintJson(io::SurfaceToJson(m, o.images));
@@ -144,6 +154,8 @@ void AddSurfaceCommand(CLI::App& app) {
   command->add_option("--grid", o->grid_tiff, "write the height grid as a 32-bit float TIFF");
   command->add_option("--grid-png", o->grid_png, "write the height grid as a colour PNG");
   command->add_option("--grid-mesh", o->grid_mesh, "write the height grid as a PLY mesh");
+  command->add_option("--grid-edges", o->grid_edges, "write the grid's edge mask (8-bit PNG or TIFF, 255 on nodes that straddle a step)");
+  command->add_option("--smoothing", o->smoothing, "grid smoothing: robust (keeps steps) or quadratic (thesis eq. 6-9)")->capture_default_str();
   command->add_option("--cell", o->cell, "grid cell, > 0 mm")->capture_default_str();
   command->add_option("--stiffness", o->stiffness, "grid stiffness τ (thesis eq. 6-9, relative), > 0")->capture_default_str();
   command->add_option("--footprint", o->footprint, "landing-site footprint side, > 0 mm: assess the ground within it");

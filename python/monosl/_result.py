@@ -51,7 +51,7 @@ class GapFlushResult(Result):
 
 
 class SurfaceResult(Result):
-    """A surface: plane, frames, grid, landing; cloud (N×3), cloud_planes, cloud_frames, grid_heights, grid_support."""
+    """A surface: plane, frames, grid, landing; cloud (N×3), cloud_planes, cloud_frames, grid_heights, grid_support, grid_edges."""
 
 
 class SlipReading(Result):

@@ -52,6 +52,7 @@ class SurfaceResult(Result):
     cloud_frames: npt.NDArray[np.int32]
     grid_heights: npt.NDArray[np.float64]
     grid_support: npt.NDArray[np.bool_]
+    grid_edges: npt.NDArray[np.bool_]
 
 class SlipReading(Result):
     status: str

@@ -97,6 +97,10 @@ py::dict SurfaceArrays(const surface::SurfaceMeasurement& m) {
     for (int y = 0; y < m.grid->support.rows; ++y)
       for (int x = 0; x < m.grid->support.cols; ++x) support.mutable_at(y, x) = m.grid->support.at<uint8_t>(y, x) != 0;
     arrays["grid_support"] = support;
+    py::array_t<bool> edges({m.grid->edges.rows, m.grid->edges.cols});
+    for (int y = 0; y < m.grid->edges.rows; ++y)
+      for (int x = 0; x < m.grid->edges.cols; ++x) edges.mutable_at(y, x) = m.grid->edges.at<uint8_t>(y, x) != 0;
+    arrays["grid_edges"] = edges;
   }
   return arrays;
 }
@@ -164,8 +168,8 @@ void BindMeasurements(py::module_& m) {
                "        grid=None, landing=None, stripes=None, names=[]) -> SurfaceResult\n\n"
                "The plane of one frame or of several fused by their sensor poses (4×4 world_from_laser each). grid and\n"
                "landing: True or a dict of options (landing implies a grid). names: the frames' names in to_dict().\n"
-               "Arrays: cloud (N×3 float64, mm), cloud_planes, cloud_frames (N int), grid_heights (H×W float64, mm) and\n"
-               "grid_support (H×W bool) with a grid.\nGrid options:\n" +
+               "Arrays: cloud (N×3 float64, mm), cloud_planes, cloud_frames (N int), grid_heights (H×W float64, mm),\n"
+               "grid_support and grid_edges (H×W bool: nodes with data, nodes that straddle a step) with a grid.\nGrid options:\n" +
                OptionsDoc(GridFields()) + "Landing options:\n" + OptionsDoc(LandingFields()))
                   .c_str());
 }

@@ -116,6 +116,9 @@ const std::vector<Field<surface::HeightGridOptions>>& GridFields() {
       MONOSL_FIELD(O, cell_mm, "grid spacing (mm)"),
       MONOSL_FIELD(O, stiffness, "τ of thesis eq. 6-9, relative: larger is smoother"),
       MONOSL_FIELD(O, margin_mm, "extra border around the points (mm)"),
+      {"smoothing", "'robust' (Huber weights: keeps steps; the default) or 'quadratic' (thesis eq. 6-9)",
+       [](O& o, const py::handle& v) { o.smoothing = surface::GridSmoothingFromString(v.cast<std::string>()); },
+       [](const O& o) { return py::object(py::str(surface::ToString(o.smoothing))); }},
       MONOSL_FIELD(O, always_factorise, "solve by sparse Cholesky even where conjugate gradients would"),
   };
   return fields;

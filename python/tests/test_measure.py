@@ -65,11 +65,22 @@ def test_surface_plane_grid_and_landing():
     assert abs(r.angle_deg - truth["angle_deg"]) < 0.1
     assert r.cloud.shape[1] == 3 and r.cloud.dtype == np.float64 and len(r.cloud) == len(r.cloud_planes)
     assert r.grid_heights.shape == r.grid_support.shape and r.grid_support.dtype == bool
+    assert r.grid_edges.shape == r.grid_support.shape and r.grid_edges.dtype == bool
+    assert r.grid["smoothing"] == "robust" and r.grid["edge_nodes"] == r.grid_edges.sum()
     assert r.landing["verdict"] in ("safe", "unsafe", "unknown")
     # The cloud is flat: the RMS distance of its points from their best plane is the reported flatness.
     centred = r.cloud - r.cloud.mean(axis=0)
     rms = np.linalg.svd(centred, compute_uv=False)[2] / np.sqrt(len(r.cloud))
     assert rms < 0.1 and abs(rms - r.rms_mm) < 0.02
+
+
+def test_surface_grid_smoothing_is_an_option():
+    sensor = small_sensor()
+    sim = monosl.simulate.render("plane", sensor=sensor, parameters={"angle": 10}, render={"supersampling": 1})
+    quadratic = monosl.surface.measure(sensor, sim.images[0], sim.laser_off[0], grid={"cell_mm": 2.0, "smoothing": "quadratic"})
+    assert quadratic.grid["smoothing"] == "quadratic" and quadratic.grid["solves"] == 1
+    with pytest.raises(Exception, match="choose quadratic or robust"):
+        monosl.surface.measure(sensor, sim.images[0], sim.laser_off[0], grid={"smoothing": "tv"})
 
 
 def _without_times(value):

@@ -29,6 +29,13 @@ fails 'one --background per image' "$monosl" gapflush --sensor "$dir/s1a/sensor.
 grep -q '"status":"ok"' "$dir/plane.json"
 near "$(number angle_deg "$dir/plane.json")" 30.55 0.05
 near "$(number range_mm "$dir/plane.json")" 220 0.05
+# The height grid of a flat frame with its edge mask: nothing straddles a step; a smoothing by a wrong name is refused.
+"$monosl" surface --sensor "$dir/plane/sensor.yaml" --json --background "$dir/plane/image_off.png" "$dir/plane/image.png" \
+  --cell 2 --smoothing quadratic --grid-edges "$dir/edges.png" >"$dir/grid.json"
+grep -q '"smoothing":"quadratic"' "$dir/grid.json"
+grep -q '"edge_nodes":0' "$dir/grid.json"
+test -s "$dir/edges.png"
+fails 'choose quadratic or robust' "$monosl" surface --sensor "$dir/plane/sensor.yaml" --smoothing tv --grid "$dir/h.tiff" "$dir/plane/image.png"
 
 "$monosl" stripes --sensor "$dir/plane/sensor.yaml" --json --background "$dir/plane/image_off.png" "$dir/plane/image.png" >"$dir/stripes.json"
 test "$(grep -o '"plane":[0-4]' "$dir/stripes.json" | sort -u | wc -l)" -eq 5

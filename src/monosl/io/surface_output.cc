@@ -102,6 +102,10 @@ void WriteGridPng(const std::string& path, const surface::HeightGrid& grid) {
   WriteImage(path, colour);
 }
 
+void WriteGridEdges(const std::string& path, const surface::HeightGrid& grid) {
+  WriteImage(path, grid.edges.empty() ? cv::Mat(cv::Mat::zeros(grid.heights.size(), CV_8U)) : grid.edges);
+}
+
 json PlaneToJson(const surface::PlaneEstimate& p) {
   json out;
   out["status"] = ToString(p.status);
@@ -124,8 +128,16 @@ json LandingToJson(const surface::LandingAssessment& l) {
 }
 
 json GridToJson(const surface::HeightGrid& g) {
-  return {{"x0_mm", g.x0}, {"y0_mm", g.y0}, {"cell_mm", g.cell}, {"columns", g.cols()}, {"rows", g.rows()},
-          {"supported_nodes", cv::countNonZero(g.support)}};
+  return {{"x0_mm", g.x0},
+          {"y0_mm", g.y0},
+          {"cell_mm", g.cell},
+          {"columns", g.cols()},
+          {"rows", g.rows()},
+          {"supported_nodes", cv::countNonZero(g.support)},
+          {"smoothing", surface::ToString(g.smoothing)},
+          {"solves", g.solves},
+          {"noise_mm", JsonNumber(g.noise_mm)},
+          {"edge_nodes", g.edges.empty() ? 0 : cv::countNonZero(g.edges)}};
 }
 
 json SurfaceToJson(const surface::SurfaceMeasurement& m, const std::vector<std::string>& images) {

@@ -23,6 +23,9 @@ void WriteGridTiff(const std::string& path, const surface::HeightGrid& grid);
 // A colour-coded PNG of the heights for a person to look at (turbo colour
 // map from the lowest to the highest supported node, black without data).
 void WriteGridPng(const std::string& path, const surface::HeightGrid& grid);
+// The edge mask, 8-bit (PNG or TIFF by the extension), node for node like
+// the heights: 255 where the node's cells straddle a step, 0 elsewhere.
+void WriteGridEdges(const std::string& path, const surface::HeightGrid& grid);
 
 nlohmann::json PlaneToJson(const surface::PlaneEstimate& plane);
 nlohmann::json LandingToJson(const surface::LandingAssessment& landing);

@@ -57,5 +57,25 @@ TEST(SurfaceOutput, GridTiffIsFloatWithNaNWhereThereIsNoData) {
   EXPECT_NE(text.str().find("element face 2"), std::string::npos);  // only the left cell has four supported nodes
 }
 
+TEST(SurfaceOutput, EdgeMaskFileAndJsonSayWhichNodesStraddleAStep) {
+  surface::HeightGrid grid;
+  grid.heights = cv::Mat::zeros(2, 3, CV_32F);
+  grid.support = cv::Mat(2, 3, CV_8U, cv::Scalar(255));
+  grid.edges = (cv::Mat_<uint8_t>(2, 3) << 0, 255, 255, 0, 0, 255);
+  grid.smoothing = surface::GridSmoothing::kRobust;
+  grid.solves = 4;
+  grid.noise_mm = 0.02;
+  const std::string png = Temp("edges.png");
+  WriteGridEdges(png, grid);
+  const cv::Mat back = cv::imread(png, cv::IMREAD_UNCHANGED);
+  ASSERT_EQ(back.type(), CV_8U);
+  EXPECT_EQ(cv::countNonZero(back != grid.edges), 0);
+  const nlohmann::json json = GridToJson(grid);
+  EXPECT_EQ(json["edge_nodes"], 3);
+  EXPECT_EQ(json["smoothing"], "robust");
+  EXPECT_EQ(json["solves"], 4);
+  EXPECT_DOUBLE_EQ(json["noise_mm"].get<double>(), 0.02);
+}
+
 }  // namespace
 }  // namespace monosl::io

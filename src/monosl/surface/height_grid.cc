@@ -2,6 +2,8 @@
 
 #include <Eigen/IterativeLinearSolvers>
 #include <Eigen/SparseCholesky>
+#include <opencv2/imgproc.hpp>
+
 #include <algorithm>
 #include <cmath>
 
@@ -60,6 +62,11 @@ constexpr int kMaxSolves = 12;
 constexpr double kEdgeSigmas = 3.0;
 // An edge node is held within the heights measured this many cells around it, widened by kEdgeSigmas·σ.
 constexpr int kEdgeReachCells = 2;
+// Nodes the points hardly touch this close to an edge cell (a step's shadow,
+// a gap at its foot) are interpolated across the step, not measured.
+constexpr int kUnmeasuredReachCells = 4;
+// σ of a normal distribution per median absolute deviation.
+constexpr double kMadToSigma = 1.4826;
 
 double HuberWeight(double residual, double threshold) {
   const double a = std::abs(residual);
@@ -92,7 +99,16 @@ RowWeights RobustWeights(const GridPoints& points, const GridGeometry& g, const 
       sampled.push_back(along_y[g.Node(i, j)]);
     }
   }
-  const double smooth_threshold = kSmoothHuber * std::max(kSigmaFloorMm, sampled.empty() ? 0.0 : RobustSigma(sampled));
+  // A smoothness row's residual is the second difference itself, so its
+  // scale is taken about zero, not about the median: on a curved surface the
+  // median is the curvature, and rows that only carry it keep their weight.
+  double smooth_scale = 0;
+  if (!sampled.empty()) {
+    smooth_scale = RobustSigma(sampled);
+    for (double& v : sampled) v = std::abs(v);
+    smooth_scale = std::max(smooth_scale, kMadToSigma * Median(sampled));
+  }
+  const double smooth_threshold = kSmoothHuber * std::max(kSigmaFloorMm, smooth_scale);
   w.along_x.resize(along_x.size());
   w.along_y.resize(along_y.size());
   for (size_t n = 0; n < along_x.size(); ++n) {
@@ -125,20 +141,39 @@ class Resolver {
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower> ldlt_;
 };
 
-// The nodes of cells whose points' RMS distance from the surface exceeds
-// kEdgeSigmas·σ, σ the robust spread of all the points about it.
+// The edge nodes: the corners of cells whose points' RMS distance from the
+// surface exceeds kEdgeSigmas·σ (σ the robust spread of all the points
+// about it), and, within kUnmeasuredReachCells of those, the nodes whose height
+// the points hardly touch (their bilinear weights sum to less than half a
+// point): those are interpolated across the step, not measured.
 cv::Mat EdgeNodes(const GridPoints& points, const GridGeometry& g, const Eigen::VectorXd& z, double* noise) {
   const std::vector<double> residuals = PointResiduals(points, g, z);
   *noise = residuals.empty() ? 0.0 : RobustSigma(residuals);
   const double limit = kEdgeSigmas * std::max(kSigmaFloorMm, *noise);
   cv::Mat edges = cv::Mat::zeros(g.ny, g.nx, CV_8U);
+  cv::Mat weight = cv::Mat::zeros(g.ny, g.nx, CV_64F);
   ForEachCell(points, g, [&](int, int corner, int begin, int end) {
-    double sum2 = 0;
-    for (int k = begin; k < end; ++k) sum2 += residuals[k] * residuals[k];
+    double sum2 = 0, w[4] = {0};
+    for (int k = begin; k < end; ++k) {
+      sum2 += residuals[k] * residuals[k];
+      const double fx = points.fx[k], fy = points.fy[k];
+      w[0] += (1 - fx) * (1 - fy);
+      w[1] += fx * (1 - fy);
+      w[2] += (1 - fx) * fy;
+      w[3] += fx * fy;
+    }
+    double* nodes = reinterpret_cast<double*>(weight.data) + corner;
+    nodes[0] += w[0];
+    nodes[1] += w[1];
+    nodes[g.nx] += w[2];
+    nodes[g.nx + 1] += w[3];
     if (sum2 <= limit * limit * (end - begin)) return;
     uint8_t* e = edges.data + corner;
     e[0] = e[1] = e[g.nx] = e[g.nx + 1] = 255;
   });
+  cv::Mat near_edges;
+  cv::dilate(edges, near_edges, cv::Mat::ones(2 * kUnmeasuredReachCells + 1, 2 * kUnmeasuredReachCells + 1, CV_8U));
+  edges.setTo(255, near_edges & (weight < 0.5) & (weight > 0));
   return edges;
 }
 

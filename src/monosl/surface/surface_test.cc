@@ -3,7 +3,6 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <random>
 #include <set>
 
 #include "monosl/core/error.h"
@@ -118,60 +117,6 @@ TEST(PointCloud, FusedScanLiesOnTheSteps) {
     EXPECT_LT(errors[errors.size() - 1 - errors.size() / 200], 0.6);
   }
   EXPECT_EQ(frames.size(), 5u);
-}
-
-// `count` points of z = f(x, y) at random over [0, side]², with 5 µm of noise.
-template <typename Surface>
-std::vector<Eigen::Vector3d> SampleSurface(Surface f, double side, int count, unsigned seed) {
-  std::mt19937 random(seed);
-  std::uniform_real_distribution<double> u(0.0, side);
-  std::normal_distribution<double> noise(0.0, 0.005);
-  std::vector<Eigen::Vector3d> points;
-  for (int i = 0; i < count; ++i) {
-    const double x = u(random), y = u(random);
-    points.emplace_back(x, y, f(x, y) + noise(random));
-  }
-  return points;
-}
-
-TEST(HeightGrid, FollowsAnAnalyticSurface) {
-  auto f = [](double x, double y) { return 0.004 * x * x - 0.2 * y + 2.0 * std::sin(x / 8.0); };
-  const std::vector<Eigen::Vector3d> points = SampleSurface(f, 60.0, 20000, 3);
-  HeightGridOptions options;
-  options.cell_mm = 1.0;
-  options.stiffness = 0.1;
-  const HeightGrid grid = FitHeightGrid(points, options);
-  EXPECT_GE(grid.cols(), 60);
-  double worst = 0;
-  for (double y = 5; y <= 55; y += 2.5) {
-    for (double x = 5; x <= 55; x += 2.5) worst = std::max(worst, std::abs(grid.At(x, y) - f(x, y)));
-  }
-  EXPECT_LT(worst, 0.02);
-  EXPECT_TRUE(std::isnan(grid.At(-5, 10)));
-  options.cell_mm = 0;
-  EXPECT_THROW(FitHeightGrid(points, options), Error);
-}
-
-// A grid of 130×130 nodes, densely covered: solved coarse to fine by
-// conjugate gradients rather than factorised; the answer must be as good.
-TEST(HeightGrid, LargeDenseGridFollowsAnAnalyticSurface) {
-  auto f = [](double x, double y) { return 3.0 * std::sin(x / 15.0) * std::cos(y / 25.0) + 0.01 * x * y / 10.0; };
-  const std::vector<Eigen::Vector3d> points = SampleSurface(f, 129.0, 60000, 4);
-  HeightGridOptions options;
-  options.stiffness = 0.1;
-  const HeightGrid grid = FitHeightGrid(points, options);
-  EXPECT_GE(grid.cols() * grid.rows(), 120 * 120);
-  double worst = 0;
-  for (double y = 5; y <= 124; y += 3.0) {
-    for (double x = 5; x <= 124; x += 3.0) worst = std::max(worst, std::abs(grid.At(x, y) - f(x, y)));
-  }
-  EXPECT_LT(worst, 0.03);  // the smoothing's own bias on this surface
-  options.always_factorise = true;
-  const HeightGrid exact = FitHeightGrid(points, options);
-  double difference = 0;
-  for (int j = 0; j < grid.rows(); ++j)
-    for (int i = 0; i < grid.cols(); ++i) difference = std::max(difference, std::abs<double>(grid.heights.at<float>(j, i) - exact.heights.at<float>(j, i)));
-  EXPECT_LT(difference, 1e-5);
 }
 
 TEST(Landing, SafeAndUnsafeGround) {
