@@ -54,8 +54,12 @@ constexpr double kSigmaFloorMm = 1e-4;
 // Reweighting converges linearly; each step goes this far beyond the
 // reweighted solution (over-relaxation), which halves the solves it takes.
 constexpr double kOverRelaxation = 1.5;
-// Reweighting stops once no node off the edges moves by more than this (mm) …
+// Reweighting stops once kSettledShare of the nodes off the edges move by
+// no more than this (mm) between solves … (the rest are nodes the points
+// barely determine, in a sparse scan: they may wander by more without
+// changing any height a user reads)
 constexpr double kConvergedMm = 1e-3;
+constexpr double kSettledShare = 0.99;
 // … or after this many solves.
 constexpr int kMaxSolves = 12;
 // A cell whose points lie farther from the surface (RMS) than this many σ of all points is an edge cell.
@@ -67,6 +71,13 @@ constexpr int kEdgeReachCells = 2;
 constexpr int kUnmeasuredReachCells = 4;
 // σ of a normal distribution per median absolute deviation.
 constexpr double kMadToSigma = 1.4826;
+
+// The q-quantile of the values (reordered).
+double Quantile(std::vector<double>* values, double q) {
+  const auto k = values->begin() + std::min(values->size() - 1, static_cast<size_t>(q * values->size()));
+  std::nth_element(values->begin(), k, values->end());
+  return *k;
+}
 
 double HuberWeight(double residual, double threshold) {
   const double a = std::abs(residual);
@@ -212,20 +223,26 @@ int Reweight(const GridPoints& points, const GridGeometry& g, double stiffness, 
   MeasuredRange(points, g, &lo, &hi);
   Resolver resolver;
   int solves = 1;
+  double relaxation = kOverRelaxation, last_moved = 1e300;
+  std::vector<double> moves;
   while (solves < kMaxSolves) {
     const NormalEquations system = AssembleGrid(points, g, stiffness, lambda, RobustWeights(points, g, support, *z));
-    Eigen::VectorXd next = *z + kOverRelaxation * (resolver.Solve(system, *z) - *z);
+    Eigen::VectorXd next = *z + relaxation * (resolver.Solve(system, *z) - *z);
     ++solves;
     double noise = 0;
     const cv::Mat edges = EdgeNodes(points, g, next, &noise);
     const double margin = kEdgeSigmas * std::max(kSigmaFloorMm, noise);
-    double moved = 0;
+    moves.clear();
     for (int n = 0; n < next.size(); ++n) {
       if (edges.data[n] && lo[n] <= hi[n]) next[n] = std::clamp(next[n], lo[n] - margin, hi[n] + margin);
-      if (support.data[n] && !edges.data[n]) moved = std::max(moved, std::abs(next[n] - (*z)[n]));
+      if (support.data[n] && !edges.data[n]) moves.push_back(std::abs(next[n] - (*z)[n]));
     }
     *z = std::move(next);
+    const double moved = moves.empty() ? 0.0 : Quantile(&moves, kSettledShare);
     if (moved <= kConvergedMm) break;
+    // Over-relaxation that overshoots makes the weights oscillate: plain steps from then on.
+    if (moved > last_moved) relaxation = 1.0;
+    last_moved = moved;
   }
   return solves;
 }
