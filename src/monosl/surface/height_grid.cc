@@ -55,10 +55,12 @@ constexpr double kSigmaFloorMm = 1e-4;
 // reweighted solution (over-relaxation), which halves the solves it takes.
 constexpr double kOverRelaxation = 1.5;
 // Reweighting stops once kSettledShare of the nodes off the edges move by
-// no more than this (mm) between solves … (the rest are nodes the points
-// barely determine, in a sparse scan: they may wander by more without
-// changing any height a user reads)
+// no more than this (mm), or this share of the points' noise σ if more,
+// between solves … (the rest are nodes the points barely determine, in a
+// sparse scan: they may wander by more without changing any height a user
+// reads)
 constexpr double kConvergedMm = 1e-3;
+constexpr double kConvergedNoiseShare = 0.2;
 constexpr double kSettledShare = 0.99;
 // … or after this many solves.
 constexpr int kMaxSolves = 12;
@@ -129,6 +131,10 @@ RowWeights RobustWeights(const GridPoints& points, const GridGeometry& g, const 
   return w;
 }
 
+// The relative residual a reweighted solve is taken to: the next
+// reweighting corrects what it leaves, so it need not be exact.
+constexpr double kReweightTolerance = 1e-6;
+
 // Solves reweighted systems, each from the last answer: conjugate gradients,
 // which need few iterations for the local change a reweighting makes; the
 // factorisation (its pattern analysed once) where they do not converge.
@@ -136,7 +142,7 @@ class Resolver {
  public:
   Eigen::VectorXd Solve(const NormalEquations& system, const Eigen::VectorXd& start) {
     Eigen::VectorXd z = start;
-    if (!factorise_ && ConjugateGradients(system, 1e-8, 1000, &z)) return z;
+    if (!factorise_ && ConjugateGradients(system, kReweightTolerance, 1000, &z)) return z;
     factorise_ = true;  // a stiff system: factorise from now on
     const Eigen::SparseMatrix<double> lower = system.matrix.LowerTriangle();
     if (!analysed_) ldlt_.analyzePattern(lower);
@@ -239,7 +245,7 @@ int Reweight(const GridPoints& points, const GridGeometry& g, double stiffness, 
     }
     *z = std::move(next);
     const double moved = moves.empty() ? 0.0 : Quantile(&moves, kSettledShare);
-    if (moved <= kConvergedMm) break;
+    if (moved <= std::max(kConvergedMm, kConvergedNoiseShare * noise)) break;
     // Over-relaxation that overshoots makes the weights oscillate: plain steps from then on.
     if (moved > last_moved) relaxation = 1.0;
     last_moved = moved;
