@@ -166,7 +166,7 @@ double BoxHeights(const std::vector<Box>& boxes, const std::vector<Eigen::Vector
       if (inside(p.head<2>())) top.push_back(p.z());
       if (ring(p.head<2>())) base.push_back(p.z());
     }
-    error[0] = MedianOf(top) - MedianOf(base) - b.height;
+    error[0] = top.empty() || base.empty() ? NAN : MedianOf(top) - MedianOf(base) - b.height;
     for (int g = 0; g < 2; ++g) {
       top.clear();
       base.clear();
@@ -176,12 +176,17 @@ double BoxHeights(const std::vector<Box>& boxes, const std::vector<Eigen::Vector
       });
       error[1 + g] = top.empty() || base.empty() ? NAN : MedianOf(top) - MedianOf(base) - b.height;
     }
-    for (int m = 0; m < 3; ++m) worst[m] = std::isnan(error[m]) ? NAN : std::max(worst[m], std::abs(error[m]));
-    char label[64];
+    // A box too small for the inset has no points or nodes to measure: left out of the largest error.
+    for (int m = 0; m < 3; ++m) worst[m] = std::isnan(error[m]) ? worst[m] : std::max(worst[m], std::abs(error[m]));
+    char label[64], cells[3][16];
     std::snprintf(label, sizeof label, "%5.1f mm, %4.1f mm, %4.1f°", b.height, 2 * b.half, -b.angle * kDegPerRad);
-    if (print) std::printf("  %-26s | %+8.4f  | %+8.4f  %+8.4f\n", label, error[0], error[1], error[2]);
+    for (int m = 0; m < 3; ++m) {
+      if (std::isnan(error[m])) std::snprintf(cells[m], sizeof cells[m], "%8s", "none");
+      else std::snprintf(cells[m], sizeof cells[m], "%+8.4f", error[m]);
+    }
+    if (print) std::printf("  %-26s | %s  | %s  %s\n", label, cells[0], cells[1], cells[2]);
   }
-  if (print) std::printf("  %-26s | %8.4f  | %8.4f  %8.4f  mm\n", "largest |error|", worst[0], worst[1], worst[2]);
+  if (print) std::printf("  %-26s | %8.4f  | %8.4f  %8.4f  mm (boxes with points or nodes inside)\n", "largest |error|", worst[0], worst[1], worst[2]);
   return std::max(worst[1], worst[2]);
 }
 

@@ -103,8 +103,8 @@ int main(int argc, char** argv) {
   surface::HeightGridOptions grid_options;
   grid_options.cell_mm = 0.5;
   const surface::HeightGrid grid = surface::FitHeightGrid(points, grid_options);
-  std::printf("step heights from the grid (%zu points, %d×%d nodes, cell 0.5 mm), block centres (inset 3 mm):\n", points.size(),
-              grid.cols(), grid.rows());
+  std::printf("step heights from the grid (%zu points, %d×%d nodes, cell 0.5 mm, %s smoothing), block centres (inset 3 mm):\n", points.size(),
+              grid.cols(), grid.rows(), surface::ToString(grid.smoothing));
   double step_worst = 0;
   for (const auto& cell : steps.truth["cells"]) {
     std::vector<double> h;
@@ -149,6 +149,7 @@ int main(int argc, char** argv) {
   }
   surface::HeightGridOptions speed_options;
   speed_options.cell_mm = 1.0;
+  speed_options.smoothing = surface::GridSmoothing::kQuadratic;  // one solve: the solver's speed (robust grids: bench_height_grid)
   int nodes = 0;
   const double grid_ms = bench::MedianMs([&] {
     const auto g = surface::FitHeightGrid(grid_points, speed_options);
@@ -157,7 +158,7 @@ int main(int argc, char** argv) {
   surface::HeightGridOptions factorised = speed_options;
   factorised.always_factorise = true;
   const double factorised_ms = bench::MedianMs([&] { surface::FitHeightGrid(grid_points, factorised); }, 5);
-  std::printf("  height grid, 50 000 points, %d nodes (200×200)  %6.1f ms  (target ≤ 200 ms; sparse Cholesky of the same system %.1f ms, ratio %.2f)\n",
+  std::printf("  quadratic height grid, 50 000 points, %d nodes (200×200)  %6.1f ms  (target ≤ 200 ms; sparse Cholesky of the same system %.1f ms, ratio %.2f)\n",
               nodes, grid_ms, factorised_ms, grid_ms / factorised_ms);
   return 0;
 }
