@@ -43,11 +43,12 @@ double HeightGrid::At(double x, double y) const {
 namespace {
 
 // Huber's thresholds in robust σ of the residuals: rows within them are
-// least squares, rows beyond pull with a bounded force. The data rows take
-// Huber's classic 1.345 (95 % of least squares' efficiency on Gaussian
-// noise); the smoothness rows carry the surface's own curvature as well as
-// noise, and keep least squares to 2σ.
-constexpr double kDataHuber = 1.345;
+// least squares, rows beyond pull with a bounded force. Both keep least
+// squares to 2σ: the smoothness rows carry the surface's own curvature as
+// well as noise, and a scan's points are not Gaussian (speckle): Huber's
+// classic 1.345σ for the data rows (95 % efficiency on Gaussian noise)
+// measured worse on rendered scans, on steps and on a sphere alike.
+constexpr double kDataHuber = 2.0;
 constexpr double kSmoothHuber = 2.0;
 // A σ below this (mm) is noise-free input; it is not resolved further.
 constexpr double kSigmaFloorMm = 1e-4;
