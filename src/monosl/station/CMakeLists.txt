@@ -23,14 +23,14 @@ add_custom_command(
 # What the station reads from outside before anything else sees it (its
 # configuration, request bodies' tolerances, upload headers): on core alone,
 # so that fuzz/fuzz_station builds without the rest.
-add_library(monosl_station_input STATIC station_config.cc access.cc iso_time.cc)
+add_library(monosl_station_input STATIC station_config.cc config_section.cc inspection_plan.cc base64.cc access.cc iso_time.cc)
 target_include_directories(monosl_station_input PUBLIC ${PROJECT_SOURCE_DIR}/src ${CMAKE_BINARY_DIR}/generated)
-target_link_libraries(monosl_station_input PUBLIC monosl_core)
+target_link_libraries(monosl_station_input PUBLIC monosl_core PkgConfig::OPENSSL)
 
 monosl_module(station
   SOURCES measurer.cc gapflush_measurer.cc surface_measurer.cc slip_measurer.cc station_module.cc
           results_store.cc sqlite_store.cc postgres_store.cc frame_keeper.cc event_hub.cc metrics.cc capability.cc
-          results_csv.cc station.cc connection_threads.cc http_server.cc ${web_assets_cc}
+          results_csv.cc control_chart.cc qdas_export.cc inspection_report.cc inspections.cc station.cc connection_threads.cc http_server.cc ${web_assets_cc}
   DEPS monosl_station_input monosl_core monosl_acquire monosl_gapflush monosl_surface monosl_slip monosl_io monosl_sinks
        PkgConfig::HTTPLIB PkgConfig::SQLITE PkgConfig::PQXX PkgConfig::OPENSSL
   TEST_DEPS monosl_testing)

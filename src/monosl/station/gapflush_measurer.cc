@@ -9,7 +9,7 @@ namespace {
 
 class GapFlushMeasurer : public Measurer {
  public:
-  GapFlushMeasurer(const ModuleConfig& config, const Sensor& sensor) : sensor_(sensor), gauges_(sensor_, OptionsOf(config)) {}
+  GapFlushMeasurer(const ModuleConfig& config, const Sensor& sensor, bool judge) : sensor_(sensor), gauges_(sensor_, OptionsOf(config, judge)) {}
 
   Measurement Measure(const acquire::Frame& frame) override {
     const gapflush::GapFlushResult r = gauges_.For(frame.bayer).Measure(frame.image, frame.background);
@@ -28,8 +28,13 @@ class GapFlushMeasurer : public Measurer {
   std::vector<std::string> ValueNames() const override { return {"gap_mm", "flush_mm"}; }
 
  private:
-  static gapflush::GapFlushOptions OptionsOf(const ModuleConfig& config) {
+  static gapflush::GapFlushOptions OptionsOf(const ModuleConfig& config, bool judge) {
     gapflush::GapFlushOptions options;
+    for (const ToleranceBand& band : judge ? config.tolerances : std::vector<ToleranceBand>()) {
+      const gapflush::Tolerance tolerance{band.nominal, band.tolerance};
+      if (band.value == "gap_mm") options.gap_tolerance = tolerance;
+      if (band.value == "flush_mm") options.flush_tolerance = tolerance;
+    }
     options.reference = config.reference == "right" ? gapflush::ReferenceSide::kRight : gapflush::ReferenceSide::kLeft;
     if (config.edge_radius_mm > 0) {
       options.edge = gapflush::EdgeModel::kRadius;
@@ -44,8 +49,8 @@ class GapFlushMeasurer : public Measurer {
 
 }  // namespace
 
-std::unique_ptr<Measurer> MakeGapFlushMeasurer(const ModuleConfig& config, const Sensor& sensor) {
-  return std::make_unique<GapFlushMeasurer>(config, sensor);
+std::unique_ptr<Measurer> MakeGapFlushMeasurer(const ModuleConfig& config, const Sensor& sensor, bool judge) {
+  return std::make_unique<GapFlushMeasurer>(config, sensor, judge);
 }
 
 }  // namespace monosl::station

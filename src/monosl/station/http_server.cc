@@ -18,6 +18,8 @@
 #include "monosl/core/json_parsing.h"
 #include "monosl/core/version.h"
 #include "monosl/station/access.h"
+#include "monosl/station/inspection_report.h"
+#include "monosl/station/inspections.h"
 #include "monosl/station/results_csv.h"
 #include "monosl/station/station.h"
 #include "monosl/station/web_assets.h"
@@ -49,6 +51,14 @@ const std::vector<std::pair<std::string, std::string>> kRoutePatterns = {
     {"/api/results\\.csv", "GET"},
     {"/api/results/[^/]+", "GET"},
     {"/api/results/[^/]+/(overlay\\.png|overlay\\.jpg|frame\\.png)", "GET"},
+    {"/api/plans", "GET, POST"},
+    {"/api/plans/[^/]+", "GET"},
+    {"/api/plans/[^/]+/(picture|spc)", "GET"},
+    {"/api/inspections", "GET, POST"},
+    {"/api/inspections\\.dfq", "GET"},
+    {"/api/inspections/[^/]+", "GET"},
+    {"/api/inspections/[^/]+/(measure|skip)", "POST"},
+    {"/api/inspections/[^/]+/report\\.(html|pdf)", "GET"},
     {"/api/events", "GET"},
     {"/metrics", "GET"},
     {"/", "GET"},
@@ -252,6 +262,7 @@ void StationServer::InstallRoutes() {
   server_->set_logger([&station](const Request&, const Response& res) { station.metrics().CountRequest(res.status); });
   InstallModuleRoutes();
   InstallResultRoutes();
+  InstallInspectionRoutes();
   InstallPageRoutes();
 }
 
@@ -261,9 +272,9 @@ std::string StationServer::Refusal(const Request& req, Response& res) const {
   for (const auto& [path, methods] : Routes()) {
     if (std::regex_match(req.path, path)) allowed = methods;
   }
-  if (!allowed.empty() && allowed != method) {
+  if (!allowed.empty() && allowed.find(method) == std::string::npos) {
     res.status = 405;
-    res.set_header("Allow", allowed == "GET" ? "GET, HEAD" : allowed);
+    res.set_header("Allow", allowed.rfind("GET", 0) == 0 ? allowed + ", HEAD" : allowed);
     return req.method + " is not for " + req.path + ": it takes " + allowed;
   }
   // Changing requests carry the token when one is set (RFC 6750; the scheme's case does not matter).
@@ -290,7 +301,15 @@ std::string StationServer::Refusal(const Request& req, Response& res) const {
     // application/x-www-form-urlencoded when told nothing): said here, not
     // taken for a form to parse.
     const std::string type = req.get_header_value("Content-Type");
-    if (length > 0 && req.method == "POST" && type.rfind("image/", 0) != 0 && type.rfind("multipart/form-data", 0) != 0) {
+    // Plans and inspections take JSON (a plan YAML too); a module's measure takes an image.
+    const bool text_body = req.path.rfind("/api/plans", 0) == 0 || req.path.rfind("/api/inspections", 0) == 0;
+    if (text_body && length > 0 && req.method == "POST" && type.rfind("application/json", 0) != 0 && type.rfind("application/yaml", 0) != 0 &&
+        type.rfind("text/yaml", 0) != 0) {
+      res.status = 415;
+      return "send this request's body as JSON (Content-Type application/json; a plan may be application/yaml), not '" +
+             (type.empty() ? std::string("none") : type) + "'";
+    }
+    if (!text_body && length > 0 && req.method == "POST" && type.rfind("image/", 0) != 0 && type.rfind("multipart/form-data", 0) != 0) {
       res.status = 415;
       return "send the image with Content-Type image/png, image/jpeg or image/tiff, or as the 'image' field of a multipart form "
              "(this request's Content-Type is '" + (type.empty() ? std::string("none") : type) + "'); an empty body measures from the module's source";
@@ -431,6 +450,103 @@ void StationServer::InstallResultRoutes() {
   });
   server_->Get("/metrics", [&station](const Request&, Response& res) {
     res.set_content(station.metrics().Prometheus(), "text/plain; version=0.0.4");
+  });
+}
+
+namespace {
+
+// A JSON body (or none: {}); RequestError 400.
+nlohmann::json BodyJson(const Request& req) {
+  if (req.body.empty()) return nlohmann::json::object();
+  try {
+    return ParseJsonText(req.body, "the request body");
+  } catch (const Error& e) {
+    throw RequestError(400, e.what());
+  }
+}
+
+// A text field of a JSON body; RequestError 400.
+std::string BodyText(const nlohmann::json& body, const char* key, const std::string& keys) {
+  if (!body.is_object()) throw RequestError(400, "the body must be a JSON object {" + keys + "}");
+  for (const auto& [name, unused] : body.items()) {
+    if (keys.find(name) == std::string::npos) throw RequestError(400, "unknown key '" + name + "' (" + keys + ")");
+  }
+  if (!body.contains(key)) return "";
+  if (!body[key].is_string()) throw RequestError(400, std::string(key) + " must be text");
+  return body[key].get<std::string>();
+}
+
+int64_t SinceParam(const Request& req) {
+  if (!req.has_param("since")) return 0;
+  try {
+    return ParseIsoTime(req.get_param_value("since"));
+  } catch (const Error& e) {
+    throw RequestError(400, e.what());
+  }
+}
+
+}  // namespace
+
+void StationServer::InstallInspectionRoutes() {
+  Station& station = station_;
+  Inspections& inspections = station.inspections();
+  server_->Get("/api/plans", [&inspections](const Request&, Response& res) { SendJson(res, inspections.PlansJson()); });
+  server_->Post("/api/plans", [&inspections](const Request& req, Response& res) { SendJson(res, inspections.UploadPlan(req.body), 201); });
+  server_->Get(R"(/api/plans/([a-z0-9_-]{1,32}))", [&inspections](const Request& req, Response& res) {
+    SendJson(res, inspections.PlanJson(req.matches[1]));
+  });
+  server_->Get(R"(/api/plans/([a-z0-9_-]{1,32})/picture)", [&inspections](const Request& req, Response& res) {
+    const auto [bytes, type] = inspections.Picture(req.matches[1]);
+    res.set_content(bytes, type);
+  });
+  server_->Get(R"(/api/plans/([a-z0-9_-]{1,32})/spc)", [&inspections](const Request& req, Response& res) {
+    SendJson(res, inspections.Spc(req.matches[1], static_cast<int>(IntegerParam(req, "parts", 25, 2, 1000))));
+  });
+  server_->Post("/api/inspections", [&inspections](const Request& req, Response& res) { SendJson(res, inspections.Start(BodyJson(req)), 201); });
+  server_->Get("/api/inspections", [&inspections](const Request& req, Response& res) {
+    InspectionQuery q;
+    q.plan = req.get_param_value("plan");
+    q.part_id = req.get_param_value("part_id");
+    q.since_ms = SinceParam(req);
+    if (req.has_param("before")) q.before_id = IntegerParam(req, "before", 0, 0, INT64_MAX / 2);
+    q.limit = static_cast<int>(IntegerParam(req, "limit", 100, 1, 1000));
+    SendJson(res, inspections.List(q));
+  });
+  server_->Get("/api/inspections.dfq", [&inspections](const Request& req, Response& res) {
+    const std::string plan = req.get_param_value("plan");
+    if (plan.empty()) throw RequestError(400, "name the plan: /api/inspections.dfq?plan=<name>[&since=<ISO time>]");
+    res.set_header("Content-Disposition", "attachment; filename=\"" + plan + ".dfq\"");
+    res.set_content(inspections.Dfq(plan, SinceParam(req)), "text/plain; charset=iso-8859-1");
+  });
+  server_->Get(R"(/api/inspections/(\d{1,15}))", [&inspections](const Request& req, Response& res) {
+    SendJson(res, inspections.Get(std::stoll(req.matches[1])));
+  });
+  server_->Post(R"(/api/inspections/(\d{1,15})/measure)", [&inspections](const Request& req, Response& res) {
+    const std::string feature = BodyText(BodyJson(req), "feature", "feature");
+    SendJson(res, inspections.Measure(std::stoll(req.matches[1]), feature), 201);
+  });
+  server_->Post(R"(/api/inspections/(\d{1,15})/skip)", [&inspections](const Request& req, Response& res) {
+    const nlohmann::json body = BodyJson(req);
+    SendJson(res, inspections.Skip(std::stoll(req.matches[1]), BodyText(body, "feature", "feature, reason"), BodyText(body, "reason", "feature, reason")), 201);
+  });
+  server_->Get(R"(/api/inspections/(\d{1,15})/report\.html)", [&inspections](const Request& req, Response& res) {
+    res.set_content(inspections.ReportHtml(std::stoll(req.matches[1])), "text/html; charset=utf-8");
+  });
+  server_->Get(R"(/api/inspections/(\d{1,15})/report\.pdf)", [this, &inspections](const Request& req, Response& res) {
+    const std::string html = inspections.ReportHtml(std::stoll(req.matches[1]));
+    const std::filesystem::path folder = std::filesystem::path(station_.config().data_dir) / "reports" / std::to_string(++reports_printed_);
+    std::string pdf;
+    try {
+      pdf = PrintToPdf(html, folder, std::chrono::seconds(120));
+    } catch (const Error& e) {
+      std::error_code ec;
+      std::filesystem::remove_all(folder, ec);
+      throw RequestError(503, e.what());
+    }
+    std::error_code ec;
+    std::filesystem::remove_all(folder, ec);
+    res.set_header("Content-Disposition", "inline; filename=\"inspection-" + std::string(req.matches[1]) + ".pdf\"");
+    res.set_content(pdf, "application/pdf");
   });
 }
 

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <atomic>
+#include <cstdint>
 #include <memory>
 #include <string>
 
@@ -35,6 +36,7 @@ class StationServer {
   void InstallRoutes();
   void InstallResultRoutes();
   void InstallModuleRoutes();
+  void InstallInspectionRoutes();
   void InstallPageRoutes();
   // Why the request is refused before its body is read (405, 401, 413, 415),
   // with res.status set; empty when it is not.
@@ -45,6 +47,7 @@ class StationServer {
   std::unique_ptr<httplib::Server> server_;
   int listening_socket_ = -1;
   std::atomic<int> event_streams_{0};
+  std::atomic<uint64_t> reports_printed_{0};  // names each PDF's working folder
   static constexpr int kListenBacklog = 1024;
 };
 

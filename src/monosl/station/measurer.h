@@ -37,7 +37,9 @@ class Measurer {
 // Throws monosl::Error for a sensor that cannot do the module's measurement
 // (slip with a multi-line sensor) or options out of range.
 std::unique_ptr<Measurer> MakeMeasurer(const ModuleConfig& config, const Sensor& sensor);
-std::unique_ptr<Measurer> MakeGapFlushMeasurer(const ModuleConfig& config, const Sensor& sensor);
+// With `judge`, the gauge itself judges against the configuration's gap_mm
+// and flush_mm tolerances (the verdict in its result), as a plan's feature is.
+std::unique_ptr<Measurer> MakeGapFlushMeasurer(const ModuleConfig& config, const Sensor& sensor, bool judge = false);
 std::unique_ptr<Measurer> MakeSurfaceMeasurer(const ModuleConfig& config, const Sensor& sensor);
 std::unique_ptr<Measurer> MakeSlipMeasurer(const ModuleConfig& config, const Sensor& sensor);
 

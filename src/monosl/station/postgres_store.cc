@@ -13,6 +13,10 @@ namespace {
 
 constexpr const char* kColumns =
     "id, station, module, time_ms, status, verdict, result::text, sensor_hash, software_version, frame_name, frame_file, overlay_file";
+constexpr const char* kPlanColumns = "id, name, hash, origin, plan::text, time_ms";
+constexpr const char* kInspectionColumns = "id, plan_id, plan, part_id, operator, started_ms, completed_ms";
+constexpr const char* kEntryColumns =
+    "id, inspection_id, feature, kind, result_id, status, verdict, feature_values::text, reason, time_ms, superseded_by";
 constexpr int kMigrationLock = 7263451, kStationLock = 7263452;  // pg_advisory_lock keys
 
 ResultRecord ReadRecord(const pqxx::row& row) {
@@ -30,6 +34,32 @@ ResultRecord ReadRecord(const pqxx::row& row) {
   r.frame_file = row[10].as<std::string>();
   r.overlay_file = row[11].as<std::string>();
   return r;
+}
+
+StoredPlan ReadPlan(const pqxx::row& row) {
+  return StoredPlan{row[0].as<int64_t>(), row[1].as<std::string>(), row[2].as<std::string>(), row[3].as<std::string>(),
+                    nlohmann::json::parse(row[4].as<std::string>()), row[5].as<int64_t>()};
+}
+
+InspectionRecord ReadInspection(const pqxx::row& row) {
+  return InspectionRecord{row[0].as<int64_t>(), row[1].as<int64_t>(), row[2].as<std::string>(), row[3].as<std::string>(),
+                          row[4].as<std::string>(), row[5].as<int64_t>(), row[6].as<int64_t>()};
+}
+
+FeatureEntry ReadEntry(const pqxx::row& row) {
+  FeatureEntry e;
+  e.id = row[0].as<int64_t>();
+  e.inspection_id = row[1].as<int64_t>();
+  e.feature = row[2].as<std::string>();
+  e.kind = row[3].as<std::string>();
+  e.result_id = row[4].as<int64_t>();
+  e.status = row[5].as<std::string>();
+  e.verdict = row[6].as<std::string>();
+  e.values = nlohmann::json::parse(row[7].as<std::string>());
+  e.reason = row[8].as<std::string>();
+  e.time_ms = row[9].as<int64_t>();
+  e.superseded_by = row[10].as<int64_t>();
+  return e;
 }
 
 // The URI without its password, for messages.
@@ -79,14 +109,16 @@ class PostgresStore : public ResultsStore {
   }
 
   int64_t Insert(const ResultRecord& r) override {
-    return Run([&](pqxx::work& w) {
-      return w
+    return Run([&](pqxx::work& w) { return InsertIn(w, r); });
+  }
+
+  int64_t InsertIn(pqxx::work& w, const ResultRecord& r) {
+    return w
           .exec_params1("INSERT INTO results (station, module, time_ms, status, verdict, result, sensor_hash, software_version, "
                         "frame_name, frame_file, overlay_file) VALUES ($1, $2, $3, $4, $5, $6::jsonb, $7, $8, $9, $10, $11) RETURNING id",
                         station_, r.module, r.time_ms, r.status, r.verdict, StoredResultJson(Own(r)).dump(), r.sensor_hash,
                         r.software_version, r.frame_name, r.frame_file, r.overlay_file)[0]
           .as<int64_t>();
-    });
   }
 
   std::optional<ResultRecord> Get(int64_t id) override {
@@ -129,6 +161,112 @@ class PostgresStore : public ResultsStore {
                     "time_ms = excluded.time_ms",
                     station_, module, t.bands.dump(), t.configured.dump(), t.time_ms);
       return 0;
+    });
+  }
+
+  int64_t SavePlan(const StoredPlan& p) override {
+    return Run([&](pqxx::work& w) {
+      return w
+          .exec_params1("INSERT INTO plans (station, name, hash, origin, plan, time_ms) VALUES ($1, $2, $3, $4, $5::jsonb, $6) RETURNING id",
+                        station_, p.name, p.hash, p.origin, p.plan.dump(), p.time_ms)[0]
+          .as<int64_t>();
+    });
+  }
+
+  std::vector<StoredPlan> LatestPlans() override {
+    return Run([&](pqxx::work& w) {
+      std::vector<StoredPlan> out;
+      for (const pqxx::row& row : w.exec_params(std::string("SELECT ") + kPlanColumns +
+                                                    " FROM plans WHERE id IN (SELECT max(id) FROM plans WHERE station = $1 GROUP BY name) "
+                                                    "ORDER BY name",
+                                                station_)) {
+        out.push_back(ReadPlan(row));
+      }
+      return out;
+    });
+  }
+
+  std::optional<StoredPlan> GetPlan(int64_t id) override {
+    return Run([&](pqxx::work& w) -> std::optional<StoredPlan> {
+      const pqxx::result rows = w.exec_params(std::string("SELECT ") + kPlanColumns + " FROM plans WHERE id = $1 AND station = $2", id, station_);
+      if (rows.empty()) return std::nullopt;
+      return ReadPlan(rows[0]);
+    });
+  }
+
+  std::optional<StoredPlan> LatestPlan(const std::string& name, const std::string& origin) override {
+    return Run([&](pqxx::work& w) -> std::optional<StoredPlan> {
+      const pqxx::result rows = w.exec_params(std::string("SELECT ") + kPlanColumns +
+                                                  " FROM plans WHERE station = $1 AND name = $2 AND ($3 = '' OR origin = $3) ORDER BY id DESC LIMIT 1",
+                                              station_, name, origin);
+      if (rows.empty()) return std::nullopt;
+      return ReadPlan(rows[0]);
+    });
+  }
+
+  int64_t InsertInspection(const InspectionRecord& i) override {
+    return Run([&](pqxx::work& w) {
+      return w
+          .exec_params1("INSERT INTO inspections (station, plan_id, plan, part_id, operator, started_ms, completed_ms) VALUES "
+                        "($1, $2, $3, $4, $5, $6, $7) RETURNING id",
+                        station_, i.plan_id, i.plan, i.part_id, i.operator_name, i.started_ms, i.completed_ms)[0]
+          .as<int64_t>();
+    });
+  }
+
+  std::optional<InspectionRecord> GetInspection(int64_t id) override {
+    return Run([&](pqxx::work& w) -> std::optional<InspectionRecord> {
+      const pqxx::result rows =
+          w.exec_params(std::string("SELECT ") + kInspectionColumns + " FROM inspections WHERE id = $1 AND station = $2", id, station_);
+      if (rows.empty()) return std::nullopt;
+      return ReadInspection(rows[0]);
+    });
+  }
+
+  std::vector<InspectionRecord> QueryInspections(const InspectionQuery& q) override {
+    return Run([&](pqxx::work& w) {
+      const QuerySqlText query = InspectionQuerySql(kInspectionColumns, '$', station_, q);
+      std::vector<InspectionRecord> out;
+      for (const pqxx::row& row : w.exec_params(query.sql, pqxx::prepare::make_dynamic_params(query.texts))) out.push_back(ReadInspection(row));
+      return out;
+    });
+  }
+
+  FeatureEntry RecordFeature(const ResultRecord* result, FeatureEntry e, int64_t completed_ms) override {
+    return Run([&](pqxx::work& w) {
+      if (result) e.result_id = InsertIn(w, *result);
+      e.id = w.exec_params1("INSERT INTO inspection_features (inspection_id, feature, kind, result_id, status, verdict, feature_values, "
+                            "reason, time_ms) VALUES ($1, $2, $3, $4, $5, $6, $7::jsonb, $8, $9) RETURNING id",
+                            e.inspection_id, e.feature, e.kind, e.result_id, e.status, e.verdict,
+                            (e.values.is_null() ? nlohmann::json::object() : e.values).dump(), e.reason, e.time_ms)[0]
+                 .as<int64_t>();
+      w.exec_params("UPDATE inspection_features SET superseded_by = $1 WHERE inspection_id = $2 AND feature = $3 AND superseded_by = 0 "
+                    "AND id <> $1",
+                    e.id, e.inspection_id, e.feature);
+      w.exec_params("UPDATE inspections SET completed_ms = $1 WHERE id = $2 AND station = $3", completed_ms, e.inspection_id, station_);
+      return e;
+    });
+  }
+
+  std::vector<FeatureEntry> FeatureEntries(int64_t inspection_id) override {
+    return Run([&](pqxx::work& w) {
+      std::vector<FeatureEntry> out;
+      for (const pqxx::row& row :
+           w.exec_params(std::string("SELECT ") + kEntryColumns + " FROM inspection_features WHERE inspection_id = $1 ORDER BY id", inspection_id)) {
+        out.push_back(ReadEntry(row));
+      }
+      return out;
+    });
+  }
+
+  std::vector<FeatureEntry> CurrentEntries(const std::vector<int64_t>& ids) override {
+    return Run([&](pqxx::work& w) {
+      std::vector<FeatureEntry> out;
+      for (const pqxx::row& row : w.exec(std::string("SELECT ") + kEntryColumns + " FROM inspection_features WHERE inspection_id IN " +
+                                         IdList(ids) + " AND superseded_by = 0 ORDER BY inspection_id, id")) {
+        out.push_back(ReadEntry(row));
+      }
+      return out;
     });
   }
 

@@ -76,8 +76,58 @@ const std::vector<SchemaStep>& SchemaSteps() {
        "time_ms INTEGER NOT NULL, PRIMARY KEY (station, module))",
        "CREATE TABLE tolerances (station TEXT NOT NULL, module TEXT NOT NULL, bands JSONB NOT NULL, configured JSONB NOT NULL, "
        "time_ms BIGINT NOT NULL, PRIMARY KEY (station, module))"},
+      // Inspection plans (each version a row), inspections, and what was done for each feature.
+      {8,
+       "CREATE TABLE plans (id INTEGER PRIMARY KEY AUTOINCREMENT, station TEXT NOT NULL, name TEXT NOT NULL, hash TEXT NOT NULL, "
+       "origin TEXT NOT NULL, plan TEXT NOT NULL, time_ms INTEGER NOT NULL); CREATE INDEX plans_by_name ON plans (station, name, id)",
+       "CREATE TABLE plans (id BIGSERIAL PRIMARY KEY, station TEXT NOT NULL, name TEXT NOT NULL, hash TEXT NOT NULL, "
+       "origin TEXT NOT NULL, plan JSONB NOT NULL, time_ms BIGINT NOT NULL); CREATE INDEX plans_by_name ON plans (station, name, id)"},
+      {9,
+       "CREATE TABLE inspections (id INTEGER PRIMARY KEY AUTOINCREMENT, station TEXT NOT NULL, plan_id INTEGER NOT NULL, "
+       "plan TEXT NOT NULL, part_id TEXT NOT NULL, operator TEXT NOT NULL, started_ms INTEGER NOT NULL, "
+       "completed_ms INTEGER NOT NULL DEFAULT 0); CREATE INDEX inspections_by_station ON inspections (station, id); "
+       "CREATE INDEX inspections_by_plan ON inspections (station, plan, id)",
+       "CREATE TABLE inspections (id BIGSERIAL PRIMARY KEY, station TEXT NOT NULL, plan_id BIGINT NOT NULL, "
+       "plan TEXT NOT NULL, part_id TEXT NOT NULL, operator TEXT NOT NULL, started_ms BIGINT NOT NULL, "
+       "completed_ms BIGINT NOT NULL DEFAULT 0); CREATE INDEX inspections_by_station ON inspections (station, id); "
+       "CREATE INDEX inspections_by_plan ON inspections (station, plan, id)"},
+      {10,
+       "CREATE TABLE inspection_features (id INTEGER PRIMARY KEY AUTOINCREMENT, inspection_id INTEGER NOT NULL, feature TEXT NOT NULL, "
+       "kind TEXT NOT NULL, result_id INTEGER NOT NULL, status TEXT NOT NULL, verdict TEXT NOT NULL, feature_values TEXT NOT NULL, "
+       "reason TEXT NOT NULL, time_ms INTEGER NOT NULL, superseded_by INTEGER NOT NULL DEFAULT 0); "
+       "CREATE INDEX inspection_features_by_inspection ON inspection_features (inspection_id, id)",
+       "CREATE TABLE inspection_features (id BIGSERIAL PRIMARY KEY, inspection_id BIGINT NOT NULL, feature TEXT NOT NULL, "
+       "kind TEXT NOT NULL, result_id BIGINT NOT NULL, status TEXT NOT NULL, verdict TEXT NOT NULL, feature_values JSONB NOT NULL, "
+       "reason TEXT NOT NULL, time_ms BIGINT NOT NULL, superseded_by BIGINT NOT NULL DEFAULT 0); "
+       "CREATE INDEX inspection_features_by_inspection ON inspection_features (inspection_id, id)"},
   };
   return steps;
+}
+
+const char* const kFeatureColumns = "id, inspection_id, feature, kind, result_id, status, verdict, feature_values, reason, time_ms, superseded_by";
+
+std::string IdList(const std::vector<int64_t>& ids) {
+  std::string out = "(";
+  for (size_t i = 0; i < ids.size(); ++i) out += (i ? "," : "") + std::to_string(ids[i]);
+  return out + (ids.empty() ? "0)" : ")");
+}
+
+QuerySqlText InspectionQuerySql(const std::string& columns, char placeholder, const std::string& station, const InspectionQuery& q) {
+  QuerySqlText out;
+  auto add = [&](const std::string& condition, const std::string& value, bool numeric) {
+    out.texts.push_back(value);
+    out.numeric.push_back(numeric);
+    out.sql += condition + std::string(1, placeholder) + std::to_string(out.texts.size());
+  };
+  out.sql = "SELECT " + columns + " FROM inspections WHERE ";
+  add("station = ", station, false);
+  if (!q.plan.empty()) add(" AND plan = ", q.plan, false);
+  if (!q.part_id.empty()) add(" AND part_id = ", q.part_id, false);
+  if (q.since_ms > 0) add(" AND started_ms >= ", std::to_string(q.since_ms), true);
+  if (q.before_id) add(" AND id < ", std::to_string(*q.before_id), true);
+  out.sql += " ORDER BY id DESC";
+  add(" LIMIT ", std::to_string(q.limit), true);
+  return out;
 }
 
 std::string StepSql(const char* sql, const std::string& station) {

@@ -52,6 +52,51 @@ struct StoredTolerances {
   int64_t time_ms = 0;
 };
 
+// An inspection plan as the store keeps it: each version a row of its own,
+// so that an inspection always refers to the plan it was made with.
+struct StoredPlan {
+  int64_t id = 0;        // given by the store
+  std::string name;
+  std::string hash;      // SHA-256 of its JSON text
+  std::string origin;    // "file" (loaded with the station) or "upload" (POST /api/plans)
+  nlohmann::json plan;   // the plan as PlanJson writes it
+  int64_t time_ms = 0;
+};
+
+// One part inspected against a plan.
+struct InspectionRecord {
+  int64_t id = 0;             // given by the store
+  int64_t plan_id = 0;        // the plan's version (StoredPlan::id)
+  std::string plan;           // the plan's name
+  std::string part_id;        // the VIN or serial number
+  std::string operator_name;  // who inspected it
+  int64_t started_ms = 0;
+  int64_t completed_ms = 0;   // when every feature was done; 0 while it is open
+};
+
+struct InspectionQuery {
+  std::string plan;                  // empty: every plan
+  std::string part_id;               // empty: every part
+  int64_t since_ms = 0;              // started at or after this time
+  std::optional<int64_t> before_id;  // only smaller ids (for paging back)
+  int limit = 100;                   // the newest this many, newest first
+};
+
+// What was done for one feature of an inspection: a measurement, or a skip.
+struct FeatureEntry {
+  int64_t id = 0;             // given by the store
+  int64_t inspection_id = 0;
+  std::string feature;
+  std::string kind;           // "measured" or "skipped"
+  int64_t result_id = 0;      // measured: its row in the results
+  std::string status;         // measured: the result's status (ok or why not)
+  std::string verdict;        // measured: pass, fail or none
+  nlohmann::json values;      // measured: {gap_mm, flush_mm}
+  std::string reason;         // skipped: why; measured and not ok: the result's reason
+  int64_t time_ms = 0;
+  int64_t superseded_by = 0;  // the later entry of the same feature that replaced it; 0 for the current one
+};
+
 // Where one station's results are kept: one transaction per result, so a
 // result the store has acknowledged survives the process being killed.
 // Several stations may share one database: each sees only its own results.
@@ -66,6 +111,27 @@ class ResultsStore {
   virtual int64_t Count() = 0;
   virtual std::optional<StoredTolerances> LoadTolerances(const std::string& module) = 0;
   virtual void SaveTolerances(const std::string& module, const StoredTolerances& tolerances) = 0;
+  // Plans: each version stored once; the newest version of each name.
+  virtual int64_t SavePlan(const StoredPlan& plan) = 0;
+  virtual std::vector<StoredPlan> LatestPlans() = 0;
+  virtual std::optional<StoredPlan> GetPlan(int64_t id) = 0;
+  // The newest version of the plan `name` that came from `origin` ("file", "upload"; empty: any).
+  virtual std::optional<StoredPlan> LatestPlan(const std::string& name, const std::string& origin) = 0;
+
+  // Inspections of this station.
+  virtual int64_t InsertInspection(const InspectionRecord& inspection) = 0;
+  virtual std::optional<InspectionRecord> GetInspection(int64_t id) = 0;
+  virtual std::vector<InspectionRecord> QueryInspections(const InspectionQuery& query) = 0;
+  // Stores the result (when there is one: its id becomes the entry's
+  // result_id) and the entry in one transaction, marks the feature's earlier
+  // entries superseded by it and sets the inspection's completed_ms. Returns
+  // the entry as stored.
+  virtual FeatureEntry RecordFeature(const ResultRecord* result, FeatureEntry entry, int64_t completed_ms) = 0;
+  // Every entry of an inspection, oldest first.
+  virtual std::vector<FeatureEntry> FeatureEntries(int64_t inspection_id) = 0;
+  // The current (not superseded) entries of these inspections, by inspection then oldest first.
+  virtual std::vector<FeatureEntry> CurrentEntries(const std::vector<int64_t>& inspection_ids) = 0;
+
   virtual int SchemaVersion() = 0;
   // "ok", or what is wrong with the stored data.
   virtual std::string IntegrityCheck() = 0;
@@ -105,5 +171,11 @@ struct QuerySqlText {
   std::vector<bool> numeric;
 };
 QuerySqlText QuerySql(const std::string& columns, char placeholder, const std::string& station, const ResultQuery& query);
+// The same for inspections: the newest first, by the index (station, plan, id) or (station, id).
+QuerySqlText InspectionQuerySql(const std::string& columns, char placeholder, const std::string& station, const InspectionQuery& query);
+// "(3,5,8)": the ids of an IN list (numbers only, so no parameters are needed).
+std::string IdList(const std::vector<int64_t>& ids);
+// The column list and the JSON text of what RecordFeature stores for an entry.
+extern const char* const kFeatureColumns;
 
 }  // namespace monosl::station

@@ -59,7 +59,8 @@ class StoreTest : public ::testing::TestWithParam<std::string> {
       if (!postgres_) GTEST_SKIP() << "no PostgreSQL server programs (scripts/install-deps installs them)";
       pqxx::connection c(postgres_->uri());
       pqxx::work w(c);
-      w.exec("DROP TABLE IF EXISTS results; DROP TABLE IF EXISTS schema_version; DROP TABLE IF EXISTS tolerances");
+      w.exec("DROP TABLE IF EXISTS results; DROP TABLE IF EXISTS schema_version; DROP TABLE IF EXISTS tolerances; "
+             "DROP TABLE IF EXISTS plans; DROP TABLE IF EXISTS inspections; DROP TABLE IF EXISTS inspection_features");
       w.commit();
       db_ = postgres_->uri();
     } else {
@@ -275,6 +276,67 @@ TEST_P(StoreTest, StationsWritingAtOnceLoseNothing) {
     EXPECT_EQ(store->Query({.module = "door", .limit = 1000}).size(), size_t{kEach});
     EXPECT_EQ(store->IntegrityCheck(), "ok");
   }
+}
+
+// Plans by version, inspections, and each feature's entries: a new entry
+// supersedes the feature's current one, with its result, in one transaction.
+TEST_P(StoreTest, KeepsPlansInspectionsAndFeatureEntries) {
+  auto store = OpenResultsStore(db_, "line1");
+  auto other = OpenResultsStore(db_, "line2");
+  const int64_t v1 = store->SavePlan({0, "door", "h1", "file", {{"plan", "door"}}, 10});
+  const int64_t v2 = store->SavePlan({0, "door", "h2", "upload", {{"plan", "door"}, {"product", "x"}}, 20});
+  store->SavePlan({0, "hood", "h3", "file", {{"plan", "hood"}}, 30});
+  other->SavePlan({0, "roof", "h4", "file", {{"plan", "roof"}}, 40});
+  ASSERT_EQ(store->LatestPlans().size(), 2u);
+  EXPECT_EQ(store->LatestPlans()[0].id, v2);
+  EXPECT_EQ(store->LatestPlan("door", "file")->id, v1);
+  EXPECT_EQ(store->LatestPlan("door", "")->id, v2);
+  EXPECT_EQ(store->GetPlan(v2)->plan["product"], "x");
+  EXPECT_FALSE(other->GetPlan(v2)) << "a station read another's plan";
+
+  InspectionRecord in{0, v2, "door", "VIN1", "anna", 1000, 0};
+  in.id = store->InsertInspection(in);
+  const int64_t second = store->InsertInspection({0, v2, "door", "VIN2", "", 2000, 0});
+  EXPECT_EQ(store->GetInspection(in.id)->part_id, "VIN1");
+  EXPECT_FALSE(other->GetInspection(in.id));
+  InspectionQuery q;
+  q.plan = "door";
+  ASSERT_EQ(store->QueryInspections(q).size(), 2u);
+  EXPECT_EQ(store->QueryInspections(q)[0].id, second);  // newest first
+  q.part_id = "VIN1";
+  EXPECT_EQ(store->QueryInspections(q).size(), 1u);
+
+  FeatureEntry e;
+  e.inspection_id = in.id;
+  e.feature = "top";
+  e.kind = "measured";
+  e.status = "ok";
+  e.verdict = "pass";
+  e.values = {{"gap_mm", 4.05}};
+  e.time_ms = 1100;
+  ResultRecord result = Sample("door", 1100, 4.05);
+  const FeatureEntry first = store->RecordFeature(&result, e, 0);
+  EXPECT_GT(first.result_id, 0);
+  EXPECT_NEAR(store->Get(first.result_id)->result["gap_mm"].get<double>(), 4.05, 1e-12);
+  e.values = {{"gap_mm", 4.10}};
+  const FeatureEntry again = store->RecordFeature(&result, e, 1200);
+  FeatureEntry skipped = e;
+  skipped.feature = "sill";
+  skipped.kind = "skipped";
+  skipped.reason = "no access";
+  skipped.values = nlohmann::json::object();
+  store->RecordFeature(nullptr, skipped, 1200);
+  const std::vector<FeatureEntry> all = store->FeatureEntries(in.id);
+  ASSERT_EQ(all.size(), 3u);
+  EXPECT_EQ(all[0].superseded_by, again.id);
+  EXPECT_EQ(all[1].superseded_by, 0);
+  EXPECT_EQ(all[2].result_id, 0);
+  EXPECT_EQ(all[2].reason, "no access");
+  EXPECT_EQ(store->GetInspection(in.id)->completed_ms, 1200);
+  const std::vector<FeatureEntry> current = store->CurrentEntries({in.id, second});
+  ASSERT_EQ(current.size(), 2u);
+  EXPECT_NEAR(current[0].values["gap_mm"].get<double>(), 4.10, 1e-12);
+  EXPECT_TRUE(store->CurrentEntries({}).empty());
 }
 
 INSTANTIATE_TEST_SUITE_P(Stores, StoreTest, ::testing::Values("sqlite", "postgres"),

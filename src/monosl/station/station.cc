@@ -13,6 +13,7 @@
 
 #include "monosl/core/version.h"
 #include "monosl/station/capability.h"
+#include "monosl/station/inspections.h"
 #include "monosl/station/iso_time.h"
 
 namespace monosl::station {
@@ -61,6 +62,7 @@ Station::Station(StationConfig config) : config_(std::move(config)) {
     module->OnStateChange([this, module] { PublishStatus(*module); });
     PublishStatus(*module);
   }
+  inspections_ = std::make_unique<Inspections>(*this);
 }
 
 Station::DataFolderLock::DataFolderLock(const std::filesystem::path& data) {
@@ -196,16 +198,15 @@ void Station::PauseUnlessStopping(std::chrono::milliseconds how_long) {
   while (!stopping_ && std::chrono::steady_clock::now() < until) std::this_thread::sleep_for(std::chrono::milliseconds(50));
 }
 
-ResultRecord Station::Record(StationModule& module, ModuleResult&& r) {
+ResultRecord Station::NewRecord(StationModule& module, ModuleResult& r, const std::vector<ToleranceBand>& bands, const std::string& verdict) {
   ResultRecord record;
   record.station = config_.name;
   record.module = module.config().name;
   record.time_ms = NowMs();
   record.result = std::move(r.measurement.result);
   record.status = record.result.value("status", "unknown");
-  const std::vector<ToleranceBand> bands = module.tolerances();  // the ones that judge it, stored with it
-  record.verdict = JudgeResult(record.result, bands);
-  record.tolerances = TolerancesJson(bands);
+  record.verdict = verdict;
+  record.tolerances = TolerancesJson(bands);  // the ones that judged it, stored with it
   record.values = ValuesOf(module, record.result);
   record.sensor_hash = module.sensor_hash();
   record.software_version = kVersion;
@@ -218,13 +219,10 @@ ResultRecord Station::Record(StationModule& module, ModuleResult&& r) {
   if (!r.measurement.overlay.empty() && overlays_.at(record.module)->Keep(image_name + kOverlayExtension, ShrinkForPage(r.measurement.overlay))) {
     record.overlay_file = image_name + kOverlayExtension;
   }
-  try {
-    record.id = store_->Insert(record);  // the result is safe from here on
-  } catch (const Error&) {
-    metrics_.CountStoreError(record.module);
-    module.SetState("idle");
-    throw;
-  }
+  return record;
+}
+
+void Station::AnnounceResult(StationModule& module, const ResultRecord& record, const ModuleResult& r) {
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - r.started).count();
   metrics_.CountFrames(record.module, r.frames);
   metrics_.CountMeasurement(record.module, record.status, seconds);
@@ -232,7 +230,49 @@ ResultRecord Station::Record(StationModule& module, ModuleResult&& r) {
   events_.Publish("result", announced.dump());
   if (mqtt_) mqtt_->Publish(ModuleTopic(config_, record.module, "result"), announced.dump());
   module.SetState("idle");
+}
+
+ResultRecord Station::Record(StationModule& module, ModuleResult&& r) {
+  const std::vector<ToleranceBand> bands = module.tolerances();
+  ResultRecord record = NewRecord(module, r, bands, "");
+  record.verdict = JudgeResult(record.result, bands);
+  try {
+    record.id = store_->Insert(record);  // the result is safe from here on
+  } catch (const Error&) {
+    metrics_.CountStoreError(record.module);
+    module.SetState("idle");
+    throw;
+  }
+  AnnounceResult(module, record, r);
   return record;
+}
+
+FeatureEntry Station::RecordFeature(StationModule& module, ModuleResult&& r, const std::vector<ToleranceBand>& bands, FeatureEntry entry,
+                                    int64_t completed_ms) {
+  // Judged against the feature's tolerances, as the module's own results are against the module's.
+  ResultRecord record = NewRecord(module, r, bands, "");
+  record.verdict = JudgeResult(record.result, bands);
+  entry.kind = "measured";
+  entry.status = record.status;
+  entry.verdict = record.verdict;
+  entry.values = record.values;
+  entry.reason = record.status == "ok" ? "" : record.result.value("reason", "");
+  entry.time_ms = record.time_ms;
+  try {
+    entry = store_->RecordFeature(&record, entry, completed_ms);  // the measurement is safe from here on
+  } catch (const Error&) {
+    metrics_.CountStoreError(record.module);
+    module.SetState("idle");
+    throw;
+  }
+  record.id = entry.result_id;
+  AnnounceResult(module, record, r);
+  return entry;
+}
+
+void Station::Announce(const std::string& type, const nlohmann::json& data) {
+  events_.Publish(type, data.dump());
+  if (mqtt_) mqtt_->Publish("monosl/" + config_.name + "/" + type, data.dump());
 }
 
 nlohmann::json Station::ValuesOf(const StationModule& module, const nlohmann::json& result) const {

@@ -23,6 +23,8 @@
 
 namespace monosl::station {
 
+class Inspections;
+
 // An error a request is answered with: its HTTP status and message.
 class RequestError : public Error {
  public:
@@ -69,7 +71,16 @@ class Station {
   std::filesystem::path OverlayFile(const ResultRecord& record) const;
   std::filesystem::path FrameFile(const ResultRecord& record) const;
 
+  // A plan feature's measurement: judged by the feature's gauge, stored with
+  // the inspection's entry in one transaction (see ResultsStore::RecordFeature),
+  // then announced as a result. Throws monosl::Error when the store fails.
+  FeatureEntry RecordFeature(StationModule& module, ModuleResult&& result, const std::vector<ToleranceBand>& bands, FeatureEntry entry,
+                             int64_t completed_ms);
+  // Sends an event of `type` to the event stream and to MQTT at monosl/<station>/<type>.
+  void Announce(const std::string& type, const nlohmann::json& data);
+
   StationModule* FindModule(const std::string& name);
+  Inspections& inspections() { return *inspections_; }
   ResultsStore& store() { return *store_; }
   EventHub& events() { return events_; }
   Metrics& metrics() { return metrics_; }
@@ -79,6 +90,10 @@ class Station {
   // Stores the result (overlay and frame first), announces and publishes
   // it, and sets the module idle. Throws monosl::Error when the store fails.
   ResultRecord Record(StationModule& module, ModuleResult&& result);
+  // The record of a result judged against `bands` (the overlay and frame kept first).
+  ResultRecord NewRecord(StationModule& module, ModuleResult& result, const std::vector<ToleranceBand>& bands, const std::string& verdict);
+  // After a result is stored: metrics, the event stream, MQTT; the module idle again.
+  void AnnounceResult(StationModule& module, const ResultRecord& record, const ModuleResult& result);
   void PublishStatus(StationModule& module);
   void RunContinuously(StationModule* module);
   void PauseUnlessStopping(std::chrono::milliseconds how_long);
@@ -114,6 +129,7 @@ class Station {
   // Overlays per module, so that a busy module never pushes out another's.
   std::map<std::string, std::unique_ptr<FrameKeeper>> overlays_;
   std::unique_ptr<FrameKeeper> frames_;
+  std::unique_ptr<Inspections> inspections_;
   std::atomic<bool> stopping_{false};
   std::atomic<uint64_t> images_kept_{0};  // numbers the kept frames' and overlays' names
   std::vector<std::thread> threads_;

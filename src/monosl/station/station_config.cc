@@ -10,48 +10,14 @@
 #include "monosl/core/option_check.h"
 #include "monosl/core/sensor_design.h"
 #include "monosl/core/structured_text.h"
+#include "monosl/station/config_section.h"
 
 namespace monosl::station {
 namespace {
 
 using nlohmann::json;
 
-// One object of the file, read key by key; keys it does not know are refused
-// (a misspelt key would otherwise be silently ignored).
-class Section {
- public:
-  Section(const json& value, std::string where, std::set<std::string> known) : value_(value), where_(std::move(where)) {
-    if (!value_.is_object()) throw Error(where_ + " must be a map of keys to values");
-    for (const auto& [key, unused] : value_.items()) {
-      if (!known.count(key)) throw Error(where_ + ": unknown key '" + key + "' (see docs/station.md)");
-    }
-  }
-  bool Has(const std::string& key) const { return value_.contains(key); }
-  const json& Raw(const std::string& key) const { return value_.at(key); }
-  std::string Where(const std::string& key) const { return where_ + "." + key; }
-
-  std::string Text(const std::string& key, const std::string& fallback) const {
-    if (!Has(key)) return fallback;
-    if (!value_[key].is_string()) throw Error(Where(key) + " must be text");
-    return value_[key].get<std::string>();
-  }
-  double Number(const std::string& key, double fallback) const {
-    if (!Has(key)) return fallback;
-    if (!value_[key].is_number()) throw Error(Where(key) + " must be a number");
-    const double v = value_[key].get<double>();
-    if (!std::isfinite(v)) throw Error(Where(key) + " must be finite");
-    return v;
-  }
-  int Integer(const std::string& key, int fallback) const {
-    const double v = Number(key, fallback);
-    if (v != std::floor(v) || std::abs(v) > 1e9) throw Error(Where(key) + " must be a whole number, got " + value_[key].dump());
-    return static_cast<int>(v);
-  }
-
- private:
-  const json& value_;
-  std::string where_;
-};
+using Section = ConfigSection;
 
 MeasurementKind KindNamed(const std::string& name, const std::string& where) {
   if (name == "gapflush") return MeasurementKind::kGapFlush;
@@ -94,14 +60,6 @@ ModuleConfig ReadModule(const json& value, const std::string& where, const std::
   m.edge_radius_mm = s.Number("edge_radius_mm", 0);
   m.slip_threshold_mm = s.Number("slip_threshold_mm", m.slip_threshold_mm);
   return m;
-}
-
-bool IsPlainName(const std::string& name) {
-  if (name.empty() || name.size() > 32) return false;
-  for (char c : name) {
-    if (!(std::islower(static_cast<unsigned char>(c)) || std::isdigit(static_cast<unsigned char>(c)) || c == '_' || c == '-')) return false;
-  }
-  return true;
 }
 
 void CheckModule(const ModuleConfig& m, const std::string& where) {
@@ -163,7 +121,7 @@ StationConfig ParseStationConfig(const std::string& text, const std::string& whe
   const size_t first = text.find_first_not_of(" \t\r\n");
   const json root = ParseStructuredText(text, where, first != std::string::npos && text[first] == '{');
   const Section s(root, where, {"station", "listen", "port", "data", "db", "mqtt", "token_file", "keep_frames_mb", "keep_overlays",
-                                "capability_window", "max_upload_mb", "modules"});
+                                "capability_window", "max_upload_mb", "modules", "plans"});
   StationConfig c;
   c.name = s.Text("station", c.name);
   c.listen = s.Text("listen", c.listen);
@@ -177,6 +135,15 @@ StationConfig ParseStationConfig(const std::string& text, const std::string& whe
   c.keep_overlays = s.Integer("keep_overlays", c.keep_overlays);
   c.capability_window = s.Integer("capability_window", c.capability_window);
   c.max_upload_mb = s.Number("max_upload_mb", c.max_upload_mb);
+  if (s.Has("plans")) {
+    if (!s.Raw("plans").is_array()) throw Error(where + ": plans must be a list of plan files");
+    for (size_t i = 0; i < s.Raw("plans").size(); ++i) {
+      const json& plan = s.Raw("plans")[i];
+      if (!plan.is_string()) throw Error(where + ": plans[" + std::to_string(i) + "] must be the path of a plan file");
+      const std::string path = plan.get<std::string>();
+      c.plans.push_back(path.rfind("builtin:", 0) == 0 ? path : Resolve(path, folder));
+    }
+  }
   if (!s.Has("modules") || !s.Raw("modules").is_array()) throw Error(where + ": needs 'modules', a list of modules");
   const json& modules = s.Raw("modules");
   for (size_t i = 0; i < modules.size(); ++i) {
@@ -217,6 +184,7 @@ StationConfig DemoStationConfig() {
   // (and by less at 10 and 30): two red results in sixty.
   gripper.tolerances = {{"increment_mm", 0.0, 0.5}};
   c.modules = {door, panel, gripper};
+  c.plans = {"builtin:demo-door"};
   return c;
 }
 

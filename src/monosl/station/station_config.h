@@ -48,6 +48,9 @@ struct StationConfig {
   int keep_overlays = 500;        // overlay images kept (the newest), 0…100000
   int capability_window = 50;     // results Cp/Cpk are computed over, 2…10000
   double max_upload_mb = 64;       // larger requests are refused (413), 0.1…1024 MB
+  // Inspection plans loaded at start: files (relative paths resolved against
+  // the configuration's folder), or "builtin:demo-door" (the demonstration's).
+  std::vector<std::string> plans;
 };
 
 // Reads a station configuration (YAML or JSON, docs/station.md); paths in it

@@ -19,6 +19,8 @@
 namespace monosl::station {
 namespace {
 
+}  // namespace
+
 std::string Sha256Hex(const std::string& bytes) {
   unsigned char digest[EVP_MAX_MD_SIZE];
   unsigned int length = 0;
@@ -31,6 +33,8 @@ std::string Sha256Hex(const std::string& bytes) {
   }
   return hex;
 }
+
+namespace {
 
 std::string FileBytes(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -90,35 +94,37 @@ StationModule::StationModule(const ModuleConfig& config) : config_(config), sens
   calibration_date_ = IsBuiltinSensor(config_.sensor) && !std::filesystem::is_regular_file(config_.sensor) ? "built-in" : FileTimeIso(config_.sensor);
 }
 
-acquire::Frame StationModule::NextFrame() {
+acquire::Frame StationModule::NextFrame() { return NextFrameOf(source_, config_.source, *measurer_); }
+
+acquire::Frame StationModule::NextFrameOf(std::unique_ptr<acquire::FrameSource>& source, const std::string& uri, Measurer& measurer) {
   acquire::Frame frame;
   try {
     for (int attempt = 0; attempt < 2; ++attempt) {
-      if (!source_) source_ = acquire::OpenSource(config_.source);
-      if (source_->Next(&frame)) {
+      if (!source) source = acquire::OpenSource(uri);
+      if (source->Next(&frame)) {
         if (frame.image.empty() && !frame.encoded.empty()) frame.image = DecodeImage(frame.encoded, frame.name);
         frame.encoded.clear();
         return frame;
       }
-      source_.reset();  // at its end: start again, with a new reference for what follows the object
-      measurer_->Restart();
+      source.reset();  // at its end: start again, with a new reference for what follows the object
+      measurer.Restart();
     }
   } catch (const Error& e) {
-    source_.reset();
+    source.reset();
     SetState(std::string("source error: ") + e.what());
     throw Error("module " + config_.name + ": " + e.what());
   }
   SetState("source error: no frames");
-  throw Error("module " + config_.name + ": the source " + config_.source + " delivered no frames");
+  throw Error("module " + config_.name + ": the source " + uri + " delivered no frames");
 }
 
-ModuleResult StationModule::Finish(std::vector<acquire::Frame> frames, std::vector<Measurement> parts) {
+ModuleResult StationModule::Finish(std::vector<acquire::Frame> frames, std::vector<Measurement> parts, Measurer& measurer) {
   ModuleResult out;
   out.frames = static_cast<int>(frames.size());
   out.started = frames.front().arrived;
   out.frame_name = frames.front().name;
   if (frames.size() > 1) out.frame_name += " … " + frames.back().name;
-  out.measurement = frames.size() == 1 ? std::move(parts.front()) : measurer_->Combine(frames, parts);
+  out.measurement = frames.size() == 1 ? std::move(parts.front()) : measurer.Combine(frames, parts);
   out.last_frame = std::move(frames.back());
   return out;
 }
@@ -132,7 +138,23 @@ ModuleResult StationModule::MeasureFromSource() {
     frames.push_back(NextFrame());
     parts.push_back(measurer_->Measure(frames.back()));
   }
-  return Finish(std::move(frames), std::move(parts));
+  return Finish(std::move(frames), std::move(parts), *measurer_);
+}
+
+ModuleResult StationModule::MeasureFeature(FeatureGauge& gauge) {
+  std::lock_guard<std::mutex> lock(measuring_);
+  SetState("measuring");
+  std::vector<acquire::Frame> frames;
+  std::vector<Measurement> parts;
+  for (int i = 0; i < gauge.frames; ++i) {
+    frames.push_back(gauge.source_uri.empty() ? NextFrame() : NextFrameOf(gauge.source, gauge.source_uri, *gauge.measurer));
+    parts.push_back(gauge.measurer->Measure(frames.back()));
+  }
+  return Finish(std::move(frames), std::move(parts), *gauge.measurer);
+}
+
+std::unique_ptr<Measurer> StationModule::FeatureMeasurer(const ModuleConfig& feature_options) const {
+  return MakeGapFlushMeasurer(feature_options, sensor_, true);
 }
 
 ModuleResult StationModule::MeasureImage(const cv::Mat& image, const std::string& name) {
@@ -143,7 +165,7 @@ ModuleResult StationModule::MeasureImage(const cv::Mat& image, const std::string
   frame.name = name;
   frame.arrived = std::chrono::steady_clock::now();
   std::vector<Measurement> parts{measurer_->Measure(frame)};
-  return Finish({frame}, std::move(parts));
+  return Finish({frame}, std::move(parts), *measurer_);
 }
 
 std::optional<ModuleResult> StationModule::Step() {
@@ -161,7 +183,7 @@ std::optional<ModuleResult> StationModule::Step() {
     SetState("idle");
     return std::nullopt;
   }
-  ModuleResult out = Finish(std::move(group_frames_), std::move(group_parts_));
+  ModuleResult out = Finish(std::move(group_frames_), std::move(group_parts_), *measurer_);
   group_frames_.clear();
   group_parts_.clear();
   return out;

@@ -25,6 +25,19 @@ struct ModuleResult {
   std::chrono::steady_clock::time_point started;  // when its first frame arrived
 };
 
+// How one feature of a plan is measured on a module: a gauge with the
+// feature's own options and tolerances, the frames it combines and, for a
+// simulated joint, a frame source of its own (else the module's).
+struct FeatureGauge {
+  std::unique_ptr<Measurer> measurer;
+  int frames = 1;
+  std::string source_uri;                        // empty: the module's source
+  std::unique_ptr<acquire::FrameSource> source;  // opened at its first frame
+};
+
+// The hex SHA-256 of `bytes`.
+std::string Sha256Hex(const std::string& bytes);
+
 // One sensor module of the station: its sensor, its frame source and its
 // measurement. Measuring is serialised per module (a measurement may keep
 // state from frame to frame, as slip does); modules measure in parallel.
@@ -38,6 +51,11 @@ class StationModule {
   // its end starts again (a slip module's reference with it). Throws
   // monosl::Error when the source cannot deliver.
   ModuleResult MeasureFromSource();
+  // `gauge.frames` frames, from the gauge's own source or the module's, as
+  // one result of the gauge. Throws monosl::Error when the source cannot deliver.
+  ModuleResult MeasureFeature(FeatureGauge& gauge);
+  // The measurer of a feature: this module's sensor with the feature's options. Throws monosl::Error.
+  std::unique_ptr<Measurer> FeatureMeasurer(const ModuleConfig& feature_options) const;
   // An uploaded image, measured on its own.
   ModuleResult MeasureImage(const cv::Mat& image, const std::string& name);
   // For trigger continuous and range: the next frame; a result once a
@@ -63,7 +81,9 @@ class StationModule {
 
  private:
   acquire::Frame NextFrame();
-  ModuleResult Finish(std::vector<acquire::Frame> frames, std::vector<Measurement> parts);
+  // The next frame of `source` (opened from `uri` when null), started again at its end.
+  acquire::Frame NextFrameOf(std::unique_ptr<acquire::FrameSource>& source, const std::string& uri, Measurer& measurer);
+  ModuleResult Finish(std::vector<acquire::Frame> frames, std::vector<Measurement> parts, Measurer& measurer);
 
   ModuleConfig config_;
   Sensor sensor_;

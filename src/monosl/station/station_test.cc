@@ -280,6 +280,7 @@ TEST_F(StationTest, TheDemoGripperFailsOnlyWhereItsSceneSlips) {
   StationConfig config = demo;
   config.data_dir = (folder_ / "data").string();
   config.modules = {gripper};
+  config.plans.clear();  // the demo's plan is measured on its door module
   config.modules[0].trigger = Trigger::kRequest;
   Station station(config);
   EXPECT_EQ(station.Measure("gripper").verdict, "pass");
