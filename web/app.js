@@ -287,6 +287,8 @@ function listen() {
     events.addEventListener("ping", spoke);
     events.addEventListener("result", (e) => { spoke(); onResult(JSON.parse(e.data)); });
     events.addEventListener("status", (e) => { spoke(); onStatus(JSON.parse(e.data)); });
+    events.addEventListener("inspection", (e) => { spoke(); onInspectionEvent(JSON.parse(e.data)); });
+    events.addEventListener("spc", (e) => { spoke(); onSpcEvent(JSON.parse(e.data)); });
     events.onerror = () => {
       live = false;
       showConnection("offline", "offline · reconnecting");
@@ -316,6 +318,7 @@ async function start() {
   buildTrends();
   drawTrends();
   await renderTable();
+  await startInspections();
   for (const id of ["#filter-module", "#filter-status", "#filter-verdict", "#filter-since", "#filter-limit"]) {
     $(id).addEventListener("change", () => renderTable().catch((e) => showMessage(e.message)));
   }

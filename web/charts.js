@@ -12,7 +12,8 @@ const TrendChart = {
     return String(Object.is(rounded, -0) ? 0 : rounded);
   },
 
-  draw(canvas, values, band) {
+  // `limits` (optional): a control chart's {centre, lower, upper}, drawn as dotted lines.
+  draw(canvas, values, band, limits = null) {
     const ctx = canvas.getContext("2d");
     const w = canvas.width, h = canvas.height, pad = 34;
     ctx.clearRect(0, 0, w, h);
@@ -36,6 +37,18 @@ const TrendChart = {
       ctx.lineTo(w, y(band.nominal));
       ctx.stroke();
       ctx.setLineDash([]);
+    }
+    if (limits) {
+      ctx.strokeStyle = "#9a6700";
+      ctx.setLineDash([1, 3]);
+      for (const v of [limits.centre, limits.lower, limits.upper]) {
+        ctx.beginPath();
+        ctx.moveTo(pad, y(v));
+        ctx.lineTo(w, y(v));
+        ctx.stroke();
+      }
+      ctx.setLineDash([]);
+      canvas.dataset.limits = `${limits.lower} ${limits.upper}`;
     }
     ctx.fillStyle = "#6e7781";
     ctx.font = "10px sans-serif";

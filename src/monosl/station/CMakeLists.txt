@@ -8,7 +8,7 @@ pkg_check_modules(PQXX REQUIRED IMPORTED_TARGET libpqxx)
 pkg_check_modules(OPENSSL REQUIRED IMPORTED_TARGET libcrypto)
 
 set(web_folder ${PROJECT_SOURCE_DIR}/web)
-set(web_assets index.html app.js charts.js style.css)
+set(web_assets index.html app.js charts.js inspect.js style.css door.svg)
 set(web_sources ${web_assets})
 list(TRANSFORM web_sources PREPEND ${web_folder}/)
 set(web_assets_cc ${CMAKE_CURRENT_BINARY_DIR}/web_assets.cc)
