@@ -234,5 +234,49 @@ TEST_F(InspectionsTest, TheDfqHoldsACharacteristicPerToleratedValueAndTheOkValue
   EXPECT_EQ(Latin1("4 ± 0.2 …"), "4 \xB1 0.2 ?");
 }
 
+// A drift built into the store: 21 parts about 4.00, then parts at
+// 4.05, all inside 4.0 ± 0.2. The seventh in a row above the centre line,
+// a real measurement, is announced as an SPC event; the sixth is not.
+TEST_F(InspectionsTest, TheSeventhPartInARowAboveTheCentreIsAnSpcEvent) {
+  Station station(Config());
+  Inspections& inspections = station.inspections();
+  const int64_t plan_id = inspections.PlanJson("door")["version"];
+  auto stored_part = [&](double gap) {
+    const int64_t id = station.store().InsertInspection({0, plan_id, "door", "old", "", 1, 0});
+    FeatureEntry e;
+    e.inspection_id = id;
+    e.feature = "top";
+    e.kind = "measured";
+    e.status = "ok";
+    e.verdict = "pass";
+    e.values = {{"gap_mm", gap}, {"flush_mm", 0.1}};
+    e.time_ms = 1;
+    station.store().RecordFeature(nullptr, e, 0);
+  };
+  for (int i = 0; i < 21; ++i) stored_part(i % 2 ? 4.02 : 3.98);  // the last below the centre
+  for (int i = 0; i < 5; ++i) stored_part(4.05);
+  auto run_rules_announced = [&](uint64_t* last) {
+    std::vector<std::string> rules;
+    for (const Event& e : station.events().WaitAfter(last, std::chrono::milliseconds(0))) {
+      if (e.type != "spc") continue;
+      const nlohmann::json data = nlohmann::json::parse(e.data);
+      EXPECT_EQ(data["feature"], "top");
+      for (const nlohmann::json& rule : data["rules"]) {
+        if (data["value"] == "gap_mm") rules.push_back(rule["rule"]);
+      }
+    }
+    return std::count(rules.begin(), rules.end(), "7_on_one_side");
+  };
+  uint64_t last = station.events().last_id();
+  inspections.Measure(inspections.Start({{"plan", "door"}, {"part_id", "sixth"}})["id"], "top");  // gap 4.05
+  EXPECT_EQ(run_rules_announced(&last), 0) << "six in a row was flagged";
+  inspections.Measure(inspections.Start({{"plan", "door"}, {"part_id", "seventh"}})["id"], "top");
+  EXPECT_EQ(run_rules_announced(&last), 1) << "the seventh in a row was not flagged";
+  const nlohmann::json spc = inspections.Spc("door", 50);
+  const nlohmann::json& gap = spc["features"][0]["charts"]["gap_mm"];
+  EXPECT_EQ(gap["values"].size(), 28u);
+  EXPECT_TRUE(gap["ucl"].is_number() && gap["cpk"].is_number());
+}
+
 }  // namespace
 }  // namespace monosl::station
