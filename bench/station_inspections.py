@@ -65,6 +65,8 @@ def fill(folder, plan_id):
 
 
 def browser_view(port, inspection, n=5):
+    """The median time the page takes to show the inspection (its 50 markers), and to show the
+    station without one (its module panel): the same page, the same run, the baseline."""
     from selenium import webdriver
     from selenium.webdriver.chrome.service import Service
     from selenium.webdriver.support.ui import WebDriverWait
@@ -73,18 +75,19 @@ def browser_view(port, inspection, n=5):
     for a in ["--headless=new", "--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage", "--window-size=1400,1400"]:
         options.add_argument(a)
     d = webdriver.Chrome(service=Service("/usr/bin/chromedriver"), options=options)
-    times = []
+    times = {"inspection": [], "modules": []}
     try:
         for _ in range(n + 1):  # the first warms the browser's cache of the page's files
-            d.get("about:blank")
-            s = time.perf_counter()
-            d.get(f"http://127.0.0.1:{port}/#inspection-{inspection}")
-            WebDriverWait(d, 30, poll_frequency=0.005).until(
-                lambda d: d.execute_script("return document.querySelectorAll('#markers .marker').length") == FEATURES)
-            times.append(time.perf_counter() - s)
+            for what, url, shown in [("inspection", f"/#inspection-{inspection}", f"#markers .marker"), ("modules", "/", "#modules .panel")]:
+                d.get("about:blank")
+                s = time.perf_counter()
+                d.get(f"http://127.0.0.1:{port}{url}")
+                WebDriverWait(d, 30, poll_frequency=0.005).until(
+                    lambda d: d.execute_script("return document.querySelectorAll(arguments[0]).length", shown) == (FEATURES if what == "inspection" else 1))
+                times[what].append(time.perf_counter() - s)
     finally:
         d.quit()
-    return statistics.median(times[1:]) * 1000
+    return {k: statistics.median(v[1:]) * 1000 for k, v in times.items()}
 
 
 def main():
@@ -112,7 +115,9 @@ def main():
                         ("/api/plans/door50/spc?parts=25", 30), ("/api/inspections?plan=door50&limit=20", 30), ("/api/inspections.dfq?plan=door50", 5)]:
             ms, size = timed(port, path, n)
             print(f"{path:44s} median {ms:8.1f} ms  ({size / 1e3:.0f} kB)")
-        print(f"{'the view in Chromium (page to 50 markers)':44s} median {browser_view(port, newest):8.1f} ms")
+        view = browser_view(port, newest)
+        print(f"{'Chromium: the page to the inspection shown':44s} median {view['inspection']:8.1f} ms")
+        print(f"{'Chromium: the page to its module panel':44s} median {view['modules']:8.1f} ms  (baseline)")
     finally:
         p.terminate()
         p.wait()

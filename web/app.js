@@ -312,13 +312,14 @@ async function start() {
   $("#station-name").textContent = station.station;
   $("#store").textContent = `${station.store} · monosl ${station.version}`;
   document.title = `monosl · ${station.station}`;
+  const inspecting = startInspections();  // the operator's view first, beside the modules' loading
   state.modules = await getJson("/api/modules");
   await loadHistory();
   buildModules();
   buildTrends();
   drawTrends();
   await renderTable();
-  await startInspections();
+  await inspecting;
   for (const id of ["#filter-module", "#filter-status", "#filter-verdict", "#filter-since", "#filter-limit"]) {
     $(id).addEventListener("change", () => renderTable().catch((e) => showMessage(e.message)));
   }

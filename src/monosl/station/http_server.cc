@@ -515,8 +515,14 @@ void StationServer::InstallInspectionRoutes() {
   server_->Get("/api/inspections.dfq", [&inspections](const Request& req, Response& res) {
     const std::string plan = req.get_param_value("plan");
     if (plan.empty()) throw RequestError(400, "name the plan: /api/inspections.dfq?plan=<name>[&since=<ISO time>]");
+    const int64_t since = SinceParam(req);
+    inspections.LatestPlan(plan);  // a 404 before the answer starts
     res.set_header("Content-Disposition", "attachment; filename=\"" + plan + ".dfq\"");
-    res.set_content(inspections.Dfq(plan, SinceParam(req)), "text/plain; charset=iso-8859-1");
+    res.set_chunked_content_provider("text/plain; charset=iso-8859-1", [&inspections, plan, since](size_t, httplib::DataSink& sink) {
+      inspections.Dfq(plan, since, [&sink](const std::string& text) { return text.empty() || sink.write(text.data(), text.size()); });
+      sink.done();
+      return true;
+    });
   });
   server_->Get(R"(/api/inspections/(\d{1,15}))", [&inspections](const Request& req, Response& res) {
     SendJson(res, inspections.Get(std::stoll(req.matches[1])));

@@ -364,7 +364,7 @@ json Inspections::Record(LoadedInspection& in, const PlanFeature& feature, Stati
   return out;
 }
 
-std::pair<std::vector<InspectionRecord>, std::vector<FeatureEntry>> Inspections::Recent(const std::string& plan, int64_t since_ms, int limit) {
+std::vector<InspectionRecord> Inspections::Recent(const std::string& plan, int64_t since_ms, int limit) {
   std::vector<InspectionRecord> records;
   InspectionQuery q;
   q.plan = plan;
@@ -378,14 +378,22 @@ std::pair<std::vector<InspectionRecord>, std::vector<FeatureEntry>> Inspections:
     q.before_id = page.back().id;
   }
   std::reverse(records.begin(), records.end());  // oldest first
+  return records;
+}
+
+std::vector<FeatureEntry> Inspections::CurrentEntriesOf(const std::vector<InspectionRecord>& records, size_t from, size_t to) {
   std::vector<FeatureEntry> entries;
-  for (size_t at = 0; at < records.size(); at += kPage) {
+  for (size_t at = from; at < to; at += kPage) {
     std::vector<int64_t> ids;
-    for (size_t i = at; i < std::min(records.size(), at + kPage); ++i) ids.push_back(records[i].id);
+    for (size_t i = at; i < std::min(to, at + kPage); ++i) ids.push_back(records[i].id);
     std::vector<FeatureEntry> page = station_.store().CurrentEntries(ids);
-    entries.insert(entries.end(), std::make_move_iterator(page.begin()), std::make_move_iterator(page.end()));
+    if (entries.empty()) {
+      entries = std::move(page);
+    } else {
+      entries.insert(entries.end(), std::make_move_iterator(page.begin()), std::make_move_iterator(page.end()));
+    }
   }
-  return {std::move(records), std::move(entries)};
+  return entries;
 }
 
 namespace {
@@ -423,7 +431,8 @@ json ChartJson(const ControlChart& c, const ToleranceBand& band) {
 
 json Inspections::Spc(const std::string& plan_name, int parts) {
   const auto [plan_id, plan] = LatestPlan(plan_name);
-  const auto [records, entries] = Recent(plan_name, 0, parts);
+  const std::vector<InspectionRecord> records = Recent(plan_name, 0, parts);
+  const std::vector<FeatureEntry> entries = CurrentEntriesOf(records, 0, records.size());
   json features = json::array();
   for (const PlanFeature& f : plan->features) {
     json charts = json::object();
@@ -436,7 +445,8 @@ json Inspections::Spc(const std::string& plan_name, int parts) {
 }
 
 void Inspections::CheckControlRules(const std::string& plan, const PlanFeature& feature) {
-  const std::vector<FeatureEntry> entries = Recent(plan, 0, kControlWindow).second;
+  const std::vector<InspectionRecord> records = Recent(plan, 0, kControlWindow);
+  const std::vector<FeatureEntry> entries = CurrentEntriesOf(records, 0, records.size());
   for (const ToleranceBand& band : feature.tolerances) {
     const std::vector<double> values = ValuesOf(entries, feature.name, band.value);
     const ControlChart chart = IndividualsChart(values, band.nominal, band.tolerance);
@@ -450,19 +460,24 @@ void Inspections::CheckControlRules(const std::string& plan, const PlanFeature& 
   }
 }
 
-std::string Inspections::Dfq(const std::string& plan_name, int64_t since_ms) {
+void Inspections::Dfq(const std::string& plan_name, int64_t since_ms, const std::function<bool(const std::string&)>& write) {
   const auto [plan_id, plan] = LatestPlan(plan_name);
-  const auto [records, entries] = Recent(plan_name, since_ms, INT32_MAX);
+  const std::vector<InspectionRecord> records = Recent(plan_name, since_ms, INT32_MAX);
   const DfqWriter writer(*plan);
-  std::string out = writer.Description();
-  size_t at = 0;
-  for (const InspectionRecord& r : records) {
-    std::vector<FeatureEntry> current;
-    while (at < entries.size() && entries[at].inspection_id < r.id) ++at;
-    while (at < entries.size() && entries[at].inspection_id == r.id) current.push_back(entries[at++]);
-    out += writer.Values(r, current);
+  if (!write(writer.Description())) return;
+  // A page of inspections at a time: their entries read, written and let go.
+  for (size_t from = 0; from < records.size(); from += kPage) {
+    const size_t to = std::min(records.size(), from + kPage);
+    const std::vector<FeatureEntry> entries = CurrentEntriesOf(records, from, to);
+    std::string text;
+    size_t at = 0;
+    for (size_t i = from; i < to; ++i) {
+      const size_t first = at;
+      while (at < entries.size() && entries[at].inspection_id == records[i].id) ++at;
+      text += writer.Values(records[i], entries.data() + first, entries.data() + at);
+    }
+    if (!write(text)) return;
   }
-  return out;
 }
 
 std::string Inspections::ReportHtml(int64_t id) {

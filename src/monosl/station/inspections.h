@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -74,8 +75,9 @@ class Inspections {
   // GET /api/inspections/{id}/report.html: the inspection's report. RequestError 404.
   std::string ReportHtml(int64_t id);
   // GET /api/inspections.dfq?plan=&since=: the plan's inspections started
-  // since then, oldest first, as one DFQ file. RequestError 404.
-  std::string Dfq(const std::string& plan, int64_t since_ms);
+  // since then, oldest first, as one DFQ file handed to `write` a part at a
+  // time (false from `write` stops it). RequestError 404 before any is written.
+  void Dfq(const std::string& plan, int64_t since_ms, const std::function<bool(const std::string&)>& write);
   // GET /api/plans/{name}/spc?parts=: each feature's control charts over the
   // newest `parts` inspections of the plan. RequestError 404.
   nlohmann::json Spc(const std::string& plan, int parts);
@@ -98,8 +100,10 @@ class Inspections {
   // completion follows from its other features.
   nlohmann::json Record(LoadedInspection& inspection, const PlanFeature& feature, StationModule* module, ModuleResult* result,
                         FeatureEntry entry);
-  // The current entries of the plan's newest `limit` inspections started since then, oldest inspection first.
-  std::pair<std::vector<InspectionRecord>, std::vector<FeatureEntry>> Recent(const std::string& plan, int64_t since_ms, int limit);
+  // The plan's newest `limit` inspections started since then, oldest first.
+  std::vector<InspectionRecord> Recent(const std::string& plan, int64_t since_ms, int limit);
+  // The current entries of records[from, to), by inspection, oldest first.
+  std::vector<FeatureEntry> CurrentEntriesOf(const std::vector<InspectionRecord>& records, size_t from, size_t to);
   // Announces the SPC rules the feature's newest value breaks (event "spc").
   void CheckControlRules(const std::string& plan, const PlanFeature& feature);
 

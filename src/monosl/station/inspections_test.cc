@@ -225,7 +225,11 @@ TEST_F(InspectionsTest, TheDfqHoldsACharacteristicPerToleratedValueAndTheOkValue
   Inspections& inspections = station.inspections();
   const int64_t id = inspections.Start({{"plan", "door"}, {"part_id", "VIN0006"}})["id"];
   inspections.Measure(id, "");
-  const std::string dfq = inspections.Dfq("door", 0);
+  std::string dfq;
+  inspections.Dfq("door", 0, [&dfq](const std::string& text) {
+    dfq += text;
+    return true;
+  });
   EXPECT_EQ(dfq.rfind("K0100 4\r\n", 0), 0u) << dfq.substr(0, 40);  // top gap, top flush, middle gap, bottom flush
   EXPECT_NE(dfq.find("K2001/1 top.gap\r\n"), std::string::npos);
   EXPECT_NE(dfq.find("K2110/3 3.8000\r\n"), std::string::npos);

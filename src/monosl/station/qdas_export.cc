@@ -51,11 +51,13 @@ std::string Latin1(const std::string& utf8) {
 }
 
 DfqWriter::DfqWriter(const InspectionPlan& plan) : plan_(plan) {
-  for (const PlanFeature& f : plan.features) {
+  for (size_t index = 0; index < plan.features.size(); ++index) {
+    const PlanFeature& f = plan.features[index];
+    feature_index_[f.name] = index;
     for (const ToleranceBand& band : f.tolerances) {
       const std::string what = band.value == "gap_mm" ? "gap" : "flush";
       const std::string label = f.description.empty() ? f.name : f.description;
-      characteristics_.push_back({f.name, band.value, Clipped(f.name + "." + what, kNumberLength), Clipped(label + ", " + what, kTextLength),
+      characteristics_.push_back({f.name, band.value, index, Clipped(f.name + "." + what, kNumberLength), Clipped(label + ", " + what, kTextLength),
                                   band.nominal, band.nominal - band.tolerance, band.nominal + band.tolerance});
     }
   }
@@ -80,20 +82,27 @@ std::string DfqWriter::Description() const {
   return out;
 }
 
-std::string DfqWriter::Values(const InspectionRecord& inspection, const std::vector<FeatureEntry>& current) const {
+std::string DfqWriter::Values(const InspectionRecord& inspection, const FeatureEntry* begin, const FeatureEntry* end) const {
+  // Each feature's ok measurement, by plan position.
+  std::vector<const FeatureEntry*> measured(plan_.features.size(), nullptr);
+  for (const FeatureEntry* e = begin; e != end; ++e) {
+    if (e->kind != "measured" || e->status != "ok" || e->superseded_by) continue;
+    const auto at = feature_index_.find(e->feature);
+    if (at != feature_index_.end()) measured[at->second] = e;
+  }
+  const std::string part = Clipped(inspection.part_id, 40), person = Clipped(inspection.operator_name, 40);
   std::string out;
   for (size_t i = 0; i < characteristics_.size(); ++i) {
     const Characteristic& c = characteristics_[i];
-    for (const FeatureEntry& e : current) {
-      if (e.feature != c.feature || e.kind != "measured" || e.status != "ok" || e.superseded_by) continue;
-      const auto value = e.values.find(c.value);
-      if (value == e.values.end() || !value->is_number()) continue;
-      const size_t k = i + 1;
-      out += Field("K0001", k, Number(value->get<double>()));
-      out += Field("K0004", k, DateTime(e.time_ms));
-      out += Field("K0014", k, Clipped(inspection.part_id, 40));
-      if (!inspection.operator_name.empty()) out += Field("K0008", k, Clipped(inspection.operator_name, 40));
-    }
+    const FeatureEntry* e = measured[c.feature_index];
+    if (!e) continue;
+    const auto value = e->values.find(c.value);
+    if (value == e->values.end() || !value->is_number()) continue;
+    const size_t k = i + 1;
+    out += Field("K0001", k, Number(value->get<double>()));
+    out += Field("K0004", k, DateTime(e->time_ms));
+    out += Field("K0014", k, part);
+    if (!person.empty()) out += Field("K0008", k, person);
   }
   return out;
 }

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "monosl/station/inspection_plan.h"
@@ -22,16 +23,21 @@ class DfqWriter {
   std::string Description() const;
   // The values of one inspection from its current entries (any order): ok
   // measurements only; a skipped or not-ok feature has no value.
-  std::string Values(const InspectionRecord& inspection, const std::vector<FeatureEntry>& current) const;
+  std::string Values(const InspectionRecord& inspection, const FeatureEntry* begin, const FeatureEntry* end) const;
+  std::string Values(const InspectionRecord& inspection, const std::vector<FeatureEntry>& current) const {
+    return Values(inspection, current.data(), current.data() + current.size());
+  }
 
  private:
   struct Characteristic {
     std::string feature, value;  // feature name, gap_mm or flush_mm
+    size_t feature_index;        // in the plan
     std::string number, description;
     double nominal, lower, upper;
   };
   const InspectionPlan& plan_;
   std::vector<Characteristic> characteristics_;
+  std::unordered_map<std::string, size_t> feature_index_;  // plan position by name
 };
 
 // UTF-8 text as ISO 8859-1: characters beyond it become '?', line breaks spaces.
