@@ -54,7 +54,8 @@ if(MONOSL_TESTS)
   # orders by COST (seconds under the sanitizers) until it has timings of its own.
   set_tests_properties(cli_test_station_api PROPERTIES COST 460)
   set_tests_properties(cli_calibrate cli_camera cli_measure PROPERTIES COST 130)
-  set_tests_properties(cli_test_station_mqtt cli_test_station_browser cli_test_station_shared_db PROPERTIES COST 110)
+  set_tests_properties(cli_test_station_mqtt cli_test_station_browser cli_test_station_shared_db cli_test_station_inspections
+    cli_test_station_inspection_browser PROPERTIES COST 110)
   set_tests_properties(demo PROPERTIES COST 90)
   set_tests_properties(cli_reliability cli_test_station_durability cli_slip_sequence cli_stream PROPERTIES COST 50)
 endif()

@@ -102,9 +102,10 @@ InspectionPlan ParsePlan(const std::string& text, const std::string& where, cons
   plan.product = s.Text("product", "");
   plan.picture = s.Text("picture", "");
   if (!plan.picture.empty() && plan.picture.rfind("data:", 0) != 0 && plan.picture.rfind("builtin:", 0) != 0) {
+    // An uploaded plan reads no file of the station's: it carries its picture.
+    if (folder.empty()) throw Error(s.Where("picture") + ": a plan sent to the station carries its picture as a data:image/…;base64, URL");
     const std::filesystem::path p(plan.picture);
-    plan.picture = PictureFromFile(p.is_absolute() || folder.empty() ? p.string() : (std::filesystem::path(folder) / p).string(),
-                                   s.Where("picture"));
+    plan.picture = PictureFromFile(p.is_absolute() ? p.string() : (std::filesystem::path(folder) / p).string(), s.Where("picture"));
   }
   if (!s.Has("features") || !s.Raw("features").is_array()) throw Error(where + ": needs 'features', a list of features");
   const json& features = s.Raw("features");
@@ -117,7 +118,7 @@ InspectionPlan ParsePlan(const std::string& text, const std::string& where, cons
 InspectionPlan LoadPlan(const std::string& path) {
   const std::string text = ReadStructuredFileText(path, "inspection plan");
   const std::filesystem::path p(path);
-  return ParsePlan(text, p.filename().string(), p.parent_path().string());
+  return ParsePlan(text, p.filename().string(), p.has_parent_path() ? p.parent_path().string() : ".");
 }
 
 InspectionPlan LoadPlanSource(const std::string& path) {

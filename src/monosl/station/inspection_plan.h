@@ -33,9 +33,10 @@ struct InspectionPlan {
   const PlanFeature* Find(const std::string& feature) const;
 };
 
-// Reads a plan (YAML or JSON, docs/station.md "Inspection plans"). A picture
-// given as a file is read (relative to `folder`) into the plan. Throws
-// monosl::Error naming `where`, the key and what is wrong.
+// Reads a plan (YAML or JSON, docs/station.md "Inspections"). A picture
+// given as a file is read (relative to `folder`) into the plan; with
+// `folder` empty (a plan sent over the API) no file is read, and the picture
+// must be a data: URL. Throws monosl::Error naming `where`, the key and what is wrong.
 InspectionPlan ParsePlan(const std::string& text, const std::string& where, const std::string& folder);
 InspectionPlan LoadPlan(const std::string& path);
 // A plan file or "builtin:demo-door".

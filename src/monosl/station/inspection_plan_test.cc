@@ -111,6 +111,11 @@ TEST(InspectionPlan, APictureFileIsReadIntoThePlanAndChecked) {
   EXPECT_NE(ErrorMessageOf([&] { ParsePlan("plan: p\npicture: notes.txt\n" + features, "p.yaml", folder.path().string()); })
                 .find("not a PNG, JPEG or SVG"),
             std::string::npos);
+  // A plan sent over the API reads no file of the station's, however it names it.
+  const std::string absolute = (folder.path() / "door.svg").string();
+  EXPECT_NE(ErrorMessageOf([&] { ParsePlan("plan: p\npicture: " + absolute + "\n" + features, "the plan", ""); }).find("data:image"),
+            std::string::npos);
+  EXPECT_EQ(ParsePlan(PlanJson(plan).dump(), "the plan", "").picture, plan.picture);
 }
 
 TEST(InspectionPlan, TheDemoPlanIsADoorOfSixFeaturesOnTheDemoStation) {
