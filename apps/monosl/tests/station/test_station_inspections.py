@@ -162,3 +162,21 @@ def test_plans_are_checked_when_uploaded(start_station, folder):
     assert {p["name"] for p in station.get("/api/plans").json()["plans"]} == {"door", "hood"}
     assert post_json(station, "/api/inspections", {"plan": "roof", "part_id": "x"}).status == 404
     assert post_json(station, "/api/inspections", {"plan": "door"}).status == 400
+
+
+def test_inspection_steps_go_to_mqtt(start_station, folder, mosquitto):
+    from test_station_mqtt import read_persistent, register_persistent_subscriber
+    config = write_station(folder)
+    with open(config) as f:
+        text = f.read()
+    with open(config, "w") as f:
+        f.write("station: insp\n" + text)
+    # Subscribed before the station starts: the broker keeps what comes for it (QoS 1).
+    register_persistent_subscriber(mosquitto.port, "monosl/insp/inspection")
+    station = start_station("--config", config, "--mqtt", f"127.0.0.1:{mosquitto.port}")
+    id_ = post_json(station, "/api/inspections", {"plan": "door", "part_id": "P-9"}).json()["id"]
+    measure(station, id_)
+    got = read_persistent(mosquitto.port, "monosl/insp/inspection", 2)
+    assert [topic for topic, _ in got] == ["monosl/insp/inspection"] * 2
+    assert got[0][1] == {"id": id_, "plan": "door", "part_id": "P-9", "started": True}
+    assert got[1][1]["feature"] == "a-top" and got[1][1]["state"] == "pass" and got[1][1]["complete"] is False
