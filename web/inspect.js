@@ -2,7 +2,8 @@
 // The plan's picture shows each feature as a marker, grey (to do), green
 // (pass), red (fail), amber (measured, not ok), hatched grey (skipped); the
 // highlighted feature shows its values, band and overlay. The part ID field
-// takes typing or a barcode scanner (a scanner types and presses Enter).
+// takes typing or a barcode scanner (a scanner types and presses Enter); a
+// part whose inspection is still open goes on with it.
 // Keys outside a text field: m measure, r re-measure, s skip, n next.
 "use strict";
 
@@ -183,7 +184,15 @@ async function startInspection(event) {
   const part = $("#part-id").value.trim();
   if (!part) return showMessage("type or scan the part ID first");
   try {
-    inspection.current = await sendJson("/api/inspections", { plan: $("#plan-select").value, part_id: part, operator: $("#operator").value.trim() || undefined });
+    // The same part scanned again while its inspection is open (after a restart, another page) goes on with it.
+    const plan = $("#plan-select").value;
+    const { inspections } = await getJson(`/api/inspections?${new URLSearchParams({ plan, part_id: part, limit: "1" })}`);
+    if (inspections.length && !inspections[0].completed) {
+      inspection.current = await getJson(`/api/inspections/${inspections[0].id}`);
+      showMessage(`${part}: its open inspection #${inspections[0].id} goes on`);
+    } else {
+      inspection.current = await sendJson("/api/inspections", { plan, part_id: part, operator: $("#operator").value.trim() || undefined });
+    }
     inspection.selected = inspection.current.next;
     inspection.last = null;
     $("#part-id").value = "";

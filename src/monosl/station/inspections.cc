@@ -65,6 +65,36 @@ std::string FeatureSource(const PlanFeature& f, const ModuleConfig& module) {
   return f.source + (f.source.find('?') == std::string::npos ? "?" : "&") + "sensor=" + module.sensor;
 }
 
+// A feature's value over the entries (oldest first): ok measurements only.
+std::vector<double> ValuesOf(const std::vector<FeatureEntry>& entries, const std::string& feature, const std::string& value) {
+  std::vector<double> values;
+  for (const FeatureEntry& e : entries) {
+    if (e.feature == feature && e.kind == "measured" && e.status == "ok" && e.values.contains(value) && e.values[value].is_number()) {
+      values.push_back(e.values[value].get<double>());
+    }
+  }
+  return values;
+}
+
+json Optional(const std::optional<double>& v) { return v ? json(*v) : json(); }
+
+json ChartJson(const ControlChart& c, const ToleranceBand& band) {
+  json breaks = json::array();
+  for (const RuleBreak& b : c.breaks) breaks.push_back({{"rule", ToString(b.rule)}, {"index", b.index}, {"side", b.side}});
+  return {{"values", c.values},
+          {"centre", c.centre},
+          {"sigma", Optional(c.sigma)},
+          {"lcl", Optional(c.lower_limit)},
+          {"ucl", Optional(c.upper_limit)},
+          {"nominal", band.nominal},
+          {"lsl", band.nominal - band.tolerance},
+          {"usl", band.nominal + band.tolerance},
+          {"cp", Optional(c.capability.cp)},
+          {"cpk", Optional(c.capability.cpk)},
+          {"breaks", breaks}};
+}
+
+
 }  // namespace
 
 const char* ToString(FeatureState state) {
@@ -396,38 +426,6 @@ std::vector<FeatureEntry> Inspections::CurrentEntriesOf(const std::vector<Inspec
   return entries;
 }
 
-namespace {
-
-// A feature's value over the entries (oldest first): ok measurements only.
-std::vector<double> ValuesOf(const std::vector<FeatureEntry>& entries, const std::string& feature, const std::string& value) {
-  std::vector<double> values;
-  for (const FeatureEntry& e : entries) {
-    if (e.feature == feature && e.kind == "measured" && e.status == "ok" && e.values.contains(value) && e.values[value].is_number()) {
-      values.push_back(e.values[value].get<double>());
-    }
-  }
-  return values;
-}
-
-json Optional(const std::optional<double>& v) { return v ? json(*v) : json(); }
-
-json ChartJson(const ControlChart& c, const ToleranceBand& band) {
-  json breaks = json::array();
-  for (const RuleBreak& b : c.breaks) breaks.push_back({{"rule", ToString(b.rule)}, {"index", b.index}, {"side", b.side}});
-  return {{"values", c.values},
-          {"centre", c.centre},
-          {"sigma", Optional(c.sigma)},
-          {"lcl", Optional(c.lower_limit)},
-          {"ucl", Optional(c.upper_limit)},
-          {"nominal", band.nominal},
-          {"lsl", band.nominal - band.tolerance},
-          {"usl", band.nominal + band.tolerance},
-          {"cp", Optional(c.capability.cp)},
-          {"cpk", Optional(c.capability.cpk)},
-          {"breaks", breaks}};
-}
-
-}  // namespace
 
 json Inspections::Spc(const std::string& plan_name, int parts) {
   const auto [plan_id, plan] = LatestPlan(plan_name);

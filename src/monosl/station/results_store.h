@@ -175,7 +175,7 @@ QuerySqlText QuerySql(const std::string& columns, char placeholder, const std::s
 QuerySqlText InspectionQuerySql(const std::string& columns, char placeholder, const std::string& station, const InspectionQuery& query);
 // "(3,5,8)": the ids of an IN list (numbers only, so no parameters are needed).
 std::string IdList(const std::vector<int64_t>& ids);
-// The column list and the JSON text of what RecordFeature stores for an entry.
+// The columns of inspection_features, in the order the stores read them.
 extern const char* const kFeatureColumns;
 
 }  // namespace monosl::station

@@ -99,3 +99,17 @@ def test_a_whole_inspection_from_the_keyboard(start_station, folder, browser):  
     assert not broken_images(browser)
     errors = [e for e in browser.get_log("browser") if e["level"] == "SEVERE"]
     assert not errors, errors
+
+
+def test_scanning_a_part_with_an_open_inspection_goes_on_with_it(start_station, folder, browser):  # noqa: F811
+    from test_station_inspections import measure, post_json
+    station = start_station("--config", write_station(folder))
+    open_id = post_json(station, "/api/inspections", {"plan": "door", "part_id": "P-77"}).json()["id"]
+    measure(station, open_id)
+    browser.get(station.url + "/")
+    wait = WebDriverWait(browser, patience(60))
+    wait.until(lambda d: d.execute_script("return !document.getElementById('inspection').hidden"))
+    browser.find_element(By.ID, "part-id").send_keys("P-77" + Keys.ENTER)
+    wait.until(lambda d: d.execute_script("return document.getElementById('inspection-view').dataset.id") == str(open_id))
+    assert marker(browser, "a-top")["state"] == "pass" and marker(browser, "a-mid")["current"]
+    assert len(station.get("/api/inspections?part_id=P-77").json()["inspections"]) == 1, "a second inspection was started"

@@ -180,3 +180,20 @@ def test_inspection_steps_go_to_mqtt(start_station, folder, mosquitto):
     assert [topic for topic, _ in got] == ["monosl/insp/inspection"] * 2
     assert got[0][1] == {"id": id_, "plan": "door", "part_id": "P-9", "started": True}
     assert got[1][1]["feature"] == "a-top" and got[1][1]["state"] == "pass" and got[1][1]["complete"] is False
+
+
+def test_beyond_localhost_inspections_and_plans_need_the_token(start_station, folder):
+    token = "test-token-0123456789abcdef"
+    with open(os.path.join(folder, "token"), "w") as f:
+        f.write(token + "\n")
+    station = start_station("--config", write_station(folder), "--listen", "0.0.0.0", "--token-file", os.path.join(folder, "token"))
+    body = json.dumps({"plan": "door", "part_id": "P-1"}).encode()
+    assert station.post("/api/inspections", body, {"Content-Type": "application/json"}).status == 401
+    assert station.post("/api/plans", b"plan: x\n", {"Content-Type": "application/yaml"}).status == 401
+    started = station.post("/api/inspections", body, {"Content-Type": "application/json", "Authorization": f"Bearer {token}"})
+    assert started.status == 201
+    id_ = started.json()["id"]
+    assert station.post(f"/api/inspections/{id_}/skip", b'{"reason": "x"}', {"Content-Type": "application/json"}).status == 401
+    assert station.get(f"/api/inspections/{id_}").status == 200  # reading needs no token
+    assert station.get(f"/api/inspections/{id_}").json()["counts"]["todo"] == 6
+    assert station.put("/api/inspections", b"{}").status == 405
