@@ -465,11 +465,14 @@ nlohmann::json BodyJson(const Request& req) {
   }
 }
 
-// A text field of a JSON body; RequestError 400.
+// A text field of a JSON body whose keys are among `keys` ("feature, reason"); RequestError 400.
 std::string BodyText(const nlohmann::json& body, const char* key, const std::string& keys) {
   if (!body.is_object()) throw RequestError(400, "the body must be a JSON object {" + keys + "}");
   for (const auto& [name, unused] : body.items()) {
-    if (keys.find(name) == std::string::npos) throw RequestError(400, "unknown key '" + name + "' (" + keys + ")");
+    const size_t at = keys.find(name);
+    const bool whole = at != std::string::npos && (at == 0 || keys[at - 1] == ' ') &&
+                       (at + name.size() == keys.size() || keys[at + name.size()] == ',');
+    if (!whole) throw RequestError(400, "unknown key '" + name + "' (" + keys + ")");
   }
   if (!body.contains(key)) return "";
   if (!body[key].is_string()) throw RequestError(400, std::string(key) + " must be text");

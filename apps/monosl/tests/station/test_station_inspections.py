@@ -97,6 +97,8 @@ def test_a_whole_inspection_with_remeasure_skip_report_and_dfq(start_station, fo
     again = feature(inspection, "b-low")
     assert len(again["superseded"]) == 1 and again["superseded"][0]["superseded_by"] == again["current"]["id"]
     assert post_json(station, f"/api/inspections/{id_}/skip", {"feature": "sill"}).status == 400  # no reason
+    assert post_json(station, f"/api/inspections/{id_}/skip", {"feature": "sill", "reas": "x"}).status == 400
+    assert post_json(station, f"/api/inspections/{id_}/measure", {"feature": "nope"}).status == 404
     r = post_json(station, f"/api/inspections/{id_}/skip", {"feature": "sill", "reason": "sealer on the sill"})
     assert r.status == 201, r.body
     inspection = r.json()
