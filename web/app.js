@@ -287,6 +287,8 @@ function listen() {
     events.addEventListener("ping", spoke);
     events.addEventListener("result", (e) => { spoke(); onResult(JSON.parse(e.data)); });
     events.addEventListener("status", (e) => { spoke(); onStatus(JSON.parse(e.data)); });
+    events.addEventListener("inspection", (e) => { spoke(); onInspectionEvent(JSON.parse(e.data)); });
+    events.addEventListener("spc", (e) => { spoke(); onSpcEvent(JSON.parse(e.data)); });
     events.onerror = () => {
       live = false;
       showConnection("offline", "offline · reconnecting");
@@ -310,12 +312,14 @@ async function start() {
   $("#station-name").textContent = station.station;
   $("#store").textContent = `${station.store} · monosl ${station.version}`;
   document.title = `monosl · ${station.station}`;
+  const inspecting = startInspections();  // the operator's view first, beside the modules' loading
   state.modules = await getJson("/api/modules");
   await loadHistory();
   buildModules();
   buildTrends();
   drawTrends();
   await renderTable();
+  await inspecting;
   for (const id of ["#filter-module", "#filter-status", "#filter-verdict", "#filter-since", "#filter-limit"]) {
     $(id).addEventListener("change", () => renderTable().catch((e) => showMessage(e.message)));
   }
