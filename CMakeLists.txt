@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.22)
-project(monosl VERSION 0.1.0 LANGUAGES CXX)
+project(monosl VERSION 0.2.0 LANGUAGES CXX)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -14,7 +14,7 @@ endif()
 option(MONOSL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(MONOSL_BENCH "Build the benchmarks in bench/" ON)
 option(MONOSL_TESTS "Build the unit tests" ON)
-option(MONOSL_PYTHON "Build the Python package (build/python/monosl)" ON)
+option(BUILD_SHARED_LIBS "Build the monosl libraries as shared libraries (OFF: static)" ON)
 option(MONOSL_FUZZ "Build the libFuzzer targets in fuzz/ (clang; everything with ASan and UBSan)" OFF)
 
 # Objects already compiled with the same flags (another build folder, a rebuild after a clean) come from ccache.
@@ -55,7 +55,10 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(Threads REQUIRED)
+# The optional parts (MONOSL_WITH_STATION, _ARAVIS, _POSTGRES, _MQTT, _PYTHON).
+include(cmake/monosl_parts.cmake)
 
+include(cmake/monosl_install.cmake)
 include(cmake/monosl.cmake)
 
 if(MONOSL_TESTS)
@@ -65,10 +68,11 @@ if(MONOSL_TESTS)
 endif()
 
 configure_file(src/monosl/core/version.h.in ${CMAKE_BINARY_DIR}/generated/monosl/core/version.h @ONLY)
+configure_file(src/monosl/core/build_parts.h.in ${CMAKE_BINARY_DIR}/generated/monosl/core/build_parts.h @ONLY)
 
 add_subdirectory(src/monosl)
 add_subdirectory(apps/monosl)
-if(MONOSL_PYTHON)
+if(MONOSL_HAS_PYTHON)
   add_subdirectory(python)
 endif()
 if(MONOSL_BENCH)
@@ -77,3 +81,18 @@ endif()
 if(MONOSL_FUZZ)
   add_subdirectory(fuzz)
 endif()
+if(MONOSL_TESTS)
+  add_subdirectory(tests)
+endif()
+
+monosl_install_project()
+include(cmake/monosl_package.cmake)
+
+if(BUILD_SHARED_LIBS)
+  set(library_kind "shared")
+else()
+  set(library_kind "static")
+endif()
+message(STATUS "monosl ${PROJECT_VERSION}: ${library_kind} libraries, ${CMAKE_BUILD_TYPE}, installing to ${CMAKE_INSTALL_PREFIX}\n"
+               "${MONOSL_PARTS_SUMMARY}"
+               "  tests ${MONOSL_TESTS}, benchmarks ${MONOSL_BENCH}, fuzzers ${MONOSL_FUZZ}")

@@ -5,7 +5,7 @@ BUILD ?= build
 JOBS  ?= $(shell nproc)
 BUILD_TYPE ?= Release
 
-.PHONY: demo test build deps bench fuzz sanitize clean
+.PHONY: demo test build deps bench fuzz sanitize clean package minimal
 
 deps:
 	@./scripts/install-deps
@@ -38,5 +38,22 @@ bench: deps
 	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release -DMONOSL_BENCH=ON
 	cmake --build $(BUILD) -j $(JOBS)
 
+# The Debian packages in $(BUILD)/: monosl_<version>_amd64.deb (the program, the
+# libraries, the station's service), monosl-dev_… and python3-monosl_…;
+# then `dpkg -i build/monosl_*.deb` (README "Installing").
+package: build
+	cmake --build $(BUILD) --target package
+
+# The minimal build in build-minimal/: every optional part off, so that only
+# OpenCV, Eigen, Ceres, yaml-cpp, nlohmann-json and CLI11 are needed, and its
+# part of the test suite. Its objects come from ccache, shared with build/
+# (CCACHE_BASEDIR makes the two folders' compile commands the same).
+MINIMAL_OPTIONS = -DMONOSL_WITH_STATION=OFF -DMONOSL_WITH_ARAVIS=OFF -DMONOSL_WITH_POSTGRES=OFF \
+                  -DMONOSL_WITH_MQTT=OFF -DMONOSL_WITH_PYTHON=OFF -DMONOSL_BENCH=OFF
+minimal: deps
+	CCACHE_BASEDIR=$(CURDIR) cmake -S . -B build-minimal -DCMAKE_BUILD_TYPE=$(BUILD_TYPE) $(MINIMAL_OPTIONS)
+	CCACHE_BASEDIR=$(CURDIR) cmake --build build-minimal -j $(JOBS)
+	cd build-minimal && CCACHE_BASEDIR=$(CURDIR) ctest --output-on-failure -j $(JOBS)
+
 clean:
-	rm -rf $(BUILD) build-fuzz build-asan
+	rm -rf $(BUILD) build-fuzz build-asan build-minimal build-pip

@@ -1,12 +1,21 @@
-# monosl_module(<name> SOURCES <files> [DEPS <targets>])
+# monosl_module(<name> SOURCES <files> [HEADERS <public headers>] [DEPS <targets>])
 # Declares the library monosl_<name> from the sources of src/monosl/<name>/
 # and, beside it, one test binary monosl_<name>_tests from every *_test.cc in
-# that folder, registered with ctest test by test.
+# that folder, registered with ctest test by test. A module with public
+# HEADERS is installed as monosl::<name> (shared unless BUILD_SHARED_LIBS is
+# off, cmake/monosl_install.cmake); one without is a static part of the
+# program and the tests.
 function(monosl_module name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;TEST_DEPS" ${ARGN})
+  cmake_parse_arguments(ARG "" "" "SOURCES;HEADERS;DEPS;TEST_DEPS" ${ARGN})
   set(target monosl_${name})
-  add_library(${target} STATIC ${ARG_SOURCES})
-  target_include_directories(${target} PUBLIC ${PROJECT_SOURCE_DIR}/src ${CMAKE_BINARY_DIR}/generated)
+  if(ARG_HEADERS)
+    add_library(${target} ${ARG_SOURCES})
+    monosl_install_library(${target} ${name} ${ARG_HEADERS})
+  else()
+    add_library(${target} STATIC ${ARG_SOURCES})
+  endif()
+  target_include_directories(${target} PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src>
+                             $<BUILD_INTERFACE:${CMAKE_BINARY_DIR}/generated> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_link_libraries(${target} PUBLIC ${ARG_DEPS})
   add_library(monosl::${name} ALIAS ${target})
 

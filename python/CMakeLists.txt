@@ -1,12 +1,6 @@
 # The monosl Python package: the C++ extension _monosl and the Python files,
 # laid out under build/python/monosl so that PYTHONPATH=build/python imports it.
-# Debian's python3, whose numpy, pytest and pybind11 scripts/install-deps installs
-# (not another python3 that happens to come first on the PATH).
-if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
-  set(Python3_EXECUTABLE /usr/bin/python3)
-endif()
-find_package(Python3 REQUIRED COMPONENTS Interpreter Development.Module)
-find_package(pybind11 CONFIG REQUIRED)
+# Python 3 and pybind11 are found in cmake/monosl_parts.cmake (MONOSL_WITH_PYTHON).
 
 set(package_dir ${CMAKE_BINARY_DIR}/python/monosl)
 pybind11_add_module(_monosl
@@ -14,7 +8,11 @@ pybind11_add_module(_monosl
   src/bind_calibrate.cc src/bind_simulate.cc)
 target_link_libraries(_monosl PRIVATE monosl_core monosl_triangulate monosl_stripe monosl_gapflush monosl_surface monosl_slip
   monosl_circles monosl_track monosl_calib monosl_sim monosl_io nlohmann_json::nlohmann_json)
-set_target_properties(_monosl PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${package_dir})
+set_target_properties(_monosl PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${package_dir} INSTALL_RPATH "${MONOSL_PYTHON_MODULE_RPATH}")
+if(NOT BUILD_SHARED_LIBS)
+  # The static libraries inside the module (`pip install .`) stay its own.
+  target_link_options(_monosl PRIVATE -Wl,--exclude-libs,ALL)
+endif()
 
 file(GLOB python_files CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/monosl/*.py ${CMAKE_CURRENT_SOURCE_DIR}/monosl/*.pyi
      ${CMAKE_CURRENT_SOURCE_DIR}/monosl/py.typed)
@@ -23,10 +21,16 @@ foreach(file IN LISTS python_files)
   configure_file(${file} ${package_dir}/${name} COPYONLY)
 endforeach()
 
-# Where Debian's python3 finds packages under the install prefix.
-set(MONOSL_PYTHON_INSTALL_DIR "lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/dist-packages"
-    CACHE STRING "install folder of the monosl Python package, relative to the prefix")
-install(DIRECTORY ${package_dir} DESTINATION ${MONOSL_PYTHON_INSTALL_DIR} PATTERN "__pycache__" EXCLUDE)
+# Where Debian's python3 finds packages under the install prefix, decided
+# when installing (cmake/monosl_install_dirs.cmake), unless given here.
+set(MONOSL_PYTHON_PACKAGE_DIR "" CACHE STRING
+    "install folder of the Python package, relative to the prefix (empty: lib/python3/dist-packages for /usr, else lib/python3.X/dist-packages)")
+install(CODE "
+  set(MONOSL_PYTHON_VERSION ${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR})
+  set(MONOSL_PYTHON_PACKAGE_DIR \"${MONOSL_PYTHON_PACKAGE_DIR}\")
+  include(\"${PROJECT_SOURCE_DIR}/cmake/monosl_install_dirs.cmake\")" COMPONENT python)
+install(TARGETS _monosl LIBRARY DESTINATION "\${MONOSL_INSTALL_PYTHONDIR}/monosl" COMPONENT python)
+install(FILES ${python_files} DESTINATION "\${MONOSL_INSTALL_PYTHONDIR}/monosl" COMPONENT python)
 
 # Under the sanitizers the extension needs their runtimes loaded before
 # python3, which is not built with them; CPython's own allocations at exit

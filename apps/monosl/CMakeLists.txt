@@ -1,6 +1,22 @@
 file(GLOB command_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cc)
-add_executable(monosl main.cc cli_util.cc frame_stream.cc ${command_sources})
-target_link_libraries(monosl PRIVATE monosl_core monosl_triangulate monosl_sim monosl_stripe monosl_gapflush monosl_surface monosl_calib monosl_slip monosl_circles monosl_track monosl_io monosl_sinks monosl_acquire monosl_station monosl_testing opencv::imgproc opencv::videoio CLI11::CLI11 nlohmann_json::nlohmann_json)
+if(NOT MONOSL_HAS_STATION)
+  # `monosl serve` then says in one line that this monosl has no station.
+  list(REMOVE_ITEM command_sources ${CMAKE_CURRENT_SOURCE_DIR}/cmd_serve.cc)
+  list(APPEND command_sources serve_not_built.cc)
+endif()
+add_executable(monosl main.cc cli_util.cc frame_stream.cc ${command_sources} ${CMAKE_CURRENT_BINARY_DIR}/build_info.cc)
+target_link_libraries(monosl PRIVATE monosl_core monosl_triangulate monosl_sim monosl_stripe monosl_gapflush monosl_surface monosl_calib monosl_slip monosl_circles monosl_track monosl_io monosl_sinks monosl_acquire monosl_testing opencv::imgproc opencv::videoio CLI11::CLI11 nlohmann_json::nlohmann_json)
+if(MONOSL_HAS_STATION)
+  target_link_libraries(monosl PRIVATE monosl_station)
+endif()
+# The git commit for `monosl --version`, looked up at every build; the file
+# changes (and the program relinks) only when the commit does.
+add_custom_target(monosl_build_info
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUTPUT=${CMAKE_CURRENT_BINARY_DIR}/build_info.cc
+          -P ${PROJECT_SOURCE_DIR}/cmake/build_info.cmake
+  BYPRODUCTS ${CMAKE_CURRENT_BINARY_DIR}/build_info.cc
+  COMMENT "The git commit for monosl --version")
+add_dependencies(monosl monosl_build_info)
 
 if(MONOSL_TESTS)
   # End-to-end checks of the command line: exit codes and messages.
@@ -25,13 +41,17 @@ if(MONOSL_TESTS)
   add_test(NAME cli_calibrate COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/tests/cli_calibrate.sh $<TARGET_FILE:monosl>)
   add_test(NAME cli_reliability COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/tests/cli_reliability.sh $<TARGET_FILE:monosl>)
   add_test(NAME cli_inputs COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/tests/cli_inputs.sh $<TARGET_FILE:monosl>)
-  add_test(NAME cli_camera COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/tests/cli_camera.sh $<TARGET_FILE:monosl>)
+  if(MONOSL_HAS_ARAVIS)
+    add_test(NAME cli_camera COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/tests/cli_camera.sh $<TARGET_FILE:monosl>)
+  endif()
+  # --version, and the one line of each command whose part is not built.
+  add_test(NAME cli_parts COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/tests/cli_parts.sh $<TARGET_FILE:monosl>)
   add_test(NAME cli_stream COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/tests/cli_stream.sh $<TARGET_FILE:monosl>)
   # The README's demo (`make demo` runs it after the build).
   add_test(NAME demo COMMAND sh -c "bash '${PROJECT_SOURCE_DIR}/scripts/demo' '${CMAKE_BINARY_DIR}' > '${CMAKE_BINARY_DIR}/demo.log' 2>&1 && grep -q 'ok, pass' '${CMAKE_BINARY_DIR}/demo.log'")
 endif()
 
-if(MONOSL_TESTS)
+if(MONOSL_TESTS AND MONOSL_HAS_STATION)
   # The measurement station end to end (pytest): the API, access, durability
   # under SIGKILL, MQTT and a headless browser. Each starts and stops its own
   # servers on free ports in a temporary folder.
@@ -48,13 +68,19 @@ endif()
 
 if(MONOSL_TESTS)
   # The scripts' time limits, longer under the sanitizers.
-  set_tests_properties(cli_slip_sequence cli_circles cli_track cli_measure cli_calibrate cli_reliability cli_inputs cli_camera cli_stream
+  set_tests_properties(cli_slip_sequence cli_circles cli_track cli_measure cli_calibrate cli_reliability cli_inputs cli_stream cli_parts
     PROPERTIES ENVIRONMENT "MONOSL_TEST_TIME_SCALE=${MONOSL_TEST_TIME_SCALE}")
   # The longest tests start first, so that the cores finish together: ctest
   # orders by COST (seconds under the sanitizers) until it has timings of its own.
-  set_tests_properties(cli_test_station_api PROPERTIES COST 460)
-  set_tests_properties(cli_calibrate cli_camera cli_measure PROPERTIES COST 130)
-  set_tests_properties(cli_test_station_mqtt PROPERTIES COST 110)
+  set_tests_properties(cli_calibrate cli_measure PROPERTIES COST 130)
   set_tests_properties(demo PROPERTIES COST 90)
-  set_tests_properties(cli_reliability cli_test_station_durability cli_slip_sequence cli_stream PROPERTIES COST 50)
+  set_tests_properties(cli_reliability cli_slip_sequence cli_stream PROPERTIES COST 50)
+  if(MONOSL_HAS_ARAVIS)
+    set_tests_properties(cli_camera PROPERTIES COST 130 ENVIRONMENT "MONOSL_TEST_TIME_SCALE=${MONOSL_TEST_TIME_SCALE}")
+  endif()
+  if(MONOSL_HAS_STATION)
+    set_tests_properties(cli_test_station_api PROPERTIES COST 460)
+    set_tests_properties(cli_test_station_mqtt PROPERTIES COST 110)
+    set_tests_properties(cli_test_station_durability PROPERTIES COST 50)
+  endif()
 endif()

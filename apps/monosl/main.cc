@@ -9,7 +9,9 @@
 #include <new>
 #include <string>
 
+#include "build_info.h"
 #include "cli_util.h"
+#include "monosl/core/build_parts.h"
 #include "monosl/core/error.h"
 #include "monosl/core/version.h"
 
@@ -36,6 +38,22 @@ const CommandEntry kCommands[] = {
 };
 
 constexpr int kBadInput = 2;
+
+// `monosl --version`: the version, the git commit, and which optional parts
+// this build has and why the others are not in it.
+std::string VersionText() {
+  std::string with, without;
+  for (const monosl::build::Part& part : monosl::build::kParts) {
+    if (part.built) {
+      with += (with.empty() ? "" : ", ") + std::string(part.title);
+    } else {
+      without += (without.empty() ? "" : ", ") + std::string(part.title) + " (" + part.why_not + ")";
+    }
+  }
+  return std::string("monosl ") + monosl::kVersion + " (commit " + monosl::cli::kGitCommit + ")\n" +
+         "built with: " + (with.empty() ? "none of the optional parts" : with) + "\n" +
+         "built without: " + (without.empty() ? "nothing left out" : without);
+}
 
 int BadInput(const std::string& message) {
   std::cerr << "monosl: error: " << message << "\n";
@@ -67,7 +85,7 @@ std::string UnknownCommand(const CLI::App& app, int argc, char** argv) {
 
 int main(int argc, char** argv) {
   CLI::App app{"monosl — 3D measurement with one camera and a (multi-)line laser"};
-  app.set_version_flag("--version", std::string("monosl ") + monosl::kVersion);
+  app.set_version_flag("--version", VersionText());
   app.require_subcommand(1);
   for (const CommandEntry& command : kCommands) command.add(app);
 

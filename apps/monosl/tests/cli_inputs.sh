@@ -31,7 +31,9 @@ modules:
     measure: gapflush
     source: ftp://example.com/frames
 YAML
-fails "module door: unknown frame source 'ftp://example.com/frames'" "$monosl" serve --config station.yaml --port 0
+if built "the station"; then
+  fails "module door: unknown frame source 'ftp://example.com/frames'" "$monosl" serve --config station.yaml --port 0
+fi
 
 # A truth file with text where a number belongs names the file and the entry.
 "$monosl" simulate circles -o circles >/dev/null
@@ -47,9 +49,11 @@ sed 's/^image_width: .*/image_width: 200000/; s/^image_height: .*/image_height: 
 fails "huge.yaml: camera: the image is 200000 × 200000 = 40000000000 pixels; at most 268435456" "$monosl" sensor show huge.yaml
 
 # A camera region beyond the sensor, or not in whole pixels.
-fails "roi: 0,0,5000,5000 does not lie inside the 2048×2048 sensor" \
-  "$monosl" gapflush --source "aravis:Fake_1?roi=0,0,5000,5000" --max-frames 1
-fails "roi: x,y,width,height must be whole pixels" "$monosl" gapflush --source "aravis:Fake_1?roi=0,0,100.5,100" --max-frames 1
+if built "Aravis cameras"; then
+  fails "roi: 0,0,5000,5000 does not lie inside the 2048×2048 sensor" \
+    "$monosl" gapflush --source "aravis:Fake_1?roi=0,0,5000,5000" --max-frames 1
+  fails "roi: x,y,width,height must be whole pixels" "$monosl" gapflush --source "aravis:Fake_1?roi=0,0,100.5,100" --max-frames 1
+fi
 
 # Damaged files: monosl's line alone, not libpng's or FFmpeg's before it.
 python3 - <<'PY'

@@ -23,6 +23,10 @@ trap finish EXIT
 # and every time limit is that many times longer.
 scale=${MONOSL_TEST_TIME_SCALE:-1}
 
+# built PART: this monosl has the optional part PART, as `monosl --version` names it
+# ("the station", "Aravis cameras", "PostgreSQL", "MQTT", "Python").
+built() { "$monosl" --version | grep "^built with: " | grep -q -- "$1"; }
+
 # number KEY FILE: the first number under "KEY" in a JSON file.
 number() { sed -n "s/.*\"$1\":\([-0-9.e]*\).*/\1/p" "$2" | head -1; }
 

@@ -7,6 +7,7 @@
 #include <filesystem>
 
 #include "monosl/acquire/frame_source.h"
+#include "monosl/core/build_parts.h"
 #include "monosl/core/error.h"
 #include "monosl/testing/error_message.h"
 #include "monosl/core/image_file.h"
@@ -105,13 +106,23 @@ TEST(FrameSources, TheSimulatorStreamsAJointMovingAlongItsLength) {
 TEST(FrameSources, BadUrisAreNamed) {
   EXPECT_NE(testing::ErrorMessageOf([] { OpenSource("ftp://camera"); }).find("unknown frame source 'ftp://camera'"), std::string::npos);
   EXPECT_NE(testing::ErrorMessageOf([] { OpenSource("dir:/nonexistent/frames"); }).find("not a folder"), std::string::npos);
+  if (!MONOSL_WITH_ARAVIS) return;  // without Aravis: CamerasAreRefusedInOneLineWithoutAravis
   EXPECT_NE(testing::ErrorMessageOf([] { OpenSource("aravis:"); }).find("give a device id"), std::string::npos);
   EXPECT_NE(testing::ErrorMessageOf([] { OpenSource("aravis:Fake_1?shutter=3"); }).find("unknown setting 'shutter'"), std::string::npos);
   EXPECT_NE(testing::ErrorMessageOf([] { OpenSource("aravis:Fake_1?format=YUV422"); }).find("format must be one of"), std::string::npos);
   EXPECT_NE(testing::ErrorMessageOf([] { OpenSource("aravis:NoSuchCamera_9"); }).find("not found"), std::string::npos);
 }
 
+TEST(FrameSources, CamerasAreRefusedInOneLineWithoutAravis) {
+  if (MONOSL_WITH_ARAVIS) GTEST_SKIP() << "this monosl has Aravis cameras";
+  const std::string expected = "monosl was built without Aravis cameras (";
+  EXPECT_EQ(testing::ErrorMessageOf([] { OpenSource("aravis:Fake_1"); }).rfind(expected, 0), 0u);
+  EXPECT_EQ(testing::ErrorMessageOf([] { CheckSourceUri("aravis:Fake_1?fps=5"); }).rfind(expected, 0), 0u);
+  EXPECT_EQ(testing::ErrorMessageOf([] { ListCameras(true); }).rfind(expected, 0), 0u);
+}
+
 TEST(AravisFakeCamera, AStreamThatStopsDeliveringGivesAClearErrorNotAHang) {
+  if (!MONOSL_WITH_ARAVIS) GTEST_SKIP() << "this monosl has no Aravis cameras";
   std::unique_ptr<FrameSource> camera = OpenSource("aravis:Fake_1?fps=0.1&timeout=0.3");
   Frame frame;
   const auto start = std::chrono::steady_clock::now();
@@ -122,6 +133,7 @@ TEST(AravisFakeCamera, AStreamThatStopsDeliveringGivesAClearErrorNotAHang) {
 }
 
 TEST(AravisFakeCamera, IsListedAndStreamsTheSimulatorsFramesMeasuredAgainstTheTruth) {
+  if (!MONOSL_WITH_ARAVIS) GTEST_SKIP() << "this monosl has no Aravis cameras";
   bool listed = false;
   for (const CameraInfo& c : ListCameras(true)) listed = listed || c.id == "Fake_1";
   EXPECT_TRUE(listed);

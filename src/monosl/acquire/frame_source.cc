@@ -13,6 +13,7 @@
 #include "monosl/acquire/aravis_source.h"
 #include "monosl/acquire/sim_source.h"
 #include "monosl/acquire/uri.h"
+#include "monosl/core/build_parts.h"
 #include "monosl/core/error.h"
 #include "monosl/core/file_checks.h"
 #include "monosl/core/image_file.h"
@@ -214,6 +215,7 @@ std::unique_ptr<FrameSource> OpenSource(const std::string& uri) {
 void CheckSourceUri(const std::string& uri) {
   if (uri.rfind("dir:", 0) == 0 || uri.rfind("video:", 0) == 0 || IsVideo(uri)) return;
   if (uri.rfind("aravis:", 0) == 0) {
+    build::RequirePart("aravis");
     ParseSourceUri("aravis", uri.substr(7));
     return;
   }

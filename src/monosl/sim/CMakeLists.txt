@@ -3,6 +3,7 @@ monosl_module(sim
           builtin_scenes.cc scenes_panels.cc scenes_surfaces.cc scenes_calibration.cc scenes_slip.cc
           flat_image.cc flat_scenes.cc
           scene_file.cc simulation_output.cc
+  HEADERS builtin_scenes.h flat_scenes.h renderer.h scene.h scene_file.h scene_parameters.h simulation_output.h stripe_truth.h
   DEPS monosl_core opencv::imgproc opencv::imgcodecs nlohmann_json::nlohmann_json yaml-cpp)
 
 if(MONOSL_SANITIZE)

@@ -1,11 +1,8 @@
 # `monosl serve`: the measurement station — modules, triggers, the results
 # store (SQLite, PostgreSQL), the HTTP API with its event stream and
-# metrics, MQTT, and the web page built into the program.
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
-pkg_check_modules(SQLITE REQUIRED IMPORTED_TARGET sqlite3)
-pkg_check_modules(PQXX REQUIRED IMPORTED_TARGET libpqxx)
-pkg_check_modules(OPENSSL REQUIRED IMPORTED_TARGET libcrypto)
+# metrics, MQTT, and the web page built into the program. Its
+# dependencies are found in cmake/monosl_parts.cmake (MONOSL_WITH_STATION;
+# the PostgreSQL store: MONOSL_WITH_POSTGRES).
 
 set(web_folder ${PROJECT_SOURCE_DIR}/web)
 set(web_assets index.html app.js charts.js style.css)
@@ -27,10 +24,18 @@ add_library(monosl_station_input STATIC station_config.cc access.cc iso_time.cc)
 target_include_directories(monosl_station_input PUBLIC ${PROJECT_SOURCE_DIR}/src ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(monosl_station_input PUBLIC monosl_core)
 
+if(MONOSL_HAS_POSTGRES)
+  set(postgres_source postgres_store.cc)
+else()
+  set(postgres_source postgres_not_built.cc)
+endif()
 monosl_module(station
   SOURCES measurer.cc gapflush_measurer.cc surface_measurer.cc slip_measurer.cc station_module.cc
-          results_store.cc sqlite_store.cc postgres_store.cc frame_keeper.cc event_hub.cc metrics.cc capability.cc
+          results_store.cc sqlite_store.cc ${postgres_source} frame_keeper.cc event_hub.cc metrics.cc capability.cc
           results_csv.cc station.cc http_server.cc ${web_assets_cc}
   DEPS monosl_station_input monosl_core monosl_acquire monosl_gapflush monosl_surface monosl_slip monosl_io monosl_sinks
-       PkgConfig::HTTPLIB PkgConfig::SQLITE PkgConfig::PQXX PkgConfig::OPENSSL
+       PkgConfig::HTTPLIB PkgConfig::SQLITE PkgConfig::OPENSSL
   TEST_DEPS monosl_testing)
+if(MONOSL_HAS_POSTGRES)
+  target_link_libraries(monosl_station PUBLIC PkgConfig::PQXX)
+endif()

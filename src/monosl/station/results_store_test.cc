@@ -6,16 +6,32 @@
 #include <filesystem>
 #include <functional>
 #include <memory>
-#include <pqxx/pqxx>
 #include <thread>
 
+#include "monosl/core/build_parts.h"
 #include "monosl/core/error.h"
 #include "monosl/testing/error_message.h"
 #include "monosl/testing/postgres_server.h"
 #include "monosl/testing/temporary_folder.h"
 
+#if MONOSL_WITH_POSTGRES
+#include <pqxx/pqxx>
+#endif
+
 namespace monosl::station {
 namespace {
+
+// Runs `sql` on the PostgreSQL server at `uri`, in one transaction.
+void ExecutePostgres(const std::string& uri, const std::string& sql) {
+#if MONOSL_WITH_POSTGRES
+  pqxx::connection c(uri);
+  pqxx::work w(c);
+  w.exec(sql);
+  w.commit();
+#else
+  throw Error("no PostgreSQL client in this build for " + uri + ": " + sql);
+#endif
+}
 
 // The store's error message contains `part`.
 void ExpectError(const std::function<void()>& f, const std::string& part) {
@@ -42,7 +58,7 @@ ResultRecord Sample(const std::string& module, int64_t time_ms, double gap) {
 class StoreTest : public ::testing::TestWithParam<std::string> {
  protected:
   static void SetUpTestSuite() {
-    if (testing::PostgresServer::Available()) postgres_ = new testing::PostgresServer();
+    if (MONOSL_WITH_POSTGRES && testing::PostgresServer::Available()) postgres_ = new testing::PostgresServer();
   }
   static void TearDownTestSuite() {
     delete postgres_;
@@ -50,11 +66,9 @@ class StoreTest : public ::testing::TestWithParam<std::string> {
   }
   void SetUp() override {
     if (GetParam() == "postgres") {
+      if (!MONOSL_WITH_POSTGRES) GTEST_SKIP() << "this monosl has no PostgreSQL store";
       if (!postgres_) GTEST_SKIP() << "no PostgreSQL server programs (scripts/install-deps installs them)";
-      pqxx::connection c(postgres_->uri());
-      pqxx::work w(c);
-      w.exec("DROP TABLE IF EXISTS results; DROP TABLE IF EXISTS schema_version");
-      w.commit();
+      ExecutePostgres(postgres_->uri(), "DROP TABLE IF EXISTS results; DROP TABLE IF EXISTS schema_version");
       db_ = postgres_->uri();
     } else {
       temporary_ = std::make_unique<testing::TemporaryFolder>("monosl-store");
@@ -68,12 +82,8 @@ class StoreTest : public ::testing::TestWithParam<std::string> {
     const std::string row = "INSERT INTO results (module, time_ms, status, verdict, result, sensor_hash, software_version, frame_name) "
                             "VALUES ('door', 5, 'ok', 'pass', '{\"status\":\"ok\",\"gap_mm\":4}', 'h', '0.0.1', 'a.png')";
     if (GetParam() == "postgres") {
-      pqxx::connection c(db_);
-      pqxx::work w(c);
-      w.exec("CREATE TABLE schema_version (version INTEGER NOT NULL); INSERT INTO schema_version VALUES (1)");
-      w.exec(first.postgres);
-      w.exec(row);
-      w.commit();
+      ExecutePostgres(db_, "CREATE TABLE schema_version (version INTEGER NOT NULL); INSERT INTO schema_version VALUES (1); " +
+                               std::string(first.postgres) + "; " + row);
     } else {
       sqlite3* db = nullptr;
       sqlite3_open(db_.c_str(), &db);
@@ -86,10 +96,7 @@ class StoreTest : public ::testing::TestWithParam<std::string> {
   void SetVersion(int version) {
     const std::string sql = "INSERT INTO schema_version VALUES (" + std::to_string(version) + ")";
     if (GetParam() == "postgres") {
-      pqxx::connection c(db_);
-      pqxx::work w(c);
-      w.exec(sql);
-      w.commit();
+      ExecutePostgres(db_, sql);
     } else {
       sqlite3* db = nullptr;
       sqlite3_open(db_.c_str(), &db);
@@ -194,6 +201,7 @@ TEST(SqliteStore, ExplainsAFolderThatCannotHoldIt) {
 }
 
 TEST(PostgresStore, ExplainsAServerThatIsNotThereWithoutItsPassword) {
+  if (!MONOSL_WITH_POSTGRES) GTEST_SKIP() << "this monosl has no PostgreSQL store";
   const std::string uri = "postgresql://user:secret@127.0.0.1:" + std::to_string(testing::FreePort()) + "/x";
   try {
     OpenPostgresStore(uri);
@@ -202,6 +210,11 @@ TEST(PostgresStore, ExplainsAServerThatIsNotThereWithoutItsPassword) {
     EXPECT_NE(std::string(e.what()).find("cannot open the results store"), std::string::npos) << e.what();
     EXPECT_EQ(std::string(e.what()).find("secret"), std::string::npos) << e.what();
   }
+}
+
+TEST(PostgresStore, IsRefusedInOneLineWithoutPostgres) {
+  if (MONOSL_WITH_POSTGRES) GTEST_SKIP() << "this monosl has a PostgreSQL store";
+  ExpectError([] { OpenResultsStore("postgresql://gauge@db.plant/results"); }, "monosl was built without PostgreSQL (");
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
 monosl_module(stripe
   SOURCES stripe_types.cc laser_signal.cc statistics.cc roi.cc segments.cc centre.cc linking.cc piece_ends.cc pieces.cc chains.cc line_identity.cc
           extractor.cc
+  HEADERS extractor.h laser_signal.h stripe_types.h
   DEPS monosl_core monosl_triangulate opencv::imgproc
   TEST_DEPS monosl_testing monosl_sim)

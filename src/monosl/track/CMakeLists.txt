@@ -1,4 +1,5 @@
 monosl_module(track
   SOURCES hue_histogram.cc fusion.cc tracker.cc
+  HEADERS tracker.h hue_histogram.h
   DEPS monosl_core monosl_circles opencv::imgproc
   TEST_DEPS monosl_testing monosl_sim)

@@ -1,3 +1,4 @@
 monosl_module(triangulate
   SOURCES triangulate.cc
+  HEADERS triangulate.h
   DEPS monosl_core)

@@ -1,6 +1,7 @@
 """Helpers for the station's end-to-end tests: a `monosl serve` started in a
 temporary folder on a free port, and the servers it talks to (mosquitto,
 PostgreSQL), each started and stopped by the test that needs it."""
+import functools
 import json
 import os
 import pwd
@@ -26,6 +27,14 @@ TIME_SCALE = float(os.environ.get("MONOSL_TEST_TIME_SCALE", "1"))
 def patience(seconds):
     """How long to wait for what takes at most `seconds` in a normal build."""
     return seconds * TIME_SCALE
+
+
+@functools.lru_cache(maxsize=None)
+def built_with():
+    """The optional parts this monosl has, as `monosl --version` names them ("PostgreSQL", "MQTT", …)."""
+    version = subprocess.run([MONOSL, "--version"], capture_output=True, text=True, check=True).stdout
+    line = next(line for line in version.splitlines() if line.startswith("built with: "))
+    return line[len("built with: "):].split(", ")
 
 
 def free_port():
@@ -159,6 +168,8 @@ class Mosquitto:
 
 @pytest.fixture
 def mosquitto(folder):
+    if "MQTT" not in built_with():
+        pytest.skip("this monosl has no MQTT (cli_parts.sh checks that it says so)")
     if not shutil.which("mosquitto"):
         pytest.skip("no mosquitto broker (scripts/install-deps installs it)")
     broker = Mosquitto(folder)
@@ -170,6 +181,8 @@ def mosquitto(folder):
 @pytest.fixture
 def postgres(folder):
     """A throw-away PostgreSQL cluster; yields its URI."""
+    if "PostgreSQL" not in built_with():
+        pytest.skip("this monosl has no PostgreSQL store (cli_parts.sh checks that it says so)")
     if not os.path.exists(os.path.join(PG_BIN, "initdb")):
         pytest.skip("no PostgreSQL server programs (scripts/install-deps installs them)")
     data = tempfile.mkdtemp(prefix="monosl-pg-")
