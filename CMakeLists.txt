@@ -18,9 +18,11 @@ option(BUILD_SHARED_LIBS "Build the monosl libraries as shared libraries (OFF: s
 option(MONOSL_FUZZ "Build the libFuzzer targets in fuzz/ (clang; everything with ASan and UBSan)" OFF)
 
 # Objects already compiled with the same flags (another build folder, a rebuild after a clean) come from ccache.
+# Its base folder, the source tree, makes the paths in the compile commands relative, so that the build
+# folders (build/, build-minimal/, pip's build-pip/) share their objects.
 find_program(MONOSL_CCACHE ccache)
 if(MONOSL_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
-  set(CMAKE_CXX_COMPILER_LAUNCHER ${MONOSL_CCACHE})
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CMAKE_COMMAND} -E env CCACHE_BASEDIR=${PROJECT_SOURCE_DIR} ${MONOSL_CCACHE})
 endif()
 
 add_compile_options(-Wall -Wextra)

@@ -47,13 +47,19 @@ package: build
 # The minimal build in build-minimal/: every optional part off, so that only
 # OpenCV, Eigen, Ceres, yaml-cpp, nlohmann-json and CLI11 are needed, and its
 # part of the test suite. Its objects come from ccache, shared with build/
-# (CCACHE_BASEDIR makes the two folders' compile commands the same).
+# (CMakeLists.txt makes the two folders' compile commands the same).
+# MINIMAL_LABELS runs only the tests with those ctest labels (a regex). CI
+# builds everything and runs the tests of the code that differs from the full
+# build's, whose other objects are the very same: the frame sources and sinks
+# (the camera and MQTT stand-ins), the program's answers without its parts,
+# and the install with find_package and pkg-config.
 MINIMAL_OPTIONS = -DMONOSL_WITH_STATION=OFF -DMONOSL_WITH_ARAVIS=OFF -DMONOSL_WITH_POSTGRES=OFF \
                   -DMONOSL_WITH_MQTT=OFF -DMONOSL_WITH_PYTHON=OFF -DMONOSL_BENCH=OFF
+MINIMAL_LABELS ?=
 minimal: deps
-	CCACHE_BASEDIR=$(CURDIR) cmake -S . -B build-minimal -DCMAKE_BUILD_TYPE=$(BUILD_TYPE) $(MINIMAL_OPTIONS)
-	CCACHE_BASEDIR=$(CURDIR) cmake --build build-minimal -j $(JOBS)
-	cd build-minimal && CCACHE_BASEDIR=$(CURDIR) ctest --output-on-failure -j $(JOBS)
+	cmake -S . -B build-minimal -DCMAKE_BUILD_TYPE=$(BUILD_TYPE) $(MINIMAL_OPTIONS)
+	cmake --build build-minimal -j $(JOBS)
+	cd build-minimal && ctest --output-on-failure -j $(JOBS) $(if $(MINIMAL_LABELS),-L '$(MINIMAL_LABELS)')
 
 clean:
 	rm -rf $(BUILD) build-fuzz build-asan build-minimal build-pip

@@ -1,7 +1,8 @@
 # monosl_module(<name> SOURCES <files> [HEADERS <public headers>] [DEPS <targets>])
 # Declares the library monosl_<name> from the sources of src/monosl/<name>/
 # and, beside it, one test binary monosl_<name>_tests from every *_test.cc in
-# that folder, registered with ctest test by test. A module with public
+# that folder, registered with ctest test by test and labelled with the
+# module's name (`ctest -L acquire`). A module with public
 # HEADERS is installed as monosl::<name> (shared unless BUILD_SHARED_LIBS is
 # off, cmake/monosl_install.cmake); one without is a static part of the
 # program and the tests.
@@ -28,7 +29,7 @@ function(monosl_module name)
         MONOSL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
         MONOSL_OPENCV_SAMPLES="/usr/share/doc/opencv-doc/examples/data")
       math(EXPR timeout "300 * ${MONOSL_TEST_TIME_SCALE}")
-      gtest_discover_tests(${target}_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${timeout})
+      gtest_discover_tests(${target}_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${timeout} LABELS ${name})
     endif()
   endif()
 endfunction()

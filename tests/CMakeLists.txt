@@ -6,7 +6,7 @@ set(staged_prefix ${stage}${CMAKE_INSTALL_PREFIX})
 set(environment "MONOSL_TEST_TIME_SCALE=${MONOSL_TEST_TIME_SCALE}" "CCACHE_BASEDIR=${PROJECT_SOURCE_DIR}")
 
 add_test(NAME install_staged COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/install/stage.sh ${CMAKE_BINARY_DIR} ${stage} ${CMAKE_INSTALL_PREFIX} ${CMAKE_INSTALL_LIBDIR})
-set_tests_properties(install_staged PROPERTIES FIXTURES_SETUP staged_install)
+set_tests_properties(install_staged PROPERTIES FIXTURES_SETUP staged_install LABELS install)
 
 # tests/consumer/ built with find_package against the staged install, and run.
 add_test(NAME install_consumer COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/install/consumer.sh
@@ -15,14 +15,14 @@ add_test(NAME install_consumer COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/install/co
 add_test(NAME install_pkg_config COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/install/pkg_config.sh
          ${staged_prefix} ${CMAKE_INSTALL_LIBDIR} ${CMAKE_CXX_COMPILER})
 set_tests_properties(install_consumer install_pkg_config PROPERTIES FIXTURES_REQUIRED staged_install
-  ENVIRONMENT "${environment}" COST 60)
+  ENVIRONMENT "${environment}" COST 60 LABELS install)
 
 # The Debian packages: made by CPack, installed into a scratch root, checked, removed.
 find_program(DPKG dpkg)
 if(DPKG)
   add_test(NAME install_debian_packages COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/install/debian_packages.sh
            ${CMAKE_BINARY_DIR} ${PROJECT_VERSION} ${MONOSL_HAS_STATION} ${MONOSL_HAS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/consumer)
-  set_tests_properties(install_debian_packages PROPERTIES ENVIRONMENT "${environment}" COST 120)
+  set_tests_properties(install_debian_packages PROPERTIES ENVIRONMENT "${environment}" COST 200 LABELS package)
 endif()
 
 # `pip install --no-build-isolation .` into a virtual environment that sees
@@ -31,5 +31,5 @@ if(MONOSL_HAS_PYTHON)
   add_test(NAME install_pip COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/install/pip.sh
            ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/pip-test ${Python3_EXECUTABLE})
   math(EXPR timeout "900 * ${MONOSL_TEST_TIME_SCALE}")
-  set_tests_properties(install_pip PROPERTIES ENVIRONMENT "${environment}" COST 200 TIMEOUT ${timeout})
+  set_tests_properties(install_pip PROPERTIES ENVIRONMENT "${environment}" COST 200 TIMEOUT ${timeout} LABELS package)
 endif()

@@ -46,6 +46,8 @@ if(MONOSL_TESTS)
   endif()
   # --version, and the one line of each command whose part is not built.
   add_test(NAME cli_parts COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/tests/cli_parts.sh $<TARGET_FILE:monosl>)
+  # The program's tests whose outcome depends on the optional parts built (`ctest -L parts`; make minimal).
+  set_tests_properties(cli_version cli_help cli_parts cli_inputs PROPERTIES LABELS parts)
   add_test(NAME cli_stream COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/tests/cli_stream.sh $<TARGET_FILE:monosl>)
   # The README's demo (`make demo` runs it after the build).
   add_test(NAME demo COMMAND sh -c "bash '${PROJECT_SOURCE_DIR}/scripts/demo' '${CMAKE_BINARY_DIR}' > '${CMAKE_BINARY_DIR}/demo.log' 2>&1 && grep -q 'ok, pass' '${CMAKE_BINARY_DIR}/demo.log'")
