@@ -1,6 +1,6 @@
-# monosl as its users get it: installed (a staged DESTDIR install, made once
-# and shared by the tests after it), built against by another project, made
-# into Debian packages, and installed by pip.
+# monosl as its users get it: configured, installed (a staged DESTDIR
+# install, made once and shared by the tests after it), built against by
+# another project, made into Debian packages, and installed by pip.
 set(stage ${CMAKE_BINARY_DIR}/stage)
 set(staged_prefix ${stage}${CMAKE_INSTALL_PREFIX})
 set(environment "MONOSL_TEST_TIME_SCALE=${MONOSL_TEST_TIME_SCALE}" "CCACHE_BASEDIR=${PROJECT_SOURCE_DIR}")
@@ -16,6 +16,11 @@ add_test(NAME install_pkg_config COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/install/
          ${staged_prefix} ${CMAKE_INSTALL_LIBDIR} ${CMAKE_CXX_COMPILER})
 set_tests_properties(install_consumer install_pkg_config PROPERTIES FIXTURES_REQUIRED staged_install
   ENVIRONMENT "${environment}" COST 60 LABELS install)
+
+# The optional parts on a machine without their packages: AUTO leaves them
+# out and says why, an explicit ON fails naming what to install.
+add_test(NAME configure_parts COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/configure/parts.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/configure-parts)
+set_tests_properties(configure_parts PROPERTIES COST 70 LABELS configure)
 
 # The Debian packages: made by CPack, installed into a scratch root, checked, removed.
 find_program(DPKG dpkg)
