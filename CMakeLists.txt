@@ -20,10 +20,14 @@ option(MONOSL_FUZZ "Build the libFuzzer targets in fuzz/ (clang; everything with
 # Objects already compiled with the same flags (another build folder, a rebuild after a clean) come from ccache.
 find_program(MONOSL_CCACHE ccache)
 if(MONOSL_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
-  set(CMAKE_CXX_COMPILER_LAUNCHER ${MONOSL_CCACHE})
+  # What lets ccache reuse objects built with a precompiled header.
+  set(CMAKE_CXX_COMPILER_LAUNCHER env CCACHE_SLOPPINESS=pch_defines,time_macros,include_file_mtime,include_file_ctime ${MONOSL_CCACHE})
 endif()
 
 add_compile_options(-Wall -Wextra)
+# Every file alike with -pthread (Aravis's flags carry it): a precompiled
+# header serves only the files compiled with the flags it was made with.
+add_compile_options(-pthread)
 if(MONOSL_SANITIZE OR MONOSL_FUZZ)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)

@@ -21,16 +21,16 @@ demo: build
 
 test: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
+
+# The suite again, built with AddressSanitizer (leaks included) and UndefinedBehaviorSanitizer in build-asan/
+# (scripts/sanitized-build): the unit tests, the command-line tests, then a fixed, repeatable
+# fuzzing run of each reader of untrusted input (scripts/fuzz --check).
+sanitize: deps
+	./scripts/sanitized-build
+	cd build-asan && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 ctest --output-on-failure -j $(JOBS) --timeout 1500
 	./scripts/fuzz --check
 
-# The whole test suite built with AddressSanitizer (leaks included) and UndefinedBehaviorSanitizer (build-asan/).
-# Optimised (-O2), with line tables only (-g1): reports keep their files and lines, and the build is quicker than with full debug information.
-sanitize: deps
-	cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Release "-DCMAKE_CXX_FLAGS_RELEASE=-O2 -g1 -DNDEBUG" -DMONOSL_SANITIZE=ON -DMONOSL_BENCH=OFF
-	cmake --build build-asan -j $(JOBS)
-	cd build-asan && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 ctest --output-on-failure -j $(JOBS) --timeout 1500
-
-# The readers of untrusted input under libFuzzer with ASan and UBSan (build-fuzz/).
+# The readers of untrusted input under libFuzzer with ASan and UBSan, exploring (build-asan/).
 fuzz: deps
 	./scripts/fuzz $(or $(SECONDS),60)
 
@@ -39,4 +39,4 @@ bench: deps
 	cmake --build $(BUILD) -j $(JOBS)
 
 clean:
-	rm -rf $(BUILD) build-fuzz build-asan
+	rm -rf $(BUILD) build-asan

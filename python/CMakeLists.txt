@@ -15,6 +15,7 @@ pybind11_add_module(_monosl
 target_link_libraries(_monosl PRIVATE monosl_core monosl_triangulate monosl_stripe monosl_gapflush monosl_surface monosl_slip
   monosl_circles monosl_track monosl_calib monosl_sim monosl_io nlohmann_json::nlohmann_json)
 set_target_properties(_monosl PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${package_dir})
+monosl_precompile(_monosl HEADERS <pybind11/pybind11.h>)
 
 file(GLOB python_files CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/monosl/*.py ${CMAKE_CURRENT_SOURCE_DIR}/monosl/*.pyi
      ${CMAKE_CURRENT_SOURCE_DIR}/monosl/py.typed)

@@ -1,5 +1,6 @@
 file(GLOB command_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cc)
 add_executable(monosl main.cc cli_util.cc frame_stream.cc ${command_sources})
+monosl_precompile(monosl HEADERS <CLI/CLI.hpp>)
 target_link_libraries(monosl PRIVATE monosl_core monosl_triangulate monosl_sim monosl_stripe monosl_gapflush monosl_surface monosl_calib monosl_slip monosl_circles monosl_track monosl_io monosl_sinks monosl_acquire monosl_station monosl_testing opencv::imgproc opencv::videoio CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 if(MONOSL_TESTS)

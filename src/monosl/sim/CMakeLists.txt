@@ -6,9 +6,12 @@ monosl_module(sim
   DEPS monosl_core opencv::imgproc opencv::imgcodecs nlohmann_json::nlohmann_json yaml-cpp)
 
 if(MONOSL_SANITIZE)
-  # UBSan's alignment and null checks on every reference in Eigen's expression
-  # templates make the ray tracer twice as slow, and the sanitized test suite
-  # renders most of its frames. AddressSanitizer and UBSan's other checks still
-  # cover the simulator; the measuring code, and the fuzzers, keep every check.
-  target_compile_options(monosl_sim PRIVATE -fno-sanitize=alignment,null)
+  # The ray tracer is the test suite's own instrument: most sanitized tests
+  # render their frames, and instrumented Eigen expression templates make it
+  # several times slower. Its rendering files are built optimised and without
+  # the sanitizers; the scene file reader (fuzzed), the scene parameters and
+  # all of the measuring code keep every check. The release suite still runs
+  # the renderer's own tests.
+  set_source_files_properties(ray_grid.cc scene.cc tracer.cc renderer.cc stripe_truth.cc specimen.cc flat_image.cc
+                              PROPERTIES COMPILE_OPTIONS "-fno-sanitize=all;-O2;-Wno-unused-command-line-argument" SKIP_PRECOMPILE_HEADERS ON)
 endif()

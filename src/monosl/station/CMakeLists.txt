@@ -26,6 +26,7 @@ add_custom_command(
 add_library(monosl_station_input STATIC station_config.cc access.cc iso_time.cc)
 target_include_directories(monosl_station_input PUBLIC ${PROJECT_SOURCE_DIR}/src ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(monosl_station_input PUBLIC monosl_core)
+monosl_precompile_library(monosl_station_input)
 
 monosl_module(station
   SOURCES measurer.cc gapflush_measurer.cc surface_measurer.cc slip_measurer.cc station_module.cc

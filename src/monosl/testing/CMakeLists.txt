@@ -4,3 +4,4 @@
 add_library(monosl_testing STATIC synthetic_stripes.cc circle_truth.cc postgres_server.cc)
 target_include_directories(monosl_testing PUBLIC ${PROJECT_SOURCE_DIR}/src ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(monosl_testing PUBLIC monosl_core monosl_sim monosl_stripe monosl_circles nlohmann_json::nlohmann_json)
+monosl_precompile_library(monosl_testing)
