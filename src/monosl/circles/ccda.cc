@@ -1,5 +1,6 @@
 #include "monosl/circles/ccda.h"
 
+#include <opencv2/core/hal/intrin.hpp>
 #include <opencv2/imgproc.hpp>
 #include <algorithm>
 #include <cmath>
@@ -16,6 +17,22 @@ namespace monosl::circles {
 namespace {
 
 constexpr double kArcRmsShare = 0.04;     // an arc may stray this share of its radius from its circle
+// Edges of texture meet about a quarter of a circle's rays on the rim by
+// chance; a circle's rim support must stand kSignificance standard
+// deviations above that: on a small rim (few rays) more than min_score.
+constexpr double kChanceSupport = 0.25;
+constexpr double kSignificance = 3.0;
+// Support strung along one arc (small gaps allowed) at least this many times
+// longer than itself is an outline seen through texture or shading, every
+// other ray; texture edges that meet a circle by chance scatter over it. Such
+// a rim needs only min_score.
+constexpr double kContinuousArc = 2.0;
+
+double RequiredScore(double min_score, const Circle& refined) {
+  if (refined.longest_arc >= kContinuousArc * refined.score) return min_score;
+  const double n = RimRayCount(refined.radius);
+  return std::max(min_score, kChanceSupport + kSignificance * std::sqrt(kChanceSupport * (1 - kChanceSupport) / n));
+}
 
 struct Candidate {
   Circle circle;
@@ -28,6 +45,67 @@ struct Candidate {
 bool SameObject(const Circle& a, const Circle& b) {
   const double r = std::min(a.radius, b.radius);
   return (a.centre - b.centre).norm() < 0.25 * r && std::abs(a.radius - b.radius) < 0.2 * r;
+}
+
+// 8-bit grey, or 8-bit BGR for a colour image (deeper images scaled so that their brightest value is 255).
+cv::Mat Eight(const cv::Mat& image) {
+  if (image.channels() == 1) return Grey8(image);
+  cv::Mat bgr;
+  if (image.channels() == 4) {
+    cv::cvtColor(image, bgr, cv::COLOR_BGRA2BGR);
+  } else {
+    bgr = image;
+  }
+  if (bgr.depth() == CV_8U) return bgr;
+  double low, high;
+  cv::minMaxLoc(bgr.reshape(1), &low, &high);
+  cv::Mat out;
+  bgr.convertTo(out, CV_8U, high > 0 ? 255.0 / high : 1.0);
+  return out;
+}
+
+// Canny's edges (L2 gradient) of an 8-bit grey or BGR image; in colour, each
+// pixel's gradient is that of the channel that changes most there.
+cv::Mat EdgeMap(const cv::Mat& image, double low, double high) {
+  cv::Mat edges;
+  if (image.channels() == 1) {
+    cv::Canny(image, edges, low, high, 3, true);
+    return edges;
+  }
+  // Per plane: OpenCV's own Canny on three-channel derivatives is several
+  // times slower. The buffers stay with the thread: fresh ones cost more in
+  // page faults than the filtering itself.
+  thread_local cv::Mat planes[3], dx[3], dy[3], gx, gy;
+  cv::split(image, planes);
+  for (int c = 0; c < 3; ++c) cv::spatialGradient(planes[c], dx[c], dy[c], 3);
+  // Per pixel, the derivatives of the channel whose |dx| + |dy| is largest, eight pixels at a time.
+  gx.create(image.size(), CV_16S);
+  gy.create(image.size(), CV_16S);
+  for (int y = 0; y < image.rows; ++y) {
+    const int16_t *x0 = dx[0].ptr<int16_t>(y), *x1 = dx[1].ptr<int16_t>(y), *x2 = dx[2].ptr<int16_t>(y);
+    const int16_t *y0 = dy[0].ptr<int16_t>(y), *y1 = dy[1].ptr<int16_t>(y), *y2 = dy[2].ptr<int16_t>(y);
+    int16_t* ox = gx.ptr<int16_t>(y);
+    int16_t* oy = gy.ptr<int16_t>(y);
+    int x = 0;
+    for (; x + cv::v_int16x8::nlanes <= image.cols; x += cv::v_int16x8::nlanes) {
+      const cv::v_int16x8 a0 = cv::v_load(x0 + x), b0 = cv::v_load(y0 + x), a1 = cv::v_load(x1 + x), b1 = cv::v_load(y1 + x);
+      const cv::v_int16x8 a2 = cv::v_load(x2 + x), b2 = cv::v_load(y2 + x);
+      const cv::v_int16x8 m0 = cv::v_reinterpret_as_s16(cv::v_add_wrap(cv::v_abs(a0), cv::v_abs(b0)));
+      const cv::v_int16x8 m1 = cv::v_reinterpret_as_s16(cv::v_add_wrap(cv::v_abs(a1), cv::v_abs(b1)));
+      const cv::v_int16x8 m2 = cv::v_reinterpret_as_s16(cv::v_add_wrap(cv::v_abs(a2), cv::v_abs(b2)));
+      const cv::v_int16x8 first = m1 > m0, second = m2 > cv::v_max(m0, m1);
+      cv::v_store(ox + x, cv::v_select(second, a2, cv::v_select(first, a1, a0)));
+      cv::v_store(oy + x, cv::v_select(second, b2, cv::v_select(first, b1, b0)));
+    }
+    for (; x < image.cols; ++x) {
+      const int m0 = std::abs(x0[x]) + std::abs(y0[x]), m1 = std::abs(x1[x]) + std::abs(y1[x]), m2 = std::abs(x2[x]) + std::abs(y2[x]);
+      const bool second = m2 > std::max(m0, m1), first = m1 > m0;
+      ox[x] = second ? x2[x] : first ? x1[x] : x0[x];
+      oy[x] = second ? y2[x] : first ? y1[x] : y0[x];
+    }
+  }
+  cv::Canny(gx, gy, edges, low, high, true);
+  return edges;
 }
 
 bool SameCircle(const Circle& a, const Circle& b) {
@@ -169,39 +247,48 @@ std::vector<Candidate> ContourCandidates(const std::vector<std::vector<cv::Point
   return candidates;
 }
 
-// Candidates validated against the edge map (eq. 3-17, 3-18) and those of one
-// object joined into one circle through all their contour points.
+// The candidates of one object joined into one circle through all their
+// contour points (Algorithm 1, step 3), then validated against the edge map
+// (eq. 3-17, 3-18); best supported first. Joining comes first: one short arc
+// of a rim broken by clutter or a patterned background gives a circle too
+// rough to meet the edge map, the arcs of all its pieces together do not.
 template <typename RadiusOk>
 std::vector<Circle> JoinedCandidates(std::vector<Candidate> candidates, const cv::Mat& edges_near, const CircleOptions& o,
                                      const RadiusOk& radius_ok) {
-  // Validation against the edge map, then duplicates merged (best first).
-  for (Candidate& c : candidates) c.alpha = Reinforcement(c.circle, edges_near);
-  std::sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) { return a.alpha > b.alpha; });
-  // Join the candidates of one object (Algorithm 1, step 3): one circle
-  // through all their contour points, checked against the edge map again.
+  // Longest arcs first: they fix an object's circle best.
+  std::stable_sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) { return a.points.size() > b.points.size(); });
   std::vector<Candidate> joined;
+  std::vector<int> members;
   for (Candidate& c : candidates) {
-    if (c.alpha < o.min_candidate_support) break;
     const auto same = std::find_if(joined.begin(), joined.end(), [&](const Candidate& j) { return SameObject(j.circle, c.circle); });
     if (same == joined.end()) {
       joined.push_back(std::move(c));
+      members.push_back(1);
     } else {
       same->points.insert(same->points.end(), c.points.begin(), c.points.end());
       same->circle.complete = same->circle.complete || c.circle.complete;
+      ++members[same - joined.begin()];
     }
   }
-  std::vector<Circle> unique;
-  for (Candidate& j : joined) {
-    if (const std::optional<Circle> fit = FitCircle(j.points, nullptr, false)) {
-      Circle c = *fit;
-      c.complete = j.circle.complete;
-      if (radius_ok(c.radius) && Reinforcement(c, edges_near) >= o.min_candidate_support) {
-        unique.push_back(c);
-        continue;
+  std::vector<Candidate> valid;
+  for (size_t i = 0; i < joined.size(); ++i) {
+    Candidate& j = joined[i];
+    j.alpha = Reinforcement(j.circle, edges_near);
+    if (members[i] > 1) {
+      if (std::optional<Circle> fit = FitCircle(j.points, nullptr, false)) {
+        const double alpha = radius_ok(fit->radius) ? Reinforcement(*fit, edges_near) : 0.0;
+        if (alpha >= j.alpha) {
+          fit->complete = j.circle.complete;
+          j.circle = *fit;
+          j.alpha = alpha;
+        }
       }
     }
-    unique.push_back(j.circle);
+    if (j.alpha >= o.min_candidate_support) valid.push_back(std::move(j));
   }
+  std::stable_sort(valid.begin(), valid.end(), [](const Candidate& a, const Candidate& b) { return a.alpha > b.alpha; });
+  std::vector<Circle> unique;
+  for (const Candidate& v : valid) unique.push_back(v.circle);
   return unique;
 }
 
@@ -215,26 +302,27 @@ std::vector<Circle> CircleDetector::Detect(const cv::Mat& image, cv::Rect roi) c
   roi = roi.area() > 0 ? roi & cv::Rect(0, 0, image.cols, image.rows) : cv::Rect(0, 0, image.cols, image.rows);
   if (roi.width < 8 || roi.height < 8) return {};
   const CircleOptions& o = options_;
-  const cv::Mat grey = Grey8(image(roi));
+  // Colour images keep their colour: a round object that differs from its
+  // surround in hue more than in brightness has edges in colour only.
+  const cv::Mat eight = Eight(image(roi));
   cv::Mat blurred;
   if (o.blur_sigma_px > 0) {
     // Truncated at ±2σ: half the time of OpenCV's default ±3σ kernel, and the same edges.
     const int size = 2 * static_cast<int>(std::ceil(2 * o.blur_sigma_px)) + 1;
-    cv::GaussianBlur(grey, blurred, cv::Size(size, size), o.blur_sigma_px);
+    cv::GaussianBlur(eight, blurred, cv::Size(size, size), o.blur_sigma_px);
   } else {
-    blurred = grey;
+    blurred = eight;
   }
   // Candidates come from a half-size copy when allowed (a quarter of the
   // pixels to edge-trace); the refinement below works at full size.
   const int scale = o.half_size_candidates && roi.width >= 64 && roi.height >= 64 ? 2 : 1;
   cv::Mat source;
   if (scale == 2) {
-    cv::pyrDown(grey, source);
+    cv::pyrDown(eight, source);
   } else {
     source = blurred;
   }
-  cv::Mat edges;
-  cv::Canny(source, edges, o.canny_low, o.canny_high, 3, true);
+  const cv::Mat edges = EdgeMap(source, o.canny_low, o.canny_high);
   cv::Mat edges_near;
   cv::dilate(edges, edges_near, cv::Mat());
   std::vector<std::vector<cv::Point>> contours;
@@ -247,8 +335,8 @@ std::vector<Circle> CircleDetector::Detect(const cv::Mat& image, cv::Rect roi) c
   std::vector<Circle> unique = JoinedCandidates(ContourCandidates(contours, o, radius_ok), edges_near, o, radius_ok);
 
   std::vector<Circle> found;
-  cv::Mat grey_float;
-  if (o.refine) blurred.convertTo(grey_float, CV_32F);
+  thread_local cv::Mat grey_float;
+  if (o.refine) blurred.convertTo(grey_float, CV_32F);  // 1 or 3 channels
   for (Circle c : unique) {
     c.centre *= scale;
     c.radius *= scale;
@@ -257,7 +345,8 @@ std::vector<Circle> CircleDetector::Detect(const cv::Mat& image, cv::Rect roi) c
       // A candidate on a circle already refined would only find it again.
       if (std::any_of(found.begin(), found.end(), [&](const Circle& f) { return SameCircle(f, c); })) continue;
       const std::optional<Circle> refined = RefineOnRadialEdges(grey_float, c, 0.6 * o.min_score);
-      if (!refined || !full_radius_ok(refined->radius) || refined->score < o.min_score || refined->longest_arc < o.min_arc_share ||
+      if (!refined || !full_radius_ok(refined->radius) || refined->score < RequiredScore(o.min_score, *refined) ||
+          refined->longest_arc < o.min_arc_share ||
           refined->axis_ratio < o.min_axis_ratio) {
         continue;
       }

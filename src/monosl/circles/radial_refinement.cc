@@ -19,27 +19,34 @@ constexpr double kRaySpacingPx = 2.0;     // rays this far apart along the rim
 constexpr double kMinEdgeGradient = 3.0;  // grey levels per pixel for an edge to count
 constexpr double kOnRimPx = 0.6;          // an edge this close to the circle supports it (sub-pixel edges scatter ~0.1 px) …
 constexpr double kOnRimShare = 0.05;      // … or this share of the radius (real round objects are not perfect circles)
-constexpr int kMaxGapRays = 2;            // an unbroken arc may skip this many rays
+constexpr int kMaxGapRays = 2;            // an unbroken arc may skip this many rays …
+constexpr int kGapShare = 40;             // … or a 40th of the rim
 constexpr double kFlatteningNoise = 3.0;  // standard errors a rim's flattening must exceed to count …
 constexpr double kMinFlatteningPx = 0.35; // … and pixels (a small rim's pixel grid, blur and JPEG blocks flatten it that much)
 // A rim point's gradient must point along its ray within this angle: the
 // sides of a small square or an ellipse meet some rays at the right
 // distance, but not square-on.
 const double kMaxSkew = std::tan(15.0 * kRadPerDeg);
+constexpr double kSwitchShare = 0.08;     // changes of polarity around a rim allowed, as a share of its polar rays
+constexpr float kPolarShare = 0.25f;      // an edge whose brightness changes less than this share of its colour change has no polarity
 
 struct RayEdge {
   bool found = false;
   Eigen::Vector2d point{0, 0};
-  int polarity = 0;  // +1: brighter outside, −1: darker outside
+  int polarity = 0;  // +1: brighter outside, −1: darker outside, 0: a change of colour more than of brightness
   bool radial = false;  // the gradient there points along the ray
 };
 
-float Bilinear(const cv::Mat& grey, double x, double y) {
+// A bilinear sample of every channel of a CV_32FC1 or CV_32FC3 image at (x, y), inside it.
+template <int C>
+inline void Bilinear(const cv::Mat& image, double x, double y, float* out) {
   const int x0 = static_cast<int>(x), y0 = static_cast<int>(y);
   const float fx = static_cast<float>(x - x0), fy = static_cast<float>(y - y0);
-  const float* row0 = grey.ptr<float>(y0) + x0;
-  const float* row1 = grey.ptr<float>(y0 + 1) + x0;
-  return (1 - fy) * ((1 - fx) * row0[0] + fx * row0[1]) + fy * ((1 - fx) * row1[0] + fx * row1[1]);
+  const float* row0 = image.ptr<float>(y0) + C * x0;
+  const float* row1 = image.ptr<float>(y0 + 1) + C * x0;
+  for (int c = 0; c < C; ++c) {
+    out[c] = (1 - fy) * ((1 - fx) * row0[c] + fx * row0[C + c]) + fy * ((1 - fx) * row1[c] + fx * row1[C + c]);
+  }
 }
 
 // Unit ray directions for n rays, computed once per n.
@@ -52,46 +59,85 @@ const std::vector<Eigen::Vector2d>& Directions(int n) {
   return d;
 }
 
-std::vector<RayEdge> CastRays(const cv::Mat& grey, const Circle& c, double half) {
-  const int n = std::clamp(static_cast<int>(2 * M_PI * c.radius / kRaySpacingPx), 24, 720);
+// Brightness of a difference of BGR values (ITU-R 601 weights).
+inline float Brightness(const float* d, int channels) { return channels == 3 ? 0.114f * d[0] + 0.587f * d[1] + 0.299f * d[2] : d[0]; }
+
+// Along each ray across the rim, the strongest edge in the band: in colour
+// images the length of the change of the BGR vector, so that a rim that
+// differs from its surround in hue more than in brightness still has an edge.
+template <int C>
+std::vector<RayEdge> CastRaysIn(const cv::Mat& image, const Circle& c, double half) {
+  const int n = RimRayCount(c.radius);
   const std::vector<Eigen::Vector2d>& directions = Directions(n);
   const int samples = static_cast<int>(2 * half / kStepPx) + 1;
   std::vector<RayEdge> rays(n);
-  std::vector<float> value(samples);
-  const double max_x = grey.cols - 1.001, max_y = grey.rows - 1.001;
+  thread_local std::vector<float> value;
+  value.resize(static_cast<size_t>(samples) * C);
+  // A grey edge of kMinEdgeGradient per pixel changes every channel by as much: √C times the vector's length.
+  const float min_change = static_cast<float>(kMinEdgeGradient * 2 * kStepPx * std::sqrt(static_cast<double>(C)));
+  const double max_x = image.cols - 1.001, max_y = image.rows - 1.001;
+  float difference[C], across[C], left[C], right[C];
   for (int k = 0; k < n; ++k) {
     const double ux = directions[k].x(), uy = directions[k].y();
     const double r0 = c.radius - half, r1 = c.radius + half;
     const double xa = c.centre.x() + r0 * ux, ya = c.centre.y() + r0 * uy;
     const double xb = c.centre.x() + r1 * ux, yb = c.centre.y() + r1 * uy;
     if (std::min(xa, xb) < 0 || std::min(ya, yb) < 0 || std::max(xa, xb) > max_x || std::max(ya, yb) > max_y) continue;
-    for (int i = 0; i < samples; ++i) value[i] = Bilinear(grey, xa + i * kStepPx * ux, ya + i * kStepPx * uy);
+    for (int i = 0; i < samples; ++i) Bilinear<C>(image, xa + i * kStepPx * ux, ya + i * kStepPx * uy, &value[static_cast<size_t>(i) * C]);
+    auto change = [&](int i, int j) {  // |value[j] − value[i]|
+      float sum = 0;
+      for (int ch = 0; ch < C; ++ch) {
+        const float d = value[static_cast<size_t>(j) * C + ch] - value[static_cast<size_t>(i) * C + ch];
+        sum += d * d;
+      }
+      return std::sqrt(sum);
+    };
     int best = -1;
-    float best_gradient = static_cast<float>(kMinEdgeGradient * 2 * kStepPx);
+    float best_gradient = min_change;
     for (int i = 1; i + 1 < samples; ++i) {
-      const float g = std::abs(value[i + 1] - value[i - 1]);
+      const float g = change(i - 1, i + 1);
       if (g > best_gradient) {
         best_gradient = g;
         best = i;
       }
     }
     if (best < 2 || best > samples - 3) continue;  // the strongest edge must lie inside the band
-    const float a = std::abs(value[best] - value[best - 2]), b = best_gradient, d = std::abs(value[best + 2] - value[best]);
+    const float a = change(best - 2, best), b = best_gradient, d = change(best, best + 2);
     const float curvature = a - 2 * b + d;
     const double offset = curvature < 0 ? 0.5 * (a - d) / curvature : 0.0;
     rays[k].found = true;
     rays[k].point = c.centre + (r0 + (best + offset) * kStepPx) * Eigen::Vector2d(ux, uy);
-    rays[k].polarity = value[best + 1] > value[best - 1] ? 1 : -1;
+    for (int ch = 0; ch < C; ++ch) difference[ch] = value[static_cast<size_t>(best + 1) * C + ch] - value[static_cast<size_t>(best - 1) * C + ch];
+    const float brightness = Brightness(difference, C);
+    // A colour edge counts for either polarity unless its brightness changes by a quarter of its length.
+    rays[k].polarity = brightness > kPolarShare * best_gradient ? 1 : brightness < -kPolarShare * best_gradient ? -1 : 0;
     // The gradient across the ray, one pixel either side of the edge point.
     const Eigen::Vector2d& p = rays[k].point;
     const double tx = p.x() - uy, ty = p.y() + ux, sx = p.x() + uy, sy = p.y() - ux;
     if (std::min(tx, sx) >= 0 && std::min(ty, sy) >= 0 && std::max(tx, sx) <= max_x && std::max(ty, sy) <= max_y) {
-      const double across = 0.5 * std::abs(Bilinear(grey, tx, ty) - Bilinear(grey, sx, sy));
+      Bilinear<C>(image, tx, ty, left);
+      Bilinear<C>(image, sx, sy, right);
+      float sum = 0;
+      for (int ch = 0; ch < C; ++ch) {
+        across[ch] = left[ch] - right[ch];
+        sum += across[ch] * across[ch];
+      }
+      const double across_gradient = 0.5 * std::sqrt(sum);
       const double along = best_gradient / (2 * kStepPx);
-      rays[k].radial = across <= kMaxSkew * along;
+      rays[k].radial = across_gradient <= kMaxSkew * along;
     }
   }
   return rays;
+}
+
+}  // namespace
+
+int RimRayCount(double radius) { return std::clamp(static_cast<int>(2 * M_PI * radius / kRaySpacingPx), 24, 720); }
+
+namespace {
+
+std::vector<RayEdge> CastRays(const cv::Mat& image, const Circle& c, double half) {
+  return image.channels() == 3 ? CastRaysIn<3>(image, c, half) : CastRaysIn<1>(image, c, half);
 }
 
 // The longest cyclic run of supported rays, small gaps allowed.
@@ -102,7 +148,7 @@ int LongestRun(const std::vector<bool>& supported) {
   for (int start = 0; start < n; ++start) {
     if (!supported[start] || supported[(start + n - 1) % n]) continue;  // runs start after a gap
     int length = 0, gap = 0, last_supported = 0;
-    for (int k = 0; k < n && gap <= kMaxGapRays; ++k) {
+    for (int k = 0; k < n && gap <= std::max(kMaxGapRays, n / kGapShare); ++k) {
       if (supported[(start + k) % n]) {
         gap = 0;
         last_supported = k + 1;
@@ -202,20 +248,33 @@ std::optional<Circle> RefineOnRadialEdges(const cv::Mat& grey, const Circle& sta
     // Re-casting the rays only matters when the circle moved.
     if ((c.centre - before.centre).norm() + std::abs(c.radius - before.radius) < 0.05) break;
   }
-  // Support: rays whose edge lies on the circle with the dominant polarity.
+  // Support: rays whose edge lies on the circle, square-on. On a background
+  // that varies, a rim is darker than its surround on one side and lighter on
+  // another, so either polarity counts as long as it changes only a few times
+  // around the rim; where it keeps changing (edges of texture that happen to
+  // lie on a circle), only the dominant polarity counts.
   const double tolerance = std::max(kOnRimPx, kOnRimShare * c.radius);
   std::vector<bool> on_rim(rays.size());
   int positive = 0, negative = 0;
   for (size_t k = 0; k < rays.size(); ++k) {
-    on_rim[k] = rays[k].found && std::abs((rays[k].point - c.centre).norm() - c.radius) <= tolerance;
-    if (on_rim[k]) (rays[k].polarity > 0 ? positive : negative)++;
+    on_rim[k] = rays[k].found && rays[k].radial && std::abs((rays[k].point - c.centre).norm() - c.radius) <= tolerance;
+    if (on_rim[k] && rays[k].polarity != 0) (rays[k].polarity > 0 ? positive : negative)++;
   }
+  int switches = 0, last = 0, first = 0;
+  for (size_t k = 0; k < rays.size(); ++k) {
+    if (!on_rim[k] || rays[k].polarity == 0) continue;
+    if (first == 0) first = rays[k].polarity;
+    switches += last != 0 && rays[k].polarity != last;
+    last = rays[k].polarity;
+  }
+  switches += last != 0 && first != last;  // around the rim
+  const bool both = switches <= kSwitchShare * (positive + negative);
   const int dominant = positive >= negative ? 1 : -1;
   std::vector<bool> supported(rays.size());
   std::vector<Eigen::Vector2d> rim;
   int count = 0;
   for (size_t k = 0; k < rays.size(); ++k) {
-    supported[k] = on_rim[k] && rays[k].polarity == dominant && rays[k].radial;
+    supported[k] = on_rim[k] && (both || rays[k].polarity == dominant || rays[k].polarity == 0);
     count += supported[k];
     if (supported[k]) rim.push_back(rays[k].point);
   }

@@ -17,6 +17,9 @@ namespace monosl::circles {
 // fewer than `early_reject` of the first rays find an edge near the start.
 std::optional<Circle> RefineOnRadialEdges(const cv::Mat& grey, const Circle& start, double early_reject = 0.0);
 
+// How many rays the refinement casts about a circle of this radius (one per 2 px of rim, 24…720).
+int RimRayCount(double radius);
+
 // For each of `sectors` equal stretches of the rim, the share of its rays
 // whose edge lies on the circle square-on (no fitting: the circle as given).
 std::vector<double> RimSupportBySector(const cv::Mat& grey, const Circle& circle, int sectors);
