@@ -14,6 +14,7 @@ monosl_bench(bench_calibration monosl_calib monosl_gapflush monosl_surface monos
 monosl_bench(bench_slip monosl_slip monosl_io monosl_sim)
 monosl_bench(bench_circles monosl_circles monosl_io monosl_sim monosl_testing opencv::imgcodecs)
 monosl_bench(bench_track monosl_track monosl_sim opencv::video)
+monosl_bench(bench_track_photos monosl_track monosl_testing monosl_bench_sweep opencv::video opencv::imgcodecs)
 add_library(monosl_bench_sweep STATIC sweep_support.cc)
 target_link_libraries(monosl_bench_sweep PUBLIC monosl_core monosl_sim nlohmann_json::nlohmann_json)
 target_include_directories(monosl_bench_sweep PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -124,8 +124,11 @@ void AddTrackCommand(CLI::App& app) {
       command->add_option("--init", o->init, "x,y,r of the target in the first frame (px)");
   command->add_flag("--auto", o->automatic, "take the first frame's best circle as the target (the default without --init)")->excludes(init);
   command->add_option("--focal", o->tracker.focal_px, "focal length (px) for pan/tilt; 0 = a 60° horizontal field of view")->capture_default_str();
-  command->add_option("--low", o->tracker.low_threshold, "T_l, in (0, T_h): below it in both cues the target is lost")->capture_default_str();
-  command->add_option("--high", o->tracker.high_threshold, "T_h, in (T_l, 1]: models matching less than this are updated")->capture_default_str();
+  command->add_option("--low", o->tracker.low_threshold, "T_l, in (0, T_h): the colour model is updated while its likeness lies in [T_l, T_h]")
+      ->capture_default_str();
+  command->add_option("--high", o->tracker.high_threshold, "T_h, in (T_l, 1]")->capture_default_str();
+  command->add_option("--min-colour-likeness", o->tracker.min_colour_likeness, "hue likeness (0…1) below which a region is not the target")
+      ->capture_default_str();
   command->add_option("--update-period", o->tracker.update_period, "frames between model checks, 1…1000000")->capture_default_str();
   command->add_flag("--json", o->json, "one JSON line per frame");
   command->add_option("--overlay-dir", o->overlay_dir, "write a PNG per frame with the target drawn");

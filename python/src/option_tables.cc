@@ -164,13 +164,15 @@ const std::vector<Field<track::TrackerOptions>>& TrackerFields() {
   using O = track::TrackerOptions;
   static const std::vector<Field<O>> fields = {
       MONOSL_FIELD(O, use_colour, "the colour estimate (hue back-projection)"),
-      MONOSL_FIELD(O, use_shape, "the shape estimate (CCDA in the search window)"),
-      MONOSL_FIELD(O, low_threshold, "T_l: below it in every feature space the target is lost"),
-      MONOSL_FIELD(O, high_threshold, "T_h: a model whose ρ lies in [T_l, T_h] is updated"),
+      MONOSL_FIELD(O, use_shape, "the shape estimate (the ellipse of the rim)"),
+      MONOSL_FIELD(O, low_threshold, "T_l: the models are updated while ρ lies in [T_l, T_h]"),
+      MONOSL_FIELD(O, high_threshold, "T_h"),
+      MONOSL_FIELD(O, min_colour_likeness, "hue likeness below which a region is not the target"),
+      MONOSL_FIELD(O, min_rim_support, "share of the rim on the target's ellipse for the shape to agree"),
+      MONOSL_FIELD(O, min_axis_ratio, "a flatter outline is not the target seen at a slant"),
       MONOSL_FIELD(O, update_period, "frames between model checks"),
       MONOSL_FIELD(O, update_rate, "how far an update moves the model"),
       MONOSL_FIELD(O, search_scale, "the search region over the target window"),
-      MONOSL_FIELD(O, sectors, "bins of the shape model"),
       MONOSL_FIELD(O, focal_px, "for the pan/tilt correction; 0 = a 60° field of view"),
   };
   return fields;

@@ -19,8 +19,13 @@ nlohmann::json TrackStateToJson(const track::TrackState& s) {
     j["x"] = Rounded(s.centre.x(), 3);
     j["y"] = Rounded(s.centre.y(), 3);
     j["r"] = Rounded(s.radius, 3);
+    j["axis_ratio"] = Rounded(s.axis_ratio, 3);
+    j["angle_deg"] = Rounded(s.angle_deg, 2);
     j["pan_deg"] = Rounded(s.pan_deg, 4);
     j["tilt_deg"] = Rounded(s.tilt_deg, 4);
+  }
+  else {
+    j["reason"] = s.reason;
   }
   j["rho_colour"] = Rounded(s.rho_colour, 4);
   j["rho_shape"] = Rounded(s.rho_shape, 4);
@@ -28,12 +33,14 @@ nlohmann::json TrackStateToJson(const track::TrackState& s) {
 }
 
 std::string TrackStateSummary(const track::TrackState& s) {
-  char text[200];
+  char text[320];
   if (s.found) {
-    std::snprintf(text, sizeof text, "frame %4d  %-6s  (%8.2f, %8.2f) r %6.2f px  rho colour %.2f shape %.2f  pan %+6.2f° tilt %+6.2f°", s.frame,
-                  track::ToString(s.mode), s.centre.x(), s.centre.y(), s.radius, s.rho_colour, s.rho_shape, s.pan_deg, s.tilt_deg);
+    std::snprintf(text, sizeof text, "frame %4d  %-6s  (%8.2f, %8.2f) r %6.2f px  axis ratio %.2f  rho colour %.2f shape %.2f  pan %+6.2f° tilt %+6.2f°",
+                  s.frame, track::ToString(s.mode), s.centre.x(), s.centre.y(), s.radius, s.axis_ratio, s.rho_colour, s.rho_shape, s.pan_deg,
+                  s.tilt_deg);
   } else {
-    std::snprintf(text, sizeof text, "frame %4d  %-6s  %s", s.frame, track::ToString(s.mode), s.lost ? "target lost" : "no target");
+    std::snprintf(text, sizeof text, "frame %4d  %-6s  %s: %s", s.frame, track::ToString(s.mode), s.lost ? "target lost" : "no target",
+                  s.reason.c_str());
   }
   return text;
 }
@@ -43,8 +50,9 @@ void DrawTrackState(cv::Mat* canvas, const track::TrackState& s) {
   if (s.found) {
     constexpr int kShift = 4;  // sub-pixel drawing
     constexpr double kScale = 1 << kShift;
-    cv::circle(*canvas, cv::Point(static_cast<int>(std::lround(s.centre.x() * kScale)), static_cast<int>(std::lround(s.centre.y() * kScale))),
-               static_cast<int>(std::lround(s.radius * kScale)), target, 2, cv::LINE_AA, kShift);
+    cv::ellipse(*canvas, cv::Point(static_cast<int>(std::lround(s.centre.x() * kScale)), static_cast<int>(std::lround(s.centre.y() * kScale))),
+                cv::Size(static_cast<int>(std::lround(s.radius * kScale)), static_cast<int>(std::lround(s.radius * s.axis_ratio * kScale))),
+                s.angle_deg, 0, 360, target, 2, cv::LINE_AA, kShift);
     cv::rectangle(*canvas, s.window, window, 1);
   }
   if (s.colour_valid) cv::drawMarker(*canvas, Pixel(s.colour_centre), colour_cue, cv::MARKER_TILTED_CROSS, 9, 1);

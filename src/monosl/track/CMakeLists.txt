@@ -1,4 +1,4 @@
 monosl_module(track
-  SOURCES hue_histogram.cc fusion.cc tracker.cc
+  SOURCES hue_histogram.cc rim_ellipse.cc tracker.cc
   DEPS monosl_core monosl_circles opencv::imgproc
   TEST_DEPS monosl_testing monosl_sim)

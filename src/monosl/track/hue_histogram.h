@@ -29,6 +29,10 @@ class HueHistogram {
 
   // Bhattacharyya coefficient ρ = Σ √(p_u q_u) (thesis eq. 3-20): 1 for the same distribution, 0 for disjoint ones.
   double Bhattacharyya(const HueHistogram& other) const;
+  // The same over the hues alone (both histograms without their pixels that
+  // have no hue): how alike the coloured parts are, however much of a region
+  // a grey occluder hides. 0 when either has no coloured pixel.
+  double HueBhattacharyya(const HueHistogram& other) const;
   // q ← (1 − rate) q + rate p, renormalised (the model update of 3.2.3).
   void BlendTowards(const HueHistogram& other, double rate);
   bool empty() const;

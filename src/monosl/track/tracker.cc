@@ -4,72 +4,84 @@
 #include <algorithm>
 #include <cmath>
 
-#include "monosl/circles/radial_refinement.h"
 #include "monosl/core/error.h"
 #include "monosl/core/option_check.h"
 #include "monosl/core/units.h"
-#include "monosl/track/fusion.h"
 
 namespace monosl::track {
 namespace {
 
 constexpr int kMeanShiftIterations = 10;
-constexpr double kRadiusTolerance = 0.3;  // σ of the radius agreement, as a share of the model's radius
-constexpr double kMinColourMass = 20.0;   // back-projection mass (in full-probability pixels) for a colour estimate
-constexpr int kConfirmEvery = 10;        // frames between whole-frame searches while no circle confirms the colour
-constexpr int kRecentLoss = 30;           // frames after a loss in which the shape alone may re-acquire the target
-constexpr double kMaxJump = 1.5;          // a shape estimate this many target radii from the prediction is another object
+constexpr double kMinFill = 0.3;            // share of the outline's area of the target's colour for colour to agree
+constexpr double kLikely = 128;             // back-projection level (of 255) that counts as the target's colour
+constexpr double kCueAgreement = 0.6;       // colour and rim centres this many radii apart disagree
+constexpr double kRadiusRange = 1.35;       // the rim's radius within this factor of the target's, either way
+constexpr int kColourOnlyFrames = 8;        // frames the colour alone may carry the target while its rim is hidden
+constexpr double kColourOnlyMass = 0.25;    // … when at least this share of the target's area shows its colour
+constexpr double kMinBlobArea = 0.1, kMaxBlobArea = 2.2;  // candidate regions' areas, as shares of the target's
+constexpr int kMaxCandidates = 12;          // regions looked at per whole-frame search
+constexpr double kRadiusRate = 0.2;         // how fast the radius follows the rim
+constexpr double kLearnNowMargin = 0.1;     // a likeness this close to the floor updates the colour model at once
 
 cv::Rect Around(const Eigen::Vector2d& centre, double width, double height) {
   return cv::Rect(static_cast<int>(std::lround(centre.x() - 0.5 * width)), static_cast<int>(std::lround(centre.y() - 0.5 * height)),
                   std::max(1, static_cast<int>(std::lround(width))), std::max(1, static_cast<int>(std::lround(height))));
 }
 
-double RadiusAgreement(double radius, double model) {
-  const double d = (radius - model) / (kRadiusTolerance * model);
-  return std::exp(-0.5 * d * d);
-}
-
-// Grey, stretched to the full 8-bit range: the shape cue must hold when
-// the light dims (thesis 3.3.4), and the edge thresholds are absolute.
-cv::Mat StretchedGrey(const cv::Mat& bgr) {
-  cv::Mat grey;
-  cv::cvtColor(bgr, grey, cv::COLOR_BGR2GRAY);
-  double low, high;
-  cv::minMaxLoc(grey, &low, &high);
-  if (high - low > 8) grey.convertTo(grey, CV_8U, 255.0 / (high - low), -255.0 * low / (high - low));
-  return grey;
-}
-
-// Per-channel gains that bring the frame's mean colour to grey: a colour
-// cast of the light (thesis 3.3.4's illumination change) multiplies every
-// pixel's channels alike, and so cancels (the grey-world assumption).
-cv::Vec3f GreyWorldGains(const cv::Mat& bgr) {
-  cv::Mat sample;  // every fourth pixel of every fourth row is plenty for a mean
+// The mean colour of a frame (every fourth pixel of every fourth row is plenty).
+cv::Scalar MeanColour(const cv::Mat& bgr) {
+  cv::Mat sample;
   cv::resize(bgr, sample, cv::Size(std::max(1, bgr.cols / 4), std::max(1, bgr.rows / 4)), 0, 0, cv::INTER_NEAREST);
-  const cv::Scalar mean = cv::mean(sample);
-  const double grey = (mean[0] + mean[1] + mean[2]) / 3.0;
+  return cv::mean(sample);
+}
+
+// Per-channel gains that bring this frame's mean colour back to the first
+// frame's: a dimming or a colour cast of the light multiplies every pixel's
+// channels alike, and so cancels. A dimming to 35 % under a blue cast takes
+// the red channel down to a sixth; all three must be undone alike, or the
+// hue moves.
+constexpr double kMaxGain = 12.0;
+cv::Vec3f LightGains(const cv::Mat& bgr, const cv::Scalar& reference) {
+  const cv::Scalar mean = MeanColour(bgr);
   cv::Vec3f gains;
-  for (int c = 0; c < 3; ++c) gains[c] = static_cast<float>(mean[c] > 1.0 ? grey / mean[c] : 1.0);
+  for (int c = 0; c < 3; ++c) gains[c] = static_cast<float>(mean[c] > 1.0 ? std::clamp(reference[c] / mean[c], 1 / kMaxGain, kMaxGain) : 1.0);
   return gains;
 }
 
-// HSV of a region after the grey-world gains.
+// HSV of a region after the light's gains.
 cv::Mat BalancedHsv(const cv::Mat& bgr, const cv::Vec3f& gains) {
-  cv::Mat balanced, hsv;
+  cv::Mat hsv;
+  if (gains == cv::Vec3f(1, 1, 1)) {
+    cv::cvtColor(bgr, hsv, cv::COLOR_BGR2HSV);
+    return hsv;
+  }
+  cv::Mat balanced;
   cv::multiply(bgr, cv::Scalar(gains[0], gains[1], gains[2]), balanced);
   cv::cvtColor(balanced, hsv, cv::COLOR_BGR2HSV);
   return hsv;
 }
 
-cv::Mat BlurredGreyFloat(const cv::Mat& bgr) {
-  cv::Mat grey = StretchedGrey(bgr), f;
-  cv::GaussianBlur(grey, grey, cv::Size(0, 0), 1.0);
-  grey.convertTo(f, CV_32F);
-  return f;
+cv::Mat OutlineMask(const cv::Size& size, const Ellipse& e, double scale) {
+  cv::Mat mask = cv::Mat::zeros(size, CV_8U);
+  cv::ellipse(mask, cv::Point(static_cast<int>(std::lround(e.centre.x())), static_cast<int>(std::lround(e.centre.y()))),
+              cv::Size(std::max(1, static_cast<int>(scale * e.major)), std::max(1, static_cast<int>(scale * e.minor))), e.angle * kDegPerRad, 0,
+              360, cv::Scalar(255), cv::FILLED);
+  return mask;
 }
 
 }  // namespace
+
+// One look at a candidate region of a frame (coordinates of the frame).
+struct CircleTracker::Look {
+  cv::Rect region;
+  bool colour_valid = false;  // a blob of the target's colour was found
+  Eigen::Vector2d colour_centre{0, 0};
+  double colour_mass = 0;     // its area of full likelihood (px)
+  RimFit rim;                 // the rim about it
+  double likeness = 0, fill = 0;  // the hue model's likeness and the share of the target's colour over the outline (or the blob)
+  bool colour_ok = false, shape_ok = false;
+  std::string disagreement;   // why it is not the target
+};
 
 const char* ToString(Mode mode) { return mode == Mode::kTrack ? "track" : "detect"; }
 
@@ -78,43 +90,18 @@ void TrackerOptions::Check() const {
   check.Rule(use_colour || use_shape, "use_colour, use_shape", "true for at least one of them");
   check.Rule(low_threshold > 0 && low_threshold < high_threshold, "low_threshold", low_threshold, "in (0, high_threshold)");
   check.Rule(high_threshold > low_threshold && high_threshold <= 1, "high_threshold", high_threshold, "in (low_threshold, 1]");
+  check.Range("min_colour_likeness", min_colour_likeness, 0, 1);
+  check.Range("min_rim_support", min_rim_support, 0, 1);
+  check.Range("min_axis_ratio", min_axis_ratio, 0.1, 1);
   check.Range("update_period", update_period, 1, 1e6, "frames");
   check.Rule(update_rate > 0 && update_rate <= 1, "update_rate", update_rate, "in (0, 1]");
   check.Range("search_scale", search_scale, 1.2, 10);
-  check.Range("sectors", sectors, 4, 64);
   check.Rule(focal_px >= 0 && std::isfinite(focal_px), "focal_px", focal_px, "≥ 0 (0: no distance)");
   hue.Check();
   detector.Check();
 }
 
 CircleTracker::CircleTracker(TrackerOptions options) : options_(options), detector_(options.detector) { options_.Check(); }
-
-double CircleTracker::ColourRho(const cv::Mat& frame, const Eigen::Vector2d& centre, double radius, HueHistogram* histogram) const {
-  const cv::Rect box = Around(centre, 2 * radius, 2 * radius) & cv::Rect(0, 0, frame.cols, frame.rows);
-  if (box.area() < 4) return 0.0;
-  const cv::Mat hsv = BalancedHsv(frame(box), gains_);
-  cv::Mat mask = cv::Mat::zeros(box.size(), CV_8U);
-  cv::circle(mask, cv::Point(static_cast<int>(std::lround(centre.x() - box.x)), static_cast<int>(std::lround(centre.y() - box.y))),
-             std::max(1, static_cast<int>(0.9 * radius)), cv::Scalar(255), cv::FILLED);
-  const HueHistogram h = HueHistogram::FromHsv(hsv, mask, options_.hue);
-  if (histogram) *histogram = h;
-  return h.empty() ? 0.0 : colour_model_.Bhattacharyya(h);
-}
-
-double CircleTracker::ShapeRho(const cv::Mat& frame, const circles::Circle& circle, std::vector<double>* sectors) const {
-  const double reach = 1.2 * circle.radius + 6;
-  const cv::Rect box = Around(circle.centre, 2 * reach, 2 * reach) & cv::Rect(0, 0, frame.cols, frame.rows);
-  if (box.area() < 16) return 0.0;
-  circles::Circle local = circle;
-  local.centre -= Eigen::Vector2d(box.x, box.y);
-  const std::vector<double> support = circles::RimSupportBySector(BlurredGreyFloat(frame(box)), local, options_.sectors);
-  if (sectors) *sectors = support;
-  // A sub-normalised distribution: sector u holds its support / sectors, so
-  // hidden or edgeless stretches of the rim lower ρ below 1.
-  double rho = 0;
-  for (size_t u = 0; u < support.size(); ++u) rho += std::sqrt(support[u] / support.size() * shape_model_.sectors[u]);
-  return std::min(1.0, rho) * RadiusAgreement(circle.radius, shape_model_.radius);
-}
 
 void CircleTracker::Initialise(const cv::Mat& frame, const circles::Circle& target) {
   if (frame.empty() || frame.type() != CV_8UC3) throw Error("tracker: frames must be 8-bit colour (BGR) images");
@@ -124,87 +111,237 @@ void CircleTracker::Initialise(const cv::Mat& frame, const circles::Circle& targ
                 " frame");
   }
   size_ = frame.size();
-  gains_ = GreyWorldGains(frame);
-  colour_model_ = HueHistogram(options_.hue.bins);
-  shape_model_.sectors.assign(options_.sectors, 1.0 / options_.sectors);
-  shape_model_.radius = target.radius;
-  HueHistogram colour;
-  ColourRho(frame, target.centre, target.radius, &colour);
-  colour_model_ = colour;
-  if (options_.use_colour && (colour_model_.empty() || colour_model_.colourless() > 0.5)) {
-    throw Error("tracker: the target has no colour (grey or too dark) to learn; track it by shape only");
+  reference_mean_ = MeanColour(frame);
+  gains_ = cv::Vec3f(1, 1, 1);
+  outline_ = Ellipse::Circle(target.centre, target.radius);
+  if (options_.use_colour) {
+    const cv::Rect box = Around(target.centre, 2 * target.radius + 2, 2 * target.radius + 2) & cv::Rect(0, 0, frame.cols, frame.rows);
+    Ellipse local = outline_;
+    local.centre -= Eigen::Vector2d(box.x, box.y);
+    const HueHistogram colour = HueHistogram::FromHsv(BalancedHsv(frame(box), gains_), OutlineMask(box.size(), local, 0.9), options_.hue);
+    if (colour.empty() || colour.colourless() > 0.95) {
+      throw Error("tracker: the initial circle holds no coloured pixels (saturation and value above their floors) to learn a colour from");
+    }
+    colour_model_ = colour;
   }
-  std::vector<double> sectors;
-  ShapeRho(frame, target, &sectors);
-  double total = 0;
-  for (double s : sectors) total += s;
-  if (total > 0) {
-    for (size_t u = 0; u < sectors.size(); ++u) shape_model_.sectors[u] = sectors[u] / total;
-  }
-  centre_ = target.centre;
-  velocity_ = Eigen::Vector2d::Zero();
   radius_ = target.radius;
-  window_ = Around(centre_, 2.4 * radius_, 2.4 * radius_);
+  velocity_ = Eigen::Vector2d::Zero();
   mode_ = Mode::kTrack;
-  frames_since_check_ = 0;
+  frames_since_check_ = frames_colour_only_ = 0;
   initialised_ = true;
 }
 
-CircleTracker::Estimate CircleTracker::ColourEstimate(const cv::Mat& frame, const cv::Rect& search, const cv::Mat& hsv) const {
-  Estimate e;
-  const cv::Mat b = colour_model_.BackProject(hsv, options_.hue);
-  // Mean shift of the window to the back-projection's centroid (eq. 3-1 … 3-4).
-  cv::Rect w = (window_ - search.tl()) & cv::Rect(0, 0, b.cols, b.rows);
-  double m00 = 0, xc = 0, yc = 0;
-  for (int it = 0; it < kMeanShiftIterations && w.area() > 0; ++it) {
-    const cv::Moments m = cv::moments(b(w), false);
-    if (m.m00 <= 0) return e;
-    m00 = m.m00;
-    xc = w.x + m.m10 / m.m00;
-    yc = w.y + m.m01 / m.m00;
-    const cv::Rect moved = Around(Eigen::Vector2d(xc, yc), w.width, w.height) & cv::Rect(0, 0, b.cols, b.rows);
-    const bool settled = std::abs(moved.x - w.x) <= 1 && std::abs(moved.y - w.y) <= 1;
-    w = moved;
-    if (settled) break;
+CircleTracker::Look CircleTracker::LookAt(const cv::Mat& frame, const cv::Rect& region, const Eigen::Vector2d& start,
+                                          const Ellipse& expected) const {
+  Look look;
+  look.region = region;
+  const cv::Mat roi = frame(region);
+  const Eigen::Vector2d origin(region.x, region.y);
+  const cv::Mat hsv = BalancedHsv(roi, gains_);
+  cv::Mat likelihood;
+  if (options_.use_colour) {
+    likelihood = colour_model_.BackProject(hsv, options_.hue);
+    cv::blur(likelihood, likelihood, cv::Size(3, 3));
+    // Mean shift of a window the target's size to the back-projection's centroid (eq. 3-1 … 3-4).
+    const cv::Rect bounds(0, 0, likelihood.cols, likelihood.rows);
+    cv::Rect w = Around(start - origin, 2 * radius_, 2 * radius_) & bounds;
+    double m00 = 0, xc = 0, yc = 0;
+    for (int it = 0; it < kMeanShiftIterations && w.area() > 0; ++it) {
+      const cv::Moments m = cv::moments(likelihood(w), false);
+      if (m.m00 <= 0) break;
+      m00 = m.m00;
+      xc = w.x + m.m10 / m.m00;
+      yc = w.y + m.m01 / m.m00;
+      const cv::Rect moved = Around(Eigen::Vector2d(xc, yc), 2 * radius_, 2 * radius_) & bounds;
+      const bool settled = std::abs(moved.x - w.x) <= 1 && std::abs(moved.y - w.y) <= 1;
+      w = moved;
+      if (settled) break;
+    }
+    look.colour_mass = m00 / 255.0;
+    look.colour_valid = look.colour_mass >= 0.05 * M_PI * radius_ * radius_;
+    look.colour_centre = Eigen::Vector2d(xc, yc) + origin;
   }
-  const double mass = m00 / 256.0;  // full-probability pixels
-  if (mass < kMinColourMass) return e;
-  const double s = 2.0 * std::sqrt(mass);  // eq. 3-5
-  e.centre = Eigen::Vector2d(xc + search.x, yc + search.y);
-  e.radius = std::sqrt(mass / M_PI);       // the disc of the same colour mass
-  e.window = Around(e.centre, s, 1.2 * s);  // eq. 3-6
-  // ρ over the target's extent, not the blob's: the blob holds only the
-  // pixels that still match, so it would always look like the model.
-  e.rho = ColourRho(frame, e.centre, std::max(e.radius, radius_));
-  e.valid = true;
-  return e;
+  if (options_.use_shape) {
+    cv::Mat smooth;
+    cv::GaussianBlur(roi, smooth, cv::Size(5, 5), 0.8);
+    Ellipse local = expected;
+    local.centre -= origin;
+    auto fit_from = [&](const Eigen::Vector2d& from) {
+      RimFit fit = FitRim(smooth, likelihood, from - origin, local);
+      fit.ellipse.centre += origin;
+      return fit;
+    };
+    look.rim = fit_from(look.colour_valid ? look.colour_centre : start);
+    if (look.colour_valid && (!look.rim.ok || look.rim.support < options_.min_rim_support)) {
+      const RimFit other = fit_from(start);
+      if (other.ok && other.support > look.rim.support) look.rim = other;
+    }
+    const Ellipse& e = look.rim.ellipse;
+    look.shape_ok = look.rim.ok && look.rim.support >= options_.min_rim_support && e.major <= kRadiusRange * radius_ &&
+                    e.major >= radius_ / kRadiusRange && e.AxisRatio() >= options_.min_axis_ratio;
+    if (!look.shape_ok) look.disagreement = look.rim.ok ? "the rim is not the target's (size, flatness or too little of it)" : "no rim";
+  }
+  if (options_.use_colour) {
+    // The hues over the outline, or over the colour blob when there is no rim.
+    Ellipse where = look.shape_ok ? look.rim.ellipse : Ellipse::Circle(look.colour_valid ? look.colour_centre : start, radius_);
+    where.centre -= origin;
+    const cv::Mat mask = OutlineMask(roi.size(), where, 0.9);
+    const HueHistogram h = HueHistogram::FromHsv(hsv, mask, options_.hue);
+    look.likeness = colour_model_.HueBhattacharyya(h);
+    const int area = cv::countNonZero(mask);
+    look.fill = area > 0 ? static_cast<double>(cv::countNonZero((likelihood >= kLikely) & mask)) / area : 0.0;
+    look.colour_ok = look.colour_valid && look.likeness >= options_.min_colour_likeness && look.fill >= kMinFill;
+    if (!look.colour_ok) look.disagreement = look.colour_valid ? "its colour is not the target's" : "none of the target's colour";
+  }
+  if (look.colour_ok && look.shape_ok && (look.colour_centre - look.rim.ellipse.centre).norm() > kCueAgreement * radius_) {
+    look.shape_ok = false;
+    look.disagreement = "colour and rim disagree";
+  }
+  return look;
 }
 
-CircleTracker::Estimate CircleTracker::ShapeEstimate(const cv::Mat& frame, const cv::Rect& search, const Eigen::Vector2d& predicted) const {
-  Estimate e;
-  std::vector<circles::Circle> found = detector_.Detect(StretchedGrey(frame(search)));
-  for (circles::Circle& c : found) c.centre += Eigen::Vector2d(search.x, search.y);
-  const double sigma = std::max(10.0, shape_model_.radius);
-  double best = 0;
-  const circles::Circle* chosen = nullptr;
-  for (const circles::Circle& c : found) {
-    // The target moves a fraction of its size per frame: a circle farther
-    // off is another object.
-    if ((c.centre - predicted).norm() > kMaxJump * sigma) continue;
-    const double d = (c.centre - predicted).norm() / sigma;
-    const double fit = c.score * RadiusAgreement(c.radius, shape_model_.radius) * std::exp(-0.5 * d * d);
-    if (fit > best) {
-      best = fit;
-      chosen = &c;
+TrackState CircleTracker::Report(const Look& look, Mode mode) {
+  TrackState s;
+  s.mode = mode;
+  s.found = true;
+  s.colour_valid = look.colour_valid;
+  s.colour_centre = look.colour_centre;
+  s.rho_colour = look.likeness;
+  s.shape_valid = look.shape_ok;
+  s.rho_shape = look.rim.ok ? look.rim.support : 0.0;
+  Ellipse seen = outline_;
+  if (look.shape_ok) {
+    seen = look.rim.ellipse;
+    s.shape_centre = seen.centre;
+    radius_ = (1 - kRadiusRate) * radius_ + kRadiusRate * seen.major;
+  } else {
+    seen.centre = look.colour_centre;  // the colour alone, while the rim is hidden
+  }
+  velocity_ = mode == Mode::kTrack ? Eigen::Vector2d(0.7 * (seen.centre - outline_.centre) + 0.3 * velocity_) : Eigen::Vector2d::Zero();
+  outline_ = seen;
+  mode_ = Mode::kTrack;
+  s.centre = seen.centre;
+  s.radius = seen.major;
+  s.axis_ratio = seen.AxisRatio();
+  s.angle_deg = std::remainder(seen.angle * kDegPerRad, 180.0);
+  s.window = Around(seen.centre + velocity_, 2 * (options_.search_scale * radius_ + velocity_.norm()),
+                    2 * (options_.search_scale * radius_ + velocity_.norm()));
+  return s;
+}
+
+TrackState CircleTracker::Lose(Mode mode, const std::string& reason) {
+  TrackState s;
+  s.mode = mode;
+  s.lost = mode == Mode::kTrack;
+  s.reason = reason;
+  mode_ = Mode::kDetect;
+  frames_colour_only_ = 0;
+  return s;
+}
+
+// The models moved towards the current view (thesis 3.2.3) where its ρ lies
+// in [T_l, T_h]: close enough to be the target, changed enough to learn.
+// Only the inside of a verified outline is learnt, so the background cannot
+// creep into the model.
+void CircleTracker::UpdateModels(const cv::Mat& frame, const Look& look) {
+  if (!options_.use_colour || !look.colour_ok || (options_.use_shape && !look.shape_ok)) return;
+  if (look.likeness < options_.low_threshold || look.likeness > options_.high_threshold) return;
+  // Without the shape cue, the target's circle about the colour's centre.
+  Ellipse local = options_.use_shape ? look.rim.ellipse : Ellipse::Circle(look.colour_centre, radius_);
+  local.centre -= Eigen::Vector2d(look.region.x, look.region.y);
+  const cv::Mat roi = frame(look.region);
+  const HueHistogram now = HueHistogram::FromHsv(BalancedHsv(roi, gains_), OutlineMask(roi.size(), local, 0.8), options_.hue);
+  colour_model_.BlendTowards(now, options_.update_rate);
+}
+
+TrackState CircleTracker::Track(const cv::Mat& frame) {
+  const Eigen::Vector2d predicted = outline_.centre + velocity_;
+  const double half = options_.search_scale * radius_ + velocity_.norm() + 4;
+  const cv::Rect region = Around(predicted, 2 * half, 2 * half) & cv::Rect(0, 0, frame.cols, frame.rows);
+  if (region.width < 8 || region.height < 8) return Lose(Mode::kTrack, "the target left the frame");
+  Ellipse expected = outline_;
+  expected.centre = predicted;
+  Look look = LookAt(frame, region, predicted, expected);
+  // The target moves a fraction of its size a frame beyond its course.
+  if (look.shape_ok && (look.rim.ellipse.centre - predicted).norm() > std::max(0.8 * radius_, 0.5 * radius_ + velocity_.norm())) {
+    look.shape_ok = false;
+    look.disagreement = "the rim jumped";
+  }
+  const bool both = options_.use_colour && options_.use_shape;
+  // The models are checked every update_period frames (thesis 3.2.3), and
+  // at once when the colour is close to no longer matching (a change of
+  // light, a drifting hue): learnt now, it is not lost a frame later.
+  auto check_models = [&] {
+    if (++frames_since_check_ >= options_.update_period || look.likeness < options_.min_colour_likeness + kLearnNowMargin) {
+      frames_since_check_ = 0;
+      UpdateModels(frame, look);
+    }
+  };
+  if (look.shape_ok && (look.colour_ok || !options_.use_colour)) {
+    frames_colour_only_ = 0;
+    check_models();
+    return Report(look, Mode::kTrack);
+  }
+  // The rim hidden (an occluder sliding over it, motion blur), the colour
+  // still there and the target's: the colour carries it for a few frames.
+  const bool colour_carries = look.colour_ok && look.colour_mass >= kColourOnlyMass * M_PI * radius_ * radius_ &&
+                              (look.colour_centre - predicted).norm() <= std::max(0.8 * radius_, 0.5 * radius_ + velocity_.norm());
+  if (colour_carries && (!both || frames_colour_only_ < kColourOnlyFrames)) {
+    ++frames_colour_only_;
+    look.shape_ok = false;
+    if (!options_.use_shape) check_models();  // colour is all there is
+    return Report(look, Mode::kTrack);
+  }
+  return Lose(Mode::kTrack, look.disagreement.empty() ? "the target is not where it was going" : look.disagreement);
+}
+
+TrackState CircleTracker::Detect(const cv::Mat& frame) {
+  const double area = M_PI * radius_ * radius_;
+  std::vector<Eigen::Vector2d> starts;
+  if (options_.use_colour) {
+    // Regions of the target's colour of about its size, in a half-size copy.
+    cv::Mat half;
+    cv::pyrDown(frame, half);
+    cv::Mat likely = colour_model_.BackProject(BalancedHsv(half, gains_), options_.hue) >= kLikely;
+    cv::morphologyEx(likely, likely, cv::MORPH_OPEN, cv::Mat());
+    cv::Mat labels, stats, centroids;
+    const int n = cv::connectedComponentsWithStats(likely, labels, stats, centroids, 8, CV_32S);
+    std::vector<std::pair<double, Eigen::Vector2d>> regions;
+    for (int i = 1; i < n; ++i) {
+      const double share = 4.0 * stats.at<int>(i, cv::CC_STAT_AREA) / area;
+      if (share < kMinBlobArea || share > kMaxBlobArea) continue;
+      regions.push_back({std::abs(std::log(share)), Eigen::Vector2d(2 * centroids.at<double>(i, 0) + 0.5, 2 * centroids.at<double>(i, 1) + 0.5)});
+    }
+    std::sort(regions.begin(), regions.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    for (size_t i = 0; i < regions.size() && static_cast<int>(i) < kMaxCandidates; ++i) starts.push_back(regions[i].second);
+  } else {
+    // Without colour, the circles of about the target's size.
+    for (const circles::Circle& c : detector_.Detect(frame)) {
+      if (c.radius >= radius_ / kRadiusRange && c.radius <= kRadiusRange * radius_) starts.push_back(c.centre);
+      if (static_cast<int>(starts.size()) >= kMaxCandidates) break;
     }
   }
-  if (!chosen) return e;
-  e.centre = chosen->centre;
-  e.radius = chosen->radius;
-  e.window = Around(e.centre, 2.4 * e.radius, 2.4 * e.radius);
-  e.rho = ShapeRho(frame, *chosen);
-  e.valid = true;
-  return e;
+  const Look* best = nullptr;
+  std::vector<Look> looks;
+  looks.reserve(starts.size());
+  for (const Eigen::Vector2d& start : starts) {
+    const double half = 1.6 * radius_ + 4;
+    const cv::Rect region = Around(start, 2 * half, 2 * half) & cv::Rect(0, 0, frame.cols, frame.rows);
+    if (region.width < 8 || region.height < 8) continue;
+    looks.push_back(LookAt(frame, region, start, Ellipse::Circle(start, radius_)));
+  }
+  double best_merit = 0;
+  for (const Look& look : looks) {
+    const bool target = (look.shape_ok || !options_.use_shape) && (look.colour_ok || !options_.use_colour);
+    const double merit = (options_.use_colour ? look.likeness : 0.0) + (options_.use_shape ? look.rim.support : 0.0);
+    if (target && merit > best_merit) {
+      best_merit = merit;
+      best = &look;
+    }
+  }
+  if (!best) return Lose(Mode::kDetect, "searching: no region of the target's colour with its rim");
+  frames_since_check_ = 0;
+  return Report(*best, Mode::kDetect);
 }
 
 void CircleTracker::Finish(TrackState* s, const cv::Size& size) const {
@@ -215,178 +352,6 @@ void CircleTracker::Finish(TrackState* s, const cv::Size& size) const {
   }
 }
 
-// The models moved towards the current view (thesis 3.2.3), each where its ρ
-// lies in [T_l, T_h]: close enough to be the target, changed enough to learn.
-void CircleTracker::UpdateModels(const cv::Mat& frame, const Estimate& colour, const Estimate& shape, const TrackState& s) {
-  if (colour.valid && s.rho_colour >= options_.low_threshold && s.rho_colour <= options_.high_threshold) {
-    HueHistogram now;
-    ColourRho(frame, s.centre, s.radius, &now);
-    colour_model_.BlendTowards(now, options_.update_rate);
-  }
-  if (shape.valid && s.rho_shape >= options_.low_threshold && s.rho_shape <= options_.high_threshold) {
-    std::vector<double> sectors;
-    circles::Circle c;
-    c.centre = shape.centre;
-    c.radius = shape.radius;
-    ShapeRho(frame, c, &sectors);
-    double total = 0;
-    for (double v : sectors) total += v;
-    for (size_t u = 0; total > 0 && u < sectors.size(); ++u) {
-      shape_model_.sectors[u] = (1 - options_.update_rate) * shape_model_.sectors[u] + options_.update_rate * sectors[u] / total;
-    }
-  }
-  if (shape.valid && s.rho_shape >= options_.low_threshold) {
-    shape_model_.radius = (1 - options_.update_rate) * shape_model_.radius + options_.update_rate * shape.radius;
-  }
-}
-
-TrackState CircleTracker::Track(const cv::Mat& frame) {
-  TrackState s;
-  s.mode = Mode::kTrack;
-  const Eigen::Vector2d predicted = centre_ + velocity_;
-  window_ = Around(predicted, window_.width, window_.height);
-  const cv::Rect search = Around(predicted, options_.search_scale * std::max(window_.width, 8), options_.search_scale * std::max(window_.height, 8)) &
-                          cv::Rect(0, 0, frame.cols, frame.rows);
-  Estimate colour, shape;
-  if (search.width >= 8 && search.height >= 8) {
-    if (options_.use_colour) {
-      colour = ColourEstimate(frame, search, BalancedHsv(frame(search), gains_));
-    }
-    if (options_.use_shape) shape = ShapeEstimate(frame, search, predicted);
-  }
-  // A circle of another colour is another object, unless the colour cue
-  // itself has failed (the light changed).
-  if (shape.valid && colour.valid && colour.rho >= options_.low_threshold &&
-      (colour.centre - shape.centre).norm() > shape.radius &&
-      ColourRho(frame, shape.centre, shape.radius) < 0.5 * colour.rho) {
-    shape = Estimate();
-  }
-  s.colour_valid = colour.valid;
-  s.shape_valid = shape.valid;
-  s.rho_colour = colour.valid ? colour.rho : 0.0;
-  s.rho_shape = shape.valid ? shape.rho : 0.0;
-  s.colour_centre = colour.centre;
-  s.shape_centre = shape.centre;
-  if (std::max(s.rho_colour, s.rho_shape) < options_.low_threshold) {
-    // Lost in every feature space: back to detection over the whole frame.
-    s.lost = true;
-    mode_ = Mode::kDetect;
-    frames_lost_ = 0;
-    velocity_ = Eigen::Vector2d::Zero();
-    return s;
-  }
-  const double wc = s.rho_colour, ws = s.rho_shape;
-  // Cues that disagree are two hypotheses (a colour centroid dragged
-  // towards a lookalike beside the target, or the lookalike's circle): each
-  // is weighed by its ρ and by how well it continues the target's course.
-  const bool disagree = colour.valid && shape.valid && (colour.centre - shape.centre).norm() > 0.5 * std::max(shape.radius, 4.0);
-  if (disagree) {
-    const double course = std::max(radius_, velocity_.norm());
-    auto on_course = [&](const Eigen::Vector2d& p) {
-      const double d = (p - predicted).norm() / course;
-      return std::exp(-0.5 * d * d);
-    };
-    s.centre = ws * on_course(shape.centre) >= wc * on_course(colour.centre) ? shape.centre : colour.centre;
-  } else {
-    s.centre = FuseEstimates({colour.valid, colour.centre, colour.radius, wc}, {shape.valid, shape.centre, shape.radius, ws});
-  }
-  s.radius = shape.valid && ws >= options_.low_threshold ? shape.radius : colour.radius;
-  const Estimate& leader = ws >= wc ? shape : colour;
-  s.window = Around(s.centre, leader.window.width, leader.window.height);
-  s.found = true;
-
-  // Model update every `update_period` frames, where ρ ∈ [T_l, T_h].
-  if (++frames_since_check_ >= options_.update_period) {
-    frames_since_check_ = 0;
-    UpdateModels(frame, colour, shape, s);
-  }
-  velocity_ = s.centre - centre_;
-  centre_ = s.centre;
-  radius_ = s.radius;
-  window_ = s.window;
-
-  // Colour alone can hold on to a patch of the target's hue that is not the
-  // target (after an occlusion, say). While no circle confirms it, the
-  // whole frame is searched now and then for one that matches both cues.
-  frames_without_shape_ = shape.valid ? 0 : frames_without_shape_ + 1;
-  if (options_.use_shape && frames_without_shape_ >= kConfirmEvery && frames_without_shape_ % kConfirmEvery == 0) {
-    const Candidate other = FindTarget(frame, false);
-    if (other.found && (other.circle.centre - s.centre).norm() > 2 * other.circle.radius) {
-      TrackState moved = Acquire(other, Mode::kTrack);
-      moved.lost = false;
-      return moved;
-    }
-  }
-  return s;
-}
-
-CircleTracker::Candidate CircleTracker::FindTarget(const cv::Mat& frame, bool allow_shape_only) const {
-  Candidate best;
-  double best_merit = 0;
-  const std::vector<circles::Circle> found = detector_.Detect(StretchedGrey(frame));
-  std::vector<double> shapes(found.size(), 0.0);
-  for (size_t i = 0; i < found.size(); ++i) {
-    const circles::Circle& c = found[i];
-    const double colour = options_.use_colour ? ColourRho(frame, c.centre, c.radius) : 0.0;
-    const double shape = shapes[i] = options_.use_shape ? ShapeRho(frame, c) : 0.0;
-    // The target must be recognised by its colour when colour is in use; shape alone cannot tell it from other circles.
-    if (options_.use_colour && colour < options_.low_threshold) continue;
-    if (!options_.use_colour && shape < options_.low_threshold) continue;
-    const double merit = options_.use_colour && options_.use_shape ? 0.5 * (colour + shape) : colour + shape;
-    if (merit > best_merit) {
-      best_merit = merit;
-      best = {true, c, colour, shape};
-    }
-  }
-  // The colour cue may have failed with the light (thesis 3.3.4): soon
-  // after a loss, a sharp circle of the target's size close to where it
-  // was lost is taken as the target.
-  if (!best.found && allow_shape_only && options_.use_shape) {
-    for (size_t i = 0; i < found.size(); ++i) {
-      const circles::Circle& c = found[i];
-      if (shapes[i] >= options_.high_threshold && (c.centre - centre_).norm() <= 3 * shape_model_.radius && shapes[i] > best_merit) {
-        best_merit = shapes[i];
-        best = {true, c, options_.use_colour ? ColourRho(frame, c.centre, c.radius) : 0.0, shapes[i]};
-      }
-    }
-  }
-  return best;
-}
-
-TrackState CircleTracker::Acquire(const Candidate& target, Mode mode) {
-  TrackState s;
-  s.mode = mode;
-  s.found = true;
-  s.centre = target.circle.centre;
-  s.radius = target.circle.radius;
-  s.rho_colour = target.rho_colour;
-  s.rho_shape = target.rho_shape;
-  s.shape_valid = options_.use_shape;
-  s.colour_valid = options_.use_colour;
-  s.shape_centre = s.colour_centre = s.centre;
-  s.window = Around(s.centre, 2.4 * s.radius, 2.4 * s.radius);
-  centre_ = s.centre;
-  radius_ = s.radius;
-  velocity_ = Eigen::Vector2d::Zero();
-  window_ = s.window;
-  mode_ = Mode::kTrack;
-  frames_since_check_ = 0;
-  frames_without_shape_ = 0;
-  return s;
-}
-
-TrackState CircleTracker::Detect(const cv::Mat& frame) {
-  const Candidate target = FindTarget(frame, frames_lost_ <= kRecentLoss);
-  ++frames_lost_;
-  if (!target.found) {
-    TrackState s;
-    s.mode = Mode::kDetect;
-    return s;
-  }
-  frames_lost_ = 0;
-  return Acquire(target, Mode::kDetect);
-}
-
 TrackState CircleTracker::Update(const cv::Mat& frame) {
   if (frame.empty() || frame.type() != CV_8UC3) throw Error("tracker: frames must be 8-bit colour (BGR) images");
   if (initialised_ && frame.size() != size_) {
@@ -394,28 +359,30 @@ TrackState CircleTracker::Update(const cv::Mat& frame) {
                 std::to_string(frame.cols) + "×" + std::to_string(frame.rows));
   }
   TrackState s;
-  gains_ = GreyWorldGains(frame);
   if (!initialised_) {
     // No target given: the frame's best circle (highest score, then largest) becomes it.
     std::vector<circles::Circle> found = detector_.Detect(frame);
     std::sort(found.begin(), found.end(), [](const auto& a, const auto& b) {
       return std::abs(a.score - b.score) > 0.05 ? a.score > b.score : a.radius > b.radius;
     });
+    s.reason = "no coloured circle in the frame to start from";
     for (const circles::Circle& c : found) {
       try {
         Initialise(frame, c);
       } catch (const Error&) {
         continue;  // a grey circle has no colour to learn; try the next
       }
+      s = TrackState();
       s.mode = Mode::kDetect;
       s.found = true;
       s.centre = c.centre;
       s.radius = c.radius;
-      s.window = window_;
+      s.window = Around(c.centre, 2 * options_.search_scale * c.radius, 2 * options_.search_scale * c.radius);
       s.rho_colour = s.rho_shape = 1.0;
       break;
     }
   } else {
+    gains_ = LightGains(frame, reference_mean_);
     s = mode_ == Mode::kTrack ? Track(frame) : Detect(frame);
   }
   s.frame = frame_++;

@@ -7,6 +7,7 @@
 
 #include "monosl/circles/ccda.h"
 #include "monosl/track/hue_histogram.h"
+#include "monosl/track/rim_ellipse.h"
 
 namespace monosl::track {
 
@@ -17,17 +18,22 @@ const char* ToString(Mode mode);
 
 struct TrackerOptions {
   HueOptions hue;
-  bool use_colour = true;      // the colour estimate (hue back-projection and moments, eq. 3-1 … 3-6)
-  bool use_shape = true;       // the shape estimate (CCDA in the search window)
-  double low_threshold = 0.5;  // T_l: below it in every feature space the target is lost
-  double high_threshold = 0.85;  // T_h: a model whose ρ lies in [T_l, T_h] is updated
+  bool use_colour = true;      // the colour cue: hue back-projection, mean shift, and the hue model's likeness (eq. 3-1 … 3-6, 3-20)
+  bool use_shape = true;       // the shape cue: the ellipse of the target's rim (without colour: CCDA's circles)
+  double low_threshold = 0.5;  // T_l: the models are updated only while ρ lies in [T_l, T_h] (thesis 3.2.3) …
+  double high_threshold = 0.85;  // T_h
+  // Hue likeness (ρ over the hues alone) below which a region is not the
+  // target: a lookalike 10–20° off in hue scores about 0.5–0.7 against the
+  // model, the target itself about 0.9 or more, dimmed, cast or partly hidden.
+  double min_colour_likeness = 0.78;
+  double min_rim_support = 0.35;  // share of the rim with an edge on the target's ellipse for the shape to agree
+  double min_axis_ratio = 0.4;    // a flatter outline is not the round target seen at a slant
   int update_period = 30;      // frames between model checks (thesis: 30)
   double update_rate = 0.3;    // how far an update moves the model towards the current view
-  double search_scale = 2.0;   // the search region is this many times the target window
-  int sectors = 16;            // bins of the shape model: rim support around the circle
+  double search_scale = 2.0;   // the search region is this many target radii about the prediction, each way
   double focal_px = 0.0;       // for the pan/tilt correction; 0 = a 60° horizontal field of view
-  // The circle detector; in the window about a known target a weaker rim
-  // is still evidence, so the tracker accepts less of it than a detector would.
+  // The circle detector for the automatic start (the frame's best circle)
+  // and for the whole-frame search without colour.
   circles::CircleOptions detector = TrackingDetector();
   void Check() const;          // throws monosl::Error naming the field
 
@@ -45,26 +51,34 @@ struct TrackState {
   Mode mode = Mode::kDetect;     // the mode this frame was processed in
   bool found = false;            // the target's position is known this frame
   bool lost = false;             // tracking gave up this frame; detection follows
+  std::string reason;            // why the target is not found (empty when it is)
   Eigen::Vector2d centre{0, 0};  // px
-  double radius = 0.0;           // px
-  cv::Rect window;               // the adaptive window for the next frame
-  double rho_colour = 0.0, rho_shape = 0.0;  // Bhattacharyya coefficients of the two estimates (eq. 3-20)
+  double radius = 0.0;           // px: the outline's major half-axis, the round object's radius
+  double axis_ratio = 1.0;       // minor over major half-axis of the outline (1: seen square-on; cos of the slant)
+  double angle_deg = 0.0;        // direction of the major axis, from image x towards y
+  cv::Rect window;               // where the target is looked for next
+  double rho_colour = 0.0;       // the hue model's likeness to the target's region (eq. 3-20 over the hues)
+  double rho_shape = 0.0;        // share of the rim with an edge on the outline
   bool colour_valid = false, shape_valid = false;
   Eigen::Vector2d colour_centre{0, 0}, shape_centre{0, 0};
   double pan_deg = 0.0, tilt_deg = 0.0;  // camera turn that would centre the target (+ right, + down)
 };
 
-// Circular object tracking by fusing colour and shape (thesis 3.2): per
-// frame a colour estimate (mean shift of the hue back-projection in the
-// window) and a shape estimate (the CCDA circle in the search region that
-// best fits the target's size and place), each scored by a Bhattacharyya
-// coefficient against its model, fused by eq. 3-21, 3-22.
-//
-// The thesis leaves the shape feature space's statistics open; here it is
-// the target's rim support over `sectors` stretches of its circle (how
-// much of the rim shows an edge, and where), times how well the radius
-// agrees with the model's; so a whole, sharp circle of the target's size
-// scores 1 and an ellipse or a hidden rim scores low.
+// Circular object tracking by colour and shape (thesis 3.2). Per frame a
+// colour estimate (mean shift of the hue back-projection about the
+// prediction) and a shape estimate (the ellipse of the rim about the colour
+// estimate), each checked against its model: the region's hues against the
+// hue model (ρ, eq. 3-20, over the coloured pixels), the rim's support and
+// size against the target's. The target is reported only where both agree;
+// the position is the rim's centre. The thesis fuses the two centres by
+// their ρ (eq. 3-21, 3-22); the colour centroid is pulled by shading and by
+// a partial occlusion, the rim's centre is not, so it is taken instead. When
+// the cues no longer agree — the target hidden, a lookalike in its place,
+// a shape of another colour — the frame says `lost` and the next frames
+// search the whole frame for a region of the target's colour whose rim
+// is the target's. Colours are compared after undoing the change of the
+// light since the model was learnt (each channel scaled back to the first
+// frame's mean: a dimming and a colour cast of the light cancel).
 class CircleTracker {
  public:
   explicit CircleTracker(TrackerOptions options = {});  // throws monosl::Error for bad options
@@ -78,45 +92,27 @@ class CircleTracker {
   const TrackerOptions& options() const { return options_; }
 
  private:
-  struct ShapeModel {
-    std::vector<double> sectors;  // sums to 1
-    double radius = 0.0;
-  };
-  struct Estimate {
-    bool valid = false;
-    Eigen::Vector2d centre{0, 0};
-    double radius = 0.0, rho = 0.0;
-    cv::Rect window;
-  };
-  Estimate ColourEstimate(const cv::Mat& frame, const cv::Rect& search, const cv::Mat& hsv) const;
-  Estimate ShapeEstimate(const cv::Mat& frame, const cv::Rect& search, const Eigen::Vector2d& predicted) const;
-  double ColourRho(const cv::Mat& frame, const Eigen::Vector2d& centre, double radius, HueHistogram* histogram = nullptr) const;
-  double ShapeRho(const cv::Mat& frame, const circles::Circle& circle, std::vector<double>* sectors = nullptr) const;
-  struct Candidate {
-    bool found = false;
-    circles::Circle circle;
-    double rho_colour = 0.0, rho_shape = 0.0;
-  };
-  // The circle in the whole frame that matches the target's models best.
-  Candidate FindTarget(const cv::Mat& frame, bool allow_shape_only) const;
-  TrackState Acquire(const Candidate& target, Mode mode);
+  struct Look;  // one look at a candidate region: its rim, colour and verdict
+  Look LookAt(const cv::Mat& frame, const cv::Rect& region, const Eigen::Vector2d& start, const Ellipse& expected) const;
   TrackState Track(const cv::Mat& frame);
-  void UpdateModels(const cv::Mat& frame, const Estimate& colour, const Estimate& shape, const TrackState& state);
   TrackState Detect(const cv::Mat& frame);
+  TrackState Report(const Look& look, Mode mode);
+  TrackState Lose(Mode mode, const std::string& reason);
+  void UpdateModels(const cv::Mat& frame, const Look& look);
   void Finish(TrackState* state, const cv::Size& size) const;
 
   TrackerOptions options_;
   circles::CircleDetector detector_;
   bool initialised_ = false;
-  int frame_ = 0, frames_since_check_ = 0, frames_lost_ = 0, frames_without_shape_ = 0;
+  int frame_ = 0, frames_since_check_ = 0, frames_colour_only_ = 0;
   Mode mode_ = Mode::kDetect;
   cv::Size size_;
-  cv::Vec3f gains_{1, 1, 1};  // this frame's grey-world colour balance
+  cv::Scalar reference_mean_;       // the first frame's mean colour
+  cv::Vec3f gains_{1, 1, 1};        // this frame's channels scaled back to it
   HueHistogram colour_model_;
-  ShapeModel shape_model_;
-  Eigen::Vector2d centre_{0, 0}, velocity_{0, 0};
-  double radius_ = 0.0;
-  cv::Rect window_;
+  double radius_ = 0.0;             // the target's radius (major half-axis) as last seen
+  Ellipse outline_;                 // where and how it was last seen
+  Eigen::Vector2d velocity_{0, 0};  // px a frame
 };
 
 }  // namespace monosl::track

@@ -1,14 +1,14 @@
 #include "monosl/track/tracker.h"
 
 #include <gtest/gtest.h>
-
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "monosl/core/error.h"
 #include "monosl/core/units.h"
 #include "monosl/sim/flat_image.h"
 #include "monosl/sim/flat_scenes.h"
-#include "monosl/track/fusion.h"
+#include "monosl/testing/photo_composite.h"
 #include "monosl/track/hue_histogram.h"
 
 namespace monosl::track {
@@ -34,9 +34,11 @@ TEST(HueHistogram, BhattacharyyaOfSameDisjointAndGrey) {
   cv::Mat half = yellow.clone();
   grey(cv::Rect(0, 0, 10, 20)).copyTo(half(cv::Rect(0, 0, 10, 20)));
   EXPECT_NEAR(y.Bhattacharyya(HueHistogram::FromHsv(Hsv(half), cv::Mat(), o)), std::sqrt(0.5), 1e-9);
-  // The back-projection is 255 on the model's hue and 0 elsewhere.
+  // The back-projection is high on the model's hue (its vote is shared
+  // between two bins, read back between them: at least 0.83 of the peak)
+  // and 0 elsewhere.
   const cv::Mat p = y.BackProject(Hsv(half), o);
-  EXPECT_EQ(p.at<uint8_t>(5, 15), 255);
+  EXPECT_GE(p.at<uint8_t>(5, 15), 210);
   EXPECT_EQ(p.at<uint8_t>(5, 2), 0);
 }
 
@@ -50,19 +52,6 @@ TEST(TrackerOptions, HueBinsOutOfRangeAreRefusedByName) {
   } catch (const Error& e) {
     EXPECT_STREQ(e.what(), "hue options: bins must be 4…180, got 400");
   }
-}
-
-TEST(Fusion, WeightedWhenTheCuesAgreeTheBetterOneWhenTheyDoNot) {
-  const CueEstimate colour{true, {100, 100}, 20, 0.6}, shape{true, {104, 100}, 20, 0.9};
-  // Eq. 3-21: x = (ρc xc + ρs xs) / (ρc + ρs).
-  EXPECT_NEAR(FuseEstimates(colour, shape).x(), (0.6 * 100 + 0.9 * 104) / 1.5, 1e-12);
-  EXPECT_NEAR(FuseEstimates(colour, shape).y(), 100.0, 1e-12);
-  const CueEstimate far_shape{true, {140, 100}, 20, 0.9};
-  EXPECT_EQ(FuseEstimates(colour, far_shape), far_shape.centre);
-  const CueEstimate better_colour{true, {100, 100}, 20, 0.95};
-  EXPECT_EQ(FuseEstimates(better_colour, far_shape), better_colour.centre);
-  EXPECT_EQ(FuseEstimates(colour, CueEstimate{}), colour.centre);
-  EXPECT_EQ(FuseEstimates(CueEstimate{}, shape), shape.centre);
 }
 
 // A 320×240 version of the benchmark's sequences, short.
@@ -137,24 +126,34 @@ TEST(CircleTracker, DeclaresTheLossInAFullOcclusionAndRecoversAfterIt) {
   EXPECT_GE(r.HitRate(s, reacquired, 60, 5.0), 0.95);
 }
 
-TEST(CircleTracker, FusionHoldsWhereOneCueFailsAndTheHueSurvivesAColourCast) {
-  TrackerOptions colour_only, shape_only;
+// The disc turns away until its outline is an ellipse of axis ratio 0.5
+// (frames 10–40, 0.5 from 17 to 33) and back: followed all the way, its
+// ellipse in the output. A rim this flat is no circle for a detector.
+TEST(CircleTracker, FollowsADiscFlatteningToHalfItsWidth) {
+  const sim::FlatSimulation s = Sequence({{"viewpoint", "10:30:0.5"}}, 50);
+  const TrackRun r = Track(s);
+  EXPECT_GE(r.HitRate(s, 1, 50, 3.0), 0.95);
+  double flattest = 1;
+  for (int k = 1; k < 50; ++k) {
+    const TrackState& st = r.states[k];
+    ASSERT_TRUE(st.found) << k << ": " << st.reason;
+    const double truth = s.truth["frames"][k]["axis_ratio"].get<double>();
+    EXPECT_NEAR(st.axis_ratio, truth, 0.06) << k;
+    EXPECT_NEAR(st.radius, 14.0, 1.5) << k;  // the major half-axis stays the disc's radius
+    if (truth < 0.9) EXPECT_NEAR(std::remainder(st.angle_deg - 20.0, 180.0), 0.0, 6.0) << k;  // the scene's major axis lies at 20°
+    flattest = std::min(flattest, truth);
+  }
+  ASSERT_LT(flattest, 0.51);
+}
+
+// A drastic change of light, dim and bluish: undoing the light's change
+// takes the cast out, so the hue model still fits and colour alone holds.
+TEST(CircleTracker, TheHueSurvivesADimmingUnderAColourCast) {
+  TrackerOptions colour_only;
   colour_only.use_shape = false;
-  shape_only.use_colour = false;
-  {
-    // The disc turned away to an ellipse: no circle to detect.
-    const sim::FlatSimulation s = Sequence({{"viewpoint", "15:25:0.45"}}, 50);
-    const double fusion = Track(s).HitRate(s, 15, 45, 5.0), shape = Track(s, shape_only).HitRate(s, 15, 45, 5.0);
-    EXPECT_GE(fusion, 0.9);
-    EXPECT_GT(fusion, shape + 0.2);
-  }
-  {
-    // A drastic change of light, dim and bluish: the grey-world balance
-    // takes the cast out, so the hue model still fits and colour alone holds.
-    const sim::FlatSimulation s = Sequence({{"illumination", "15:30:0.3"}}, 50);
-    EXPECT_GE(Track(s, colour_only).HitRate(s, 15, 45, 5.0), 0.9);
-    EXPECT_GE(Track(s).HitRate(s, 15, 45, 5.0), 0.95);
-  }
+  const sim::FlatSimulation s = Sequence({{"illumination", "15:30:0.3"}}, 50);
+  EXPECT_GE(Track(s, colour_only).HitRate(s, 15, 45, 5.0), 0.9);
+  EXPECT_GE(Track(s).HitRate(s, 15, 45, 5.0), 0.95);
 }
 
 // Discs of the target's colour family and size cross its path: the tracker
@@ -184,6 +183,49 @@ TEST(CircleTracker, ALookalikeCrossingTheTargetDoesNotStealTheTrack) {
   EXPECT_EQ(longest, 0);
   EXPECT_GE(r.HitRate(s, 1, frames, 5.0), 0.9);
   EXPECT_GE(r.HitRate(s, closest_frame + 10, frames, 5.0), 0.95);  // and back on it after the crossing
+}
+
+// On a real photograph, a ball of the target's colour family (hue 10–20°
+// off) passes through the target's place while a board hides it. The
+// tracker must say it is lost rather than report the lookalike, and never
+// report a position away from the target.
+TEST(CircleTracker, ALookalikeTakingOverDuringAnOcclusionGivesLost) {
+  const cv::Mat photo = cv::imread(std::string(MONOSL_OPENCV_SAMPLES) + "/building.jpg", cv::IMREAD_COLOR);
+  ASSERT_FALSE(photo.empty()) << "opencv-doc's sample images are missing (scripts/install-deps installs them)";
+  testing::CompositeSequenceOptions o;
+  o.size = cv::Size(320, 240);
+  o.frames = 70;
+  o.radius_px = {12, 15};
+  o.top_speed_px = 3;
+  o.occlusions = 1;
+  o.occlusion_frames = {12, 12};
+  o.takeover = true;
+  o.distractors = 2;
+  o.rectangles = 4;
+  o.bars = 2;
+  const testing::CompositeSequence s = testing::ComposeSequence(photo, o, 7);
+  const nlohmann::json& frames = s.truth["frames"];
+  auto truth = [&](int k) { return Eigen::Vector2d(frames[k]["x"].get<double>(), frames[k]["y"].get<double>()); };
+  circles::Circle start;
+  start.centre = truth(0);
+  start.radius = frames[0]["r"].get<double>();
+  CircleTracker tracker;
+  tracker.Initialise(s.frames[0], start);
+  const int first = s.truth["occlusions"][0][0].get<int>(), last = s.truth["occlusions"][0][1].get<int>();
+  bool lookalike_near = false, lost = false;
+  for (int k = 1; k < o.frames; ++k) {
+    const TrackState st = tracker.Update(s.frames[k]);
+    const bool hidden = k >= first && k <= last;
+    for (const nlohmann::json& l : frames[k]["lookalikes"]) {
+      const Eigen::Vector2d at(l["x"].get<double>(), l["y"].get<double>());
+      lookalike_near = lookalike_near || (hidden && (at - truth(k)).norm() < start.radius);
+    }
+    lost = lost || st.lost;
+    if (hidden) EXPECT_FALSE(st.found) << k << ": the target is hidden; reported at " << st.centre.transpose();
+    if (st.found) EXPECT_LT((st.centre - truth(k)).norm(), start.radius) << k;
+  }
+  ASSERT_TRUE(lookalike_near) << "the lookalike must pass through the hidden target's place";
+  EXPECT_TRUE(lost);
 }
 
 // Frames of a disc whose hue drifts by 36° (three bins) towards red. The
@@ -217,22 +259,34 @@ TEST(CircleTracker, ModelUpdatesFollowAGradualChangeOfColour) {
   circles::Circle start;
   start.centre = Eigen::Vector2d(100, 120);
   start.radius = 14;
-  auto final_rho = [&](int period) {
+  struct Run {
+    TrackState last;
+    double worst_error = 0;  // px, over the frames reported found
+  };
+  auto run = [&](double rate) {
     TrackerOptions o;
-    o.update_period = period;
+    o.update_period = 2;
+    o.update_rate = rate;
     CircleTracker tracker(o);
     tracker.Initialise(frames[0], start);
-    TrackState s;
-    for (size_t k = 1; k < frames.size(); ++k) s = tracker.Update(frames[k]);
-    EXPECT_TRUE(s.found);
-    EXPECT_LT((s.centre - Eigen::Vector2d(159, 120)).norm(), 1.0);
-    return s.rho_colour;
+    Run r;
+    for (size_t k = 1; k < frames.size(); ++k) {
+      r.last = tracker.Update(frames[k]);
+      if (r.last.found) r.worst_error = std::max(r.worst_error, (r.last.centre - Eigen::Vector2d(100.0 + k, 120)).norm());
+    }
+    return r;
   };
-  // Checked every 2 frames, the model follows the colour; never checked, it
-  // no longer matches (the shape alone keeps the target).
-  const double updated = final_rho(2), frozen = final_rho(100000);
-  EXPECT_GT(updated, 0.7);
-  EXPECT_LT(frozen, 0.3);
+  // Learning, the model follows the colour to the end.
+  const Run updated = run(0.3);
+  EXPECT_TRUE(updated.last.found) << updated.last.reason;
+  EXPECT_LT((updated.last.centre - Eigen::Vector2d(159, 120)).norm(), 1.0);
+  EXPECT_GT(updated.last.rho_colour, 0.78);
+  EXPECT_LT(updated.worst_error, 1.5);
+  // Hardly learning, the colour ends up too far from the model: the target
+  // is lost, and never reported anywhere else.
+  const Run frozen = run(0.001);
+  EXPECT_FALSE(frozen.last.found);
+  EXPECT_LT(frozen.worst_error, 1.5);
 }
 
 TEST(CircleTracker, AutomaticStartAndPanTilt) {
