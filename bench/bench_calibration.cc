@@ -4,17 +4,33 @@
 // 60° tilt), 50 trials each — on the simulator's rectangle scenes, whose
 // exact edge and stripe points are taken and perturbed. Then the full
 // pipeline on rendered images, and an end-to-end check: a camera and laser
-// calibrated from rendered images measure as the true sensor does.
+// calibrated from rendered images measure as the true sensor does. Then the
+// board search at 1280×960: each view's time, with and without a white
+// margin, on a mid-grey wall, against each detector alone; the corners'
+// error against the truth; a 14-view calibration from borderless boards.
 //   build/bench/bench_calibration [trials=50]
+//   build/bench/bench_calibration boards [--classic]   the board search alone (--classic: also time the
+//                                                       classic detector on the borderless boards, 15–50 s a view)
+#include <opencv2/calib3d.hpp>
 #include <opencv2/core/utility.hpp>
+#include <opencv2/imgproc.hpp>
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
+#include <ctime>
+#include <functional>
 #include <random>
+#include <string>
 
+#include "monosl/calib/chessboard.h"
 #include "monosl/calib/intrinsics.h"
 #include "monosl/calib/laser_calibration.h"
 #include "monosl/core/error.h"
 #include "monosl/core/geometry.h"
+#include "monosl/core/grey_image.h"
+#include "monosl/core/statistics.h"
 #include "monosl/core/sensor_design.h"
 #include "monosl/core/units.h"
 #include "monosl/gapflush/gauge.h"
@@ -141,9 +157,167 @@ cv::Mat Render(const Sensor& sensor, const sim::Scene& scene, const sim::RenderO
   return f.image;
 }
 
+
+double Seconds(std::chrono::steady_clock::time_point since) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
+}
+
+// CPU time of this thread (s): on a machine shared with other work, what a search costs.
+double ThreadSeconds() {
+  timespec t;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return t.tv_sec + 1e-9 * t.tv_nsec;
+}
+
+Eigen::Isometry3d PoseFromJson(const nlohmann::json& rows) {
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 4; ++c) t(r, c) = rows[r][c].get<double>();
+  return t;
+}
+
+// RMS and largest distance of found corners from the truth (px). The
+// detectors may start from the opposite corner of the board: either order.
+std::pair<double, double> CornerErrors(const std::vector<cv::Point2f>& found, const std::vector<Eigen::Vector2d>& truth) {
+  const size_t n = found.size();
+  const bool reversed = (Eigen::Vector2d(found[0].x, found[0].y) - truth[n - 1]).norm() < (Eigen::Vector2d(found[0].x, found[0].y) - truth[0]).norm();
+  double sum = 0, worst = 0;
+  for (size_t i = 0; i < n; ++i) {
+    const double d = (Eigen::Vector2d(found[i].x, found[i].y) - truth[reversed ? n - 1 - i : i]).norm();
+    sum += d * d;
+    worst = std::max(worst, d);
+  }
+  return {std::sqrt(sum / found.size()), worst};
+}
+
+// One way of finding the board: its corners or nothing.
+struct Finder {
+  const char* name;
+  std::function<bool(const cv::Mat& grey, std::vector<cv::Point2f>* corners)> find;
+};
+
+void BoardSearchStudy(bool classic_on_borderless) {
+  cv::setNumThreads(1);
+  const Sensor sensor = BuiltinSensor("slip");  // 1280×960
+  const calib::BoardSize board{9, 6};
+  const cv::Size pattern(board.columns, board.rows);
+  const int sb_flags = cv::CALIB_CB_NORMALIZE_IMAGE | cv::CALIB_CB_EXHAUSTIVE;
+  // The sector-based detector on a half-size copy, its corners scaled back.
+  auto sb_half = [&](const cv::Mat& g, std::vector<cv::Point2f>* c) {
+    cv::Mat half;
+    cv::pyrDown(g, half);
+    if (!cv::findChessboardCornersSB(half, pattern, *c, sb_flags)) return false;
+    for (cv::Point2f& p : *c) p = (p + cv::Point2f(0.5f, 0.5f)) * 2.0f - cv::Point2f(0.5f, 0.5f);
+    return true;
+  };
+  const std::vector<Finder> finders = {
+      {"monosl DetectChessboard", [&](const cv::Mat& g, std::vector<cv::Point2f>* c) {
+         const calib::ChessboardDetection d = calib::DetectChessboard(g, board);
+         *c = d.corners;
+         return d.found;
+       }},
+      {"SB at half size, no cornerSubPix", sb_half},
+      {"SB, CALIB_CB_ACCURACY, full size", [&](const cv::Mat& g, std::vector<cv::Point2f>* c) {
+         return cv::findChessboardCornersSB(g, pattern, *c, sb_flags | cv::CALIB_CB_ACCURACY);
+       }},
+      {"findChessboardCorners + cornerSubPix", [&](const cv::Mat& g, std::vector<cv::Point2f>* c) {
+         if (!cv::findChessboardCorners(g, pattern, *c, cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE)) return false;
+         calib::RefineCorners(g, board, c);
+         return true;
+       }},
+  };
+  sim::RenderOptions render;
+  render.camera.supersampling = 3;
+  render.laser.on = false;
+  std::printf("\nboard search: 14 rendered 1280×960 views of a 9×6 chessboard (30 mm squares, 450–700 mm, tilted up to 50°) on a wall of\n"
+              "reflectance 0.45, one thread; SB: findChessboardCornersSB; time per view as elapsed and as CPU time; corner error against the truth (px)\n");
+  std::printf("%-10s %-38s | %5s | %-19s | %-19s | %-15s\n", "board", "method", "found", "elapsed median/max", "CPU median/max", "corners RMS/max");
+  for (const double margin : {1.0, 0.0}) {
+    const sim::SimulationCase boards = sim::BuildBuiltinScene(
+        "calib_chessboard", sensor,
+        {{"poses", "14"}, {"square", "30"}, {"board", "9x6"}, {"tilt", "50"}, {"distance", "560"}, {"margin", std::to_string(margin)}, {"background", "0.45"}});
+    std::vector<cv::Mat> images;
+    std::vector<std::string> names;
+    std::vector<std::vector<Eigen::Vector2d>> truth;
+    for (size_t k = 0; k < boards.views.size(); ++k) {
+      images.push_back(Grey8(Render(sensor, boards.views[k].scene, render, 900 + k)));
+      names.push_back(boards.views[k].name);
+      const Eigen::Isometry3d camera_from_board = PoseFromJson(boards.views[k].truth["camera_from_board"]);
+      std::vector<Eigen::Vector2d> t;
+      for (const cv::Point3f& p : calib::BoardPoints(board, 30)) t.push_back(sensor.camera().Project(camera_from_board * Eigen::Vector3d(p.x, p.y, p.z)));
+      truth.push_back(t);
+    }
+    cv::setNumThreads(1);
+    const char* label = margin > 0 ? "margin" : "no margin";
+    for (const Finder& f : finders) {
+      const bool classic = std::strstr(f.name, "findChessboardCorners +") != nullptr;
+      const size_t views = classic && margin == 0 && !classic_on_borderless ? 0 : images.size();
+      if (views == 0) {
+        std::printf("%-10s %-38s | (not run: 15–50 s a view; `boards --classic`)\n", label, f.name);
+        continue;
+      }
+      std::vector<double> times, cpu, rms;
+      double worst_time = 0, worst_cpu = 0, worst = 0;
+      int found = 0;
+      for (size_t k = 0; k < views; ++k) {
+        std::vector<cv::Point2f> corners;
+        const auto start = std::chrono::steady_clock::now();
+        const double cpu_start = ThreadSeconds();
+        const bool ok = f.find(images[k], &corners);
+        cpu.push_back(ThreadSeconds() - cpu_start);
+        times.push_back(Seconds(start));
+        worst_time = std::max(worst_time, times.back());
+        worst_cpu = std::max(worst_cpu, cpu.back());
+        if (!ok) continue;
+        ++found;
+        const auto [r, m] = CornerErrors(corners, truth[k]);
+        rms.push_back(r);
+        worst = std::max(worst, m);
+      }
+      double rms_all = 0;
+      for (double r : rms) rms_all += r * r;
+      rms_all = rms.empty() ? 0 : std::sqrt(rms_all / rms.size());
+      std::printf("%-10s %-38s | %2d/%-2zu | %6.2f s / %6.2f s | %6.2f s / %6.2f s | %.3f / %.3f\n", label, f.name, found, views, Median(times),
+                  worst_time, Median(cpu), worst_cpu, rms_all, worst);
+      std::fflush(stdout);
+    }
+    calib::IntrinsicsOptions options;
+    options.target = calib::CalibrationTarget::Chessboard(board, 30);
+    options.fix_k3 = calib::FixK3::kYes;
+    const auto start = std::chrono::steady_clock::now();
+    const double cpu_start = ThreadSeconds();
+    const calib::IntrinsicsResult r = calib::CalibrateIntrinsics(images, names, options);
+    const double total = Seconds(start), total_cpu = ThreadSeconds() - cpu_start;
+    const PinholeCamera& c = sensor.camera();
+    std::printf("%-10s calibrate intrinsics, 14 views: %.1f s in all (CPU %.1f s); fx %+.3f %%, fy %+.3f %%, cx %+.2f px, cy %+.2f px off the truth, RMS %.3f px\n",
+                label, total, total_cpu, 100 * (r.camera.fx() / c.fx() - 1), 100 * (r.camera.fy() / c.fy() - 1), r.camera.cx() - c.cx(),
+                r.camera.cy() - c.cy(), r.rms_px);
+  }
+  // Frames without a board: mid-grey noise, and a photograph-like clutter of rectangles.
+  cv::Mat noise(960, 1280, CV_8U);
+  cv::randn(noise, 115, 25);
+  cv::Mat clutter(960, 1280, CV_8U, cv::Scalar(110));
+  cv::RNG rng(5);
+  for (int i = 0; i < 60; ++i) {
+    const cv::Point a(rng.uniform(0, 1280), rng.uniform(0, 960));
+    cv::rectangle(clutter, a, a + cv::Point(rng.uniform(20, 200), rng.uniform(20, 200)), cv::Scalar(rng.uniform(0, 255)), cv::FILLED);
+  }
+  for (const auto& [name, image] : {std::pair<const char*, cv::Mat>{"noise", noise}, {"rectangles", clutter}}) {
+    const auto start = std::chrono::steady_clock::now();
+    const double cpu_start = ThreadSeconds();
+    const bool found = calib::DetectChessboard(image, board).found;
+    const double cpu = ThreadSeconds() - cpu_start;
+    std::printf("no board (%s): DetectChessboard %s in %.2f s (CPU %.2f s)\n", name, found ? "FOUND ONE" : "rejects it", Seconds(start), cpu);
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (argc > 1 && std::string(argv[1]) == "boards") {
+    BoardSearchStudy(argc > 2 && std::string(argv[2]) == "--classic");
+    return 0;
+  }
   const int trials = argc > 1 ? std::atoi(argv[1]) : 50;
   const Sensor sensor = BuiltinSensor("thesis");
   std::printf("thesis simulation study: %d trials per row, 0.5 px noise on every image point (max over the five planes)\n", trials);
@@ -240,5 +414,6 @@ int main(int argc, char** argv) {
     std::printf("  plane at %5s°: angle %+.4f°, distance %+.1f µm, range %+.1f µm (calibrated − true sensor)\n", angle,
                 b.angle_deg - a.angle_deg, 1000 * (b.distance_mm - a.distance_mm), 1000 * (b.range_mm - a.range_mm));
   }
+  BoardSearchStudy(false);
   return 0;
 }

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <unistd.h>
 
 #include "cli_util.h"
 #include "monosl/core/file_checks.h"
@@ -76,6 +77,13 @@ void RunIntrinsics(const IntrinsicsCli& o) {
   else throw Error("--fix-k3 must be auto, yes or no, got '" + o.fix_k3 + "'");
   std::vector<cv::Mat> images;
   for (const std::string& p : o.images) images.push_back(ReadImage(p));
+  if (isatty(STDERR_FILENO)) {
+    // A board search takes up to a second or two a view: say how far it has got.
+    options.on_view = [](size_t k, size_t n, const calib::ViewReport& v) {
+      std::fprintf(stderr, "  view %zu of %zu  %-30s %s in %.2f s\n", k + 1, n, v.name.c_str(),
+                   v.used ? ("found (" + v.detector + ")").c_str() : ("not used: " + v.reason).c_str(), v.search_s);
+    };
+  }
   const calib::IntrinsicsResult r = calib::CalibrateIntrinsics(images, o.images, options);
   calib::SaveIntrinsics(r, options, o.output);
   std::printf("camera: fx %.3f fy %.3f cx %.3f cy %.3f px, RMS %.3f px%s\n", r.camera.fx(), r.camera.fy(), r.camera.cx(),

@@ -31,6 +31,8 @@ std::vector<cv::Point3f> BoardPoints(BoardSize board, double square_mm) {
 
 namespace {
 
+constexpr int kSearchSide = 1000;  // px: a 1280×960 frame is searched at 640×480
+
 ChessboardDetection NotFound(BoardSize board) {
   ChessboardDetection out;
   out.reason = "no " + std::to_string(board.columns) + "×" + std::to_string(board.rows) +
@@ -38,51 +40,66 @@ ChessboardDetection NotFound(BoardSize board) {
   return out;
 }
 
+// The half-size of cornerSubPix's window: a quarter of the squares' size in
+// the image, from 5×5 (as OpenCV's own test) up.
+int RefinementHalfWindow(const std::vector<cv::Point2f>& corners, BoardSize board) {
+  double square_px = 1e9;
+  for (int j = 0; j < board.rows; ++j) {
+    for (int i = 0; i + 1 < board.columns; ++i) {
+      square_px = std::min(square_px, static_cast<double>(cv::norm(corners[j * board.columns + i + 1] - corners[j * board.columns + i])));
+    }
+  }
+  return std::clamp(static_cast<int>(square_px / 4.0), 5, 15);
+}
+
 }  // namespace
+
+void RefineCorners(const cv::Mat& grey, BoardSize board, std::vector<cv::Point2f>* corners) {
+  const int half = RefinementHalfWindow(*corners, board);
+  cv::cornerSubPix(grey, *corners, cv::Size(half, half), cv::Size(-1, -1),
+                   cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 100, 1e-4));
+}
 
 ChessboardDetection DetectChessboard(const cv::Mat& image, BoardSize board) {
   ChessboardDetection out;
   const cv::Mat grey = Grey8(image);
   const cv::Size pattern(board.columns, board.rows);
-  std::vector<cv::Point2f> corners;
-  // On a large frame the board is looked for in a copy of at most 1600 px a
-  // side first: on a frame without a board (noise, the wrong scene) both
-  // detectors and OpenCV's quick check take minutes at full size. Where the
-  // copy shows the board, the detectors run at full size as on a small frame.
+  // The board is looked for in a copy of at most kSearchSide px a side: the
+  // search's time grows with the pixels, and on a frame without a board it
+  // is all spent. The corners found there are refined at full size.
   cv::Mat small = grey;
   int scale = 1;
-  while (std::max(small.cols, small.rows) > 1600) {
+  while (std::max(small.cols, small.rows) > kSearchSide) {
     cv::pyrDown(small, small);
     scale *= 2;
   }
-  const int sb_flags = cv::CALIB_CB_NORMALIZE_IMAGE | cv::CALIB_CB_EXHAUSTIVE | cv::CALIB_CB_ACCURACY;
-  std::vector<cv::Point2f> in_copy;
-  // The quick check misses some boards the detectors find, so the
-  // sector-based detector (a fraction of a second on a frame without a
-  // board, where the classic one takes seconds) has the last word.
-  // Once a board is known to be there the classic detector runs first all
-  // the same: with its corner refinement it is the more accurate.
-  if (!cv::checkChessboard(small, pattern) && !cv::findChessboardCornersSB(small, pattern, in_copy, sb_flags)) return NotFound(board);
-  if (cv::findChessboardCorners(grey, pattern, corners, cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE)) {
-    // The refinement window follows the squares' size in the image, from 5×5 (as OpenCV's own test) up.
-    double square_px = 1e9;
-    for (int j = 0; j < board.rows; ++j) {
-      for (int i = 0; i + 1 < board.columns; ++i) {
-        square_px = std::min(square_px, cv::norm(corners[j * board.columns + i + 1] - corners[j * board.columns + i]));
-      }
-    }
-    const int half = std::clamp(static_cast<int>(square_px / 4.0), 5, 15);
-    cv::cornerSubPix(grey, corners, cv::Size(half, half), cv::Size(-1, -1),
-                     cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 100, 1e-4));
-    out.found = true;
-    out.corners = corners;
-    out.detector = "findChessboardCorners";
-    return out;
-  }
-  if (cv::findChessboardCornersSB(grey, pattern, corners, sb_flags)) {
+  std::vector<cv::Point2f> corners;
+  // The sector-based detector first: it finds a board with or without a
+  // white margin around its squares, at any tilt, in a tenth of a second at
+  // 640×480, and gives up as quickly on a frame without one. Its own
+  // sub-pixel step (CALIB_CB_ACCURACY) would take ten times as long;
+  // cornerSubPix at full size is quicker and more accurate
+  // (docs/benchmarks.md, "Board search").
+  const int sb_flags = cv::CALIB_CB_NORMALIZE_IMAGE | cv::CALIB_CB_EXHAUSTIVE;
+  if (cv::findChessboardCornersSB(small, pattern, corners, sb_flags)) {
+    for (cv::Point2f& c : corners) c = (c + cv::Point2f(0.5f, 0.5f)) * static_cast<float>(scale) - cv::Point2f(0.5f, 0.5f);
+    RefineCorners(grey, board, &corners);
     out.found = true;
     out.corners = corners;
     out.detector = "findChessboardCornersSB";
+    return out;
+  }
+  // The classic detector finds some boards the other misses (a laser stripe
+  // across the squares, uneven room light), but only boards with a white
+  // margin, and it takes tens of seconds to give up on one without. OpenCV's
+  // quick check (a fraction of a second) lets it run only where the frame
+  // shows a board with a margin.
+  if (!cv::checkChessboard(small, pattern)) return NotFound(board);
+  if (cv::findChessboardCorners(grey, pattern, corners, cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE)) {
+    RefineCorners(grey, board, &corners);
+    out.found = true;
+    out.corners = corners;
+    out.detector = "findChessboardCorners";
     return out;
   }
   return NotFound(board);

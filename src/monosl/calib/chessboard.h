@@ -22,11 +22,14 @@ struct ChessboardDetection {
   std::string reason;                // why not
 };
 
-// Finds a chessboard's inner corners. OpenCV's two detectors fail on
-// different images (room light, a laser stripe across the board), so the
-// classic detector (adaptive threshold, normalised image) is tried first and
-// refined by cornerSubPix, then findChessboardCornersSB.
+// Finds a chessboard's inner corners: OpenCV's sector-based detector
+// (findChessboardCornersSB) first, quick on any board and on a frame without
+// one; where it fails and OpenCV's quick check sees a board, the classic
+// detector (adaptive threshold, normalised image) refined by cornerSubPix.
 ChessboardDetection DetectChessboard(const cv::Mat& image, BoardSize board);
+
+// cornerSubPix on a board's corners (8-bit grey image), its window a quarter of the squares' size in the image.
+void RefineCorners(const cv::Mat& grey, BoardSize board, std::vector<cv::Point2f>* corners);
 
 // The board's corners in its own frame (mm): (i·square, j·square, 0).
 std::vector<cv::Point3f> BoardPoints(BoardSize board, double square_mm);

@@ -2,6 +2,7 @@
 
 #include <opencv2/calib3d.hpp>
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <numeric>
 
@@ -66,8 +67,9 @@ int SameViewAs(const std::vector<std::vector<cv::Point2f>>& found, const std::ve
 // Finds the target in every view; repeated views and views of another size are reported, not used.
 // Returns the points of the views found, with each one's index in `views` in `view_of`.
 std::vector<std::vector<cv::Point2f>> DetectViews(const std::vector<cv::Mat>& images, const std::vector<std::string>& names,
-                                                  const CalibrationTarget& target, std::vector<ViewReport>* views,
+                                                  const IntrinsicsOptions& options, std::vector<ViewReport>* views,
                                                   std::vector<size_t>* view_of) {
+  const CalibrationTarget& target = options.target;
   std::vector<std::vector<cv::Point2f>> found;
   const cv::Size size = images.front().size();
   for (size_t k = 0; k < images.size(); ++k) {
@@ -76,7 +78,9 @@ std::vector<std::vector<cv::Point2f>> DetectViews(const std::vector<cv::Mat>& im
     if (images[k].size() != size) {
       view.reason = "image size differs from the first image";
     } else {
+      const auto start = std::chrono::steady_clock::now();
       const TargetDetection d = DetectTarget(images[k], target);
+      view.search_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       view.detector = d.detector;
       const int repeated = d.found ? SameViewAs(found, d.points) : -1;
       if (repeated >= 0) {
@@ -90,6 +94,7 @@ std::vector<std::vector<cv::Point2f>> DetectViews(const std::vector<cv::Mat>& im
       }
     }
     views->push_back(view);
+    if (options.on_view) options.on_view(k, images.size(), view);
   }
   return found;
 }
@@ -192,7 +197,7 @@ IntrinsicsResult CalibrateIntrinsics(const std::vector<cv::Mat>& images, const s
   const cv::Size size = images.front().size();
   const std::vector<cv::Point3f> board = options.target.Points();
   std::vector<size_t> view_of;  // index into result.views
-  const std::vector<std::vector<cv::Point2f>> found = DetectViews(images, names, options.target, &result.views, &view_of);
+  const std::vector<std::vector<cv::Point2f>> found = DetectViews(images, names, options, &result.views, &view_of);
   MeasureCoverage(found, size, &result);
   result.k3_fixed = options.fix_k3 == FixK3::kYes || (options.fix_k3 == FixK3::kAuto && !result.reaches_corners);
   const int flags = result.k3_fixed ? cv::CALIB_FIX_K3 : 0;

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <opencv2/core.hpp>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -11,6 +12,8 @@ namespace monosl::calib {
 
 enum class FixK3 { kAuto, kYes, kNo };
 
+struct ViewReport;
+
 struct IntrinsicsOptions {
   CalibrationTarget target;  // a chessboard or a circle grid
   // k3 is poorly determined when the corners never reach the image's
@@ -18,6 +21,8 @@ struct IntrinsicsOptions {
   FixK3 fix_k3 = FixK3::kAuto;
   double max_view_rms_px = 1.0;  // a view is rejected above this and above 3× the median view error
   int min_views = 3;
+  // Called after each view's board search (view `index` of `count`), e.g. for a progress line.
+  std::function<void(size_t index, size_t count, const ViewReport& view)> on_view;
   void Check() const;
 };
 
@@ -26,7 +31,8 @@ struct ViewReport {
   bool used = false;
   std::string detector;
   double rms_px = 0.0;
-  std::string reason;  // why it was not used
+  double search_s = 0.0;  // time the board search took
+  std::string reason;  // why it was not used (after the search: no board, a repeated view; after calibrating: its error)
 };
 
 struct IntrinsicsResult {

@@ -75,7 +75,16 @@ TEST(Intrinsics, RecoversASimulatedCameraAndRejectsBadViews) {
   names.push_back("blank");
   IntrinsicsOptions intrinsics;
   intrinsics.target = CalibrationTarget::Chessboard({7, 5}, 6.0);
+  std::vector<std::string> progress;  // what a progress line would say, view by view
+  intrinsics.on_view = [&](size_t k, size_t n, const ViewReport& v) {
+    progress.push_back(std::to_string(k + 1) + "/" + std::to_string(n) + " " + v.name + (v.used ? " found" : " not found"));
+    EXPECT_GT(v.search_s, 0.0);
+  };
   const IntrinsicsResult r = CalibrateIntrinsics(images, names, intrinsics);
+  ASSERT_EQ(progress.size(), images.size());
+  EXPECT_EQ(progress.front(), "1/17 " + names.front() + " found");
+  EXPECT_EQ(progress.back(), "17/17 blank not found");
+  intrinsics.on_view = nullptr;
   EXPECT_NEAR(r.camera.fx(), sensor.camera().fx(), 0.002 * sensor.camera().fx());
   EXPECT_NEAR(r.camera.cx(), sensor.camera().cx(), 2.5);
   EXPECT_NEAR(r.camera.cy(), sensor.camera().cy(), 2.5);

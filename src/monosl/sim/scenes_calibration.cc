@@ -116,6 +116,7 @@ SimulationCase BuildRectangle(const Sensor& sensor, const ParameterValues& p) {
 struct BoardLayout {
   int columns = 0, rows = 0;
   double square = 0;
+  double margin = 1;  // the white border, in squares
   bool circles = false;
 };
 
@@ -145,13 +146,13 @@ Eigen::Isometry3d PlaceBoard(const Sensor& sensor, const BoardLayout& b, double 
   throw Error("scene calib_chessboard: cannot place the board in view; use a smaller --square or a larger --distance");
 }
 
-// The board with a white border of one square around its squares (or circles).
+// The board with a white border of `margin` squares around its squares (or circles).
 Primitive BoardPrimitive(const ParameterValues& p, const BoardLayout& b, const Eigen::Isometry3d& camera_from_board) {
   Material m;
   m.albedo = Eigen::Vector3d::Constant(p.Number("albedo"));
   m.texture.albedo2 = Eigen::Vector3d::Constant(p.Number("black_albedo"));
   m.texture.square_mm = b.square;
-  const double margin = b.square;
+  const double margin = b.margin * b.square;
   const double x0 = -b.square - margin, y0 = -b.square - margin;
   const double board_w = (b.columns + 1) * b.square + 2 * margin, board_h = (b.rows + 1) * b.square + 2 * margin;
   if (b.circles) {
@@ -168,6 +169,15 @@ Primitive BoardPrimitive(const ParameterValues& p, const BoardLayout& b, const E
   return Board("board", camera_from_board, x0, y0, board_w, board_h, m);
 }
 
+// A wall facing the camera at `depth` (mm), wide enough to fill any field of view.
+Primitive Wall(double albedo, double depth) {
+  Material m;
+  m.albedo = Eigen::Vector3d::Constant(albedo);
+  Eigen::Isometry3d camera_from_wall = Eigen::Isometry3d::Identity();
+  camera_from_wall.translation() = Eigen::Vector3d(0, 0, depth);
+  return Primitive::Rectangle("wall", camera_from_wall, 20 * depth, 20 * depth, m);
+}
+
 BoardLayout ReadBoardLayout(const ParameterValues& p) {
   const auto [columns_f, rows_f] = p.Pair("board");
   BoardLayout b;
@@ -181,6 +191,9 @@ BoardLayout ReadBoardLayout(const ParameterValues& p) {
     throw Error("scene calib_chessboard: --board must be the inner corner (or circle) count as COLSxROWS, e.g. 9x6");
   }
   if (!(b.square > 0)) throw Error("scene calib_chessboard: --square must be positive");
+  b.margin = p.Number("margin");
+  if (!(b.margin >= 0 && b.margin <= 5)) throw Error("scene calib_chessboard: --margin must be 0…5 squares");
+  if (!(p.Number("background") >= 0 && p.Number("background") <= 1)) throw Error("scene calib_chessboard: --background must be 0…1");
   return b;
 }
 
@@ -205,6 +218,7 @@ SimulationCase BuildChessboard(const Sensor& sensor, const ParameterValues& p) {
     view.scene.frame = Scene::Frame::kCamera;
     ApplyLighting(p, &view.scene);
     view.scene.primitives.push_back(BoardPrimitive(p, b, camera_from_board));
+    if (p.Number("background") > 0) view.scene.primitives.push_back(Wall(p.Number("background"), 3 * distance));
     view.truth["camera_from_board"] = JsonPose(camera_from_board);
     poses_truth.push_back({{"name", view.name}, {"camera_from_board", JsonPose(camera_from_board)}});
     result.views.push_back(view);
@@ -240,6 +254,8 @@ std::vector<BuiltinScene> CalibrationScenes() {
         {"distance", "220", "typical board distance (mm)"},
         {"albedo", "0.85", "reflectance of the white squares"},
         {"black_albedo", "0.04", "reflectance of the black squares or circles (printed boards: 0.05…0.15)"},
+        {"margin", "1", "white border around the squares (or circles), in squares; 0: the squares run to the board's edge"},
+        {"background", "0", "reflectance of a wall behind the board (0: none)"},
         {"pattern", "chessboard", "chessboard, or circles: a symmetric grid of dark circles, COLSxROWS of them at --square pitch"},
         {"circle_diameter", "0.5", "circles: the circles' diameter as a share of the pitch"},
         {"laser", "off", "show the laser stripes on the board"},
