@@ -105,13 +105,11 @@ int main(int argc, char** argv) {
     std::printf("%s: not found (install opencv-doc)\n", path.c_str());
     return 1;
   }
-  // Round objects seen at a slant (axis ratios 0.92–0.98): the ellipse test set for that.
-  circles::CircleOptions slanted;
-  slanted.min_axis_ratio = 0.9;
-  const circles::CircleDetector lenient(slanted);
+  // Round objects seen a little from the side (axis ratios 0.91–0.98), with the default options.
+  const circles::CircleDetector detector;
   std::vector<circles::Circle> found;
-  const double ms = bench::MedianMs([&] { found = lenient.Detect(stuff); }, 11);
-  std::printf("stuff.jpg (%d×%d), min_axis_ratio 0.9: %zu circles in %.2f ms\n", stuff.cols, stuff.rows, found.size(), ms);
+  const double ms = bench::MedianMs([&] { found = detector.Detect(stuff); }, 11);
+  std::printf("stuff.jpg (%d×%d), default options: %zu circles in %.2f ms\n", stuff.cols, stuff.rows, found.size(), ms);
   const Eigen::Vector2d expected[3] = {{226.9, 57.2}, {393.1, 187.0}, {208.5, 307.5}};
   for (const Eigen::Vector2d& e : expected) {
     double nearest = 1e9;

@@ -28,9 +28,12 @@ struct CircleOptions {
   // or meets clutter edges here and there does not.
   double min_arc_share = 0.25;
   // Minor over major axis of the ellipse through the refined rim's edge
-  // points below which it is an ellipse, not a circle. Rendered and real
-  // circles measure 0.97–1 even with blur, noise and JPEG.
-  double min_axis_ratio = 0.96;
+  // points below which it is an ellipse, not a circle. Rendered circles
+  // measure 0.97–1 even with blur, noise and JPEG; round objects in
+  // photographs, seen a little from the side, 0.91–0.98 (OpenCV's stuff.jpg).
+  // Every circle reports its own axis_ratio; raise this to keep only those
+  // seen square-on.
+  double min_axis_ratio = 0.9;
   bool refine = true;                // sub-pixel centre and radius from radial edge profiles
   // Look for candidates in a half-size copy: a third faster, but circles
   // under ~12 px radius that are partly hidden or noisy are missed more often.
