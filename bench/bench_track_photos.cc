@@ -9,9 +9,10 @@
 // 5 px in frames with at least half the rim in view. The worst outcome is a
 // frame reported on another object as the target; frames reported more
 // than three target radii off are counted too.
-//   build/bench/bench_track_photos [--sequences N=4] [--first SEED=1] [--photos DIR] [--kind TEXT] [--fusion]
+//   build/bench/bench_track_photos [--sequences N=4] [--first SEED=1] [--photos DIR] [--kind TEXT] [--fusion] [--explain]
 //                                  [--cli PROGRAM] [--write DIR=build/track_photos]
-// --fusion runs monosl's fusion alone; --kind only the kinds whose name holds TEXT;
+// --fusion runs monosl's fusion alone; --kind only the kinds whose name holds TEXT; --explain lists
+// the frames it reports off the target;
 // --cli also runs another monosl program's `track --json` on the same frames
 // (written to DIR for it).
 #include <opencv2/core/utility.hpp>
@@ -55,6 +56,8 @@ Arguments Parse(int argc, char** argv) {
       a.kind = value();
     } else if (arg == "--fusion") {
       a.fusion_only = true;
+    } else if (arg == "--explain") {
+      bench::explain = true;
     } else if (arg == "--cli") {
       a.cli = value();
     } else if (arg == "--write") {

@@ -10,6 +10,8 @@
 #include <cmath>
 #include <functional>
 #include <memory>
+#include <string>
+#include <cstdio>
 #include <nlohmann/json.hpp>
 #include <vector>
 
@@ -24,7 +26,10 @@ constexpr double kFarRadii = 3.0;  // a position this many target radii off, rep
 struct Position {
   bool found = false;
   Eigen::Vector2d centre{0, 0};
+  std::string note;  // what the tracker says about the frame, for --explain
 };
+
+inline bool explain = false;  // print the frames reported far from the target
 
 // A tracker under test: initialised on frame 0's true circle, then fed frames.
 struct Method {
@@ -45,7 +50,10 @@ inline Method Ours(const char* name, bool colour, bool shape) {
           },
           [=](const cv::Mat& frame) {
             const track::TrackState s = (*tracker)->Update(frame);
-            return Position{s.found, s.centre};
+            char note[160];
+            std::snprintf(note, sizeof note, "%s ρ colour %.2f shape %.2f axis %.2f r %.1f %s", track::ToString(s.mode), s.rho_colour, s.rho_shape,
+                          s.axis_ratio, s.radius, s.reason.c_str());
+            return Position{s.found, s.centre, note};
           }};
 }
 
@@ -143,7 +151,12 @@ inline Outcome Score(const std::vector<Position>& positions, const nlohmann::jso
     out.on_other += other;
     other_run = other ? other_run + 1 : 0;
     out.longest_other = std::max(out.longest_other, other_run);
-    out.far += p.found && error[k] > kFarRadii * frames[k]["r"].get<double>();
+    const bool far = p.found && error[k] > kFarRadii * frames[k]["r"].get<double>();
+    out.far += far;
+    if (explain && (far || (p.found && error[k] > kHitPx && frames[k]["visible"].get<double>() >= kVisible))) {
+      std::printf("    frame %3zu: reported (%.1f, %.1f), %.1f px off%s (visible %.2f): %s\n", k, p.centre.x(), p.centre.y(), error[k], far ? " FAR" : "",
+                  frames[k]["visible"].get<double>(), p.note.c_str());
+    }
     if (frames[k]["visible"].get<double>() >= kVisible) {
       ++out.visible;
       out.hits += error[k] <= kHitPx;

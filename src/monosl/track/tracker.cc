@@ -21,6 +21,7 @@ constexpr double kColourOnlyMass = 0.25;    // … when at least this share of t
 constexpr double kMinBlobArea = 0.1, kMaxBlobArea = 2.2;  // candidate regions' areas, as shares of the target's
 constexpr int kMaxCandidates = 12;          // regions looked at per whole-frame search
 constexpr double kRadiusRate = 0.2;         // how fast the radius follows the rim
+constexpr double kReacquireRimSupport = 0.65;  // share of the rim on the outline to take the target up again
 constexpr double kLearnNowMargin = 0.1;     // a likeness this close to the floor updates the colour model at once
 
 cv::Rect Around(const Eigen::Vector2d& centre, double width, double height) {
@@ -332,7 +333,10 @@ TrackState CircleTracker::Detect(const cv::Mat& frame) {
   }
   double best_merit = 0;
   for (const Look& look : looks) {
-    const bool target = (look.shape_ok || !options_.use_shape) && (look.colour_ok || !options_.use_colour);
+    // Taken up again only on firmer evidence than it is kept by: most of
+    // its rim (a patch of the target's colour in the scene has a little rim).
+    const bool rim_like_the_target = !options_.use_shape || (look.shape_ok && look.rim.support >= kReacquireRimSupport);
+    const bool target = rim_like_the_target && (look.colour_ok || !options_.use_colour);
     const double merit = (options_.use_colour ? look.likeness : 0.0) + (options_.use_shape ? look.rim.support : 0.0);
     if (target && merit > best_merit) {
       best_merit = merit;
