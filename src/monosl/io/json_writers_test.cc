@@ -168,15 +168,19 @@ TEST(JsonWriters, TrackStateFoundAndLost) {
   s.radius = 14.0241;
   s.pan_deg = 1.23456;
   s.tilt_deg = -0.4;
+  s.axis_ratio = 0.61234;
+  s.angle_deg = -33.3333;
   s.rho_colour = 0.93333;
   s.rho_shape = 0.88;
   EXPECT_EQ(TrackStateToJson(s), json::parse(R"({"frame": 12, "mode": "track", "found": true, "lost": false, "x": 123.457,
-    "y": 67.891, "r": 14.024, "pan_deg": 1.2346, "tilt_deg": -0.4, "rho_colour": 0.9333, "rho_shape": 0.88})"));
+    "y": 67.891, "r": 14.024, "axis_ratio": 0.612, "angle_deg": -33.33, "pan_deg": 1.2346, "tilt_deg": -0.4, "rho_colour": 0.9333,
+    "rho_shape": 0.88})"));
   track::TrackState lost;
   lost.frame = 13;
   lost.lost = true;
-  EXPECT_EQ(TrackStateToJson(lost),
-            json::parse(R"({"frame": 13, "mode": "detect", "found": false, "lost": true, "rho_colour": 0.0, "rho_shape": 0.0})"));
+  lost.reason = "its colour is not the target's";
+  EXPECT_EQ(TrackStateToJson(lost), json::parse(R"({"frame": 13, "mode": "detect", "found": false, "lost": true,
+    "reason": "its colour is not the target's", "rho_colour": 0.0, "rho_shape": 0.0})"));
 }
 
 TEST(JsonWriters, Circles) {
