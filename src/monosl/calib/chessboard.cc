@@ -33,91 +33,107 @@ std::vector<cv::Point3f> BoardPoints(BoardSize board, double square_mm) {
 
 namespace {
 
+constexpr int kSearchSide = 1000;  // px: a 1280×960 frame is searched at 640×480
+
 ChessboardDetection NotFound(BoardSize board) {
   ChessboardDetection out;
   out.reason = "no " + ToString(board) + " chessboard found (partly out of view, occluded, blurred, or another board size)";
   return out;
 }
 
-// The chessboard in view, whatever its size: the sector-based detector grows
-// the smallest pattern to the whole board (CALIB_CB_LARGER) and reports its
-// size. Written in the order of `asked` (the longer side first if it is so).
-std::optional<BoardSize> BoardInView(const cv::Mat& grey, BoardSize asked) {
-  std::vector<cv::Point2f> corners;
-  cv::Mat meta;
-  if (!cv::findChessboardCornersSB(grey, cv::Size(3, 3), corners, cv::CALIB_CB_NORMALIZE_IMAGE | cv::CALIB_CB_LARGER, meta)) {
-    return std::nullopt;
-  }
+// The size the sector-based detector's board map (`meta`, a cell per square
+// corner) shows, in the order of `asked` (the longer side first if it is so).
+BoardSize SizeSeen(const cv::Mat& meta, BoardSize asked) {
   const int longer = std::max(meta.cols, meta.rows), shorter = std::min(meta.cols, meta.rows);
   return asked.columns >= asked.rows ? BoardSize{longer, shorter} : BoardSize{shorter, longer};
 }
 
-bool Contains(BoardSize outer, BoardSize inner) { return outer.columns >= inner.columns && outer.rows >= inner.rows; }
+bool SameSize(BoardSize a, BoardSize b) { return a.columns == b.columns && a.rows == b.rows; }
+
+// A board other than the one asked for, named with its size.
+ChessboardDetection OtherBoard(BoardSize seen, BoardSize asked, bool larger) {
+  ChessboardDetection out;
+  out.board_in_view = seen;
+  out.larger_board_in_view = larger;
+  out.reason = "a " + ToString(seen) + " chessboard is in view, not " + ToString(asked) +
+               (larger ? " (give its size with --board)" : " (another board, or partly out of view)");
+  return out;
+}
+
+// The half-size of cornerSubPix's window: a quarter of the squares' size in
+// the image, from 5×5 (as OpenCV's own test) up.
+int RefinementHalfWindow(const std::vector<cv::Point2f>& corners, BoardSize board) {
+  double square_px = 1e9;
+  for (int j = 0; j < board.rows; ++j) {
+    for (int i = 0; i + 1 < board.columns; ++i) {
+      square_px = std::min(square_px, static_cast<double>(cv::norm(corners[j * board.columns + i + 1] - corners[j * board.columns + i])));
+    }
+  }
+  return std::clamp(static_cast<int>(square_px / 4.0), 5, 15);
+}
 
 }  // namespace
+
+void RefineCorners(const cv::Mat& grey, BoardSize board, std::vector<cv::Point2f>* corners) {
+  const int half = RefinementHalfWindow(*corners, board);
+  cv::cornerSubPix(grey, *corners, cv::Size(half, half), cv::Size(-1, -1),
+                   cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 100, 1e-4));
+}
 
 ChessboardDetection DetectChessboard(const cv::Mat& image, BoardSize board) {
   ChessboardDetection out;
   const cv::Mat grey = Grey8(image);
   const cv::Size pattern(board.columns, board.rows);
-  std::vector<cv::Point2f> corners;
-  // On a large frame the board is looked for in a copy of at most 1600 px a
-  // side first: on a frame without a board (noise, the wrong scene) both
-  // detectors and OpenCV's quick check take minutes at full size. Where the
-  // copy shows the board, the detectors run at full size as on a small frame.
+  // The board is looked for in a copy of at most kSearchSide px a side: the
+  // search's time grows with the pixels, and on a frame without a board it
+  // is all spent. The corners found there are refined at full size.
   cv::Mat small = grey;
   int scale = 1;
-  while (std::max(small.cols, small.rows) > 1600) {
+  while (std::max(small.cols, small.rows) > kSearchSide) {
     cv::pyrDown(small, small);
     scale *= 2;
   }
-  const int sb_flags = cv::CALIB_CB_NORMALIZE_IMAGE | cv::CALIB_CB_EXHAUSTIVE | cv::CALIB_CB_ACCURACY;
-  std::vector<cv::Point2f> in_copy;
-  // The quick check misses some boards the detectors find, so the
-  // sector-based detector (a fraction of a second on a frame without a
-  // board, where the classic one takes seconds) has the last word.
-  // Once a board is known to be there the classic detector runs first all
-  // the same: with its corner refinement it is the more accurate.
+  std::vector<cv::Point2f> corners;
+  // The sector-based detector first: it finds a board with or without a
+  // white margin around its squares, at any tilt, in a tenth of a second at
+  // 640×480, and gives up as quickly on a frame without one. Its own
+  // sub-pixel step (CALIB_CB_ACCURACY) would take ten times as long;
+  // cornerSubPix at full size is quicker and more accurate
+  // (docs/benchmarks.md, "Board search").
   //
-  // Where the quick check sees no board, the board in view is measured
-  // first: a larger board holds the pattern asked for many times over, and
-  // the detectors would take one of its parts for the board (or search it for
-  // minutes) instead of saying that the size given is wrong.
-  if (!cv::checkChessboard(small, pattern)) {
-    const std::optional<BoardSize> in_view = BoardInView(small, board);
-    const bool other_size = in_view && !(in_view->columns == board.columns && in_view->rows == board.rows);
-    // A smaller board may be the one asked for, partly seen by the quick
-    // search: the exhaustive one has the last word.
-    if (other_size && (Contains(*in_view, board) || !cv::findChessboardCornersSB(small, pattern, in_copy, sb_flags))) {
-      ChessboardDetection other;
-      other.board_in_view = in_view;
-      other.larger_board_in_view = Contains(*in_view, board);
-      other.reason = "a " + ToString(*in_view) + " chessboard is in view, not " + ToString(board) +
-                     (other.larger_board_in_view ? " (give its size with --board)" : " (another board, or partly out of view)");
-      return other;
-    }
-    if (!in_view && !cv::findChessboardCornersSB(small, pattern, in_copy, sb_flags)) return NotFound(board);
-  }
-  if (cv::findChessboardCorners(grey, pattern, corners, cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE)) {
-    // The refinement window follows the squares' size in the image, from 5×5 (as OpenCV's own test) up.
-    double square_px = 1e9;
-    for (int j = 0; j < board.rows; ++j) {
-      for (int i = 0; i + 1 < board.columns; ++i) {
-        square_px = std::min(square_px, cv::norm(corners[j * board.columns + i + 1] - corners[j * board.columns + i]));
-      }
-    }
-    const int half = std::clamp(static_cast<int>(square_px / 4.0), 5, 15);
-    cv::cornerSubPix(grey, corners, cv::Size(half, half), cv::Size(-1, -1),
-                     cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 100, 1e-4));
-    out.found = true;
-    out.corners = corners;
-    out.detector = "findChessboardCorners";
-    return out;
-  }
-  if (cv::findChessboardCornersSB(grey, pattern, corners, sb_flags)) {
+  // It grows the pattern to the whole board in view (CALIB_CB_LARGER): a
+  // larger board holds the pattern asked for several times over, and one of
+  // its parts must not pass for the board; its size is the answer instead.
+  const int sb_flags = cv::CALIB_CB_NORMALIZE_IMAGE | cv::CALIB_CB_EXHAUSTIVE;
+  cv::Mat meta;
+  if (cv::findChessboardCornersSB(small, pattern, corners, sb_flags | cv::CALIB_CB_LARGER, meta)) {
+    const BoardSize seen = SizeSeen(meta, board);
+    if (!SameSize(seen, board)) return OtherBoard(seen, board, true);
+    for (cv::Point2f& c : corners) c = (c + cv::Point2f(0.5f, 0.5f)) * static_cast<float>(scale) - cv::Point2f(0.5f, 0.5f);
+    RefineCorners(grey, board, &corners);
     out.found = true;
     out.corners = corners;
     out.detector = "findChessboardCornersSB";
+    return out;
+  }
+  // The classic detector finds some boards the other misses (a laser stripe
+  // across the squares, uneven room light), but only boards with a white
+  // margin, and it takes tens of seconds to give up on one without. OpenCV's
+  // quick check (a fraction of a second) lets it run only where the frame
+  // shows a board with a margin.
+  if (!cv::checkChessboard(small, pattern)) {
+    // A smaller board, or part of one, is named with the size seen.
+    if (cv::findChessboardCornersSB(small, cv::Size(3, 3), corners, cv::CALIB_CB_NORMALIZE_IMAGE | cv::CALIB_CB_LARGER, meta)) {
+      const BoardSize seen = SizeSeen(meta, board);
+      if (!SameSize(seen, board)) return OtherBoard(seen, board, false);
+    }
+    return NotFound(board);
+  }
+  if (cv::findChessboardCorners(grey, pattern, corners, cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE)) {
+    RefineCorners(grey, board, &corners);
+    out.found = true;
+    out.corners = corners;
+    out.detector = "findChessboardCorners";
     return out;
   }
   return NotFound(board);

@@ -25,19 +25,23 @@ struct ChessboardDetection {
   std::string detector;              // which detector found it
   std::string reason;                // why not
   // Where no board of the size asked for is found: the chessboard in view, if
-  // there is one, in the order of the size asked for (columns ≥ rows as there).
+  // there is one, in the order of the size asked for.
   std::optional<BoardSize> board_in_view;
   // True when board_in_view is larger than the size asked for: the size given
   // is wrong, since no view of the board asked for shows more corners.
   bool larger_board_in_view = false;
 };
 
-// Finds a chessboard's inner corners. OpenCV's two detectors fail on
-// different images (room light, a laser stripe across the board), so the
-// classic detector (adaptive threshold, normalised image) is tried first and
-// refined by cornerSubPix, then findChessboardCornersSB. A board of another
-// size is reported as such (board_in_view) and never taken for part of it.
+// Finds a chessboard's inner corners: OpenCV's sector-based detector
+// (findChessboardCornersSB) first, quick on any board and on a frame without
+// one; where it fails and OpenCV's quick check sees a board, the classic
+// detector (adaptive threshold, normalised image) refined by cornerSubPix.
+// A board of another size is reported as such (board_in_view), never taken
+// for the board asked for.
 ChessboardDetection DetectChessboard(const cv::Mat& image, BoardSize board);
+
+// cornerSubPix on a board's corners (8-bit grey image), its window a quarter of the squares' size in the image.
+void RefineCorners(const cv::Mat& grey, BoardSize board, std::vector<cv::Point2f>* corners);
 
 // The board's corners in its own frame (mm): (i·square, j·square, 0).
 std::vector<cv::Point3f> BoardPoints(BoardSize board, double square_mm);
