@@ -36,13 +36,12 @@ surface::SurfaceOptions ToOptions(const SurfaceCliOptions& o) {
   s.plane.reference_axis = Eigen::Vector3d(axis[0], axis[1], axis[2]);
   s.check_working_range = !o.no_range_check;
   const surface::GridSmoothing smoothing = surface::GridSmoothingFromString(o.smoothing);
-  if (!o.grid_tiff.empty() || !o.grid_png.empty() || !o.grid_mesh.empty() || !o.grid_edges.empty() || o.footprint) {
-    surface::HeightGridOptions grid;
-    grid.cell_mm = o.cell;
-    grid.stiffness = o.stiffness;
-    grid.smoothing = smoothing;
-    s.grid = grid;
-  }
+  surface::HeightGridOptions grid;
+  grid.cell_mm = o.cell;
+  grid.stiffness = o.stiffness;
+  grid.smoothing = smoothing;
+  grid.Check();  // also where no grid is asked for: a value out of range is a mistake all the same
+  if (!o.grid_tiff.empty() || !o.grid_png.empty() || !o.grid_mesh.empty() || !o.grid_edges.empty() || o.footprint) s.grid = grid;
   if (o.footprint) {
     surface::LandingOptions landing;
     landing.footprint_mm = *o.footprint;
@@ -156,7 +155,7 @@ void AddSurfaceCommand(CLI::App& app) {
   command->add_option("--grid-mesh", o->grid_mesh, "write the height grid as a PLY mesh");
   command->add_option("--grid-edges", o->grid_edges, "write the grid's edge mask (8-bit PNG or TIFF, 255 on nodes that straddle a step)");
   command->add_option("--smoothing", o->smoothing, "grid smoothing: robust (keeps steps) or quadratic (thesis eq. 6-9)")->capture_default_str();
-  command->add_option("--cell", o->cell, "grid cell, > 0 mm")->capture_default_str();
+  command->add_option("--cell", o->cell, "grid cell, 0.001…1000 mm")->capture_default_str();
   command->add_option("--stiffness", o->stiffness, "grid stiffness τ (thesis eq. 6-9, relative), > 0")->capture_default_str();
   command->add_option("--footprint", o->footprint, "landing-site footprint side, > 0 mm: assess the ground within it");
   command->add_option("--max-slope", o->max_slope, "landing: steepest safe slope, in (0, 90)°")->capture_default_str();

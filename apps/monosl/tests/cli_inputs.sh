@@ -59,6 +59,9 @@ fi
 fails "the initial circle's radius 5000 px does not fit the" "$monosl" track --init 100,100,5000 circles/image.png
 fails "the initial circle's radius 1e+308 px does not fit the" "$monosl" track --init 100,100,1e308 circles/image.png
 
+# A height grid's cell beyond any scan is refused as such, not left to the solver.
+fails "height grid options: cell_mm must be 0.001…1000 mm, got 1e+308" "$monosl" surface --sensor plane/sensor.yaml --cell 1e308 --grid cell.tiff plane/image.png
+
 # Damaged files: monosl's line alone, not libpng's or FFmpeg's before it.
 python3 - <<'PY'
 import struct, zlib

@@ -37,7 +37,7 @@ struct TargetDetection {
   std::vector<cv::Point2f> points;  // sub-pixel, in the order of CalibrationTarget::Points
   std::string detector;             // which detector found it
   std::string reason;               // why not
-  bool larger_target_in_view = false;  // a larger board is in view: the size given is wrong
+  bool larger_target_in_view = false;  // a larger board is in view (ChessboardDetection::larger_board_in_view)
 };
 
 // Finds the target in an image (8- or 16-bit, mono or colour). Chessboards:

@@ -50,6 +50,8 @@ BoardSize SizeSeen(const cv::Mat& meta, BoardSize asked) {
 
 bool SameSize(BoardSize a, BoardSize b) { return a.columns == b.columns && a.rows == b.rows; }
 
+bool Contains(BoardSize outer, BoardSize inner) { return outer.columns >= inner.columns && outer.rows >= inner.rows; }
+
 // A board other than the one asked for, named with its size.
 ChessboardDetection OtherBoard(BoardSize seen, BoardSize asked, bool larger) {
   ChessboardDetection out;
@@ -108,7 +110,14 @@ ChessboardDetection DetectChessboard(const cv::Mat& image, BoardSize board) {
   cv::Mat meta;
   if (cv::findChessboardCornersSB(small, pattern, corners, sb_flags | cv::CALIB_CB_LARGER, meta)) {
     const BoardSize seen = SizeSeen(meta, board);
-    if (!SameSize(seen, board)) return OtherBoard(seen, board, true);
+    if (!SameSize(seen, board)) {
+      // The search may also grow by a row of the board's own border or of
+      // the scene: the pattern is still looked for, and a caller weighs the
+      // views (intrinsics: a size given wrong shows in every view).
+      out = OtherBoard(seen, board, true);
+      corners.clear();
+      if (!cv::findChessboardCornersSB(small, pattern, corners, sb_flags)) return out;
+    }
     for (cv::Point2f& c : corners) c = (c + cv::Point2f(0.5f, 0.5f)) * static_cast<float>(scale) - cv::Point2f(0.5f, 0.5f);
     RefineCorners(grey, board, &corners);
     out.found = true;
@@ -122,10 +131,10 @@ ChessboardDetection DetectChessboard(const cv::Mat& image, BoardSize board) {
   // quick check (a fraction of a second) lets it run only where the frame
   // shows a board with a margin.
   if (!cv::checkChessboard(small, pattern)) {
-    // A smaller board, or part of one, is named with the size seen.
+    // Another board, or part of one, is named with the size seen.
     if (cv::findChessboardCornersSB(small, cv::Size(3, 3), corners, cv::CALIB_CB_NORMALIZE_IMAGE | cv::CALIB_CB_LARGER, meta)) {
       const BoardSize seen = SizeSeen(meta, board);
-      if (!SameSize(seen, board)) return OtherBoard(seen, board, false);
+      if (!SameSize(seen, board)) return OtherBoard(seen, board, Contains(seen, board));
     }
     return NotFound(board);
   }

@@ -24,11 +24,12 @@ struct ChessboardDetection {
   std::vector<cv::Point2f> corners;  // sub-pixel, row by row as OpenCV orders them
   std::string detector;              // which detector found it
   std::string reason;                // why not
-  // Where no board of the size asked for is found: the chessboard in view, if
-  // there is one, in the order of the size asked for.
+  // Where the board in view is not of the size asked for: its size, in the
+  // order of the size asked for (a smaller one where none is found).
   std::optional<BoardSize> board_in_view;
-  // True when board_in_view is larger than the size asked for: the size given
-  // is wrong, since no view of the board asked for shows more corners.
+  // The board in view is larger than the size asked for. The pattern may
+  // still be found in it (found): in one view a border row may have been
+  // counted; in every view, the size given is wrong.
   bool larger_board_in_view = false;
 };
 

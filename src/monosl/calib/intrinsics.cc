@@ -65,7 +65,7 @@ int SameViewAs(const std::vector<std::vector<cv::Point2f>>& found, const std::ve
 }
 
 // Finds the target in every view; repeated views are reported, not used. A view of another image
-// size, or of a larger board than the target given, is an error.
+// size, or views that all show a larger board than the target given, are an error.
 // Returns the points of the views found, with each one's index in `views` in `view_of`.
 std::vector<std::vector<cv::Point2f>> DetectViews(const std::vector<cv::Mat>& images, const std::vector<std::string>& names,
                                                   const IntrinsicsOptions& options, std::vector<ViewReport>* views,
@@ -73,6 +73,8 @@ std::vector<std::vector<cv::Point2f>> DetectViews(const std::vector<cv::Mat>& im
   const CalibrationTarget& target = options.target;
   std::vector<std::vector<cv::Point2f>> found;
   const cv::Size size = images.front().size();
+  int shown_views = 0, larger_views = 0;  // views showing a board; of them, a larger one than the target
+  std::string larger_reason;
   for (size_t k = 0; k < images.size(); ++k) {
     ViewReport view;
     view.name = k < names.size() ? names[k] : "view " + std::to_string(k);
@@ -85,7 +87,11 @@ std::vector<std::vector<cv::Point2f>> DetectViews(const std::vector<cv::Mat>& im
       const auto start = std::chrono::steady_clock::now();
       const TargetDetection d = DetectTarget(images[k], target);
       view.search_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      if (d.larger_target_in_view) throw Error(view.name + ": " + d.reason);
+      if (d.larger_target_in_view) {
+        ++larger_views;
+        if (larger_reason.empty()) larger_reason = view.name + ": " + d.reason;
+      }
+      shown_views += d.found || d.larger_target_in_view;
       view.detector = d.detector;
       const int repeated = d.found ? SameViewAs(found, d.points) : -1;
       if (repeated >= 0) {
@@ -101,6 +107,8 @@ std::vector<std::vector<cv::Point2f>> DetectViews(const std::vector<cv::Mat>& im
     views->push_back(view);
     if (options.on_view) options.on_view(k, images.size(), view);
   }
+  // Every board seen larger than the target: the target's size was given wrong.
+  if (shown_views > 0 && larger_views == shown_views) throw Error(larger_reason);
   return found;
 }
 

@@ -24,7 +24,8 @@ GridSmoothing GridSmoothingFromString(const std::string& name) {
 
 void HeightGridOptions::Check() const {
   const OptionCheck check("height grid options");
-  check.Rule(cell_mm > 0.0 && std::isfinite(cell_mm), "cell_mm", cell_mm, "a positive size in mm");
+  // A cell beyond a metre spans more than any scan of the sensor: the grid's system has no smoothness left.
+  check.Range("cell_mm", cell_mm, 0.001, 1000, "mm");
   check.Rule(stiffness > 0.0 && std::isfinite(stiffness), "stiffness", stiffness, "positive");
   check.Rule(margin_mm >= 0.0 && std::isfinite(margin_mm), "margin_mm", margin_mm, "≥ 0");
   check.Rule(smoothing == GridSmoothing::kQuadratic || smoothing == GridSmoothing::kRobust, "smoothing", "quadratic or robust");
