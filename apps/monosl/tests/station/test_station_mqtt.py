@@ -55,12 +55,12 @@ def read_persistent(port, topic, count):
 
 
 def test_each_result_is_published_and_the_status_retained(start_station, mosquitto):
-    results = subscribe(mosquitto.port, "monosl/demo/door/result", 4)
-    time.sleep(0.3)
+    # Subscribed before the station starts (the broker confirms it), so no result can go by unread.
+    register_persistent_subscriber(mosquitto.port, "monosl/demo/door/result")
     station = start_station("--demo", "--mqtt", f"127.0.0.1:{mosquitto.port}")
     wait_online(mosquitto.port)
     ids = [station.post("/api/modules/door/measure").json()["id"] for _ in range(4)]
-    received = messages(results)
+    received = read_persistent(mosquitto.port, "monosl/demo/door/result", 4)
     assert [m["id"] for _, m in received] == ids
     assert all(topic == "monosl/demo/door/result" for topic, _ in received)
     assert all(m["status"] == "ok" and abs(m["values"]["gap_mm"] - 4.1) < 0.05 for _, m in received)
