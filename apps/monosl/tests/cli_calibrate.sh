@@ -72,7 +72,7 @@ fails "boards/board_00.png: the same view as boards/board_00.png: a repeated vie
 fails "a 7×5 chessboard is in view, not 9×6" "$monosl" calibrate intrinsics --board 9x6 --square 6 -o wrong.yaml \
   boards/board_00.png boards/board_01.png boards/board_02.png
 "$monosl" simulate calib_chessboard --sensor slip --board 9x6 --square 6 --poses 2 --distance 180 -o boards96 >/dev/null
-fails "boards96/board_00.png: a 9×6 chessboard is in view, not 8×6 (give its size with --board)" \
+fails "a 9×6 chessboard is in view, not 8×6 (give its size with --board)" \
   "$monosl" calibrate intrinsics --board 8x6 --square 6 -o smaller.yaml boards96/board_*.png
 fails "rectangle/pose_00.png: 2590×1942 pixels, where boards/board_00.png has 1280×960: give views of one camera at one resolution" \
   "$monosl" calibrate intrinsics --board 7x5 --square 6 -o sizes.yaml boards/board_*.png rectangle/pose_00.png

@@ -65,7 +65,7 @@ int SameViewAs(const std::vector<std::vector<cv::Point2f>>& found, const std::ve
 }
 
 // Finds the target in every view; repeated views are reported, not used. A view of another image
-// size, or views that all show a larger board than the target given, are an error.
+// size, or views that mostly show a larger board than the target given, are an error.
 // Returns the points of the views found, with each one's index in `views` in `view_of`.
 std::vector<std::vector<cv::Point2f>> DetectViews(const std::vector<cv::Mat>& images, const std::vector<std::string>& names,
                                                   const IntrinsicsOptions& options, std::vector<ViewReport>* views,
@@ -107,8 +107,9 @@ std::vector<std::vector<cv::Point2f>> DetectViews(const std::vector<cv::Mat>& im
     views->push_back(view);
     if (options.on_view) options.on_view(k, images.size(), view);
   }
-  // Every board seen larger than the target: the target's size was given wrong.
-  if (shown_views > 0 && larger_views == shown_views) throw Error(larger_reason);
+  // Most boards seen larger than the target: the target's size was given wrong
+  // (one view may count a border row; a search may also stop at the pattern).
+  if (shown_views > 0 && 2 * larger_views > shown_views) throw Error(larger_reason);
   return found;
 }
 
