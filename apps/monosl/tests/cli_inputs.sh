@@ -82,8 +82,10 @@ fails "huge_header.png: the PNG header states 60000 × 60000 pixels" "$monosl" s
 fails "bomb.png: the PNG file holds .* bytes of image data, too few" "$monosl" stripes bomb.png
 fails "a 1×1 frame cannot show a circle of the smallest radius looked for (5 px): frames must be at least 11×11 px" \
   "$monosl" track one_pixel.png one_pixel.png
-fails "cut.mp4: cannot open the video: it is damaged, cut short" "$monosl" gapflush --sensor g1/sensor.yaml cut.mp4
-fails "cut.mkv: cannot open the video: it is damaged, cut short" "$monosl" gapflush --sensor g1/sensor.yaml cut.mkv
+# OpenCV's video backends leave allocations of their own plugins (libusb, unloaded modules) that
+# LeakSanitizer would report in a sanitized build: leak checking is off for these two commands only.
+fails "cut.mp4: cannot open the video: it is damaged, cut short" env ASAN_OPTIONS=detect_leaks=0 "$monosl" gapflush --sensor g1/sensor.yaml cut.mp4
+fails "cut.mkv: cannot open the video: it is damaged, cut short" env ASAN_OPTIONS=detect_leaks=0 "$monosl" gapflush --sensor g1/sensor.yaml cut.mkv
 
 # An output that cannot be made: the system's reason in monosl's words, not the codec's.
 fails "/proc/grid.tiff: cannot write the image (No such file or directory)" \
