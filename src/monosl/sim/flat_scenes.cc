@@ -26,7 +26,10 @@ Eigen::Vector3d Grey(double v) { return Eigen::Vector3d::Constant(v); }
 // A colour whose brightness differs from `background` by at least `contrast`.
 Eigen::Vector3d ContrastingColour(Random& random, double background, double contrast) {
   for (;;) {
-    const Eigen::Vector3d c(random.Uniform(), random.Uniform(), random.Uniform());
+    // One draw per statement: the order of a call's arguments is the
+    // compiler's choice, and a seed must give the same scene on every build.
+    const double red = random.Uniform(), green = random.Uniform(), blue = random.Uniform();
+    const Eigen::Vector3d c(blue, green, red);
     const double luminance = 0.114 * c[0] + 0.587 * c[1] + 0.299 * c[2];
     if (std::abs(luminance - background) >= contrast) return c;
   }
@@ -60,8 +63,10 @@ void AddClutter(FlatPicture* picture, Random& random, int count) {
   for (int k = 0; k < count; ++k) {
     FlatShape s;
     s.kind = FlatShape::Kind::kRectangle;
-    s.centre = Eigen::Vector2d(random.Uniform() * picture->width, random.Uniform() * picture->height);
-    s.half_size = Eigen::Vector2d(4 + 40 * random.Uniform(), 2 + 25 * random.Uniform());
+    const double y = random.Uniform() * picture->height, x = random.Uniform() * picture->width;
+    s.centre = Eigen::Vector2d(x, y);
+    const double half_height = 2 + 25 * random.Uniform(), half_width = 4 + 40 * random.Uniform();
+    s.half_size = Eigen::Vector2d(half_width, half_height);
     s.angle_deg = 180 * random.Uniform();
     s.colour = ContrastingColour(random, picture->background[0], 0.1);
     picture->shapes.push_back(s);
@@ -74,7 +79,8 @@ std::vector<size_t> AddCircles(FlatPicture* picture, Random& random, int count, 
   for (int attempt = 0; static_cast<int>(circles.size()) < count && attempt < 2000; ++attempt) {
     FlatShape s;
     const double r = radii[0] + (radii[1] - radii[0]) * random.Uniform();
-    s.centre = Eigen::Vector2d(r + 3 + random.Uniform() * (picture->width - 2 * r - 6), r + 3 + random.Uniform() * (picture->height - 2 * r - 6));
+    const double y = r + 3 + random.Uniform() * (picture->height - 2 * r - 6), x = r + 3 + random.Uniform() * (picture->width - 2 * r - 6);
+    s.centre = Eigen::Vector2d(x, y);
     s.half_size = Eigen::Vector2d(r, r);
     bool clear = s.centre.x() - r > 2 && s.centre.y() - r > 2 && s.centre.x() + r < picture->width - 3 && s.centre.y() + r < picture->height - 3;
     for (size_t i : circles) {
@@ -101,7 +107,8 @@ std::vector<size_t> AddEllipses(FlatPicture* picture, Random& random, int count,
     FlatShape s;
     const double a = radii[0] + (radii[1] - radii[0]) * random.Uniform();
     s.half_size = Eigen::Vector2d(a, a * (ratios[0] + (ratios[1] - ratios[0]) * random.Uniform()));
-    s.centre = Eigen::Vector2d(a + random.Uniform() * (picture->width - 2 * a), a + random.Uniform() * (picture->height - 2 * a));
+    const double y = a + random.Uniform() * (picture->height - 2 * a), x = a + random.Uniform() * (picture->width - 2 * a);
+    s.centre = Eigen::Vector2d(x, y);
     s.angle_deg = 180 * random.Uniform();
     s.colour = ContrastingColour(random, picture->background[0], 0.2);
     bool clear = true;
@@ -246,7 +253,8 @@ void AddDistractors(FlatPicture* base, Random& random, int count, double radius)
     FlatShape s;
     const double r = radius * (0.6 + 0.8 * random.Uniform());
     s.half_size = Eigen::Vector2d(r, r);
-    s.centre = Eigen::Vector2d(r + random.Uniform() * (base->width - 2 * r), r + random.Uniform() * (base->height - 2 * r));
+    const double y = r + random.Uniform() * (base->height - 2 * r), x = r + random.Uniform() * (base->width - 2 * r);
+    s.centre = Eigen::Vector2d(x, y);
     s.colour = palette[k % 5];
     s.shading = 0.4;
     base->shapes.push_back(s);
@@ -259,8 +267,10 @@ std::vector<Lookalike> MakeLookalikes(const FlatPicture& base, Random& random, i
     Lookalike l;
     const double r = radius * (0.85 + 0.3 * random.Uniform());
     l.shape.half_size = Eigen::Vector2d(r, r);
-    l.shape.colour = ColourNear(colour, (random.Uniform() < 0.5 ? -1 : 1) * (8 + 12 * random.Uniform()), 0.85 + 0.3 * random.Uniform(),
-                                0.85 + 0.3 * random.Uniform());
+    const double value = 0.85 + 0.3 * random.Uniform(), saturation = 0.85 + 0.3 * random.Uniform();
+    const double hue_sign = random.Uniform() < 0.5 ? -1 : 1;
+    const double hue_shift = hue_sign * (8 + 12 * random.Uniform());
+    l.shape.colour = ColourNear(colour, hue_shift, saturation, value);
     l.shape.shading = 0.35;
     // Periods at least a quarter off the target's, so the paths cross rather
     // than run together, and a start well clear of it.

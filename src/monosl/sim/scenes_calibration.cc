@@ -74,7 +74,9 @@ SimulationCase BuildRectangle(const Sensor& sensor, const ParameterValues& p) {
     bool placed = false;
     for (int attempt = 0; attempt < 200 && !placed; ++attempt) {
       const double jitter = p.Number("jitter");
-      const Eigen::Vector3d centre = aim + jitter * Eigen::Vector3d(random.Uniform() - 0.5, random.Uniform() - 0.5, random.Uniform() - 0.5);
+      // One draw per statement, so that a seed gives the same poses on every build.
+      const double dz = random.Uniform() - 0.5, dy = random.Uniform() - 0.5, dx = random.Uniform() - 0.5;
+      const Eigen::Vector3d centre = aim + jitter * Eigen::Vector3d(dx, dy, dz);
       const Eigen::Isometry3d centred = TiltedPose(random, centre, tilt);
       camera_from_target = centred * Eigen::Translation3d(-0.5 * width, -0.5 * height, 0.0);
       placed = AllInside(sensor, camera_from_target, vertices, 0.03 * sensor.camera().width());
@@ -131,8 +133,9 @@ Eigen::Isometry3d PlaceBoard(const Sensor& sensor, const BoardLayout& b, double 
                                            {b.columns * b.square, b.rows * b.square, 0}, {-b.square, b.rows * b.square, 0}};
   for (int attempt = 0; attempt < 500; ++attempt) {
     const double z = distance * (0.85 + 0.3 * random.Uniform());
-    Eigen::Vector3d centre(z * (random.Uniform() - 0.5) * camera.width() / camera.fx() * 0.9,
-                           z * (random.Uniform() - 0.5) * camera.height() / camera.fy() * 0.9, z);
+    // One draw per statement, so that a seed gives the same poses on every build.
+    const double across_y = random.Uniform() - 0.5, across_x = random.Uniform() - 0.5;
+    Eigen::Vector3d centre(z * across_x * camera.width() / camera.fx() * 0.9, z * across_y * camera.height() / camera.fy() * 0.9, z);
     if (laser) {
       const int middle = sensor.plane_count() / 2;
       const Eigen::Vector3d on_line = sensor.camera_from_laser() * Eigen::Vector3d(0.0, z * std::tan(sensor.plane_angles_rad()[middle]), z);

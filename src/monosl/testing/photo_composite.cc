@@ -17,6 +17,10 @@ using nlohmann::json;
 constexpr double kExpectedVisible = 0.5;  // a round object with this share of its rim in view is to be found
 constexpr int kRimSamples = 360;
 
+// The random draws behind an image. Each draw is its own statement (or an
+// initialiser of its own): the order in which a call's arguments are
+// evaluated is the compiler's choice, and a seed must give the same image
+// on every build.
 class Draw {
  public:
   explicit Draw(uint64_t seed) : engine_(seed * 0x2545F4914F6CDD1Dull + 0x1234567ull) {}
@@ -174,7 +178,10 @@ cv::Mat3f Background(const cv::Mat& photo, cv::Size size, Draw& draw) {
   return out;
 }
 
-cv::Vec3f RandomColour(Draw& draw) { return FromHsv(draw.Uniform(0, 360), draw.Uniform(0.25, 1.0), draw.Uniform(0.15, 1.0)); }
+cv::Vec3f RandomColour(Draw& draw) {
+  const double value = draw.Uniform(0.15, 1.0), saturation = draw.Uniform(0.25, 1.0), hue = draw.Uniform(0, 360);
+  return FromHsv(hue, saturation, value);
+}
 
 // Mean brightness of the canvas in the ring just outside a circle.
 double RingLuminance(const cv::Mat3f& canvas, const cv::Point2d& centre, double r) {
@@ -204,7 +211,8 @@ cv::Vec3f ContrastingColour(Draw& draw, double around, double contrast, double b
 }
 
 void AddPrint(Layer* l, Draw& draw, double size) {
-  l->gradient = cv::Point2d(draw.Uniform(-0.12, 0.12), draw.Uniform(-0.12, 0.12));
+  const double gy = draw.Uniform(-0.12, 0.12), gx = draw.Uniform(-0.12, 0.12);
+  l->gradient = cv::Point2d(gx, gy);
   const int waves = draw.Integer(0, 3);
   for (int i = 0; i < waves; ++i) {
     const double wavelength = size * draw.Uniform(0.3, 1.2), direction = draw.Uniform(0, M_PI);
@@ -262,9 +270,11 @@ Layer Rectangle(const cv::Point2d& centre, double half_length, double half_width
 void AddClutter(std::vector<Layer>* layers, cv::Size size, int rectangles, int bars, Draw& draw) {
   for (int k = 0; k < rectangles + bars; ++k) {
     const bool bar = k >= rectangles;
-    const cv::Point2d centre(draw.Uniform(0, size.width), draw.Uniform(0, size.height));
+    const double y = draw.Uniform(0, size.height), x = draw.Uniform(0, size.width);
+    const cv::Point2d centre(x, y);
     const double length = bar ? draw.Uniform(40, 160) : draw.Uniform(6, 50), width = bar ? draw.Uniform(1.5, 6) : draw.Uniform(4, 35);
-    layers->push_back(Rectangle(centre, length, width, draw.Uniform(0, M_PI), RandomColour(draw), draw));
+    const cv::Vec3f colour = RandomColour(draw);
+    layers->push_back(Rectangle(centre, length, width, draw.Uniform(0, M_PI), colour, draw));
   }
 }
 
@@ -274,9 +284,11 @@ Layer TouchingClutter(const cv::Point2d& centre, double r, Draw& draw) {
   const bool bar = draw.Chance(0.5);
   const double length = bar ? draw.Uniform(1.5, 4) * r : draw.Uniform(0.6, 1.5) * r, width = bar ? draw.Uniform(1.5, 5) : draw.Uniform(0.4, 1.0) * r;
   // Its centre lies outside the object, a little more than its half length away, so it reaches under the rim.
-  const double reach = length * draw.Uniform(0.6, 1.0) + r * draw.Uniform(0.2, 0.9);
+  const double along = draw.Uniform(0.6, 1.0), beyond = draw.Uniform(0.2, 0.9);
+  const double reach = length * along + r * beyond;
   const cv::Point2d at = centre + reach * cv::Point2d(std::cos(direction), std::sin(direction));
-  return Rectangle(at, length, width, direction + draw.Uniform(-0.4, 0.4), RandomColour(draw), draw);
+  const cv::Vec3f colour = RandomColour(draw);
+  return Rectangle(at, length, width, direction + draw.Uniform(-0.4, 0.4), colour, draw);
 }
 
 // A rectangle or bar in front of a round object covering a share of its rim
@@ -290,12 +302,14 @@ std::optional<Layer> Occluder(const Layer& round, double max_cover, Draw& draw) 
       // A half-plane edge at distance d from the centre hides acos(d/r)/π of the rim.
       const double d = round.a * std::cos(M_PI * share);
       const double depth = draw.Uniform(0.8, 2.0) * round.a;
-      l = Rectangle(round.centre + normal * (d + depth), depth, draw.Uniform(1.2, 2.0) * round.a, direction, RandomColour(draw), draw);
+      const cv::Vec3f colour = RandomColour(draw);
+      l = Rectangle(round.centre + normal * (d + depth), depth, draw.Uniform(1.2, 2.0) * round.a, direction, colour, draw);
     } else {
       // A bar across the rim.
       const double width = draw.Uniform(2, std::max(2.5, 0.25 * round.a));
       const double d = round.a * std::cos(M_PI * share) + width;
-      l = Rectangle(round.centre + normal * d, draw.Uniform(1.5, 3.0) * round.a, width, direction + M_PI / 2, RandomColour(draw), draw);
+      const cv::Vec3f colour = RandomColour(draw);
+      l = Rectangle(round.centre + normal * d, draw.Uniform(1.5, 3.0) * round.a, width, direction + M_PI / 2, colour, draw);
     }
     const double cover = 1.0 - VisibleRim(round, {&l}, cv::Size(1 << 20, 1 << 20));
     if (cover > 0.01 && cover <= max_cover) return l;
@@ -385,7 +399,8 @@ CompositeImage ComposeStill(const cv::Mat& photo, const CompositeStillOptions& o
     const bool is_ellipse = static_cast<int>(ellipses.size()) < o.ellipses && (rounds_done || draw.Chance(0.3));
     // Radii drawn evenly on a log scale: as many small objects as large.
     const double r = std::exp(draw.Uniform(std::log(o.radius_px.first), std::log(o.radius_px.second)));
-    const cv::Point2d centre(draw.Uniform(r + 3, o.size.width - r - 3), draw.Uniform(r + 3, o.size.height - r - 3));
+    const double y = draw.Uniform(r + 3, o.size.height - r - 3), x = draw.Uniform(r + 3, o.size.width - r - 3);
+    const cv::Point2d centre(x, y);
     if (centre.x < r + 2 || centre.y < r + 2 || !ClearOf(placed, centre, r, 4)) continue;
     Layer l;
     l.centre = centre;
@@ -430,11 +445,13 @@ CompositeImage ComposeStill(const cv::Mat& photo, const CompositeStillOptions& o
   Light light;
   if (draw.Chance(o.dimmed)) light.level = draw.Uniform(0.35, 0.7);
   if (draw.Chance(o.cast)) {
-    const cv::Vec3f tint(static_cast<float>(draw.Uniform(0.65, 1.35)), static_cast<float>(draw.Uniform(0.8, 1.2)),
-                         static_cast<float>(draw.Uniform(0.65, 1.35)));
+    const float red = static_cast<float>(draw.Uniform(0.65, 1.35)), green = static_cast<float>(draw.Uniform(0.8, 1.2)),
+                blue = static_cast<float>(draw.Uniform(0.65, 1.35));
+    const cv::Vec3f tint(blue, green, red);
     light.tint = tint / static_cast<float>((tint[0] + tint[1] + tint[2]) / 3.0);
   }
-  light.gradient = cv::Point2d(draw.Uniform(-0.15, 0.15), draw.Uniform(-0.15, 0.15));
+  const double gy = draw.Uniform(-0.15, 0.15), gx = draw.Uniform(-0.15, 0.15);
+  light.gradient = cv::Point2d(gx, gy);
   Illuminate(canvas, light);
   Camera camera;
   camera.blur_sigma = draw.Uniform(0.4, 1.1);
@@ -520,16 +537,25 @@ CompositeSequence ComposeSequence(const cv::Mat& photo, const CompositeSequenceO
   Draw draw(seed);
   cv::Mat3f background = Background(photo, o.size, draw);
   const double r = draw.Uniform(o.radius_px.first, o.radius_px.second);
-  const cv::Vec3f yellow = FromHsv(draw.Uniform(50, 58), draw.Uniform(0.8, 0.95), draw.Uniform(0.85, 0.97));
+  const double yellow_value = draw.Uniform(0.85, 0.97), yellow_saturation = draw.Uniform(0.8, 0.95), yellow_hue = draw.Uniform(50, 58);
+  const cv::Vec3f yellow = FromHsv(yellow_hue, yellow_saturation, yellow_value);
   // Still clutter and distractors of other colours.
   std::vector<Layer> still;
   AddClutter(&still, o.size, o.rectangles, o.bars, draw);
   json distractors = json::array();
   for (int k = 0; k < o.distractors; ++k) {
     const double dr = r * draw.Uniform(0.6, 1.4);
-    const cv::Point2d centre(draw.Uniform(dr, o.size.width - dr), draw.Uniform(dr, o.size.height - dr));
-    const double hue = 54 + (draw.Chance(0.5) ? 1 : -1) * draw.Uniform(60, 180);  // at least 60° from yellow
-    const cv::Vec3f colour = k % 5 == 4 ? FromHsv(0, 0, draw.Uniform(0.6, 0.95)) : FromHsv(hue, draw.Uniform(0.5, 0.95), draw.Uniform(0.4, 0.95));
+    const double y = draw.Uniform(dr, o.size.height - dr), x = draw.Uniform(dr, o.size.width - dr);
+    const cv::Point2d centre(x, y);
+    const double side = draw.Chance(0.5) ? 1 : -1;
+    const double hue = 54 + side * draw.Uniform(60, 180);  // at least 60° from yellow
+    cv::Vec3f colour;
+    if (k % 5 == 4) {
+      colour = FromHsv(0, 0, draw.Uniform(0.6, 0.95));
+    } else {
+      const double value = draw.Uniform(0.4, 0.95), saturation = draw.Uniform(0.5, 0.95);
+      colour = FromHsv(hue, saturation, value);
+    }
     still.push_back(draw.Chance(0.5) ? Ball(centre, dr, colour, draw) : Disc(centre, dr, dr, 0, colour, draw));
     distractors.push_back({{"x", centre.x}, {"y", centre.y}, {"r", dr}});
   }
@@ -557,8 +583,9 @@ CompositeSequence ComposeSequence(const cv::Mat& photo, const CompositeSequenceO
   }
   // Dimming under a blue cast: 50 frames at 35 %, with short ramps.
   const int dim_first = draw.Integer(20, std::max(20, o.frames - 70));
-  const cv::Vec3f blue(static_cast<float>(draw.Uniform(1.3, 1.5)), static_cast<float>(draw.Uniform(0.85, 1.0)),
-                       static_cast<float>(draw.Uniform(0.5, 0.7)));
+  const float blue_red = static_cast<float>(draw.Uniform(0.5, 0.7)), blue_green = static_cast<float>(draw.Uniform(0.85, 1.0)),
+              blue_blue = static_cast<float>(draw.Uniform(1.3, 1.5));
+  const cv::Vec3f blue(blue_blue, blue_green, blue_red);
   // Turning away: the axis ratio falls from 1 to 0.55 and back.
   const int turn_first = draw.Integer(15, std::max(15, o.frames - 110)), turn_ramp = draw.Integer(25, 35), turn_hold = draw.Integer(15, 30);
   auto axis_ratio = [&](int k) {
@@ -581,12 +608,15 @@ CompositeSequence ComposeSequence(const cv::Mat& photo, const CompositeSequenceO
     cv::Mat3f pixel(1, 1, yellow);
     cv::cvtColor(pixel, pixel, cv::COLOR_BGR2HSV);
     const cv::Vec3f hsv = pixel(0, 0);
-    return FromHsv(hsv[0] + (draw.Chance(0.5) ? 1 : -1) * draw.Uniform(10, 20), std::clamp(hsv[1] * draw.Uniform(0.85, 1.1), 0.0, 1.0),
-                   std::clamp(hsv[2] * draw.Uniform(0.85, 1.05), 0.0, 1.0));
+    const double value = std::clamp(hsv[2] * draw.Uniform(0.85, 1.05), 0.0, 1.0);
+    const double saturation = std::clamp(hsv[1] * draw.Uniform(0.85, 1.1), 0.0, 1.0);
+    const double side = draw.Chance(0.5) ? 1 : -1;
+    return FromHsv(hsv[0] + side * draw.Uniform(10, 20), saturation, value);
   };
   for (int k = 0; k < o.lookalikes; ++k) {
     Lookalike l;
-    l.layer = Ball(path[0], r * draw.Uniform(0.85, 1.15), lookalike_colour(), draw);
+    const cv::Vec3f colour = lookalike_colour();
+    l.layer = Ball(path[0], r * draw.Uniform(0.85, 1.15), colour, draw);
     l.path = SmoothPath(o.size, l.layer.a + 6, o.frames, o.top_speed_px * draw.Uniform(0.6, 1.0), draw);
     l.in_front = draw.Chance(0.5);
     lookalikes.push_back(l);
@@ -595,7 +625,8 @@ CompositeSequence ComposeSequence(const cv::Mat& photo, const CompositeSequenceO
     // Through the hidden target's place in the middle of an occlusion, in front of the board.
     const Occlusion& oc = occlusions[occlusions.size() / 2];
     Lookalike l;
-    l.layer = Ball(path[0], r * draw.Uniform(0.9, 1.1), lookalike_colour(), draw);
+    const cv::Vec3f colour = lookalike_colour();
+    l.layer = Ball(path[0], r * draw.Uniform(0.9, 1.1), colour, draw);
     const cv::Point2d hidden = path[static_cast<int>(std::lround(oc.Middle()))];
     const double speed = draw.Uniform(2.5, 5), direction = draw.Uniform(0, 2 * M_PI);
     for (int k = 0; k <= o.frames; ++k) {
@@ -609,7 +640,8 @@ CompositeSequence ComposeSequence(const cv::Mat& photo, const CompositeSequenceO
   camera.blur_sigma = draw.Uniform(0.5, 0.9);
   camera.noise_sigma = draw.Uniform(1.5, 3.0);
   camera.jpeg_quality = draw.Chance(0.5) ? draw.Integer(75, 92) : 0;
-  const cv::Point2d gradient(draw.Uniform(-0.1, 0.1), draw.Uniform(-0.1, 0.1));
+  const double gy = draw.Uniform(-0.1, 0.1), gx = draw.Uniform(-0.1, 0.1);
+  const cv::Point2d gradient(gx, gy);
 
   CompositeSequence out;
   json frames = json::array();
