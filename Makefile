@@ -23,17 +23,16 @@ test: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 
 # The suite again, built with AddressSanitizer (leaks included) and UndefinedBehaviorSanitizer in build-asan/
-# (scripts/sanitized-build): the unit tests, the command-line tests, then a fixed, repeatable
+# (scripts/sanitized-build): the unit tests (the station's included), each command-line test once, the
+# station's access test (malformed and hostile requests to the running program), then a fixed, repeatable
 # fuzzing run of each reader of untrusted input (scripts/fuzz --check). Left to the release build:
 # the installation and packaging tests (they check files and build folders, not memory), the
-# Chromium page tests (the page's requests are the API tests' own) and the demo (the command-line
-# tests run its commands).
+# station's other end-to-end suites (API, MQTT, durability, inspections, shared database: their code
+# runs sanitized in the station's unit tests and the access test, and under ASan they alone would take
+# about 12 minutes of the machine), the Chromium page tests (the page's requests are the API tests'
+# own) and the demo (the command-line tests run its commands).
 SANITIZE_EXCLUDED_LABELS ?= install|package|configure
-# Two tests miss their accuracy bounds in the clang build only (no sanitizer report): the laser
-# calibration's end-to-end range (0.33 mm against 0.06) and cli_track's declared loss during an
-# occlusion. They run in the release build; the cause, a difference in the clang build's frames or
-# board corners, is still open.
-SANITIZE_EXCLUDED_TESTS ?= browser|^demo$$|^LaserCalibration.EndToEndCalibrationMeasuresAsTheTrueSensor$$|^cli_track$$
+SANITIZE_EXCLUDED_TESTS ?= ^cli_test_station_(api|browser|durability|inspection_browser|inspections|mqtt|shared_db)$$|^demo$$
 sanitize: deps
 	./scripts/sanitized-build
 	cd build-asan && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 ctest --output-on-failure -j $(JOBS) --timeout 1500 \
@@ -58,17 +57,19 @@ package: build
 # OpenCV, Eigen, Ceres, yaml-cpp, nlohmann-json and CLI11 are needed, and its
 # part of the test suite. Its objects come from ccache, shared with build/
 # (CMakeLists.txt makes the two folders' compile commands the same).
-# MINIMAL_LABELS runs only the tests with those ctest labels (a regex). CI
-# builds everything and runs the tests of the code that differs from the full
-# build's, whose other objects are the very same: the frame sources and sinks
-# (the camera and MQTT stand-ins), the program's answers without its parts,
-# and the install with find_package and pkg-config.
+# MINIMAL_LABELS runs only the tests with those ctest labels (a regex), and
+# MINIMAL_TARGETS builds only those targets (what the installation holds is
+# built with the program). CI builds and runs the tests of the code that
+# differs from the full build's, whose other objects are the very same: the
+# frame sources and sinks (the camera and MQTT stand-ins), the program's
+# answers without its parts, and the install with find_package and pkg-config.
 MINIMAL_OPTIONS = -DMONOSL_WITH_STATION=OFF -DMONOSL_WITH_ARAVIS=OFF -DMONOSL_WITH_POSTGRES=OFF \
                   -DMONOSL_WITH_MQTT=OFF -DMONOSL_WITH_PYTHON=OFF -DMONOSL_BENCH=OFF
 MINIMAL_LABELS ?=
+MINIMAL_TARGETS ?=
 minimal: deps
 	cmake -S . -B build-minimal -DCMAKE_BUILD_TYPE=$(BUILD_TYPE) $(MINIMAL_OPTIONS)
-	cmake --build build-minimal -j $(JOBS)
+	cmake --build build-minimal -j $(JOBS) $(if $(MINIMAL_TARGETS),--target $(MINIMAL_TARGETS))
 	cd build-minimal && ctest --output-on-failure -j $(JOBS) $(if $(MINIMAL_LABELS),-L '$(MINIMAL_LABELS)')
 
 clean:

@@ -3,9 +3,14 @@
 # Python 3 and pybind11 are found in cmake/monosl_parts.cmake (MONOSL_WITH_PYTHON).
 
 set(package_dir ${CMAKE_BINARY_DIR}/python/monosl)
-pybind11_add_module(_monosl
+# NO_EXTRAS: without pybind11's link-time optimisation, a serial link of a minute or more that gains
+# nothing (the work is done in monosl's libraries); the module is still stripped.
+pybind11_add_module(_monosl NO_EXTRAS
   src/module.cc src/convert.cc src/option_tables.cc src/bind_sensor.cc src/bind_measure.cc src/bind_objects.cc
   src/bind_calibrate.cc src/bind_simulate.cc)
+if(NOT CMAKE_BUILD_TYPE MATCHES "^(Debug|RelWithDebInfo)$")
+  pybind11_strip(_monosl)
+endif()
 target_link_libraries(_monosl PRIVATE monosl_core monosl_triangulate monosl_stripe monosl_gapflush monosl_surface monosl_slip
   monosl_circles monosl_track monosl_calib monosl_sim monosl_io nlohmann_json::nlohmann_json)
 set_target_properties(_monosl PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${package_dir} INSTALL_RPATH "${MONOSL_PYTHON_MODULE_RPATH}")

@@ -95,12 +95,12 @@ py::object ToPython(const nlohmann::json& v) {
     case nlohmann::json::value_t::array: {
       py::list out;
       for (const nlohmann::json& item : v) out.append(ToPython(item));
-      return std::move(out);
+      return out;
     }
     case nlohmann::json::value_t::object: {
       py::dict out;
       for (auto it = v.begin(); it != v.end(); ++it) out[py::str(it.key())] = ToPython(it.value());
-      return std::move(out);
+      return out;
     }
     default: return py::none();
   }
