@@ -56,7 +56,7 @@ void Run(const StripesOptions& o) {
     const std::vector<std::string> backgrounds = o.background.empty() ? std::vector<std::string>{} : std::vector<std::string>{o.background};
     MeasureStream({o.images, backgrounds, o.threads, o.json, {}, 0, 0}, [&](const StreamFrame& frame) {
       const stripe::StripeResult r = extractor.Extract(frame.image, frame.background);
-      return StreamResult{io::StripesToJson(r), Summary(r)};
+      return StreamResult{io::StripesToJson(r), Summary(r), {}, {}};
     });
     return;
   }

@@ -92,7 +92,7 @@ void RunStream(const SurfaceCliOptions& o, const Sensor& sensor, const surface::
     } else {
       std::snprintf(text, sizeof text, "no plane: %s — %s", io::ToString(plane.status), plane.reason.c_str());
     }
-    return StreamResult{io::SurfaceToJson(m, {frame.name}), text};
+    return StreamResult{io::SurfaceToJson(m, {frame.name}), text, {}, {}};
   });
 }
 

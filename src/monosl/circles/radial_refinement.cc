@@ -8,6 +8,7 @@
 #include <Eigen/Core>
 
 #include "monosl/circles/circle_geometry.h"
+#include "monosl/core/bilinear.h"
 #include "monosl/core/statistics.h"
 #include "monosl/core/units.h"
 
@@ -36,18 +37,6 @@ struct RayEdge {
   int polarity = 0;  // +1: brighter outside, −1: darker outside, 0: a change of colour more than of brightness
   bool radial = false;  // the gradient there points along the ray
 };
-
-// A bilinear sample of every channel of a CV_32FC1 or CV_32FC3 image at (x, y), inside it.
-template <int C>
-inline void Bilinear(const cv::Mat& image, double x, double y, float* out) {
-  const int x0 = static_cast<int>(x), y0 = static_cast<int>(y);
-  const float fx = static_cast<float>(x - x0), fy = static_cast<float>(y - y0);
-  const float* row0 = image.ptr<float>(y0) + C * x0;
-  const float* row1 = image.ptr<float>(y0 + 1) + C * x0;
-  for (int c = 0; c < C; ++c) {
-    out[c] = (1 - fy) * ((1 - fx) * row0[c] + fx * row0[C + c]) + fy * ((1 - fx) * row1[c] + fx * row1[C + c]);
-  }
-}
 
 // Unit ray directions for n rays, computed once per n.
 const std::vector<Eigen::Vector2d>& Directions(int n) {
@@ -83,7 +72,7 @@ std::vector<RayEdge> CastRaysIn(const cv::Mat& image, const Circle& c, double ha
     const double xa = c.centre.x() + r0 * ux, ya = c.centre.y() + r0 * uy;
     const double xb = c.centre.x() + r1 * ux, yb = c.centre.y() + r1 * uy;
     if (std::min(xa, xb) < 0 || std::min(ya, yb) < 0 || std::max(xa, xb) > max_x || std::max(ya, yb) > max_y) continue;
-    for (int i = 0; i < samples; ++i) Bilinear<C>(image, xa + i * kStepPx * ux, ya + i * kStepPx * uy, &value[static_cast<size_t>(i) * C]);
+    for (int i = 0; i < samples; ++i) SampleChannels<float, C>(image, xa + i * kStepPx * ux, ya + i * kStepPx * uy, &value[static_cast<size_t>(i) * C]);
     auto change = [&](int i, int j) {  // |value[j] − value[i]|
       float sum = 0;
       for (int ch = 0; ch < C; ++ch) {
@@ -115,8 +104,8 @@ std::vector<RayEdge> CastRaysIn(const cv::Mat& image, const Circle& c, double ha
     const Eigen::Vector2d& p = rays[k].point;
     const double tx = p.x() - uy, ty = p.y() + ux, sx = p.x() + uy, sy = p.y() - ux;
     if (std::min(tx, sx) >= 0 && std::min(ty, sy) >= 0 && std::max(tx, sx) <= max_x && std::max(ty, sy) <= max_y) {
-      Bilinear<C>(image, tx, ty, left);
-      Bilinear<C>(image, sx, sy, right);
+      SampleChannels<float, C>(image, tx, ty, left);
+      SampleChannels<float, C>(image, sx, sy, right);
       float sum = 0;
       for (int ch = 0; ch < C; ++ch) {
         across[ch] = left[ch] - right[ch];

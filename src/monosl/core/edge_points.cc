@@ -6,15 +6,6 @@
 
 namespace monosl {
 
-double SampleBilinear(const cv::Mat& f, double x, double y) {
-  const int x0 = static_cast<int>(std::floor(x)), y0 = static_cast<int>(std::floor(y));
-  if (x0 < 0 || y0 < 0 || x0 + 1 >= f.cols || y0 + 1 >= f.rows) return NAN;
-  const double fx = x - x0, fy = y - y0;
-  const float* r0 = f.ptr<float>(y0);
-  const float* r1 = f.ptr<float>(y0 + 1);
-  return (1 - fy) * ((1 - fx) * r0[x0] + fx * r0[x0 + 1]) + fy * ((1 - fx) * r1[x0] + fx * r1[x0 + 1]);
-}
-
 std::vector<Eigen::Vector2d> EdgePointsAlong(const cv::Mat& f, const Eigen::Vector2d& a, const Eigen::Vector2d& b,
                                              const Eigen::Vector2d& dark_side, double contrast,
                                              const EdgeSampling& sampling,

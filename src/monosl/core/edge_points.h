@@ -7,12 +7,10 @@
 #include <optional>
 #include <vector>
 
+#include "monosl/core/bilinear.h"
 #include "monosl/core/camera.h"
 
 namespace monosl {
-
-// Bilinear sample of a CV_32F image; NaN outside it.
-double SampleBilinear(const cv::Mat& image_float, double x, double y);
 
 struct EdgeSampling {
   double step_px = 1.0;           // spacing of the samples along the side

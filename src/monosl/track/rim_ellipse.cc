@@ -7,6 +7,8 @@
 #include <optional>
 #include <vector>
 
+#include "monosl/core/bilinear.h"
+
 namespace monosl::track {
 namespace {
 
@@ -18,16 +20,6 @@ constexpr double kMinDrop = 0.2;           // … and this much less of it just 
 constexpr double kAcrossPx = 1.5;          // inside and outside are sampled this far from the edge
 constexpr int kIterations = 80;            // RANSAC samples
 constexpr double kOnRimPx = 1.0, kOnRimShare = 0.05;  // an edge within max(1 px, 5 % of the radius) of the ellipse supports it
-
-// A bilinear sample of a CV_8UC(C) image, inside it.
-template <int C>
-inline void Sample(const cv::Mat& image, double x, double y, float* out) {
-  const int x0 = static_cast<int>(x), y0 = static_cast<int>(y);
-  const float fx = static_cast<float>(x - x0), fy = static_cast<float>(y - y0);
-  const uint8_t* a = image.ptr<uint8_t>(y0) + C * x0;
-  const uint8_t* b = image.ptr<uint8_t>(y0 + 1) + C * x0;
-  for (int c = 0; c < C; ++c) out[c] = (1 - fy) * ((1 - fx) * a[c] + fx * a[C + c]) + fy * ((1 - fx) * b[c] + fx * b[C + c]);
-}
 
 // The edge point along one ray, if there is one.
 std::optional<Eigen::Vector2d> RayEdge(const cv::Mat& image, const cv::Mat& likelihood, const Eigen::Vector2d& centre, double direction,
@@ -50,8 +42,8 @@ std::optional<Eigen::Vector2d> RayEdge(const cv::Mat& image, const cv::Mat& like
   inside.resize(samples);
   for (int i = 0; i < samples; ++i) {
     const double x = x0 + i * kStepPx * ux, y = y0 + i * kStepPx * uy;
-    Sample<3>(image, x, y, &colour[3 * static_cast<size_t>(i)]);
-    if (!likelihood.empty()) Sample<1>(likelihood, x, y, &inside[i]);
+    SampleChannels<uint8_t, 3>(image, x, y, &colour[3 * static_cast<size_t>(i)]);
+    if (!likelihood.empty()) SampleChannels<uint8_t, 1>(likelihood, x, y, &inside[i]);
   }
   auto change = [&](int i) {  // |colour[i + 1] − colour[i − 1]|, per pixel of the ray
     float sum = 0;
