@@ -122,6 +122,24 @@ TEST(GapFlushGauge, LaserOffFrameMeasuresTheSameAsWithout) {
   }
 }
 
+// A band of saturating glare across the stripes on the reference panel (a
+// room light mirrored in the paint): the stripes are cut there, and the cut
+// is taken neither for the joint nor for an edge.
+TEST(GapFlushGauge, SaturatedBandAcrossTheStripesIsNotAnEdge) {
+  const Sensor sensor = testing::SmallTestSensor();
+  const Rendered r = Render(sensor, "gapflush", {{"gap", "4"}, {"flush", "0.5"}});
+  const GapFlushGauge gauge(sensor, {});
+  const GapFlushResult clean = gauge.Measure(r.frame.image);
+  ASSERT_EQ(clean.status, GapFlushStatus::kOk) << clean.reason;
+  // A band narrower than the gap, far from the joint.
+  cv::Mat glare = r.frame.image.clone();
+  glare.colRange(glare.cols / 4, glare.cols / 4 + glare.cols / 30).setTo(255);
+  const GapFlushResult result = gauge.Measure(glare);
+  ExpectTruth(result, r);
+  EXPECT_NEAR(result.gap_mm, clean.gap_mm, 0.005);
+  EXPECT_NEAR(result.flush_mm, clean.flush_mm, 0.005);
+}
+
 TEST(GapFlushGauge, RotatedJointAndTiltedPanels) {
   const Sensor sensor = testing::SmallTestSensor();
   const GapFlushGauge gauge(sensor, {});

@@ -369,3 +369,42 @@ TEST(StripeExtractor, ClippedLineCentresAndTheirShare) {
 
 }  // namespace
 }  // namespace monosl::stripe
+
+namespace monosl::stripe {
+namespace {
+
+// A saturated band of glare (a room light mirrored in the paint) across two
+// lines: its clipped columns hold no stripe, however the line's own clipped
+// core would be told apart, so the lines are interrupted there; either side
+// they are found as before, and nothing is found in the band.
+TEST(StripeExtractor, SaturatedBandInterruptsTheLines) {
+  std::vector<SyntheticLine> lines(2);
+  lines[0].y0 = 100.3;
+  lines[1].y0 = 190.6;
+  for (SyntheticLine& l : lines) {
+    l.slope = 0.02;
+    l.x_start = 20;
+    l.x_end = 620;
+    l.amplitude = 150;
+    l.sigma = 1.6;
+  }
+  cv::Mat image = MakeSyntheticStripes(640, 300, lines, 12.0, 2.0, 9, CV_8U);
+  const int band_from = 300, band_to = 345;
+  image.colRange(band_from, band_to + 1).setTo(255);
+  StripeOptions o;
+  o.direction = StripeDirection::kAcross;
+  const StripeResult r = StripeExtractor(o).Extract(image);
+  ASSERT_EQ(r.status, StripeStatus::kOk) << r.reason;
+  int in_band = 0, on_lines = 0;
+  for (const StripePiece& p : r.pieces) {
+    for (const StripePoint& q : p.points) {
+      if (q.pixel.x() >= band_from - 0.5 && q.pixel.x() <= band_to + 0.5) ++in_band;
+      for (const SyntheticLine& l : lines) on_lines += std::abs(q.pixel.y() - l.CentreAt(q.pixel.x())) < 0.3;
+    }
+  }
+  EXPECT_EQ(in_band, 0);
+  EXPECT_GT(on_lines, 2 * (600 - (band_to - band_from + 1)) - 40);
+}
+
+}  // namespace
+}  // namespace monosl::stripe
