@@ -53,11 +53,6 @@ Run Stream(const std::string& uri, long frames, const gapflush::GapFlushGauge* g
   return run;
 }
 
-double Percentile(std::vector<double> v, double p) {
-  std::sort(v.begin(), v.end());
-  return v[std::min(v.size() - 1, static_cast<size_t>(p * (v.size() - 1) + 0.5))];
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {

@@ -25,6 +25,7 @@
 #include <string>
 
 #include "monosl/core/sensor_design.h"
+#include "monosl/core/statistics.h"
 #include "monosl/core/units.h"
 #include "monosl/sim/builtin_scenes.h"
 #include "monosl/sim/renderer.h"
@@ -121,13 +122,7 @@ Truth TruthAt(const std::vector<Box>& boxes, const Eigen::Vector2d& p) {
   return t;
 }
 
-double Percentile(std::vector<double> v, double q) {
-  if (v.empty()) return NAN;
-  const size_t k = std::min(v.size() - 1, static_cast<size_t>(q * v.size()));
-  std::nth_element(v.begin(), v.begin() + k, v.end());
-  return v[k];
-}
-
+// The upper middle value for an even count (the figures in docs/benchmarks.md were made so).
 double MedianOf(std::vector<double> v) { return Percentile(std::move(v), 0.5); }
 
 surface::HeightGrid Grid(const std::vector<Eigen::Vector3d>& points, GridSmoothing smoothing, double* ms = nullptr) {

@@ -25,6 +25,8 @@
 #include <thread>
 #include <vector>
 
+#include "monosl/core/statistics.h"
+
 extern char** environ;
 
 namespace {
@@ -142,14 +144,10 @@ LoadResult Load(const Server& server, double seconds, double rate) {
   return result;
 }
 
-double Percentile(const std::vector<double>& sorted, double p) {
-  return sorted.empty() ? 0 : sorted[std::min(sorted.size() - 1, static_cast<size_t>(p * sorted.size()))];
-}
-
 void Print(const char* what, const LoadResult& r) {
   const auto& l = r.latencies_ms;
   std::printf("%-32s %6zu requests in %5.1f s (%5.0f/s), %d errors; latency p50 %6.2f  p95 %6.2f  p99 %6.2f  max %7.2f ms\n", what, l.size(),
-              r.seconds, l.size() / r.seconds, r.errors, Percentile(l, 0.5), Percentile(l, 0.95), Percentile(l, 0.99), l.empty() ? 0 : l.back());
+              r.seconds, l.size() / r.seconds, r.errors, monosl::Percentile(l, 0.5), monosl::Percentile(l, 0.95), monosl::Percentile(l, 0.99), l.empty() ? 0 : l.back());
 }
 
 void WriteConfig(const std::string& path, const std::string& trigger) {
@@ -182,7 +180,7 @@ int main(int argc, char** argv) {
   Print("one module measuring:", main);
   Print("baseline, none measuring:", baseline);
   std::printf("p99 ratio measuring / baseline: %.2f×   (target: p99 < 50 ms)\n",
-              Percentile(main.latencies_ms, 0.99) / std::max(1e-9, Percentile(baseline.latencies_ms, 0.99)));
+              monosl::Percentile(main.latencies_ms, 0.99) / std::max(1e-9, monosl::Percentile(baseline.latencies_ms, 0.99)));
   // Memory from the first sample after a tenth of the run (caches warm) to the last.
   const std::vector<double>& rss = main.rss_mb;
   if (rss.size() >= 3) {

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <optional>
 
 #include "monosl/calib/laser_refinement.h"
 #include "monosl/core/error.h"
@@ -38,8 +39,8 @@ double DistanceToPredicted(const PinholeCamera& camera, const LineGroup& line, c
   for (size_t i = 0; i < line.pixels.size(); i += std::max<size_t>(1, line.pixels.size() / 30)) {
     const Eigen::Vector3d q = OnTarget(camera, line.pixels[i], target);
     if (!q.allFinite()) continue;
-    const Eigen::Vector3d moved = q - plane.SignedDistance(q) / plane.normal.dot(m) * m;
-    distances.push_back((camera.Project(moved) - line.pixels[i]).norm());
+    const std::optional<Eigen::Vector3d> moved = LinePlaneIntersection(q, m, plane);
+    if (moved) distances.push_back((camera.Project(*moved) - line.pixels[i]).norm());
   }
   if (distances.empty()) return 1e300;
   return Median(std::move(distances));
@@ -71,18 +72,18 @@ std::vector<Plane> InitialPlanes(const PinholeCamera& camera, const std::vector<
   for (int plane = 0; plane < lines; ++plane) {
     const std::vector<Eigen::Vector3d> points = LinePoints(camera, views, plane);
     if (points.size() < 20) throw Error("laser calibration: laser line " + std::to_string(plane) + " was seen on too few targets to fit its plane");
-    const PlaneFit first = FitPlane(points);
-    if (!first.ok) {
+    RobustPlaneOptions fitting;
+    fitting.iterations = 300;
+    fitting.seed = 3 + plane;
+    const RobustPlaneFit fit = FitPlaneWithRefit(points, fitting);
+    if (fit.status == RobustPlaneStatus::kOnOneLine) {
       throw Error("laser calibration: the points of laser line " + std::to_string(plane) +
                   " lie on one line: it was seen on one target pose only, or on poses that are not tilted to each other");
     }
-    std::vector<double> residuals;
-    for (const auto& q : points) residuals.push_back(std::abs(first.plane.SignedDistance(q)));
-    const PlaneFit fit = FitPlaneRobust(points, std::max(0.02, 4.0 * 1.4826 * Median(std::move(residuals))), 300, 3 + plane);
-    if (!fit.ok) throw Error("laser calibration: no plane fits laser line " + std::to_string(plane));
-    planes[plane] = fit.plane.offset < 0 ? fit.plane.Flipped() : fit.plane;
-    (*counts)[plane] = static_cast<int>(fit.inliers.size());
-    (*rms_mm)[plane] = fit.rms_mm;
+    if (fit.status != RobustPlaneStatus::kOk) throw Error("laser calibration: no plane fits laser line " + std::to_string(plane));
+    planes[plane] = fit.fit.plane;
+    (*counts)[plane] = static_cast<int>(fit.fit.inliers.size());
+    (*rms_mm)[plane] = fit.fit.rms_mm;
   }
   return planes;
 }

@@ -192,9 +192,7 @@ double AxisRatio(std::vector<Eigen::Vector2d> points, const Circle& c) {
     const Eigen::Matrix<double, 5, 5> covariance = sigma2 * solver.solve(Eigen::Matrix<double, 5, 5>::Identity());
     flattening_se = std::sqrt(std::max(0.0, 0.5 * (covariance(3, 3) + covariance(4, 4))));
     if (round == 1) break;
-    std::vector<double> spread(n);
-    for (int i = 0; i < n; ++i) spread[i] = std::abs(off(i));
-    const double limit = std::max(0.5, 3.0 * 1.4826 * Median(spread));
+    const double limit = std::max(0.5, 3.0 * RobustSigmaAboutZero(std::vector<double>(off.data(), off.data() + n)));
     std::vector<Eigen::Vector2d> kept;
     for (int i = 0; i < n; ++i) {
       if (std::abs(off(i)) <= limit) kept.push_back(points[i]);
@@ -237,7 +235,7 @@ std::optional<Circle> RefineOnRadialEdges(const cv::Mat& grey, const Circle& sta
     if (!sane(c)) return std::nullopt;
     residuals.clear();
     for (const auto& p : points) residuals.push_back(std::abs((p - c.centre).norm() - c.radius));
-    const double limit = std::max(0.75, 3.0 * 1.4826 * Median(residuals));
+    const double limit = std::max(0.75, 3.0 * RobustSigmaAboutZero(residuals));
     std::vector<Eigen::Vector2d> kept;
     for (size_t i = 0; i < points.size(); ++i) {
       if (residuals[i] <= limit) kept.push_back(points[i]);

@@ -1,8 +1,12 @@
 #include "monosl/core/fitting.h"
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
 #include <random>
+
+#include "monosl/core/option_check.h"
+#include "monosl/core/statistics.h"
 
 namespace monosl {
 namespace {
@@ -96,6 +100,45 @@ PlaneFit FitPlaneRobust(const std::vector<Eigen::Vector3d>& points, double inlie
     inliers = std::move(next);
   }
   return best;
+}
+
+void RobustPlaneOptions::Check() const {
+  const OptionCheck check("robust plane options");
+  check.Rule(band_mm >= 0, "band_mm", band_mm, "≥ 0 (mm)");
+  check.Rule(noise_factor > 0 && noise_factor <= 100, "noise_factor", noise_factor, "in (0, 100]");
+  check.Rule(band_floor_mm >= 0, "band_floor_mm", band_floor_mm, "≥ 0 (mm)");
+  check.Range("iterations", iterations, 1, 1e7);
+}
+
+RobustPlaneFit FitPlaneWithRefit(const std::vector<Eigen::Vector3d>& points, const RobustPlaneOptions& options) {
+  options.Check();
+  RobustPlaneFit out;
+  if (points.size() < 3) {
+    out.reason = "only " + std::to_string(points.size()) + " points, a plane needs three";
+    return out;
+  }
+  const PlaneFit first = FitPlane(points);
+  if (!first.ok) {
+    out.status = RobustPlaneStatus::kOnOneLine;
+    out.reason = "the points lie on one line";
+    return out;
+  }
+  out.band_mm = options.band_mm;
+  if (out.band_mm <= 0) {
+    std::vector<double> residuals;
+    residuals.reserve(points.size());
+    for (const Eigen::Vector3d& p : points) residuals.push_back(first.plane.SignedDistance(p));
+    out.band_mm = std::max(options.band_floor_mm, options.noise_factor * RobustSigmaAboutZero(residuals));
+  }
+  out.fit = FitPlaneRobust(points, out.band_mm, options.iterations, options.seed);
+  if (!out.fit.ok) {
+    out.status = RobustPlaneStatus::kNoConsensus;
+    out.reason = "no plane holds three of the points within " + FormatNumber(out.band_mm) + " mm";
+    return out;
+  }
+  if (out.fit.plane.offset < 0) out.fit.plane = out.fit.plane.Flipped();
+  out.status = RobustPlaneStatus::kOk;
+  return out;
 }
 
 LineFit FitLine(const std::vector<Eigen::Vector3d>& points) {

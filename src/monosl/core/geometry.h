@@ -9,6 +9,15 @@
 
 namespace monosl {
 
+// The t at which the line point + t·direction meets a plane, or nothing when
+// the line runs parallel to it (|n·direction| ≤ 1e-12·|direction|: the
+// tolerance scales with the direction's length) or any input is not finite.
+std::optional<double> LinePlaneParameter(const Eigen::Vector3d& point, const Eigen::Vector3d& direction, const Plane& plane);
+
+// Where the line point + t·direction (any t) meets a plane, or nothing when parallel.
+std::optional<Eigen::Vector3d> LinePlaneIntersection(const Eigen::Vector3d& point, const Eigen::Vector3d& direction,
+                                                     const Plane& plane);
+
 // Where the ray origin + t·direction (t > 0) meets a plane, or nothing when
 // it runs parallel to the plane or meets it behind its origin.
 std::optional<Eigen::Vector3d> RayPlaneIntersection(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,

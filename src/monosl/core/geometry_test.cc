@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "monosl/core/units.h"
 
 namespace monosl {
@@ -14,6 +16,30 @@ TEST(Geometry, RayMeetsPlaneInFrontOnly) {
   EXPECT_NEAR((*hit - Eigen::Vector3d(1, 2, 10)).norm(), 0.0, 1e-12);
   EXPECT_FALSE(RayPlaneIntersection(Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(0, 0, -1), z10));  // behind
   EXPECT_FALSE(RayPlaneIntersection(Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(1, 0, 0), z10));   // parallel
+}
+
+TEST(Geometry, LineMeetsPlaneOnEitherSide) {
+  // The plane x + y + z = 3 (unit normal) and the line (1, 1, 1) + t·(1, 0, 0): t = 0.
+  const Plane diagonal = Plane::ThroughPoint(Eigen::Vector3d(1, 1, 1), Eigen::Vector3d(1, 1, 1));
+  const auto t = LinePlaneParameter(Eigen::Vector3d(4, 1, 1), Eigen::Vector3d(2, 0, 0), diagonal);
+  ASSERT_TRUE(t);
+  EXPECT_NEAR(*t, -1.5, 1e-12);  // behind the point: a line, unlike a ray, still meets the plane
+  const auto hit = LinePlaneIntersection(Eigen::Vector3d(4, 1, 1), Eigen::Vector3d(2, 0, 0), diagonal);
+  ASSERT_TRUE(hit);
+  EXPECT_NEAR((*hit - Eigen::Vector3d(1, 1, 1)).norm(), 0.0, 1e-12);
+  EXPECT_FALSE(RayPlaneIntersection(Eigen::Vector3d(4, 1, 1), Eigen::Vector3d(2, 0, 0), diagonal));
+}
+
+TEST(Geometry, LineParallelToAPlaneOrNotFiniteMeetsNothing) {
+  const Plane z10{Eigen::Vector3d::UnitZ(), -10.0};
+  EXPECT_FALSE(LinePlaneIntersection(Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(1, 0, 0), z10));
+  // The tolerance is relative to the direction's length: a short direction 1e-6 off
+  // parallel still meets the plane, a long one 1e-13 off does not.
+  EXPECT_TRUE(LinePlaneIntersection(Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(1e-6, 0, 1e-12), z10));
+  EXPECT_FALSE(LinePlaneIntersection(Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(1e6, 0, 1e-7), z10));
+  EXPECT_FALSE(LinePlaneIntersection(Eigen::Vector3d(0, 0, NAN), Eigen::Vector3d(0, 0, 1), z10));
+  EXPECT_FALSE(RayPlaneIntersection(Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(0, NAN, 1), z10));
+  EXPECT_FALSE(LinePlaneIntersection(Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(0, 0, 0), z10));
 }
 
 TEST(Geometry, PixelOnPlaneMatchesTheProjection) {

@@ -23,6 +23,10 @@ namespace {
 constexpr double kFallbackDistanceMm = 200.0;
 }  // namespace
 
+StripeDirection StripeDirectionOf(const Eigen::Vector2d& along_image) {
+  return std::abs(along_image.x()) >= std::abs(along_image.y()) ? StripeDirection::kAcross : StripeDirection::kDown;
+}
+
 double NominalDistanceAlongZ(const Eigen::Isometry3d& camera_from_laser) {
   // Closest approach of the lines O + s Z (laser Z axis) and t ẑ (optical axis).
   const Eigen::Vector3d o = camera_from_laser.translation();
@@ -57,7 +61,7 @@ StripeDirection OrientAxis(const PinholeCamera& camera, const Eigen::Vector3d& p
     // The working point is not in front of the camera; fall back to the ray geometry.
     d = axis->head<2>();
   }
-  const StripeDirection direction = std::abs(d.x()) >= std::abs(d.y()) ? StripeDirection::kAcross : StripeDirection::kDown;
+  const StripeDirection direction = StripeDirectionOf(d);
   const double along = direction == StripeDirection::kAcross ? d.x() : d.y();
   if (along < 0.0) *axis = -*axis;
   return direction;

@@ -17,6 +17,10 @@ enum class StripeDirection {
 };
 const char* ToString(StripeDirection direction);
 
+// How stripes run whose image direction is `along_image` (pixels, either sign):
+// across when it leans more to image x than to y (ties too), else down.
+StripeDirection StripeDirectionOf(const Eigen::Vector2d& along_image);
+
 // The laser frame a fan of planes defines (DESIGN.md "The laser frame"):
 // the planes share one line, the laser X axis, pointing the way the stripes
 // run in the image; the origin is the point on that axis nearest the camera

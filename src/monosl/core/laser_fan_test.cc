@@ -67,6 +67,13 @@ TEST(LaserFan, StripesDownTheImage) {
   EXPECT_GT(frame.camera_from_laser.linear()(1, 0), 0.99);
 }
 
+TEST(LaserFan, StripeDirectionFollowsTheLargerImageComponent) {
+  EXPECT_EQ(StripeDirectionOf({10, 3}), StripeDirection::kAcross);
+  EXPECT_EQ(StripeDirectionOf({-10, 3}), StripeDirection::kAcross);  // the sign does not matter
+  EXPECT_EQ(StripeDirectionOf({2, -9}), StripeDirection::kDown);
+  EXPECT_EQ(StripeDirectionOf({5, 5}), StripeDirection::kAcross);   // 45°: across
+}
+
 TEST(LaserFan, SinglePlaneConvention) {
   const Plane plane = Plane::ThroughPoint(Eigen::Vector3d(0, 0.98, -0.2), Eigen::Vector3d(0, -60, 0));
   const LaserFrame frame = DeriveLaserFrame(TestCamera(), {plane});

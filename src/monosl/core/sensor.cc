@@ -102,7 +102,7 @@ Sensor Sensor::FromParts(SensorParts parts, std::vector<std::string>* warnings, 
     const double distance = nominal.value_or(NominalDistanceAlongZ(pose));
     const Eigen::Vector3d point = pose * Eigen::Vector3d(0.0, 0.0, distance);
     const Eigen::Vector2d d = parts.camera.Project(pose * Eigen::Vector3d(1.0, 0.0, distance)) - parts.camera.Project(point);
-    sensor.stripe_direction_ = std::abs(d.x()) >= std::abs(d.y()) ? StripeDirection::kAcross : StripeDirection::kDown;
+    sensor.stripe_direction_ = StripeDirectionOf(d);
   } else {
     const LaserFrame frame = DeriveLaserFrame(parts.camera, parts.laser_planes, nominal);
     if (frame.axis_residual_mm > kAxisDistanceToleranceMm) {

@@ -34,7 +34,27 @@ double RobustSigma(const std::vector<double>& values) {
   std::vector<double> deviations;
   deviations.reserve(values.size());
   for (double v : values) deviations.push_back(std::abs(v - median));
-  return 1.4826 * Median(std::move(deviations));
+  return kMadToSigma * Median(std::move(deviations));
 }
+
+double RobustSigmaAboutZero(const std::vector<double>& residuals) {
+  std::vector<double> magnitudes;
+  magnitudes.reserve(residuals.size());
+  for (double r : residuals) magnitudes.push_back(std::abs(r));
+  return kMadToSigma * Median(std::move(magnitudes));
+}
+
+template <typename T>
+double Percentile(std::vector<T> values, double fraction) {
+  if (values.empty()) return std::numeric_limits<double>::quiet_NaN();
+  // The small margin keeps fractions such as 0.98 · 50 from flooring one rank low.
+  const double rank = std::clamp(fraction, 0.0, 1.0) * static_cast<double>(values.size()) + 1e-9;
+  const auto at = values.begin() + std::min(values.size() - 1, static_cast<size_t>(rank));
+  std::nth_element(values.begin(), at, values.end());
+  return static_cast<double>(*at);
+}
+
+template double Percentile(std::vector<double> values, double fraction);
+template double Percentile(std::vector<float> values, double fraction);
 
 }  // namespace monosl

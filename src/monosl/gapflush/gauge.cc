@@ -7,6 +7,7 @@
 #include <map>
 
 #include "monosl/core/error.h"
+#include "monosl/core/geometry.h"
 #include "monosl/gapflush/consensus.h"
 #include "monosl/gapflush/joint_crossings.h"
 #include "monosl/gapflush/panel_surfaces.h"
@@ -62,12 +63,12 @@ std::vector<StripeGapFlush> PerStripe(const Sensor& sensor, const std::vector<Jo
     s.measured_edge_px = sensor.camera().Project(camera_from_laser * g.measured_edge[k]);
     if (!g.edge_ok[k]) {
       s.note = "its profile does not follow the rounded edge the other stripes show";
-    } else {
-      s.gap_mm = (g.measured_edge[k] - g.reference_edge[k]).dot(g.across_joint);
+    } else if (const auto on_measured = LinePlaneIntersection(g.measured_edge[k], reference.normal, measured)) {
       // The measured surface at its edge, straight above or below it along the reference normal.
-      const double along = measured.normal.dot(reference.normal);
-      const Eigen::Vector3d on_measured = g.measured_edge[k] - measured.SignedDistance(g.measured_edge[k]) / along * reference.normal;
-      s.flush_mm = reference.SignedDistance(on_measured);
+      s.gap_mm = (g.measured_edge[k] - g.reference_edge[k]).dot(g.across_joint);
+      s.flush_mm = reference.SignedDistance(*on_measured);
+    } else {
+      s.note = "the measured surface stands square to the reference surface";
     }
     stripes.push_back(s);
   }

@@ -2,26 +2,23 @@
 
 #include <algorithm>
 #include <cmath>
-#include <optional>
 
 #include "monosl/core/fitting.h"
-#include "monosl/core/geometry.h"
-#include "monosl/core/statistics.h"
 #include "monosl/gapflush/rounded_edge.h"
+#include "monosl/triangulate/triangulate.h"
 
 namespace monosl::gapflush {
 
 Eigen::Vector3d RayOnPlane(const Sensor& sensor, const Eigen::Vector2d& pixel, const Plane& plane_laser) {
-  const std::optional<Eigen::Vector3d> point =
-      PixelOnPlane(sensor.camera(), pixel, plane_laser.TransformedBy(sensor.camera_from_laser()));
-  return point ? sensor.laser_from_camera() * *point : Eigen::Vector3d::Constant(NAN);
+  const TriangulatedPoint point = Triangulator(sensor).TriangulateOnPlane(pixel, plane_laser);
+  return point.ok ? point.laser : Eigen::Vector3d::Constant(NAN);
 }
 
 namespace {
 
 constexpr int kRefinements = 3;           // rounds of surface window → edge points
-constexpr double kInlierFloorMm = 0.02;   // surface fit inlier band, at least
-constexpr double kInlierNoiseFactor = 4.0;
+// The surface fit: an inlier band of four robust σ of the window points' scatter, at least 0.02 mm.
+const RobustPlaneOptions kSurfaceFit{.band_mm = 0.0, .noise_factor = 4.0, .band_floor_mm = 0.02, .iterations = 100, .seed = 7};
 
 // A plane with its normal towards the sensor (the laser origin).
 Plane FacingSensor(Plane p) { return p.offset < 0 ? p.Flipped() : p; }
@@ -53,17 +50,12 @@ PanelFit FitPanel(const std::vector<const PanelProfile*>& profiles, const std::v
   }
   PanelFit out;
   if (points.size() < 6) return out;
-  // The inlier band follows the points' own scatter about a first fit.
-  const PlaneFit first = FitPlane(points);  // fails if every point lies on one stripe
-  if (!first.ok) return out;
-  std::vector<double> residuals;
-  for (const Eigen::Vector3d& p : points) residuals.push_back(std::abs(first.plane.SignedDistance(p)));
-  const double band = std::max(kInlierFloorMm, kInlierNoiseFactor * 1.4826 * Median(residuals));
-  const PlaneFit fit = FitPlaneRobust(points, band, 100, 7);
-  if (!fit.ok) return out;
+  // The inlier band follows the points' own scatter; the fit fails if every point lies on one stripe.
+  const RobustPlaneFit fit = FitPlaneWithRefit(points, kSurfaceFit);
+  if (fit.status != RobustPlaneStatus::kOk) return out;
   out.ok = true;
-  out.plane = FacingSensor(fit.plane);
-  out.rms = fit.rms_mm;
+  out.plane = fit.fit.plane;
+  out.rms = fit.fit.rms_mm;
   return out;
 }
 

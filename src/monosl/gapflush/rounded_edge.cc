@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 
+#include "monosl/core/geometry.h"
 #include "monosl/core/statistics.h"
 
 namespace monosl::gapflush {
@@ -181,9 +182,7 @@ RoundedEdgeFit FitRoundedEdges(const std::vector<const std::vector<ProfilePoint>
     fit.used[k] = take[k];
     const double c = line.At(stripe_s[k]);
     const Eigen::Vector3d outermost = origin + (c + radius) * gapward - radius * surface.normal + stripe_s[k] * joint_direction;
-    const double denominator = laser_planes[k].normal.dot(along);
-    if (std::abs(denominator) < 1e-9) continue;
-    fit.outermost[k] = outermost - laser_planes[k].SignedDistance(outermost) / denominator * along;
+    if (const auto on_plane = LinePlaneIntersection(outermost, along, laser_planes[k])) fit.outermost[k] = *on_plane;
   }
   fit.ok = true;
   return fit;

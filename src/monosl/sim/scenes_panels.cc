@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "monosl/core/error.h"
+#include "monosl/core/geometry.h"
 #include "monosl/core/json_values.h"
 #include "monosl/sim/builtin_scenes.h"
 #include "monosl/sim/specimen.h"
@@ -34,10 +35,10 @@ std::vector<SceneParameter> PlacementParameters(const std::string& distance) {
   };
 }
 
-// Where a laser plane (laser frame) crosses the line through `point` along `direction`.
+// Where a laser plane (laser frame) crosses the line through `point` along
+// `direction`; NaN where the edge runs in the plane (no single crossing).
 Eigen::Vector3d PlaneCrossing(const Plane& plane, const Eigen::Vector3d& point, const Eigen::Vector3d& direction) {
-  const double s = -plane.SignedDistance(point) / plane.normal.dot(direction);
-  return point + s * direction;
+  return LinePlaneIntersection(point, direction, plane).value_or(Eigen::Vector3d::Constant(NAN));
 }
 
 // Per-stripe truth for a joint whose reference edge line is at (u_ref, w_ref)

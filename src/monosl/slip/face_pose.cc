@@ -23,8 +23,9 @@
 // 7 parameters) whose projected sides and laser line match the four image
 // lines, each line weighted by how many points it was fitted to. The
 // object's frame then replaces eq. 4-21, 4-22.
-#include "monosl/core/units.h"
+#include "monosl/core/geometry.h"
 #include "monosl/core/option_check.h"
+#include "monosl/core/units.h"
 #include "monosl/slip/face_pose.h"
 
 #include <ceres/ceres.h>
@@ -38,15 +39,6 @@ constexpr double kMinLineSigmaPx = 0.02;  // floor on a line's point scatter whe
 
 Eigen::Vector3d Ray(const Eigen::Matrix3d& k_inverse, const Eigen::Vector2d& undistorted) {
   return k_inverse * Eigen::Vector3d(undistorted.x(), undistorted.y(), 1.0);
-}
-
-// Where a ray from the camera centre meets a plane; nullopt when parallel or behind.
-std::optional<Eigen::Vector3d> OnPlane(const Plane& plane, const Eigen::Vector3d& ray) {
-  const double denominator = plane.normal.dot(ray);
-  if (std::abs(denominator) < 1e-12) return std::nullopt;
-  const double t = -plane.offset / denominator;
-  if (t <= 0) return std::nullopt;
-  return t * ray;
 }
 
 // An image line summarised for least squares: the sum of its points'
@@ -175,7 +167,8 @@ FacePose EstimateFacePose(const SlipFeatures& features, const Sensor& sensor, co
   const Eigen::Vector3d& l5 = features.laser.homogeneous;
   const auto p5 = Intersect(l5, l2), p6 = Intersect(l5, l4), p1 = Intersect(l1, l2), p2 = Intersect(l1, l4);
   if (!p5 || !p6 || !p1 || !p2) return fail("the rectangle's edges or the laser line are parallel in the image");
-  const auto q5 = OnPlane(laser, Ray(k_inverse, *p5)), q6 = OnPlane(laser, Ray(k_inverse, *p6));
+  const Eigen::Vector3d camera_centre = Eigen::Vector3d::Zero();
+  const auto q5 = RayPlaneIntersection(camera_centre, Ray(k_inverse, *p5), laser), q6 = RayPlaneIntersection(camera_centre, Ray(k_inverse, *p6), laser);
   if (!q5 || !q6) return fail("the laser's crossings with the sides do not meet the laser plane in front of the camera");
   Eigen::Vector3d d = (k.transpose() * l2).cross(k.transpose() * l4);
   Eigen::Vector3d n = d.cross(*q6 - *q5);
@@ -183,7 +176,7 @@ FacePose EstimateFacePose(const SlipFeatures& features, const Sensor& sensor, co
   n.normalize();
   if (n.dot(*q5) < 0) n = -n;
   const Plane face = Plane::ThroughPoint(n, 0.5 * (*q5 + *q6));
-  const auto c1 = OnPlane(face, Ray(k_inverse, *p1)), c2 = OnPlane(face, Ray(k_inverse, *p2));
+  const auto c1 = RayPlaneIntersection(camera_centre, Ray(k_inverse, *p1), face), c2 = RayPlaneIntersection(camera_centre, Ray(k_inverse, *p2), face);
   if (!c1 || !c2) return fail("the visible vertices do not meet the face plane in front of the camera");
   const Eigen::Vector3d x0 = (*c2 - *c1).normalized();
   d = d.normalized();
@@ -214,8 +207,9 @@ FacePose EstimateFacePose(const SlipFeatures& features, const Sensor& sensor, co
   for (int s = 0; s < 2; ++s) {
     const Eigen::Vector3d& c = out.corners[s];
     // P5, P6: the sides met with the laser plane.
-    const double along = -(laser.SignedDistance(c)) / laser.normal.dot(y);
-    out.crossings[s] = c + along * y;
+    const std::optional<Eigen::Vector3d> crossing = LinePlaneIntersection(c, y, laser);
+    if (!crossing) return fail("the fitted rectangle's sides run parallel to the laser plane");
+    out.crossings[s] = *crossing;
   }
   out.rms_px = ReprojectionRms(model, out.corners, out.crossings, y);
   if (out.rms_px > options.max_rms_px) {

@@ -40,8 +40,7 @@ std::vector<Eigen::Vector2d> PixelsAlong(const stripe::StripeResult& stripes, co
   }
   std::vector<Eigen::Vector2d> pixels;
   if (levels.empty()) return pixels;
-  std::nth_element(levels.begin(), levels.begin() + levels.size() * 3 / 4, levels.end());
-  const double faint = kFaintShare * levels[levels.size() * 3 / 4];
+  const double faint = kFaintShare * Percentile(std::move(levels), 0.75);
   for (const stripe::StripePiece* piece : along) {
     for (const stripe::StripePoint& p : piece->points) {
       if (p.intensity >= faint && DistanceFromLine(p.pixel, camera, line) < widen * kOnLinePx) pixels.push_back(p.pixel);

@@ -315,12 +315,7 @@ std::vector<double> Levels(const cv::Mat& half) {
     const float* row = half.ptr<float>(y);
     for (int x = 0; x < half.cols; x += 2) values.push_back(row[x]);
   }
-  auto percentile = [&](int p) {
-    const auto at = values.begin() + values.size() * p / 100;
-    std::nth_element(values.begin(), at, values.end());
-    return static_cast<double>(*at);
-  };
-  const double low = percentile(2), high = percentile(98);
+  const double low = Percentile(values, 0.02), high = Percentile(values, 0.98);
   std::vector<double> levels;
   for (int k = 1; k <= kLevels; ++k) levels.push_back(low + (high - low) * k / (kLevels + 1));
   return levels;

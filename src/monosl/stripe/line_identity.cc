@@ -10,7 +10,9 @@
 #include <numeric>
 
 #include "monosl/core/fitting.h"
+#include "monosl/core/geometry.h"
 #include "monosl/core/statistics.h"
+#include "monosl/core/union_find.h"
 #include "monosl/stripe/chains.h"
 
 namespace monosl::stripe {
@@ -146,15 +148,6 @@ Shape MakeShape(const Context& c, const StripeResult& result, const StripeChain&
   return s;
 }
 
-// A knot on a laser plane (camera frame), or nothing.
-std::optional<Eigen::Vector3d> OnPlane(const Eigen::Vector3d& ray, const Plane& plane) {
-  const double d = plane.normal.dot(ray);
-  if (std::abs(d) < 1e-12) return std::nullopt;
-  const double t = -plane.offset / d;
-  if (!(t > 0)) return std::nullopt;
-  return t * ray;
-}
-
 Reach ReachOf(const Context& c, const Shape& s, int plane) {
   Reach r;
   const Plane& p = c.sensor.laser_planes()[plane];
@@ -162,7 +155,7 @@ Reach ReachOf(const Context& c, const Shape& s, int plane) {
   depths.reserve(s.knots.size());
   for (const Knot& k : s.knots) {
     if (!k.ok) continue;
-    const auto q = OnPlane(k.ray, p);
+    const auto q = RayPlaneIntersection(Eigen::Vector3d::Zero(), k.ray, p);
     if (q) depths.push_back((c.laser_from_camera * *q).z());
   }
   if (depths.empty()) return r;
@@ -186,7 +179,7 @@ std::vector<int> CandidatePlanes(const Context& c, const StripePiece& piece) {
   for (int plane = 0; plane < c.sensor.plane_count(); ++plane) {
     int inside = 0;
     for (const Eigen::Vector3d& ray : rays) {
-      const auto q = OnPlane(ray, c.sensor.laser_planes()[plane]);
+      const auto q = RayPlaneIntersection(Eigen::Vector3d::Zero(), ray, c.sensor.laser_planes()[plane]);
       if (!q) continue;
       const double z = (c.laser_from_camera * *q).z();
       inside += z >= c.z_min - margin && z <= c.z_max + margin;
@@ -195,16 +188,6 @@ std::vector<int> CandidatePlanes(const Context& c, const StripePiece& piece) {
   }
   return planes;
 }
-
-class UnionFind {
- public:
-  explicit UnionFind(int n) : parent_(n) { std::iota(parent_.begin(), parent_.end(), 0); }
-  int Find(int a) { return parent_[a] == a ? a : parent_[a] = Find(parent_[a]); }
-  void Join(int a, int b) { parent_[Find(a)] = Find(b); }
-
- private:
-  std::vector<int> parent_;
-};
 
 double Overlap(const Shape& a, const Shape& b) { return std::min(a.along1, b.along1) - std::max(a.along0, b.along0); }
 
@@ -559,7 +542,8 @@ double Bend(const Context& c, const std::vector<Shape>& s, const Group& g, const
     if (std::find(ranks.begin(), ranks.end(), g.rank[i]) == ranks.end()) ranks.push_back(g.rank[i]);
     for (const Knot& k : x.knots) {
       if (!k.ok) continue;
-      const auto p = OnPlane(k.ray, plane), q = OnPlane(k.ray_across, plane);
+      const auto p = RayPlaneIntersection(Eigen::Vector3d::Zero(), k.ray, plane),
+                 q = RayPlaneIntersection(Eigen::Vector3d::Zero(), k.ray_across, plane);
       if (p && q) per_cluster[x.cluster].push_back({*p, *q});
     }
   }

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <numeric>
 
+#include "monosl/core/union_find.h"
+
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #endif
@@ -13,27 +15,6 @@ namespace {
 struct Run {
   int y, x0, x1;  // x1 inclusive
   int label;
-};
-
-class UnionFind {
- public:
-  int Add() {
-    parent_.push_back(static_cast<int>(parent_.size()));
-    return parent_.back();
-  }
-  int Find(int a) {
-    while (parent_[a] != a) a = parent_[a] = parent_[parent_[a]];
-    return a;
-  }
-  void Join(int a, int b) {
-    a = Find(a);
-    b = Find(b);
-    if (a != b) parent_[std::max(a, b)] = std::min(a, b);
-  }
-  size_t size() const { return parent_.size(); }
-
- private:
-  std::vector<int> parent_;
 };
 
 // Appends the runs of pixels above `t` in row[x_begin, x_end) to `runs`.

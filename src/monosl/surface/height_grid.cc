@@ -73,15 +73,6 @@ constexpr int kEdgeReachCells = 2;
 // Nodes the points hardly touch this close to an edge cell (a step's shadow,
 // a gap at its foot) are interpolated across the step, not measured.
 constexpr int kUnmeasuredReachCells = 4;
-// σ of a normal distribution per median absolute deviation.
-constexpr double kMadToSigma = 1.4826;
-
-// The q-quantile of the values (reordered).
-double Quantile(std::vector<double>* values, double q) {
-  const auto k = values->begin() + std::min(values->size() - 1, static_cast<size_t>(q * values->size()));
-  std::nth_element(values->begin(), k, values->end());
-  return *k;
-}
 
 double HuberWeight(double residual, double threshold) {
   const double a = std::abs(residual);
@@ -119,9 +110,7 @@ RowWeights RobustWeights(const GridPoints& points, const GridGeometry& g, const 
   // median is the curvature, and rows that only carry it keep their weight.
   double smooth_scale = 0;
   if (!sampled.empty()) {
-    smooth_scale = RobustSigma(sampled);
-    for (double& v : sampled) v = std::abs(v);
-    smooth_scale = std::max(smooth_scale, kMadToSigma * Median(sampled));
+    smooth_scale = std::max(RobustSigma(sampled), RobustSigmaAboutZero(sampled));
   }
   const double smooth_threshold = kSmoothHuber * std::max(kSigmaFloorMm, smooth_scale);
   w.along_x.resize(along_x.size());
@@ -246,7 +235,7 @@ int Reweight(const GridPoints& points, const GridGeometry& g, double stiffness, 
       if (support.data[n] && !edges.data[n]) moves.push_back(std::abs(next[n] - (*z)[n]));
     }
     *z = std::move(next);
-    const double moved = moves.empty() ? 0.0 : Quantile(&moves, kSettledShare);
+    const double moved = moves.empty() ? 0.0 : Percentile(moves, kSettledShare);
     if (moved <= std::max(kConvergedMm, kConvergedNoiseShare * noise)) break;
     // Over-relaxation that overshoots makes the weights oscillate: plain steps from then on.
     if (moved > last_moved) relaxation = 1.0;

@@ -8,7 +8,6 @@
 #include "monosl/core/fitting.h"
 #include "monosl/core/geometry.h"
 #include "monosl/core/option_check.h"
-#include "monosl/core/statistics.h"
 #include "monosl/core/units.h"
 
 namespace monosl::surface {
@@ -42,30 +41,33 @@ PlaneEstimate EstimatePlane(const std::vector<CloudPoint>& cloud, const PlaneEst
   std::vector<Eigen::Vector3d> points;
   points.reserve(cloud.size());
   for (const CloudPoint& p : cloud) points.push_back(p.position);
-  const PlaneFit first = FitPlane(points);
-  if (!first.ok || out.stripes < 2) {
+  if (out.stripes < 2) {
     out.status = PlaneStatus::kOneStripe;
     out.reason = "the points lie on one line (a single stripe): a plane needs two stripes or more";
     return out;
   }
-  double band = options.inlier_mm;
-  if (band <= 0) {
-    std::vector<double> residuals;
-    for (const Eigen::Vector3d& p : points) residuals.push_back(std::abs(first.plane.SignedDistance(p)));
-    band = std::max(0.01, 4.0 * 1.4826 * Median(std::move(residuals)));
+  RobustPlaneOptions fitting;
+  fitting.band_mm = options.inlier_mm;
+  fitting.band_floor_mm = 0.01;
+  fitting.iterations = options.ransac_iterations;
+  fitting.seed = 11;
+  const RobustPlaneFit robust = FitPlaneWithRefit(points, fitting);
+  if (robust.status == RobustPlaneStatus::kOnOneLine) {
+    out.status = PlaneStatus::kOneStripe;
+    out.reason = "the points lie on one line (a single stripe): a plane needs two stripes or more";
+    return out;
   }
-  const PlaneFit fit = FitPlaneRobust(points, band, options.ransac_iterations, 11);
-  if (!fit.ok) {
+  if (robust.status != RobustPlaneStatus::kOk) {
     out.status = PlaneStatus::kTooFewPoints;
     out.reason = "no plane holds enough of the points";
     return out;
   }
-  out.plane = fit.plane.offset < 0 ? fit.plane.Flipped() : fit.plane;  // normal towards the origin (the sensor)
+  const PlaneFit& fit = robust.fit;
+  out.plane = fit.plane;  // its normal points towards the origin (the sensor)
   const Eigen::Vector3d axis = options.reference_axis.normalized();
   out.angle_deg = AngleBetweenAxes(out.plane.normal, axis) * kDegPerRad;
   out.distance_mm = std::abs(out.plane.offset);
-  const double along = out.plane.normal.dot(axis);
-  out.range_mm = std::abs(along) > 1e-12 ? -out.plane.offset / along : std::numeric_limits<double>::infinity();
+  out.range_mm = LinePlaneParameter(Eigen::Vector3d::Zero(), axis, out.plane).value_or(std::numeric_limits<double>::infinity());
   out.rms_mm = fit.rms_mm;
   out.peak_mm = fit.peak_mm;
   out.inliers = static_cast<int>(fit.inliers.size());

@@ -15,8 +15,11 @@ TriangulatedPoint Triangulator::TriangulateRay(const Eigen::Vector3d& ray, int p
     throw Error("triangulate: plane index " + std::to_string(plane_index) + " is outside 0…" +
                 std::to_string(sensor_.plane_count() - 1));
   }
+  return Intersect(ray, sensor_.laser_planes()[plane_index]);
+}
+
+TriangulatedPoint Triangulator::Intersect(const Eigen::Vector3d& ray, const Plane& plane) const {
   TriangulatedPoint out;
-  const Plane& plane = sensor_.laser_planes()[plane_index];
   const std::optional<Eigen::Vector3d> point = RayPlaneIntersection(Eigen::Vector3d::Zero(), ray, plane);
   if (!point || !(point->z() > 0.0)) return out;
   out.camera = *point;
@@ -24,6 +27,12 @@ TriangulatedPoint Triangulator::TriangulateRay(const Eigen::Vector3d& ray, int p
   out.ray_plane_angle_rad = std::asin(std::min(1.0, std::abs(plane.normal.dot(ray)) / ray.norm()));
   out.ok = true;
   return out;
+}
+
+TriangulatedPoint Triangulator::TriangulateOnPlane(const Eigen::Vector2d& pixel, const Plane& plane_laser) const {
+  const auto ray = sensor_.camera().PixelToRay(pixel);
+  if (!ray) return {};
+  return Intersect(*ray, plane_laser.TransformedBy(sensor_.camera_from_laser()));
 }
 
 TriangulatedPoint Triangulator::Triangulate(const Eigen::Vector2d& pixel, int plane) const {

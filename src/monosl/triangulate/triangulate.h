@@ -30,10 +30,16 @@ class Triangulator {
   std::vector<TriangulatedPoint> Triangulate(const std::vector<Eigen::Vector2d>& pixels, int plane) const;
   std::vector<TriangulatedPoint> Triangulate(const std::vector<Eigen::Vector2d>& pixels,
                                              const std::vector<int>& planes) const;
+  // A pixel on any plane given in the laser frame (a fitted panel surface, say)
+  // instead of one of the sensor's laser planes.
+  TriangulatedPoint TriangulateOnPlane(const Eigen::Vector2d& pixel, const Plane& plane_laser) const;
 
   const Sensor& sensor() const { return sensor_; }
 
  private:
+  // The ray (camera frame) met with a plane in the camera frame.
+  TriangulatedPoint Intersect(const Eigen::Vector3d& ray_camera, const Plane& plane_camera) const;
+
   const Sensor& sensor_;
   Eigen::Isometry3d laser_from_camera_;
 };

@@ -62,6 +62,34 @@ TEST(Triangulate, MatchesAnalyticRayPlaneIntersection) {
   }
 }
 
+TEST(Triangulate, PixelsMeetAnyPlaneGivenInTheLaserFrame) {
+  const Sensor sensor = DistortedThesisSensor();
+  const Triangulator triangulator(sensor);
+  // A panel tilted about both laser axes, 220 mm out along Z.
+  const Plane panel_laser = Plane::ThroughPoint(Eigen::Vector3d(0.3, -0.1, -1.0), Eigen::Vector3d(0, 0, 220));
+  const Eigen::Vector3d u = panel_laser.normal.unitOrthogonal(), v = panel_laser.normal.cross(u);
+  int checked = 0;
+  double worst = 0.0;
+  for (double a = -30.0; a <= 30.0; a += 10.0) {
+    for (double b = -20.0; b <= 20.0; b += 10.0) {
+      const Eigen::Vector3d truth_laser = Eigen::Vector3d(0, 0, 220) + a * u + b * v;
+      const Eigen::Vector3d truth_camera = sensor.camera_from_laser() * truth_laser;
+      const Eigen::Vector2d pixel = sensor.camera().Project(truth_camera);
+      if (!sensor.camera().Contains(pixel)) continue;
+      const TriangulatedPoint p = triangulator.TriangulateOnPlane(pixel, panel_laser);
+      ASSERT_TRUE(p.ok);
+      worst = std::max({worst, (p.laser - truth_laser).norm(), (p.camera - truth_camera).norm()});
+      ++checked;
+    }
+  }
+  EXPECT_GE(checked, 20);
+  EXPECT_LT(worst, 1e-7);  // mm
+  // A plane behind the camera, in the laser frame: no point.
+  const Eigen::Vector3d behind_camera = sensor.laser_from_camera() * Eigen::Vector3d(0, 0, -50);
+  const Plane behind = Plane::ThroughPoint(sensor.camera_from_laser().linear().transpose() * Eigen::Vector3d::UnitZ(), behind_camera);
+  EXPECT_FALSE(triangulator.TriangulateOnPlane(Eigen::Vector2d(0.5 * sensor.camera().width(), 0.5 * sensor.camera().height()), behind).ok);
+}
+
 TEST(Triangulate, GrazingAndBackwardIntersectionsAreFlagged) {
   SensorParts parts = BuiltinSensor("thesis").parts();
   // The plane y = 10 holds every ray whose y/z equals 10/z: rays parallel to it never meet it.
