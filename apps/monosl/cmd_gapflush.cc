@@ -8,6 +8,7 @@
 #include "cli_util.h"
 #include "monosl/core/file_checks.h"
 #include "frame_stream.h"
+#include "monosl/acquire/range_trigger.h"
 #include "monosl/core/image_file.h"
 #include "monosl/gapflush/gauge.h"
 #include "monosl/io/gapflush_output.h"
@@ -38,28 +39,33 @@ struct GapFlushCliOptions {
 // (or fewer when the target leaves), and each group printed as one combined
 // result; frames without it are not printed.
 Grouping RangeTrigger(const gapflush::GapFlushGauge& gauge, int k) {
-  struct Group {
+  struct Frame {
+    gapflush::GapFlushResult result;
+    std::string source;
+  };
+  auto trigger = std::make_shared<acquire::RangeTrigger<Frame>>(k, true);
+  return [&gauge, trigger](StreamResult&& r, bool end) {
+    std::vector<StreamResult> out;
+    std::optional<std::vector<Frame>> group;
+    if (end) {
+      group = trigger->Finish();
+    } else {
+      const auto* result = std::any_cast<gapflush::GapFlushResult>(&r.measurement);
+      const bool in_range = result && gapflush::TargetInRange(*result);
+      group = trigger->Add({in_range ? *result : gapflush::GapFlushResult{}, r.source}, in_range);
+    }
+    if (!group) return out;
     std::vector<gapflush::GapFlushResult> results;
     std::vector<std::string> sources;
-  };
-  auto group = std::make_shared<Group>();
-  return [&gauge, k, group](StreamResult&& r, bool end) {
-    std::vector<StreamResult> out;
-    const auto* result = std::any_cast<gapflush::GapFlushResult>(&r.measurement);
-    const bool in_range = !end && result && gapflush::TargetInRange(*result);
-    if (in_range) {
-      group->results.push_back(*result);
-      group->sources.push_back(r.source);
+    for (Frame& f : *group) {
+      results.push_back(std::move(f.result));
+      sources.push_back(std::move(f.source));
     }
-    const bool full = static_cast<int>(group->results.size()) >= k;
-    if (!group->results.empty() && (full || !in_range)) {
-      const gapflush::GapFlushResult combined = gauge.Combine(group->results);
-      StreamResult c{io::GapFlushToJson(combined), io::GapFlushSummary(combined), {}, group->sources.front()};
-      if (group->sources.size() > 1) c.source += " … " + group->sources.back();
-      c.json["frames"] = group->sources;
-      out.push_back(std::move(c));
-      *group = Group{};
-    }
+    const gapflush::GapFlushResult combined = gauge.Combine(results);
+    StreamResult c{io::GapFlushToJson(combined), io::GapFlushSummary(combined), {}, sources.front()};
+    if (sources.size() > 1) c.source += " … " + sources.back();
+    c.json["frames"] = sources;
+    out.push_back(std::move(c));
     return out;
   };
 }

@@ -82,7 +82,8 @@ void CheckTolerances(const std::vector<ToleranceBand>& bands, const std::vector<
   }
 }
 
-StationModule::StationModule(const ModuleConfig& config) : config_(config), sensor_(LoadModuleSensor(config)) {
+StationModule::StationModule(const ModuleConfig& config)
+    : config_(config), sensor_(LoadModuleSensor(config)), trigger_(config.combine, config.trigger == Trigger::kRange) {
   try {
     acquire::CheckSourceUri(config_.source);  // at start, not at the first measurement
     measurer_ = MakeMeasurer(config_, sensor_);
@@ -173,20 +174,19 @@ std::optional<ModuleResult> StationModule::Step() {
   acquire::Frame frame = NextFrame();  // waiting for a frame is not measuring
   SetState("measuring");
   Measurement m = measurer_->Measure(frame);
-  const bool counted = config_.trigger != Trigger::kRange || m.target_in_range;
-  if (counted) {
-    group_frames_.push_back(std::move(frame));
-    group_parts_.push_back(std::move(m));
-  }
-  const bool full = static_cast<int>(group_frames_.size()) >= config_.combine;
-  if (group_frames_.empty() || (!full && counted)) {
+  const bool in_range = m.target_in_range;
+  std::optional<std::vector<MeasuredFrame>> group = trigger_.Add({std::move(frame), std::move(m)}, in_range);
+  if (!group) {
     SetState("idle");
     return std::nullopt;
   }
-  ModuleResult out = Finish(std::move(group_frames_), std::move(group_parts_), *measurer_);
-  group_frames_.clear();
-  group_parts_.clear();
-  return out;
+  std::vector<acquire::Frame> frames;
+  std::vector<Measurement> parts;
+  for (MeasuredFrame& f : *group) {
+    frames.push_back(std::move(f.frame));
+    parts.push_back(std::move(f.measurement));
+  }
+  return Finish(std::move(frames), std::move(parts), *measurer_);
 }
 
 std::vector<ToleranceBand> StationModule::tolerances() const {

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "monosl/acquire/frame_source.h"
+#include "monosl/acquire/range_trigger.h"
 #include "monosl/core/sensor.h"
 #include "monosl/station/measurer.h"
 #include "monosl/station/station_config.h"
@@ -91,9 +92,12 @@ class StationModule {
   std::unique_ptr<Measurer> measurer_;
   std::unique_ptr<acquire::FrameSource> source_;
   std::mutex measuring_;  // one measurement at a time
-  // A range trigger's group so far.
-  std::vector<acquire::Frame> group_frames_;
-  std::vector<Measurement> group_parts_;
+  // Step's frames, gathered into the groups that give one result each.
+  struct MeasuredFrame {
+    acquire::Frame frame;
+    Measurement measurement;
+  };
+  acquire::RangeTrigger<MeasuredFrame> trigger_;
   mutable std::mutex state_mutex_;  // state_ and the tolerances
   std::string state_ = "idle";
   std::function<void()> state_listener_;
