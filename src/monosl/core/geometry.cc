@@ -5,27 +5,11 @@
 
 namespace monosl {
 
-std::optional<double> LinePlaneParameter(const Eigen::Vector3d& point, const Eigen::Vector3d& direction, const Plane& plane) {
-  const double denominator = plane.normal.dot(direction);
-  // Written so that a NaN anywhere fails the test.
-  if (!(std::abs(denominator) > 1e-12 * direction.norm())) return std::nullopt;
-  const double t = -plane.SignedDistance(point) / denominator;
-  if (!std::isfinite(t)) return std::nullopt;
-  return t;
-}
-
 std::optional<Eigen::Vector3d> LinePlaneIntersection(const Eigen::Vector3d& point, const Eigen::Vector3d& direction,
                                                      const Plane& plane) {
   const std::optional<double> t = LinePlaneParameter(point, direction, plane);
   if (!t) return std::nullopt;
   return point + *t * direction;
-}
-
-std::optional<Eigen::Vector3d> RayPlaneIntersection(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
-                                                    const Plane& plane) {
-  const std::optional<double> t = LinePlaneParameter(origin, direction, plane);
-  if (!t || !(*t > 0.0)) return std::nullopt;
-  return origin + *t * direction;
 }
 
 std::optional<Eigen::Vector3d> PixelOnPlane(const PinholeCamera& camera, const Eigen::Vector2d& pixel, const Plane& plane_camera) {

@@ -2,6 +2,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <cmath>
 #include <optional>
 
 #include "monosl/core/camera.h"
@@ -12,7 +13,15 @@ namespace monosl {
 // The t at which the line point + t·direction meets a plane, or nothing when
 // the line runs parallel to it (|n·direction| ≤ 1e-12·|direction|: the
 // tolerance scales with the direction's length) or any input is not finite.
-std::optional<double> LinePlaneParameter(const Eigen::Vector3d& point, const Eigen::Vector3d& direction, const Plane& plane);
+// (Inline, and compared squared: the stripe code calls it per knot and plane.)
+inline std::optional<double> LinePlaneParameter(const Eigen::Vector3d& point, const Eigen::Vector3d& direction, const Plane& plane) {
+  const double denominator = plane.normal.dot(direction);
+  // Written so that a NaN anywhere fails the test.
+  if (!(denominator * denominator > 1e-24 * direction.squaredNorm())) return std::nullopt;
+  const double t = -plane.SignedDistance(point) / denominator;
+  if (!std::isfinite(t)) return std::nullopt;
+  return t;
+}
 
 // Where the line point + t·direction (any t) meets a plane, or nothing when parallel.
 std::optional<Eigen::Vector3d> LinePlaneIntersection(const Eigen::Vector3d& point, const Eigen::Vector3d& direction,
@@ -20,8 +29,12 @@ std::optional<Eigen::Vector3d> LinePlaneIntersection(const Eigen::Vector3d& poin
 
 // Where the ray origin + t·direction (t > 0) meets a plane, or nothing when
 // it runs parallel to the plane or meets it behind its origin.
-std::optional<Eigen::Vector3d> RayPlaneIntersection(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
-                                                    const Plane& plane);
+inline std::optional<Eigen::Vector3d> RayPlaneIntersection(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
+                                                           const Plane& plane) {
+  const std::optional<double> t = LinePlaneParameter(origin, direction, plane);
+  if (!t || !(*t > 0.0)) return std::nullopt;
+  return origin + *t * direction;
+}
 
 // The camera-frame point where a pixel's (undistorted) ray meets a plane
 // given in the camera frame, or nothing (no ray there, parallel, behind the camera).
