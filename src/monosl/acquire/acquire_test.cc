@@ -150,7 +150,9 @@ TEST(AravisFakeCamera, IsListedAndStreamsTheSimulatorsFramesMeasuredAgainstTheTr
     EXPECT_EQ(frame.pixel_format, "Mono8");
     EXPECT_EQ(frame.image.size(), cv::Size(648, 486));
     EXPECT_NE(frame.lease, nullptr) << "a camera frame views its buffer";
-    if (k > 0) EXPECT_GT(frame.id, last_id);
+    if (k > 0) {
+      EXPECT_GT(frame.id, last_id);
+    }
     last_id = frame.id;
     const gapflush::GapFlushResult r = gauge.Measure(frame.image);
     ASSERT_EQ(r.status, gapflush::GapFlushStatus::kOk) << frame.name << ": " << r.reason;

@@ -83,7 +83,7 @@ Sensor DesignSensor(const SensorDesign& design) {
   camera_from_laser.translation() = origin;
 
   // Plane i at angle θ_i about X (laser frame), row 0 nearest the top/left of the image.
-  SensorParts parts{camera, {}, camera_from_laser, WorkingRange{z_min, z_max}, design.pixel_pitch_um, {}, {}};
+  SensorParts parts{camera, {}, camera_from_laser, WorkingRange{z_min, z_max}, design.pixel_pitch_um, {}, {}, {}};
   const Eigen::Vector3d y_axis = camera_from_laser.linear().col(1);
   // Order so that increasing index moves the stripe towards +offset_axis in the image.
   const double sign = y_axis.dot(offset_axis) >= 0.0 ? 1.0 : -1.0;
