@@ -10,8 +10,9 @@
 namespace monosl {
 namespace {
 
-TEST(Fitting, PlaneThroughNoisyPointsWithOutliers) {
-  const Plane truth = Plane::ThroughPoint(Eigen::Vector3d(0.1, -0.2, 1.0), Eigen::Vector3d(1, 2, 220));
+// A 60 × 40 mm patch of the plane `truth`, noise σ = 0.005 mm, and every
+// fifth of its first `outliers` points copied `offset_mm` off it.
+std::vector<Eigen::Vector3d> Patch(const Plane& truth, int outliers, double offset_mm = 3.0) {
   std::mt19937 random(4);
   std::normal_distribution<double> noise(0.0, 0.005);
   std::vector<Eigen::Vector3d> points;
@@ -20,7 +21,13 @@ TEST(Fitting, PlaneThroughNoisyPointsWithOutliers) {
     const double a = (i % 20) - 10.0, b = (i / 20) - 10.0;
     points.push_back(truth.PointNearestOrigin() + 3.0 * a * u + 2.0 * b * v + noise(random) * truth.normal);
   }
-  for (int i = 0; i < 60; ++i) points.push_back(points[i * 5] + 2.0 * truth.normal);  // a reflection 2 mm off
+  for (int i = 0; i < outliers; ++i) points.push_back(points[i * 5] + offset_mm * truth.normal);
+  return points;
+}
+
+TEST(Fitting, PlaneThroughNoisyPointsWithOutliers) {
+  const Plane truth = Plane::ThroughPoint(Eigen::Vector3d(0.1, -0.2, 1.0), Eigen::Vector3d(1, 2, 220));
+  const std::vector<Eigen::Vector3d> points = Patch(truth, 60, 2.0);  // with a reflection 2 mm off
   const PlaneFit plain = FitPlane(points);
   const PlaneFit robust = FitPlaneRobust(points, 0.05);
   ASSERT_TRUE(robust.ok);
@@ -29,21 +36,6 @@ TEST(Fitting, PlaneThroughNoisyPointsWithOutliers) {
   EXPECT_LT(angle, 1e-4);
   EXPECT_NEAR(robust.rms_mm, 0.005, 0.001);
   EXPECT_GT(plain.rms_mm, 0.3);  // the least-squares fit alone is pulled off
-}
-
-// A 60 × 40 mm patch of the plane through (1, 2, 220) with the given normal,
-// noise σ = 0.005 mm, and every fifth of its first `outliers` points copied 3 mm off it.
-std::vector<Eigen::Vector3d> Patch(const Plane& truth, int outliers) {
-  std::mt19937 random(4);
-  std::normal_distribution<double> noise(0.0, 0.005);
-  std::vector<Eigen::Vector3d> points;
-  const Eigen::Vector3d u = truth.normal.unitOrthogonal(), v = truth.normal.cross(u);
-  for (int i = 0; i < 400; ++i) {
-    const double a = (i % 20) - 10.0, b = (i / 20) - 10.0;
-    points.push_back(truth.PointNearestOrigin() + 3.0 * a * u + 2.0 * b * v + noise(random) * truth.normal);
-  }
-  for (int i = 0; i < outliers; ++i) points.push_back(points[i * 5] + 3.0 * truth.normal);
-  return points;
 }
 
 TEST(Fitting, PlaneWithRefitFindsTheBandFromTheScatterAndFacesTheOrigin) {
