@@ -16,27 +16,32 @@ for gap in 3 4 5; do
   "$monosl" simulate gapflush --gap "$gap" --supersampling 1 --laser-off off -o "g$gap" >/dev/null
   cp "g$gap/image.png" "fill/joint_$gap.png"
 done
-# The fake camera plays the joints in name order, one per frame, in a loop,
-# slowly enough that no frame is dropped on a loaded machine: 4 frames/s, and
-# 1 frame/s under the sanitizers.
+# The fake camera plays the joints in name order, one per frame, in a loop.
+# A live stream never waits: a frame that arrives while both workers are busy
+# is dropped and counted, so on a loaded machine fewer than 9 may be measured
+# (the first four always are: they find the queue empty). Each measured frame
+# must be its joint's, known from its camera frame id, and every frame
+# received must be measured or counted as dropped.
 fps=$((4 / scale > 0 ? 4 / scale : 1))
 "$monosl" gapflush --source "aravis:Fake_1?fill=$dir/fill&fps=$fps" --max-frames 9 --threads 2 --json \
   >camera.jsonl 2>camera.err
 cat camera.err
-test "$(wc -l <camera.jsonl)" -eq 9
-k=0
+measured=$(wc -l <camera.jsonl)
+test "$measured" -ge 4
+first_id=$(number frame_id camera.jsonl)
 while read -r line; do
   echo "$line" >frame.json
   grep -q '"status":"ok"' frame.json
-  near "$(number gap_mm frame.json)" $((3 + k % 3)) 0.05
+  near "$(number gap_mm frame.json)" $((3 + ($(number frame_id frame.json) - first_id) % 3)) 0.05
   grep -q '"source":"aravis:Fake_1#' frame.json
   grep -q '"latency_ms":' frame.json
-  k=$((k + 1))
 done <camera.jsonl
-grep -q 'received 9, measured 9, dropped by the camera 0, dropped by monosl 0' camera.err
+contains "received 9, measured $measured, dropped by the camera 0, dropped by monosl $((9 - measured));" camera.err
 
 # --trigger range: only the frames with the joint in range, three at a time
-# combined into one result; the frames without a target are left out.
+# combined into one result; the frames without a target are left out. The
+# frames come from a folder, whose stream measures every frame (a camera's
+# could drop one on a loaded machine and change the groups).
 mkdir trigger
 "$monosl" simulate gapflush --gap 4 --supersampling 1 -o empty >/dev/null
 cp empty/image_off.png trigger/a_empty.png
@@ -48,7 +53,7 @@ for seed in 1 2 3; do
   cp "t4$seed/image.png" "trigger/b_gap4_$seed.png"
   cp "t5$seed/image.png" "trigger/d_gap5_$seed.png"
 done
-"$monosl" gapflush --source "aravis:Fake_1?fill=$dir/trigger&fps=$fps" --trigger range --combine 3 --max-frames 8 --json \
+"$monosl" gapflush --source "dir:$dir/trigger" --trigger range --combine 3 --max-frames 8 --json \
   >trigger.jsonl 2>/dev/null
 test "$(wc -l <trigger.jsonl)" -eq 2
 sed -n 1p trigger.jsonl >first.json
@@ -83,7 +88,7 @@ kill -INT "$stream"
 rc=0
 wait "$stream" || rc=$?
 test "$rc" -eq 0
-grep -q 'dropped by monosl 0; .*(interrupted)$' interrupted.err
+grep -q '; .*(interrupted)$' interrupted.err
 test "$(wc -l <interrupted.jsonl)" -ge 5
 
 # Bad sources and a camera that stops delivering: exit code 2 and the problem named.
