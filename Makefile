@@ -33,9 +33,12 @@ test: build
 # own) and the demo (the command-line tests run its commands).
 SANITIZE_EXCLUDED_LABELS ?= install|package|configure
 SANITIZE_EXCLUDED_TESTS ?= ^cli_test_station_(api|browser|durability|inspection_browser|inspections|mqtt|shared_db)$$|^demo$$
+# The command-line tests make their simulated frames with the release build's program when it is built
+# (MONOSL_TEST_SIMULATOR; apps/monosl/tests/lib.sh): the same frames, in a fraction of the time.
+SANITIZE_SIMULATOR = $(if $(wildcard $(BUILD)/apps/monosl/monosl),$(abspath $(BUILD)/apps/monosl/monosl))
 sanitize: deps
 	./scripts/sanitized-build
-	cd build-asan && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 ctest --output-on-failure -j $(JOBS) --timeout 1500 \
+	cd build-asan && MONOSL_TEST_SIMULATOR=$(SANITIZE_SIMULATOR) ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 ctest --output-on-failure -j $(JOBS) --timeout 1500 \
 	  -LE "$(SANITIZE_EXCLUDED_LABELS)" -E "$(SANITIZE_EXCLUDED_TESTS)"
 	./scripts/fuzz --check
 

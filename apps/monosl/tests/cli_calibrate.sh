@@ -10,7 +10,7 @@ monosl="$1"
 cd "$dir"
 
 # Intrinsics: the slip sensor's camera (fx = fy = 2133.33 px, principal point 639.5, 479.5).
-"$monosl" simulate calib_chessboard --sensor slip --board 7x5 --square 6 --poses 10 --tilt 50 --distance 150 -o boards >/dev/null
+"$simulator" simulate calib_chessboard --sensor slip --board 7x5 --square 6 --poses 10 --tilt 50 --distance 150 -o boards >/dev/null
 "$monosl" calibrate intrinsics --board 7x5 --square 6 -o camera.yaml boards/board_*.png >intrinsics.txt 2>/dev/null
 cat intrinsics.txt
 read_fx() { sed -n 's/^camera: fx \([0-9.]*\) fy \([0-9.]*\) cx \([0-9.]*\) cy \([0-9.]*\).*/\1 \2 \3 \4/p' intrinsics.txt; }
@@ -22,7 +22,7 @@ near "$4" 479.5 12
 grep -q '^camera_matrix' camera.yaml
 
 # Laser planes: five planes of the thesis sensor from five poses of a 30×20 mm rectangle.
-"$monosl" simulate calib_rectangle --sensor thesis --poses 5 --supersampling 1 -o rectangle >/dev/null
+"$simulator" simulate calib_rectangle --sensor thesis --poses 5 --supersampling 1 -o rectangle >/dev/null
 set --
 for k in 0 1 2 3 4; do set -- "$@" --pair "rectangle/pose_0$k.png" "rectangle/pose_0${k}_off.png"; done
 "$monosl" calibrate laser --camera rectangle/sensor.yaml --rectangle 30x20 "$@" -o laser.yaml >laser.txt
@@ -71,7 +71,7 @@ fails "boards/board_00.png: the same view as boards/board_00.png: a repeated vie
 # A board size that is not the board's: named at once, smaller or larger.
 fails "a 7×5 chessboard is in view, not 9×6" "$monosl" calibrate intrinsics --board 9x6 --square 6 -o wrong.yaml \
   boards/board_00.png boards/board_01.png boards/board_02.png
-"$monosl" simulate calib_chessboard --sensor slip --board 9x6 --square 6 --poses 2 --distance 180 -o boards96 >/dev/null
+"$simulator" simulate calib_chessboard --sensor slip --board 9x6 --square 6 --poses 2 --distance 180 -o boards96 >/dev/null
 fails "a 9×6 chessboard is in view, not 8×6 (give its size with --board)" \
   "$monosl" calibrate intrinsics --board 8x6 --square 6 -o smaller.yaml boards96/board_*.png
 fails "rectangle/pose_00.png: 2590×1942 pixels, where boards/board_00.png has 1280×960: give views of one camera at one resolution" \

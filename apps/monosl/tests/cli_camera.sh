@@ -13,7 +13,7 @@ cd "$dir"
 
 mkdir fill
 for gap in 3 4 5; do
-  "$monosl" simulate gapflush --gap "$gap" --supersampling 1 --laser-off off -o "g$gap" >/dev/null
+  "$simulator" simulate gapflush --gap "$gap" --supersampling 1 --laser-off off -o "g$gap" >/dev/null
   cp "g$gap/image.png" "fill/joint_$gap.png"
 done
 # The fake camera plays the joints in name order, one per frame, in a loop.
@@ -43,12 +43,12 @@ contains "received 9, measured $measured, dropped by the camera 0, dropped by mo
 # frames come from a folder, whose stream measures every frame (a camera's
 # could drop one on a loaded machine and change the groups).
 mkdir trigger
-"$monosl" simulate gapflush --gap 4 --supersampling 1 -o empty >/dev/null
+"$simulator" simulate gapflush --gap 4 --supersampling 1 -o empty >/dev/null
 cp empty/image_off.png trigger/a_empty.png
 cp empty/image_off.png trigger/c_empty.png
 for seed in 1 2 3; do
   for gap in 4 5; do
-    "$monosl" simulate gapflush --gap "$gap" --seed "$seed" --supersampling 1 --laser-off off -o "t$gap$seed" >/dev/null
+    "$simulator" simulate gapflush --gap "$gap" --seed "$seed" --supersampling 1 --laser-off off -o "t$gap$seed" >/dev/null
   done
   cp "t4$seed/image.png" "trigger/b_gap4_$seed.png"
   cp "t5$seed/image.png" "trigger/d_gap5_$seed.png"

@@ -8,8 +8,8 @@ monosl="$1"
 . "$(dirname "$0")/lib.sh"
 cd "$dir"
 
-"$monosl" simulate gapflush --gap 4 --supersampling 1 -o g1 >/dev/null
-"$monosl" simulate plane --supersampling 1 -o plane >/dev/null
+"$simulator" simulate gapflush --gap 4 --supersampling 1 -o g1 >/dev/null
+"$simulator" simulate plane --supersampling 1 -o plane >/dev/null
 
 # Poses no scan has: a turn of 1e308° would drop points without a word.
 printf 'image,tx,ty,tz,rx,ry,rz\nimage.png,0,0,0,1e308,0,0\n' >turn.csv
@@ -36,7 +36,7 @@ if built "the station"; then
 fi
 
 # A truth file with text where a number belongs names the file and the entry.
-"$monosl" simulate circles -o circles >/dev/null
+"$simulator" simulate circles -o circles >/dev/null
 python3 -c "
 import json
 t = json.load(open('circles/truth.json'))

@@ -6,8 +6,8 @@ set -eu
 monosl="$1"
 . "$(dirname "$0")/lib.sh"
 
-"$monosl" simulate sample_pattern --position S1 --seed 1 -o "$dir/s1a" >/dev/null
-"$monosl" simulate sample_pattern --position S1 --seed 2 -o "$dir/s1b" >/dev/null
+"$simulator" simulate sample_pattern --position S1 --seed 1 -o "$dir/s1a" >/dev/null
+"$simulator" simulate sample_pattern --position S1 --seed 2 -o "$dir/s1b" >/dev/null
 # A laser-off image given before the image it belongs to.
 "$monosl" gapflush --sensor "$dir/s1a/sensor.yaml" --json --background "$dir/s1a/image_off.png" "$dir/s1a/image.png" \
   --nominal-gap 10.2 --tol-gap 0.1 >"$dir/one.json"
@@ -24,7 +24,7 @@ grep -q '"images_used":2' "$dir/two.json"
 fails 'one --background per image' "$monosl" gapflush --sensor "$dir/s1a/sensor.yaml" --background "$dir/s1a/image_off.png" \
   "$dir/s1a/image.png" "$dir/s1b/image.png"
 
-"$monosl" simulate plane --angle 30.55 --seed 3 -o "$dir/plane" >/dev/null
+"$simulator" simulate plane --angle 30.55 --seed 3 -o "$dir/plane" >/dev/null
 "$monosl" surface --sensor "$dir/plane/sensor.yaml" --json --background "$dir/plane/image_off.png" "$dir/plane/image.png" >"$dir/plane.json"
 grep -q '"status":"ok"' "$dir/plane.json"
 near "$(number angle_deg "$dir/plane.json")" 30.55 0.05
@@ -40,5 +40,5 @@ fails 'choose quadratic or robust' "$monosl" surface --sensor "$dir/plane/sensor
 "$monosl" stripes --sensor "$dir/plane/sensor.yaml" --json --background "$dir/plane/image_off.png" "$dir/plane/image.png" >"$dir/stripes.json"
 test "$(grep -o '"plane":[0-4]' "$dir/stripes.json" | sort -u | wc -l)" -eq 5
 # A frame of the wrong size for the sensor: exit code 2 and the sizes named.
-"$monosl" simulate plane --sensor slip -o "$dir/small" >/dev/null
+"$simulator" simulate plane --sensor slip -o "$dir/small" >/dev/null
 fails '1280' "$monosl" gapflush --sensor "$dir/s1a/sensor.yaml" "$dir/small/image.png"

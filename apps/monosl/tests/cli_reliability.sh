@@ -7,8 +7,8 @@ monosl="$1"
 . "$(dirname "$0")/lib.sh"
 cd "$dir"
 
-"$monosl" simulate gapflush --gap 4 --supersampling 1 -o g1 >/dev/null
-"$monosl" simulate gapflush --gap 4.5 --supersampling 1 -o g2 >/dev/null
+"$simulator" simulate gapflush --gap 4 --supersampling 1 -o g1 >/dev/null
+"$simulator" simulate gapflush --gap 4.5 --supersampling 1 -o g2 >/dev/null
 
 # Two frames of one joint that disagree: an honest status, no number picked.
 "$monosl" gapflush --json g1/image.png g2/image.png >two.json

@@ -6,7 +6,7 @@ monosl="$1"
 . "$(dirname "$0")/lib.sh"
 
 for gap in 2.5 3.5 4.5 5.5; do
-  "$monosl" simulate gapflush --gap "$gap" --flush 0.4 --supersampling 1 --seed 3 -o "$dir/g$gap" >/dev/null
+  "$simulator" simulate gapflush --gap "$gap" --flush 0.4 --supersampling 1 --seed 3 -o "$dir/g$gap" >/dev/null
 done
 # Given out of order: the results come in the order given.
 "$monosl" gapflush --each --json --threads 2 "$dir/g4.5/image.png" "$dir/g2.5/image.png" "$dir/g5.5/image.png" "$dir/g3.5/image.png" \

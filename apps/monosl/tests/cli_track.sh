@@ -3,7 +3,7 @@
 set -eu
 monosl="$1"
 . "$(dirname "$0")/lib.sh"
-"$monosl" simulate ball_sequence -o "$dir" --frames 60 --occlusions 20:10 --illumination "" --viewpoint "" --radius 14 \
+"$simulator" simulate ball_sequence -o "$dir" --frames 60 --occlusions 20:10 --illumination "" --viewpoint "" --radius 14 \
   --width 320 --height 240 >/dev/null
 "$monosl" track --json --truth "$dir/truth.json" --overlay-video "$dir/track.avi" "$dir"/frame_*.png >"$dir/out.jsonl" 2>"$dir/err.txt"
 cat "$dir/err.txt"

@@ -19,6 +19,11 @@ finish() {
   rm -rf "$dir"
 }
 trap finish EXIT
+# The program that makes a test's simulated frames: $monosl, or MONOSL_TEST_SIMULATOR when set. The
+# sanitized run sets the release build's program: the frames are the same, the simulator runs sanitized
+# in its own unit tests and in the tests' bad-input checks, and the commands that measure the frames are
+# what the command-line tests check.
+simulator=${MONOSL_TEST_SIMULATOR:-$monosl}
 # A sanitized build runs several times slower: CMake sets MONOSL_TEST_TIME_SCALE,
 # and every time limit is that many times longer.
 scale=${MONOSL_TEST_TIME_SCALE:-1}

@@ -18,6 +18,8 @@ import urllib.request
 import pytest
 
 MONOSL = os.environ.get("MONOSL", "monosl")
+# The program that renders the tests' simulated frames (apps/monosl/tests/lib.sh says why it may differ).
+SIMULATOR = os.environ.get("MONOSL_TEST_SIMULATOR") or MONOSL
 PG_BIN = "/usr/lib/postgresql/15/bin"
 # A sanitized build runs several times slower: CMake sets MONOSL_TEST_TIME_SCALE, and
 # every wait for something to happen is that many times longer.
@@ -144,7 +146,7 @@ def demo(start_station):
 def simulate(folder, scene, *args):
     """Renders a built-in scene into a folder of its own; returns that folder."""
     out = os.path.join(folder, scene + "-" + str(len(os.listdir(folder))))
-    subprocess.run([MONOSL, "simulate", scene, *args, "-o", out], check=True, capture_output=True)
+    subprocess.run([SIMULATOR, "simulate", scene, *args, "-o", out], check=True, capture_output=True)
     return out
 
 

@@ -16,7 +16,7 @@ import cv2
 import numpy as np
 import pytest
 
-from conftest import MONOSL, free_port, patience, request
+from conftest import MONOSL, free_port, patience, request, simulate
 
 TOKEN = "test-token-0123456789abcdef"
 
@@ -213,7 +213,7 @@ def test_a_body_declared_too_large_is_refused_before_it_is_sent(demo):
 
 
 def test_an_upload_that_does_not_say_it_is_an_image_is_told_so(demo, folder):
-    png = open(os.path.join(simulate_joint(folder), "image.png"), "rb").read()
+    png = open(os.path.join(simulate(folder, "gapflush"), "image.png"), "rb").read()
     for head in [b"POST /api/modules/door/measure HTTP/1.1\r\nHost: x\r\n",
                  b"POST /api/modules/door/measure HTTP/1.1\r\nHost: x\r\nContent-Type: application/x-www-form-urlencoded\r\n"]:
         answer = raw_exchange(demo, head + f"Content-Length: {len(png)}\r\n\r\n".encode(), png)
@@ -267,8 +267,3 @@ def test_held_connections_do_not_starve_the_others(demo):
         for s in held:
             s.close()
 
-
-def simulate_joint(folder):
-    out = os.path.join(folder, "joint")
-    subprocess.run([MONOSL, "simulate", "gapflush", "-o", out], check=True, capture_output=True)
-    return out
