@@ -20,14 +20,23 @@ option(MONOSL_FUZZ "Build the libFuzzer targets in fuzz/ (clang; everything with
 # Objects already compiled with the same flags (another build folder, a rebuild after a clean) come from ccache.
 # Its base folder, the source tree, makes the paths in the compile commands relative, so that the build
 # folders (build/, build-minimal/, pip's build-pip/) share their objects.
+# The sanitized build's objects carry line tables, which name the folder compiled in: the source tree's
+# path is mapped out of them, and ccache leaves the folder and the fuzzers' ignorelist path out of its
+# hash (the list's content is hashed through MONOSL_COVERAGE_IGNORELIST_SHA1), so that a clone in
+# another folder shares them too.
 find_program(MONOSL_CCACHE ccache)
 if(MONOSL_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
-  set(CMAKE_CXX_COMPILER_LAUNCHER ${CMAKE_COMMAND} -E env CCACHE_BASEDIR=${PROJECT_SOURCE_DIR} ${MONOSL_CCACHE})
+  set(ccache_settings CCACHE_BASEDIR=${PROJECT_SOURCE_DIR})
+  if(MONOSL_SANITIZE OR MONOSL_FUZZ)
+    list(APPEND ccache_settings CCACHE_NOHASHDIR=1 "CCACHE_IGNOREOPTIONS=-fsanitize-coverage-ignorelist=*")
+  endif()
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CMAKE_COMMAND} -E env ${ccache_settings} ${MONOSL_CCACHE})
 endif()
 
 add_compile_options(-Wall -Wextra)
 if(MONOSL_SANITIZE OR MONOSL_FUZZ)
-  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer
+                      -ffile-prefix-map=${PROJECT_SOURCE_DIR}/=)
   add_link_options(-fsanitize=address,undefined)
 endif()
 # Time limits of the tests: under the sanitizers the same tests run several times slower.
