@@ -21,7 +21,7 @@ const char* ToString(StripeDirection direction);
 // across when it leans more to image x than to y (ties too), else down.
 StripeDirection StripeDirectionOf(const Eigen::Vector2d& along_image);
 
-// The laser frame a fan of planes defines (DESIGN.md "The laser frame"):
+// The laser frame a fan of planes defines (docs/design.md, "The laser frame"):
 // the planes share one line, the laser X axis, pointing the way the stripes
 // run in the image; the origin is the point on that axis nearest the camera
 // centre; Z lies in the middle of the fan, pointing at the scene; Y = Z × X.

@@ -116,8 +116,9 @@ Sensor Sensor::FromParts(SensorParts parts, std::vector<std::string>* warnings, 
   sensor.nominal_distance_mm_ = nominal.value_or(NominalDistanceAlongZ(sensor.camera_from_laser_));
   sensor.parts_ = std::move(parts);
 
-  // DESIGN.md: row 0 is the stripe nearest the top of the image (the left for
-  // stripes down the image) at the nominal working distance, then onwards.
+  // docs/design.md, "The laser frame": row 0 is the stripe nearest the top of
+  // the image (the left for stripes down the image) at the nominal working
+  // distance, then onwards.
   const bool across = sensor.stripe_direction_ == StripeDirection::kAcross;
   double previous = -1e300;
   for (int i = 0; i < sensor.plane_count(); ++i) {

@@ -7,7 +7,7 @@
 
 namespace monosl {
 
-// Reads a sensor file (DESIGN.md "The sensor file": OpenCV FileStorage YAML
+// Reads a sensor file (docs/formats.md, "The sensor file": OpenCV FileStorage YAML
 // or JSON). A camera file written by OpenCV's own calibration tools loads as
 // the camera part. Throws monosl::Error with a message that names the file,
 // the key and the problem; recoverable oddities go to `warnings`.
