@@ -101,7 +101,7 @@ ChessboardDetection DetectChessboard(const cv::Mat& image, BoardSize board) {
   // 640×480, and gives up as quickly on a frame without one. Its own
   // sub-pixel step (CALIB_CB_ACCURACY) would take ten times as long;
   // cornerSubPix at full size is quicker and more accurate
-  // (docs/benchmarks.md, "Board search").
+  // (docs/benchmarks.md, "Calibration boards").
   //
   // It grows the pattern to the whole board in view (CALIB_CB_LARGER): a
   // larger board holds the pattern asked for several times over, and one of
