@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "monosl/core/error.h"
+#include "monosl/core/sensor_design.h"
 #include "monosl/core/units.h"
 #include "monosl/sim/builtin_scenes.h"
 #include "monosl/sim/renderer.h"
@@ -81,6 +82,62 @@ TEST(GapFlushGauge, RoundedEdges) {
   // Measured as if sharp, the stripe ends on the arcs: the gap comes out too wide.
   const GapFlushResult as_sharp = GapFlushGauge(sensor, {}).Measure(r.frame.image);
   EXPECT_GT(as_sharp.gap_mm, 4.0 + 0.2);
+}
+
+// A dark metallic panel at high gain, tilted, with rounded edges: its
+// stripes are faint, and fainter still down the arcs. The laser-off frame
+// takes the room's light away; it must neither add its own noise nor cut
+// the difference off at 0, or the faint arcs are lost. The same frame
+// measures the same with it as without: within a few micrometres where the
+// stripes stand well out of the noise, and measured both ways, each within
+// the measurement's own noise of the truth, where they barely do (that
+// frame was `ambiguous` with its laser-off frame, measured without).
+// Full-size sensor: on the small one these stripes are lost in noise.
+TEST(GapFlushGauge, LaserOffFrameMeasuresTheSameAsWithout) {
+  const Sensor sensor = BuiltinSensor("thesis");
+  GapFlushOptions options;
+  options.edge = EdgeModel::kRadius;
+  options.edge_radius_mm = 2.0;
+  const GapFlushGauge gauge(sensor, options);
+  struct Case {
+    double laser_power, read_noise_electrons;
+    double agreement_mm;  // with against without the laser-off frame
+  };
+  for (const Case c : {Case{0.4, 40.0, 0.005}, Case{0.2, 60.0, 0.03}}) {
+    SCOPED_TRACE("laser power " + std::to_string(c.laser_power));
+    sim::RenderOptions dark;
+    dark.camera.gain = 3.0;
+    dark.camera.read_noise_electrons = c.read_noise_electrons;
+    dark.laser.power = c.laser_power;
+    const Rendered r = Render(sensor, "gapflush", {{"gap", "4"}, {"flush", "0.5"}, {"radius", "2"}, {"albedo", "0.12"}, {"tilt_x", "7"}}, dark);
+    const GapFlushResult without = gauge.Measure(r.frame.image);
+    const GapFlushResult with = gauge.Measure(r.frame.image, r.frame.laser_off);
+    for (const GapFlushResult* result : {&without, &with}) {
+      ASSERT_EQ(result->status, GapFlushStatus::kOk) << (result == &with ? "with" : "without") << " the laser-off frame: " << result->reason;
+      EXPECT_NEAR(result->gap_mm, 4.0, 0.025);
+      EXPECT_NEAR(result->flush_mm, 0.5, 0.025);
+    }
+    EXPECT_NEAR(with.gap_mm, without.gap_mm, c.agreement_mm);
+    EXPECT_NEAR(with.flush_mm, without.flush_mm, c.agreement_mm);
+  }
+}
+
+// A band of saturating glare across the stripes on the reference panel (a
+// room light mirrored in the paint): the stripes are cut there, and the cut
+// is taken neither for the joint nor for an edge.
+TEST(GapFlushGauge, SaturatedBandAcrossTheStripesIsNotAnEdge) {
+  const Sensor sensor = testing::SmallTestSensor();
+  const Rendered r = Render(sensor, "gapflush", {{"gap", "4"}, {"flush", "0.5"}});
+  const GapFlushGauge gauge(sensor, {});
+  const GapFlushResult clean = gauge.Measure(r.frame.image);
+  ASSERT_EQ(clean.status, GapFlushStatus::kOk) << clean.reason;
+  // A band narrower than the gap, far from the joint.
+  cv::Mat glare = r.frame.image.clone();
+  glare.colRange(glare.cols / 4, glare.cols / 4 + glare.cols / 30).setTo(255);
+  const GapFlushResult result = gauge.Measure(glare);
+  ExpectTruth(result, r);
+  EXPECT_NEAR(result.gap_mm, clean.gap_mm, 0.005);
+  EXPECT_NEAR(result.flush_mm, clean.flush_mm, 0.005);
 }
 
 TEST(GapFlushGauge, RotatedJointAndTiltedPanels) {

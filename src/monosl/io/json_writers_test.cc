@@ -26,6 +26,7 @@ stripe::StripeResult TwoPieceStripes() {
   r.background = 12.5;
   r.noise = 2;
   r.threshold = 30;
+  r.saturated_fraction = 0.125;
   r.stripe_sigma_px = 1.5;
   r.milliseconds = 4;
   stripe::StripePiece a;
@@ -60,7 +61,8 @@ stripe::StripeResult TwoPieceStripes() {
 TEST(JsonWriters, Stripes) {
   const json expected = json::parse(R"({
     "status": "ambiguous", "reason": "two assignments fit", "direction": "across", "roi": [10, 20, 300, 200],
-    "background": 12.5, "noise": 2.0, "threshold": 30.0, "stripe_sigma_px": 1.5, "milliseconds": 4.0, "laser_colour": "red",
+    "background": 12.5, "noise": 2.0, "threshold": 30.0, "stripe_sigma_px": 1.5, "saturated_fraction": 0.125, "milliseconds": 4.0,
+    "laser_colour": "red",
     "pieces": [
       {"plane": 2, "confidence": 1.0, "candidate_planes": [1, 2], "ends": [[9.5, 50.25], [11.5, 50.5]], "point_count": 2,
        "mean_intensity": 95.0, "mean_width_px": 1.5, "saturated_fraction": 0.0, "chain": 0, "points": [[10.0, 50.25], [11.0, 50.5]]},

@@ -45,6 +45,7 @@ json StripesToJson(const stripe::StripeResult& result, bool with_points) {
   out["background"] = result.background;
   out["noise"] = result.noise;
   out["threshold"] = result.threshold;
+  out["saturated_fraction"] = result.saturated_fraction;
   out["stripe_sigma_px"] = result.stripe_sigma_px;
   out["milliseconds"] = result.milliseconds;
   out["pieces"] = pieces;

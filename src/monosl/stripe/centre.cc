@@ -31,6 +31,8 @@ double LocalBackground(const cv::Mat& m, int x, int y, int half) {
                  Pixel<T>(m, x, y + half + 2));
 }
 
+constexpr double kFlankFloor = 0.05;  // flank pixels below this share of the clip level over the background are left out
+
 }  // namespace
 
 CentreEstimator::CentreEstimator(Estimator kind, double sigma_px, int max_value)
@@ -62,6 +64,7 @@ Centre CentreEstimator::EstimateT(const cv::Mat& signal, int x, int y0, int y1, 
       peak = y;
     }
   }
+  if (Pixel<T>(signal, x, peak) >= max_value_) return ClippedCentre<T>(signal, x, peak);
   const double background = LocalBackground<T>(signal, x, peak, window_);
   Centre c;
   switch (kind_) {
@@ -79,6 +82,71 @@ Centre CentreEstimator::EstimateT(const cv::Mat& signal, int x, int y0, int y1, 
   const double top = Pixel<T>(signal, x, peak);
   c.intensity = static_cast<float>(top - background);
   c.saturated = top >= max_value_;
+  return c;
+}
+
+// A clipped core's values are unknown, not bright: the centre is where a
+// Gaussian through the unclipped flanks either side peaks (least squares on
+// ln(v − background), each pixel weighted by (v − background)², Caruana's
+// weighting), or the clipped run's middle when the flanks leave too little
+// to fit. The local background is taken beyond the flanks.
+template <typename T>
+Centre CentreEstimator::ClippedCentre(const cv::Mat& signal, int x, int peak) const {
+  int first = peak, last = peak;
+  while (first > 0 && Pixel<T>(signal, x, first - 1) >= max_value_) --first;
+  while (last + 1 < signal.rows && Pixel<T>(signal, x, last + 1) >= max_value_) ++last;
+  const int reach = static_cast<int>(std::ceil(3.0 * sigma_));
+  const double background = 0.25 * (Pixel<T>(signal, x, first - reach - 1) + Pixel<T>(signal, x, first - reach - 2) +
+                                     Pixel<T>(signal, x, last + reach + 1) + Pixel<T>(signal, x, last + reach + 2));
+  const double middle = 0.5 * (first + last);
+  const double floor = kFlankFloor * (max_value_ - background);
+  // Normal equations of ln(v − b) = a0 + a1 t + a2 t², t = y − middle.
+  double m[3][3] = {}, r[3] = {};
+  int sides = 0;
+  for (const int side : {-1, 1}) {
+    bool any = false;
+    for (int k = 1; k <= reach; ++k) {
+      const int y = side < 0 ? first - k : last + k;
+      if (y < 0 || y >= signal.rows) break;
+      const double v = Pixel<T>(signal, x, y) - background;
+      if (v < floor) break;
+      const double t = y - middle, w = v * v, l = std::log(v);
+      const double powers[3] = {1.0, t, t * t};
+      for (int i = 0; i < 3; ++i) {
+        for (int j = 0; j < 3; ++j) m[i][j] += w * powers[i] * powers[j];
+        r[i] += w * powers[i] * l;
+      }
+      any = true;
+    }
+    sides += any;
+  }
+  Centre c;
+  c.ok = true;
+  c.x = x;
+  c.y = middle;
+  c.width = static_cast<float>(std::max(sigma_, 0.5 * (last - first + 1)));
+  c.intensity = static_cast<float>(max_value_ - background);
+  c.saturated = true;
+  if (sides < 2) return c;
+  // Cramer's rule on the 3×3 system.
+  auto det3 = [](const double a[3][3]) {
+    return a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1]) - a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0]) +
+           a[0][2] * (a[1][0] * a[2][1] - a[1][1] * a[2][0]);
+  };
+  const double d = det3(m);
+  if (std::abs(d) < 1e-12) return c;
+  double m1[3][3], m2[3][3];
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) m1[i][j] = m2[i][j] = m[i][j];
+    m1[i][1] = r[i];
+    m2[i][2] = r[i];
+  }
+  const double a1 = det3(m1) / d, a2 = det3(m2) / d;
+  if (!(a2 < 0)) return c;
+  const double offset = -a1 / (2.0 * a2);
+  if (std::abs(offset) > 0.5 * (last - first) + 1.0) return c;  // the fit strays beyond the clipped run
+  c.y = middle + offset;
+  c.width = static_cast<float>(std::sqrt(-0.5 / a2));
   return c;
 }
 

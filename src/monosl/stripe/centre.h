@@ -48,6 +48,7 @@ class CentreEstimator {
 
  private:
   template <typename T> Centre EstimateT(const cv::Mat& signal, int x, int y0, int y1, VerticalSumCache* cache) const;
+  template <typename T> Centre ClippedCentre(const cv::Mat& signal, int x, int peak) const;
   template <typename T> Centre CentreOfMass(const cv::Mat& signal, int x, int y, double background) const;
   template <typename T> Centre Gaussian3(const cv::Mat& signal, int x, int y, double background) const;
   template <typename T> Centre Steger(const cv::Mat& signal, int x, int y, double background, VerticalSumCache* cache) const;

@@ -318,6 +318,12 @@ StripeResult StripeExtractor::ExtractAlong(const cv::Mat& image, const cv::Mat& 
     chain.scatter_px *= laser.scale;
   }
   PiecesToImage(laser, &result.pieces);
+  size_t points = 0, saturated = 0;
+  for (const StripePiece& p : result.pieces) {
+    points += p.points.size();
+    for (const StripePoint& q : p.points) saturated += q.saturated;
+  }
+  result.saturated_fraction = points > 0 ? static_cast<double>(saturated) / static_cast<double>(points) : 0.0;
 
   const double min_chain_px = MinimumChainLength(result.direction == StripeDirection::kAcross ? image.cols : image.rows, options_);
   if (sensor_ && !result.pieces.empty()) DecideLaserLines(*sensor_, options_, &result);

@@ -321,3 +321,90 @@ TEST(StripeExtractor, LeavesTheCallersImagesAlone) {
 
 }  // namespace
 }  // namespace monosl::stripe
+
+namespace monosl::stripe {
+namespace {
+
+// Two sloping lines, one clipped for all its length (its peak ten times the
+// clip level), one not: the clipped line's centres are as true as the
+// other's, and the result says which share of the stripe points is clipped.
+TEST(StripeExtractor, ClippedLineCentresAndTheirShare) {
+  SyntheticLine clipped, clear;
+  clipped.y0 = 80.5;
+  clipped.slope = 0.031;
+  clipped.amplitude = 2400;
+  clear.y0 = 200.25;
+  clear.slope = 0.031;
+  clear.amplitude = 120;
+  for (SyntheticLine* l : {&clipped, &clear}) {
+    l->x_start = 20;
+    l->x_end = 620;
+    l->sigma = 1.6;
+  }
+  const cv::Mat image = MakeSyntheticStripes(640, 300, {clipped, clear}, 12.0, 2.0, 5, CV_8U);
+  StripeOptions o;
+  o.direction = StripeDirection::kAcross;
+  const StripeResult r = StripeExtractor(o).Extract(image);
+  ASSERT_EQ(r.status, StripeStatus::kOk) << r.reason;
+  double worst[2] = {0, 0};
+  size_t counts[2] = {0, 0}, saturated[2] = {0, 0};
+  for (const StripePiece& p : r.pieces) {
+    for (const StripePoint& q : p.points) {
+      const int k = std::abs(q.pixel.y() - clipped.CentreAt(q.pixel.x())) < 5 ? 0 : 1;
+      const SyntheticLine& line = k == 0 ? clipped : clear;
+      worst[k] = std::max(worst[k], std::abs(q.pixel.y() - line.CentreAt(q.pixel.x())));
+      ++counts[k];
+      saturated[k] += q.saturated;
+    }
+  }
+  EXPECT_GT(counts[0], 550u);
+  EXPECT_GT(counts[1], 550u);
+  EXPECT_EQ(saturated[0], counts[0]);
+  EXPECT_EQ(saturated[1], 0u);
+  EXPECT_LT(worst[0], 0.1) << "clipped line";
+  EXPECT_LT(worst[1], 0.2) << "clear line, noise σ 2 at amplitude 120";
+  EXPECT_NEAR(r.saturated_fraction, static_cast<double>(counts[0]) / (counts[0] + counts[1]), 1e-9);
+  EXPECT_NEAR(r.saturated_fraction, 0.5, 0.05);
+}
+
+}  // namespace
+}  // namespace monosl::stripe
+
+namespace monosl::stripe {
+namespace {
+
+// A saturated band of glare (a room light mirrored in the paint) across two
+// lines: its clipped columns hold no stripe, however the line's own clipped
+// core would be told apart, so the lines are interrupted there; either side
+// they are found as before, and nothing is found in the band.
+TEST(StripeExtractor, SaturatedBandInterruptsTheLines) {
+  std::vector<SyntheticLine> lines(2);
+  lines[0].y0 = 100.3;
+  lines[1].y0 = 190.6;
+  for (SyntheticLine& l : lines) {
+    l.slope = 0.02;
+    l.x_start = 20;
+    l.x_end = 620;
+    l.amplitude = 150;
+    l.sigma = 1.6;
+  }
+  cv::Mat image = MakeSyntheticStripes(640, 300, lines, 12.0, 2.0, 9, CV_8U);
+  const int band_from = 300, band_to = 345;
+  image.colRange(band_from, band_to + 1).setTo(255);
+  StripeOptions o;
+  o.direction = StripeDirection::kAcross;
+  const StripeResult r = StripeExtractor(o).Extract(image);
+  ASSERT_EQ(r.status, StripeStatus::kOk) << r.reason;
+  int in_band = 0, on_lines = 0;
+  for (const StripePiece& p : r.pieces) {
+    for (const StripePoint& q : p.points) {
+      if (q.pixel.x() >= band_from - 0.5 && q.pixel.x() <= band_to + 0.5) ++in_band;
+      for (const SyntheticLine& l : lines) on_lines += std::abs(q.pixel.y() - l.CentreAt(q.pixel.x())) < 0.3;
+    }
+  }
+  EXPECT_EQ(in_band, 0);
+  EXPECT_GT(on_lines, 2 * (600 - (band_to - band_from + 1)) - 40);
+}
+
+}  // namespace
+}  // namespace monosl::stripe

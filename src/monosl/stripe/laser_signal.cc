@@ -3,6 +3,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <optional>
 #include <string>
 #include <vector>
@@ -18,6 +19,9 @@ constexpr double kColourNoise = 6.0;  // a colour's light stands out when it is 
 constexpr double kRivalColour = 0.2;  // … and a rival colour when also this share of the brightest colour's
 constexpr int kMinCoreClosePx = 5, kCoreCloseDivisor = 100;  // dips this wide (px, or share of the image) in a profile are closed
 constexpr int kCloseChunk = 128;       // work columns per chunk whose stripe profiles are closed or left
+constexpr int kLaserOffMedianPx = 3;    // the laser-off frame's noise is taken out by a median this wide
+constexpr double kPedestalNoise = 4.0;  // a laser-off difference's pedestal: this many noise σ of the difference …
+constexpr int kMaxPedestalDivisor = 8;   // … at most this share of full scale
 constexpr double kCloseLevel = 0.1;    // a chunk holds a stripe when its largest value stands this share of the way
                                        // from the chunks' median to their top
 
@@ -46,6 +50,7 @@ struct Frame {
   const cv::Mat& background;
   BayerPattern bayer;
   Balance balance;
+  int pedestal = 0;  // added to the laser-on minus laser-off difference, so its noise is not cut off at 0
   int work_width() const { return bayer != BayerPattern::kNone ? image.cols / 2 : image.cols; }
   int work_height() const { return bayer != BayerPattern::kNone ? image.rows / 2 : image.rows; }
   bool colour() const { return image.channels() > 1 || bayer != BayerPattern::kNone; }
@@ -90,7 +95,7 @@ class RowMaker {
   void Make(int y, T* out, T* chunk_maxima = nullptr) {
     if (!f_.colour()) {
       if (f_.background.empty()) std::copy_n(f_.image.ptr<T>(y), width_, out);
-      else rows::Difference(f_.image.ptr<T>(y), f_.background.ptr<T>(y), width_, out);
+      else rows::DifferenceOnPedestal(f_.image.ptr<T>(y), f_.background.ptr<T>(y), width_, f_.pedestal, f_.max_value(), out);
       return;
     }
     const rows::SourceRows<T> source = Source(y);
@@ -122,7 +127,7 @@ class RowMaker {
     const int count = f_.bayer != BayerPattern::kNone ? 2 : 1;
     for (int k = 0; k < count; ++k) {
       T* difference = raw_.data() + static_cast<size_t>(k) * raw_width_;
-      rows::Difference(s.rows[k], f_.background.ptr<T>(count * y + k), raw_width_, difference);
+      rows::DifferenceOnPedestal(s.rows[k], f_.background.ptr<T>(count * y + k), raw_width_, f_.pedestal, f_.max_value(), difference);
       s.rows[k] = difference;
     }
     return s;
@@ -160,6 +165,42 @@ Contrast MeasureContrast(const Frame& f, Rule rule, LaserColour colour) {
   c.level = values.Quantile(0.999) - values.Quantile(0.5);
   c.noise = std::max(0.5, differences.Quantile(0.5) / 0.954);
   return c;
+}
+
+// The pedestal the laser-off frame is subtracted on: four times the noise
+// of the difference, which is the laser-on frame's (the laser-off frame is
+// quietened first, QuietLaserOff), from neighbouring values of its noisiest
+// channel; at most an 8th of full scale. A difference clipped at 0 keeps
+// only the positive half of the noise beside a faint stripe, which raises
+// the noise measured from it, so the threshold, and biases the stripe's
+// local background and its centre; a larger pedestal would show more of
+// where the laser-off frame holds light the laser-on one does not (a lamp, a
+// person moving between the exposures) as a slope under the stripes.
+template <typename T>
+int MeasurePedestal(const Frame& f) {
+  const bool mosaic = f.bayer != BayerPattern::kNone;
+  const int channels = f.image.channels();
+  std::vector<ValueHistogram> differences(mosaic ? 4 : channels, ValueHistogram(f.max_value()));  // per channel or site
+  const int step = std::max(1, f.image.rows / 64);
+  const int neighbour = mosaic ? 2 : channels;  // the next value of the same channel or site
+  const int stride = mosaic ? 7 : 3 * channels;  // odd in a mosaic, so both sites of a row are sampled
+  const int values_per_row = f.image.cols * channels;
+  for (int y = step / 2; y < f.image.rows; y += step) {
+    const T* row = f.image.ptr<T>(y);
+    for (int x = 0; x + neighbour + channels <= values_per_row; x += stride) {
+      for (int c = 0; c < channels; ++c) {
+        const int which = mosaic ? 2 * (y % 2) + x % 2 : c;
+        differences[which].Add(std::abs(static_cast<int>(row[x + c + neighbour]) - static_cast<int>(row[x + c])));
+      }
+    }
+  }
+  // The noisiest channel's: |a − b| of two pixels with noise σ has median 0.954 σ.
+  // In steps of a 256th of full scale, so an 8-bit frame and its 16-bit copy get the same pedestal.
+  const int unit = (f.max_value() + 1) / 256;
+  double noise = 0.5 * unit;
+  for (const ValueHistogram& d : differences) noise = std::max(noise, d.Quantile(0.5) / 0.954);
+  const int steps = static_cast<int>(std::ceil(kPedestalNoise * noise / unit));
+  return std::min(steps * unit, (f.max_value() + 1) / kMaxPedestalDivisor);
 }
 
 // The room light's balance: gains that bring each channel's upper quartile
@@ -258,6 +299,7 @@ template <typename T>
 LaserSignal Prepare(Frame f, LaserColour requested, bool transpose) {
   LaserSignal out;
   if (f.colour() && f.background.empty()) f.balance = MeasureBalance<T>(f);
+  if (!f.background.empty()) f.pedestal = MeasurePedestal<T>(f);
   out.max_value = f.max_value();
   Rule rule = f.background.empty() ? Rule::kChromatic : Rule::kDifference;
   LaserColour colour = requested;
@@ -268,7 +310,7 @@ LaserSignal Prepare(Frame f, LaserColour requested, bool transpose) {
   }
   if (colour == LaserColour::kWhite) rule = Rule::kWhite;
   out.colour = colour;
-  out.clipped = !f.background.empty() || rule == Rule::kChromatic;
+  out.clipped = rule == Rule::kChromatic;
 
   const int width = f.work_width(), height = f.work_height();
   cv::Mat signal;
@@ -302,16 +344,48 @@ LaserSignal Prepare(Frame f, LaserColour requested, bool transpose) {
   return out;
 }
 
+// The laser-off frame with its noise removed: what it holds that matters
+// (the room's light on the scene) is the same in the laser-on frame and
+// changes over more than a few pixels, but subtracted as it is its noise
+// adds to the laser-on frame's, doubling the variance beside a faint stripe
+// (a dark panel at high gain, the far side of a rounded edge): fainter
+// stripes than without it would be lost. A 3×3 median (per site of a Bayer
+// mosaic) keeps the steps of the room's light (a panel's edge) and takes out
+// the noise.
+cv::Mat QuietLaserOff(const cv::Mat& background, BayerPattern bayer) {
+  if (background.empty()) return background;
+  cv::Mat quiet;
+  if (bayer == BayerPattern::kNone) {
+    cv::medianBlur(background, quiet, kLaserOffMedianPx);
+    return quiet;
+  }
+  // Each row parity of the mosaic as an image of two-value pixels (its two sites), split, quietened, merged back.
+  quiet.create(background.size(), background.type());
+  const int pair_type = CV_MAKETYPE(background.depth(), 2);
+  for (int dy = 0; dy < 2; ++dy) {
+    const cv::Mat rows(background.rows / 2, background.cols / 2, pair_type, const_cast<uchar*>(background.ptr(dy)), 2 * background.step);
+    cv::Mat quiet_rows(background.rows / 2, background.cols / 2, pair_type, quiet.ptr(dy), 2 * quiet.step);
+    std::vector<cv::Mat> sites;
+    cv::split(rows, sites);
+    for (cv::Mat& site : sites) cv::medianBlur(site.clone(), site, kLaserOffMedianPx);
+    cv::merge(sites, quiet_rows);
+  }
+  return quiet;
+}
+
 }  // namespace
 
 std::vector<LaserColour> LaserColourCandidates(const cv::Mat& image, const cv::Mat& background, BayerPattern bayer) {
   if (image.empty() || (image.channels() == 1 && bayer == BayerPattern::kNone)) return {LaserColour::kWhite};
-  Frame f{image, background, bayer, {}};
+  const cv::Mat quiet_background = QuietLaserOff(background, bayer);
+  Frame f{image, quiet_background, bayer, {}};
   if (image.depth() == CV_8U) {
     if (background.empty()) f.balance = MeasureBalance<uint8_t>(f);
+    else f.pedestal = MeasurePedestal<uint8_t>(f);
     return CandidateColours<uint8_t>(f);
   }
   if (background.empty()) f.balance = MeasureBalance<uint16_t>(f);
+  else f.pedestal = MeasurePedestal<uint16_t>(f);
   return CandidateColours<uint16_t>(f);
 }
 
@@ -341,7 +415,8 @@ LaserSignal PrepareLaserSignal(const cv::Mat& image, const cv::Mat& background, 
       throw Error("stripes: a Bayer (raw) frame needs an even width and height, got " + Describe(image));
     }
   }
-  const Frame frame{image, background, bayer, {}};
+  const cv::Mat quiet_background = QuietLaserOff(background, bayer);
+  const Frame frame{image, quiet_background, bayer, {}};
   return image.depth() == CV_8U ? Prepare<uint8_t>(frame, colour, transpose) : Prepare<uint16_t>(frame, colour, transpose);
 }
 

@@ -11,8 +11,9 @@ namespace monosl::stripe {
 
 // The single-channel 8- or 16-bit image the extractor works on: the laser's
 // light, made in one pass over the frame.
-//   mono frames         as they are (minus the laser-off frame, thesis 2.3.2)
-//   colour frames       with a laser-off frame: the laser's channel minus its laser-off value;
+//   mono frames         as they are (minus the laser-off frame, thesis 2.3.2, on a pedestal:
+//                       the difference's noise is kept whole, never cut off at 0)
+//   colour frames       with a laser-off frame: the laser's channel minus its laser-off value, on a pedestal;
 //                       without: its chromatic contrast, the laser's channel minus the brighter
 //                       of the other two, which removes white and grey room light
 //   Bayer (raw) frames  the same from the laser colour's own sites, one value per 2×2 cell
@@ -25,7 +26,7 @@ struct LaserSignal {
   Eigen::Vector2d site{0, 0};      // image position of the first cell's sample (Bayer)
   int max_value = 255;             // saturation level of the input
   LaserColour colour = LaserColour::kWhite;  // the light that was taken
-  bool clipped = false;            // a difference clipped at 0: a laser-off frame subtracted, or a colour's excess
+  bool clipped = false;            // a difference clipped at 0: a colour's excess over the others
 
   // Image pixel of a work-image position (column, row of the work image).
   Eigen::Vector2d ToImage(double work_x, double work_y) const;

@@ -114,10 +114,10 @@ void ChunkMaxima(const T* row, int width, int chunk, T* maxima) {
   }
 }
 
-// max(0, a − b).
+// a − b on a pedestal: a − b + pedestal, within [0, top].
 template <typename T>
-MONOSL_ROW_KERNEL void Difference(const T* a, const T* b, int width, T* out) {
-  for (int i = 0; i < width; ++i) out[i] = static_cast<T>(a[i] > b[i] ? a[i] - b[i] : 0);
+MONOSL_ROW_KERNEL void DifferenceOnPedestal(const T* a, const T* b, int width, int pedestal, int top, T* out) {
+  for (int i = 0; i < width; ++i) out[i] = static_cast<T>(std::clamp(static_cast<int>(a[i]) - static_cast<int>(b[i]) + pedestal, 0, top));
 }
 
 // A gain of the chromatic rule in fixed point, in units of 1/256.

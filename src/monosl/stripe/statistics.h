@@ -35,9 +35,8 @@ struct FrameLevels {
   double bright_level = 0;  // the level above which `bright_fraction` of the sample lies (thesis rule)
 };
 
-// `clipped`: the signal is a difference clipped at 0 (a laser-off frame
-// subtracted, or a colour's excess over the others), whose noise shows only
-// where it stayed positive.
+// `clipped`: the signal is a difference clipped at 0 (a colour's excess over
+// the others), whose noise shows only where it stayed positive.
 FrameLevels MeasureLevels(const cv::Mat& signal, const cv::Rect& region, double bright_fraction, bool clipped = false);
 
 // The detection threshold (thesis 5.3.2, or the adaptive rule), at least one level above the background.

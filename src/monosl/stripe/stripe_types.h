@@ -144,6 +144,7 @@ struct StripeResult {
   StripeDirection direction = StripeDirection::kAcross;
   cv::Rect roi;
   double background = 0, noise = 0, threshold = 0, stripe_sigma_px = 0;
+  double saturated_fraction = 0;  // share of all stripe points whose core is clipped (their centres come from the flanks)
   double milliseconds = 0;
 };
 
