@@ -62,7 +62,10 @@ cv::Mat FaceWithoutLine(const cv::Mat& image, StripeDirection direction) {
 }  // namespace
 
 std::optional<LaserLine> FindLaserLine(const cv::Mat& image, const Sensor& sensor) {
-  const stripe::StripeExtractor extractor({}, &sensor);
+  // The face is a model made from the frame, not a laser-off frame: subtracted as it is (BackgroundKind).
+  stripe::StripeOptions options;
+  options.background = stripe::BackgroundKind::kModel;
+  const stripe::StripeExtractor extractor(options, &sensor);
   const stripe::StripeResult stripes = extractor.Extract(image, FaceWithoutLine(image, sensor.stripe_direction()));
   if (stripes.pieces.empty()) return std::nullopt;
   // The seed: the stripe decided to be the laser line (a chain that looks like a stripe), the

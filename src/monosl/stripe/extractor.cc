@@ -270,7 +270,7 @@ StripeResult StripeExtractor::Extract(const cv::Mat& image, const cv::Mat& backg
   // out (a hand or a red part stands out too), each direction; the result
   // with the longer stripes is kept.
   const std::vector<LaserColour> colours =
-      colour == LaserColour::kAuto ? LaserColourCandidates(image, background, options_.bayer) : std::vector<LaserColour>{colour};
+      colour == LaserColour::kAuto ? LaserColourCandidates(image, background, options_.bayer, options_.background) : std::vector<LaserColour>{colour};
   const std::vector<StripeDirection> directions =
       direction ? std::vector<StripeDirection>{*direction} : std::vector<StripeDirection>{StripeDirection::kAcross, StripeDirection::kDown};
   StripeResult result;
@@ -294,7 +294,8 @@ StripeResult StripeExtractor::ExtractAlong(const cv::Mat& image, const cv::Mat& 
                                            StripeDirection direction) const {
   StripeResult result;
   result.direction = direction;
-  const LaserSignal laser = PrepareLaserSignal(image, background, colour, options_.bayer, direction == StripeDirection::kDown);
+  const LaserSignal laser = PrepareLaserSignal(image, background, colour, options_.bayer, direction == StripeDirection::kDown,
+                                                 options_.background);
   result.laser_colour = laser.colour;
   const cv::Mat& signal = laser.signal;
 

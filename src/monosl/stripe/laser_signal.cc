@@ -50,6 +50,7 @@ struct Frame {
   const cv::Mat& background;
   BayerPattern bayer;
   Balance balance;
+  BackgroundKind kind = BackgroundKind::kLaserOffFrame;
   int pedestal = 0;  // added to the laser-on minus laser-off difference, so its noise is not cut off at 0
   int work_width() const { return bayer != BayerPattern::kNone ? image.cols / 2 : image.cols; }
   int work_height() const { return bayer != BayerPattern::kNone ? image.rows / 2 : image.rows; }
@@ -299,7 +300,8 @@ template <typename T>
 LaserSignal Prepare(Frame f, LaserColour requested, bool transpose) {
   LaserSignal out;
   if (f.colour() && f.background.empty()) f.balance = MeasureBalance<T>(f);
-  if (!f.background.empty()) f.pedestal = MeasurePedestal<T>(f);
+  const bool laser_off = !f.background.empty() && f.kind == BackgroundKind::kLaserOffFrame;
+  if (laser_off) f.pedestal = MeasurePedestal<T>(f);
   out.max_value = f.max_value();
   Rule rule = f.background.empty() ? Rule::kChromatic : Rule::kDifference;
   LaserColour colour = requested;
@@ -310,7 +312,8 @@ LaserSignal Prepare(Frame f, LaserColour requested, bool transpose) {
   }
   if (colour == LaserColour::kWhite) rule = Rule::kWhite;
   out.colour = colour;
-  out.clipped = rule == Rule::kChromatic;
+  // A frame minus a model of it (never above it) is one-sided, as a difference clipped at 0 is.
+  out.clipped = rule == Rule::kChromatic || (!f.background.empty() && !laser_off);
 
   const int width = f.work_width(), height = f.work_height();
   cv::Mat signal;
@@ -375,17 +378,18 @@ cv::Mat QuietLaserOff(const cv::Mat& background, BayerPattern bayer) {
 
 }  // namespace
 
-std::vector<LaserColour> LaserColourCandidates(const cv::Mat& image, const cv::Mat& background, BayerPattern bayer) {
+std::vector<LaserColour> LaserColourCandidates(const cv::Mat& image, const cv::Mat& background, BayerPattern bayer, BackgroundKind kind) {
   if (image.empty() || (image.channels() == 1 && bayer == BayerPattern::kNone)) return {LaserColour::kWhite};
-  const cv::Mat quiet_background = QuietLaserOff(background, bayer);
-  Frame f{image, quiet_background, bayer, {}};
+  const bool laser_off = !background.empty() && kind == BackgroundKind::kLaserOffFrame;
+  const cv::Mat used_background = laser_off ? QuietLaserOff(background, bayer) : background;
+  Frame f{image, used_background, bayer, {}, kind};
   if (image.depth() == CV_8U) {
     if (background.empty()) f.balance = MeasureBalance<uint8_t>(f);
-    else f.pedestal = MeasurePedestal<uint8_t>(f);
+    else if (laser_off) f.pedestal = MeasurePedestal<uint8_t>(f);
     return CandidateColours<uint8_t>(f);
   }
   if (background.empty()) f.balance = MeasureBalance<uint16_t>(f);
-  else f.pedestal = MeasurePedestal<uint16_t>(f);
+  else if (laser_off) f.pedestal = MeasurePedestal<uint16_t>(f);
   return CandidateColours<uint16_t>(f);
 }
 
@@ -395,7 +399,7 @@ Eigen::Vector2d LaserSignal::ToImage(double work_x, double work_y) const {
 }
 
 LaserSignal PrepareLaserSignal(const cv::Mat& image, const cv::Mat& background, LaserColour colour, BayerPattern bayer,
-                               bool transpose) {
+                               bool transpose, BackgroundKind kind) {
   if (image.empty()) throw Error("stripes: the image is empty");
   if (image.depth() != CV_8U && image.depth() != CV_16U) {
     throw Error("stripes: images must be 8- or 16-bit, got " + Describe(image));
@@ -415,8 +419,9 @@ LaserSignal PrepareLaserSignal(const cv::Mat& image, const cv::Mat& background, 
       throw Error("stripes: a Bayer (raw) frame needs an even width and height, got " + Describe(image));
     }
   }
-  const cv::Mat quiet_background = QuietLaserOff(background, bayer);
-  const Frame frame{image, quiet_background, bayer, {}};
+  // A model of the scene has no noise to take out.
+  const cv::Mat used_background = kind == BackgroundKind::kLaserOffFrame ? QuietLaserOff(background, bayer) : background;
+  const Frame frame{image, used_background, bayer, {}, kind};
   return image.depth() == CV_8U ? Prepare<uint8_t>(frame, colour, transpose) : Prepare<uint16_t>(frame, colour, transpose);
 }
 

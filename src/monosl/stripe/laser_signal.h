@@ -6,6 +6,7 @@
 
 #include "monosl/core/bayer.h"
 #include "monosl/core/laser_colour.h"
+#include "monosl/stripe/stripe_types.h"
 
 namespace monosl::stripe {
 
@@ -26,7 +27,8 @@ struct LaserSignal {
   Eigen::Vector2d site{0, 0};      // image position of the first cell's sample (Bayer)
   int max_value = 255;             // saturation level of the input
   LaserColour colour = LaserColour::kWhite;  // the light that was taken
-  bool clipped = false;            // a difference clipped at 0: a colour's excess over the others
+  bool clipped = false;            // a difference clipped at 0: a colour's excess over the others, or the
+                                   // frame minus a model of it (BackgroundKind::kModel)
 
   // Image pixel of a work-image position (column, row of the work image).
   Eigen::Vector2d ToImage(double work_x, double work_y) const;
@@ -40,11 +42,12 @@ struct LaserSignal {
 // stands out most from the other two colours'; on a frame whose channels hold
 // the same light it takes white.
 LaserSignal PrepareLaserSignal(const cv::Mat& image, const cv::Mat& background, LaserColour colour, BayerPattern bayer,
-                               bool transpose);
+                               bool transpose, BackgroundKind kind = BackgroundKind::kLaserOffFrame);
 
 // The colours a frame's laser may be, the likeliest first (white for mono
 // frames): the colours whose light stands out; PrepareLaserSignal's kAuto
 // takes the first. Expects a frame PrepareLaserSignal accepts.
-std::vector<LaserColour> LaserColourCandidates(const cv::Mat& image, const cv::Mat& background, BayerPattern bayer);
+std::vector<LaserColour> LaserColourCandidates(const cv::Mat& image, const cv::Mat& background, BayerPattern bayer,
+                                               BackgroundKind kind = BackgroundKind::kLaserOffFrame);
 
 }  // namespace monosl::stripe

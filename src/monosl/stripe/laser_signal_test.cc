@@ -157,5 +157,35 @@ TEST(LaserSignal, SaturatedCoreOfAColourLine) {
   EXPECT_LT(std::sqrt(sum2 / n), 0.3);
 }
 
+// A background that is a model of the scene made from the frame (an opening,
+// nowhere above it) has no noise to take out and no negative half of a
+// difference to keep: it is subtracted as it is, and the signal says it is
+// one-sided. A camera's laser-off frame of the same noise is subtracted
+// quietened and on a pedestal, its difference two-sided.
+TEST(LaserSignal, AModelBackgroundIsSubtractedAsItIs) {
+  cv::Mat frame(96, 128, CV_8UC1), laser_off(96, 128, CV_8UC1);
+  cv::randn(frame, 40, 4);
+  cv::randn(laser_off, 40, 4);
+  frame.rowRange(47, 50).setTo(200);  // a stripe across
+  cv::Mat model;
+  cv::morphologyEx(frame, model, cv::MORPH_OPEN, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(1, 15)));
+
+  const LaserSignal over_model = PrepareLaserSignal(frame, model, LaserColour::kAuto, BayerPattern::kNone, false, BackgroundKind::kModel);
+  cv::Mat expected;
+  cv::subtract(frame, model, expected);
+  EXPECT_EQ(cv::norm(over_model.signal, expected, cv::NORM_INF), 0.0);
+  EXPECT_TRUE(over_model.clipped);
+
+  const LaserSignal over_laser_off = PrepareLaserSignal(frame, laser_off, LaserColour::kAuto, BayerPattern::kNone, false);
+  EXPECT_FALSE(over_laser_off.clipped);
+  // Away from the stripe the difference sits on its pedestal (4 σ of the noise), its noise whole below it.
+  cv::Mat away = over_laser_off.signal.rowRange(0, 40).clone().reshape(1, 1);
+  cv::sort(away, away, cv::SORT_EVERY_ROW | cv::SORT_ASCENDING);
+  const double median = away.at<uint8_t>(0, away.cols / 2), low = away.at<uint8_t>(0, away.cols / 50);
+  EXPECT_NEAR(median, 16.0, 3.0);
+  EXPECT_GT(low, 0.0) << "the difference's noise is not cut off at 0";
+  EXPECT_LT(low, median - 4.0);
+}
+
 }  // namespace
 }  // namespace monosl::stripe

@@ -24,6 +24,15 @@ enum class ThresholdRule {
   kThesis,    // thesis 5.3.2 step 3: the brightest `bright_fraction` of the ROI pass
 };
 
+// What the background given with a frame is.
+enum class BackgroundKind {
+  kLaserOffFrame,  // a camera frame of the same view without the laser: as noisy as the frame, subtracted
+                   // quietened and on a pedestal so that the difference keeps its noise whole
+  kModel,          // the scene without the laser made from the frame itself (say, an opening across the
+                   // stripes): noise-free and nowhere above the frame, subtracted as it is, the
+                   // difference one-sided like one clipped at 0
+};
+
 const char* ToString(Estimator estimator);
 Estimator EstimatorFromString(const std::string& name);  // throws monosl::Error
 
@@ -32,6 +41,7 @@ struct StripeOptions {
   // detected from the frame. Mono images are used as they are.
   std::optional<LaserColour> laser_colour;
   BayerPattern bayer = BayerPattern::kNone;  // a raw single-channel frame with this colour filter layout
+  BackgroundKind background = BackgroundKind::kLaserOffFrame;  // what Extract's background is
   Estimator estimator = Estimator::kSteger;
   // Stripe direction; unset = from the sensor, or detected from the image.
   std::optional<StripeDirection> direction;
