@@ -19,7 +19,6 @@ constexpr double kColourNoise = 6.0;  // a colour's light stands out when it is 
 constexpr double kRivalColour = 0.2;  // … and a rival colour when also this share of the brightest colour's
 constexpr int kMinCoreClosePx = 5, kCoreCloseDivisor = 100;  // dips this wide (px, or share of the image) in a profile are closed
 constexpr int kCloseChunk = 128;       // work columns per chunk whose stripe profiles are closed or left
-constexpr int kLaserOffMedianPx = 3;    // the laser-off frame's noise is taken out by a median this wide
 constexpr double kPedestalNoise = 4.0;  // a laser-off difference's pedestal: this many noise σ of the difference …
 constexpr int kMaxPedestalDivisor = 8;   // … at most this share of full scale
 constexpr double kCloseLevel = 0.1;    // a chunk holds a stripe when its largest value stands this share of the way
@@ -58,14 +57,14 @@ struct Frame {
   int max_value() const { return image.depth() == CV_8U ? 255 : 65535; }
 };
 
-// The rows of a frame behind work row y: one row, or a Bayer frame's two.
+// The rows of an image behind work row y: one row, or a Bayer frame's two.
 template <typename T>
-rows::SourceRows<T> FrameRows(const Frame& f, int y) {
+rows::SourceRows<T> FrameRows(const cv::Mat& image, BayerPattern bayer, int y) {
   rows::SourceRows<T> s;
-  s.channels = f.image.channels();
-  s.bayer = f.bayer;
-  const int count = f.bayer != BayerPattern::kNone ? 2 : 1;
-  for (int k = 0; k < count; ++k) s.rows[k] = f.image.ptr<T>(count * y + k);
+  s.channels = image.channels();
+  s.bayer = bayer;
+  const int count = bayer != BayerPattern::kNone ? 2 : 1;
+  for (int k = 0; k < count; ++k) s.rows[k] = image.ptr<T>(count * y + k);
   return s;
 }
 
@@ -76,9 +75,23 @@ std::pair<LaserColour, LaserColour> Others(LaserColour c) {
   return {LaserColour::kRed, LaserColour::kGreen};
 }
 
-// Work rows of a frame under a rule and colour. A laser-off frame is
-// subtracted from the raw rows first (stride 1, every channel or site),
-// then the rule picks or combines the colours.
+// Work rows of a frame under a rule and colour. With a background, the rule
+// picks (or averages, for white) the colour from the frame and from the
+// background alike, and the background's work row is subtracted.
+//
+// A camera's laser-off frame is quietened as it is subtracted: what it holds
+// that matters (the room's light on the scene) is the same in the laser-on
+// frame and changes over more than a few pixels, but subtracted as it is its
+// noise adds to the laser-on frame's, doubling the variance beside a faint
+// stripe (a dark panel at high gain, the far side of a rounded edge), and
+// fainter stripes than without it would be lost. Each of its work values is
+// replaced by the 3×3 median of the work image (the same channel or Bayer
+// site), which keeps the steps of the room's light (a panel's edge) and
+// takes out the noise (variance ×0.17 for white noise). The median is made
+// per row as the rows are subtracted, from three work rows sorted column by
+// column (SortRows, DifferenceOverMedianOnPedestal): some twenty vectorised
+// min/max operations per work value, no copy of the frame, only the laser's
+// colour quietened, and only the sampled rows when a contrast is measured.
 template <typename T>
 class RowMaker {
  public:
@@ -87,25 +100,25 @@ class RowMaker {
         rule_(rule),
         colour_(colour),
         width_(f.work_width()),
-        raw_width_(f.image.cols * f.image.channels()),
+        quiet_(!f.background.empty() && f.kind == BackgroundKind::kLaserOffFrame),
         planes_(3 * static_cast<size_t>(width_)),
-        raw_(f.background.empty() ? 0 : 2 * static_cast<size_t>(raw_width_)) {}
+        laser_(f.background.empty() ? 0 : static_cast<size_t>(width_)),
+        background_rows_(f.background.empty() ? 0 : 3 * static_cast<size_t>(width_)),
+        sorted_(quiet_ ? 3 * static_cast<size_t>(width_) : 0) {}
 
   // Work row y into `out`; `chunk_maxima`, when given, gets the largest
   // value of each kCloseChunk work columns of it.
   void Make(int y, T* out, T* chunk_maxima = nullptr) {
-    if (!f_.colour()) {
-      if (f_.background.empty()) std::copy_n(f_.image.ptr<T>(y), width_, out);
-      else rows::DifferenceOnPedestal(f_.image.ptr<T>(y), f_.background.ptr<T>(y), width_, f_.pedestal, f_.max_value(), out);
+    if (!f_.background.empty()) {
+      Subtract(y, out);
       return;
     }
-    const rows::SourceRows<T> source = Source(y);
-    if (rule_ == Rule::kDifference) {
-      rows::GatherColour(source, colour_, width_, out);
+    if (!f_.colour()) {
+      std::copy_n(f_.image.ptr<T>(y), width_, out);
       return;
     }
     T* planes[3] = {Plane(0), Plane(1), Plane(2)};  // B, G, R
-    rows::GatherColours(source, width_, planes[0], planes[1], planes[2]);
+    rows::GatherColours(FrameRows<T>(f_.image, f_.bayer, y), width_, planes[0], planes[1], planes[2]);
     if (rule_ == Rule::kWhite) {
       rows::WhiteMean(planes[0], planes[1], planes[2], width_, out);
       return;
@@ -121,24 +134,58 @@ class RowMaker {
  private:
   T* Plane(int k) { return planes_.data() + static_cast<size_t>(k) * width_; }
 
-  // The frame rows behind work row y, less the laser-off rows when there are any.
-  rows::SourceRows<T> Source(int y) {
-    rows::SourceRows<T> s = FrameRows<T>(f_, y);
-    if (f_.background.empty()) return s;
-    const int count = f_.bayer != BayerPattern::kNone ? 2 : 1;
-    for (int k = 0; k < count; ++k) {
-      T* difference = raw_.data() + static_cast<size_t>(k) * raw_width_;
-      rows::DifferenceOnPedestal(s.rows[k], f_.background.ptr<T>(count * y + k), raw_width_, f_.pedestal, f_.max_value(), difference);
-      s.rows[k] = difference;
+  // Work row y of `image` (the frame or its background) under the rule, at
+  // `buffer` or, for a mono frame, in place.
+  const T* Picked(const cv::Mat& image, int y, T* buffer) {
+    if (!f_.colour()) return image.ptr<T>(y);
+    const rows::SourceRows<T> source = FrameRows<T>(image, f_.bayer, y);
+    if (rule_ == Rule::kWhite) {
+      rows::GatherColours(source, width_, Plane(0), Plane(1), Plane(2));
+      rows::WhiteMean(Plane(0), Plane(1), Plane(2), width_, buffer);
+    } else {
+      rows::GatherColour(source, colour_, width_, buffer);
     }
-    return s;
+    return buffer;
+  }
+
+  // The background's work row y, picked once for the three rows about it
+  // that quieten the background: each row in a slot of its own (y mod 3).
+  const T* BackgroundRow(int y) {
+    const int slot = y % 3;
+    T* buffer = background_rows_.data() + static_cast<size_t>(slot) * width_;
+    if (!f_.colour()) return f_.background.ptr<T>(y);
+    if (slot_rows_[slot] != y) {
+      Picked(f_.background, y, buffer);
+      slot_rows_[slot] = y;
+    }
+    return buffer;
+  }
+
+  // Work row y of the frame less the background's: a laser-off frame's
+  // quietened and on the pedestal, a model's as it is.
+  void Subtract(int y, T* out) {
+    const T* laser = Picked(f_.image, y, laser_.data());
+    if (!quiet_) {
+      rows::DifferenceOnPedestal(laser, BackgroundRow(y), width_, 0, out);
+      return;
+    }
+    const int above = y > 0 ? y - 1 : y, below = y + 1 < f_.work_height() ? y + 1 : y;
+    T* low = sorted_.data();
+    T* middle = low + width_;
+    T* high = middle + width_;
+    rows::SortRows(BackgroundRow(above), BackgroundRow(y), BackgroundRow(below), width_, low, middle, high);
+    rows::DifferenceOverMedianOnPedestal(laser, low, middle, high, width_, f_.pedestal, out);
   }
 
   const Frame& f_;
   Rule rule_;
   LaserColour colour_;
-  int width_, raw_width_;
-  std::vector<T> planes_, raw_;
+  int width_;
+  bool quiet_;
+  // planes_: the three colours of a work row; laser_: the frame's work row; background_rows_: three of the
+  // background's (their rows in slot_rows_); sorted_: the three about the one subtracted, sorted (SortRows).
+  std::vector<T> planes_, laser_, background_rows_, sorted_;
+  int slot_rows_[3] = {-1, -1, -1};
 };
 
 struct Contrast {
@@ -170,7 +217,7 @@ Contrast MeasureContrast(const Frame& f, Rule rule, LaserColour colour) {
 
 // The pedestal the laser-off frame is subtracted on: four times the noise
 // of the difference, which is the laser-on frame's (the laser-off frame is
-// quietened first, QuietLaserOff), from neighbouring values of its noisiest
+// quietened as it is subtracted, RowMaker), from neighbouring values of its noisiest
 // channel; at most an 8th of full scale. A difference clipped at 0 keeps
 // only the positive half of the noise beside a faint stripe, which raises
 // the noise measured from it, so the threshold, and biases the stripe's
@@ -214,7 +261,7 @@ Balance MeasureBalance(const Frame& f) {
   std::vector<T> planes(3 * static_cast<size_t>(width));
   T* bgr[3] = {planes.data(), planes.data() + width, planes.data() + 2 * width};
   for (int y = step / 2; y < height; y += step) {
-    rows::GatherColours(FrameRows<T>(f, y), width, bgr[0], bgr[1], bgr[2]);
+    rows::GatherColours(FrameRows<T>(f.image, f.bayer, y), width, bgr[0], bgr[1], bgr[2]);
     for (int k = 0; k < 3; ++k) {
       for (int x = 0; x < width; x += 3) values[k].Add(bgr[k][x]);
     }
@@ -347,42 +394,12 @@ LaserSignal Prepare(Frame f, LaserColour requested, bool transpose) {
   return out;
 }
 
-// The laser-off frame with its noise removed: what it holds that matters
-// (the room's light on the scene) is the same in the laser-on frame and
-// changes over more than a few pixels, but subtracted as it is its noise
-// adds to the laser-on frame's, doubling the variance beside a faint stripe
-// (a dark panel at high gain, the far side of a rounded edge): fainter
-// stripes than without it would be lost. A 3×3 median (per site of a Bayer
-// mosaic) keeps the steps of the room's light (a panel's edge) and takes out
-// the noise.
-cv::Mat QuietLaserOff(const cv::Mat& background, BayerPattern bayer) {
-  if (background.empty()) return background;
-  cv::Mat quiet;
-  if (bayer == BayerPattern::kNone) {
-    cv::medianBlur(background, quiet, kLaserOffMedianPx);
-    return quiet;
-  }
-  // Each row parity of the mosaic as an image of two-value pixels (its two sites), split, quietened, merged back.
-  quiet.create(background.size(), background.type());
-  const int pair_type = CV_MAKETYPE(background.depth(), 2);
-  for (int dy = 0; dy < 2; ++dy) {
-    const cv::Mat rows(background.rows / 2, background.cols / 2, pair_type, const_cast<uchar*>(background.ptr(dy)), 2 * background.step);
-    cv::Mat quiet_rows(background.rows / 2, background.cols / 2, pair_type, quiet.ptr(dy), 2 * quiet.step);
-    std::vector<cv::Mat> sites;
-    cv::split(rows, sites);
-    for (cv::Mat& site : sites) cv::medianBlur(site.clone(), site, kLaserOffMedianPx);
-    cv::merge(sites, quiet_rows);
-  }
-  return quiet;
-}
-
 }  // namespace
 
 std::vector<LaserColour> LaserColourCandidates(const cv::Mat& image, const cv::Mat& background, BayerPattern bayer, BackgroundKind kind) {
   if (image.empty() || (image.channels() == 1 && bayer == BayerPattern::kNone)) return {LaserColour::kWhite};
   const bool laser_off = !background.empty() && kind == BackgroundKind::kLaserOffFrame;
-  const cv::Mat used_background = laser_off ? QuietLaserOff(background, bayer) : background;
-  Frame f{image, used_background, bayer, {}, kind};
+  Frame f{image, background, bayer, {}, kind};
   if (image.depth() == CV_8U) {
     if (background.empty()) f.balance = MeasureBalance<uint8_t>(f);
     else if (laser_off) f.pedestal = MeasurePedestal<uint8_t>(f);
@@ -419,9 +436,7 @@ LaserSignal PrepareLaserSignal(const cv::Mat& image, const cv::Mat& background, 
       throw Error("stripes: a Bayer (raw) frame needs an even width and height, got " + Describe(image));
     }
   }
-  // A model of the scene has no noise to take out.
-  const cv::Mat used_background = kind == BackgroundKind::kLaserOffFrame ? QuietLaserOff(background, bayer) : background;
-  const Frame frame{image, used_background, bayer, {}, kind};
+  const Frame frame{image, background, bayer, {}, kind};
   return image.depth() == CV_8U ? Prepare<uint8_t>(frame, colour, transpose) : Prepare<uint16_t>(frame, colour, transpose);
 }
 

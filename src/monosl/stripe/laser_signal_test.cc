@@ -187,5 +187,40 @@ TEST(LaserSignal, AModelBackgroundIsSubtractedAsItIs) {
   EXPECT_LT(low, median - 4.0);
 }
 
+// The laser-off frame is quietened by its 3×3 median (of each Bayer site's
+// own values) as it is subtracted: the signal is the frame minus the
+// median-filtered laser-off frame (OpenCV's, border replicated) plus one
+// pedestal, to the value, for 8- and 16-bit mono frames and the red sites
+// of a mosaic.
+TEST(LaserSignal, TheLaserOffFrameIsQuietenedByItsMedian) {
+  cv::Mat frame(90, 122, CV_8UC1), laser_off(90, 122, CV_8UC1);
+  cv::randn(frame, 120, 12);
+  cv::randn(laser_off, 70, 12);
+  for (const bool wide : {false, true}) {
+    for (const BayerPattern bayer : {BayerPattern::kNone, BayerPattern::kRGGB}) {
+      SCOPED_TRACE(std::string(wide ? "16-bit" : "8-bit") + (bayer == BayerPattern::kNone ? " mono" : " RGGB"));
+      const cv::Mat on = wide ? Wide(frame) : frame, off = wide ? Wide(laser_off) : laser_off;
+      const LaserSignal laser = PrepareLaserSignal(on, off, LaserColour::kRed, bayer, false);
+      cv::Mat on_sites = on, off_sites = off;
+      if (bayer != BayerPattern::kNone) {  // RGGB: red at even rows and columns
+        cv::resize(on, on_sites, on.size() / 2, 0, 0, cv::INTER_NEAREST);
+        cv::resize(off, off_sites, off.size() / 2, 0, 0, cv::INTER_NEAREST);
+      }
+      cv::Mat quiet;
+      cv::medianBlur(off_sites, quiet, 3);
+      cv::Mat pedestal;  // signal − (frame − quietened laser-off): one value everywhere
+      cv::Mat signal32, on32, quiet32;
+      laser.signal.convertTo(signal32, CV_32S);
+      on_sites.convertTo(on32, CV_32S);
+      quiet.convertTo(quiet32, CV_32S);
+      pedestal = signal32 - on32 + quiet32;
+      double lowest = 0, highest = 0;
+      cv::minMaxLoc(pedestal, &lowest, &highest);
+      EXPECT_EQ(lowest, highest);
+      EXPECT_GT(lowest, 0.0);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace monosl::stripe

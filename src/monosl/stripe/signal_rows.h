@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <limits>
 
 #include "monosl/core/bayer.h"
 #include "monosl/core/laser_colour.h"
@@ -114,10 +115,65 @@ void ChunkMaxima(const T* row, int width, int chunk, T* maxima) {
   }
 }
 
-// a − b on a pedestal: a − b + pedestal, within [0, top].
+// a − m + pedestal within the type's range, in saturating steps and no
+// wider type: (a ⊖ m) ⊕ pedestal ⊖ (m ⊖ a), where one of a ⊖ m and m ⊖ a is 0.
 template <typename T>
-MONOSL_ROW_KERNEL void DifferenceOnPedestal(const T* a, const T* b, int width, int pedestal, int top, T* out) {
-  for (int i = 0; i < width; ++i) out[i] = static_cast<T>(std::clamp(static_cast<int>(a[i]) - static_cast<int>(b[i]) + pedestal, 0, top));
+inline T DifferenceOnPedestalAt(T a, T m, T pedestal) {
+  const T smaller = std::min(a, m);
+  const T up = static_cast<T>(a - smaller), down = static_cast<T>(m - smaller);
+  const T raised = static_cast<T>(std::min(up, static_cast<T>(std::numeric_limits<T>::max() - pedestal)) + pedestal);
+  return static_cast<T>(raised - std::min(raised, down));
+}
+
+// a − b on a pedestal: a − b + pedestal, within the type's range.
+template <typename T>
+MONOSL_ROW_KERNEL void DifferenceOnPedestal(const T* a, const T* b, int width, int pedestal, T* out) {
+  const T p = static_cast<T>(pedestal);
+  for (int i = 0; i < width; ++i) out[i] = DifferenceOnPedestalAt(a[i], b[i], p);
+}
+
+// The median of three values, in four min/max operations.
+template <typename T>
+inline T Median3(T a, T b, T c) {
+  return std::max(std::min(a, b), std::min(std::max(a, b), c));
+}
+
+// Three rows sorted value by value: low ≤ middle ≤ high at every column.
+template <typename T>
+MONOSL_ROW_KERNEL void SortRows(const T* __restrict above, const T* __restrict row, const T* __restrict below, int width,
+                                T* __restrict low, T* __restrict middle, T* __restrict high) {
+  for (int i = 0; i < width; ++i) {
+    const T a = std::min(above[i], row[i]), b = std::max(above[i], row[i]);
+    low[i] = std::min(a, below[i]);
+    high[i] = std::max(b, below[i]);
+    middle[i] = std::max(a, std::min(b, below[i]));
+  }
+}
+
+// The median of nine values given as three sorted columns: the median of
+// the largest low, the median middle and the smallest high (Paeth).
+template <typename T>
+inline T MedianOfSortedColumns(T low0, T low1, T low2, T middle0, T middle1, T middle2, T high0, T high1, T high2) {
+  return Median3(std::max(std::max(low0, low1), low2), Median3(middle0, middle1, middle2), std::min(std::min(high0, high1), high2));
+}
+
+// a − m on a pedestal, within the type's range, where m is b's 3×3 median
+// given as its columns sorted (SortRows). The first and last values take
+// their own column for the missing neighbour, as an image's replicated border.
+template <typename T>
+MONOSL_ROW_KERNEL void DifferenceOverMedianOnPedestal(const T* __restrict a, const T* __restrict low, const T* __restrict middle,
+                                                      const T* __restrict high, int width, int pedestal, T* __restrict out) {
+  const T p = static_cast<T>(pedestal);
+  const int last = width - 1;
+  for (int i = 0; i <= last; i += std::max(last, 1)) {  // the first and the last value
+    const int l = std::max(i - 1, 0), r = std::min(i + 1, last);
+    const T m = MedianOfSortedColumns(low[l], low[i], low[r], middle[l], middle[i], middle[r], high[l], high[i], high[r]);
+    out[i] = DifferenceOnPedestalAt(a[i], m, p);
+  }
+  for (int i = 1; i < last; ++i) {
+    const T m = MedianOfSortedColumns(low[i - 1], low[i], low[i + 1], middle[i - 1], middle[i], middle[i + 1], high[i - 1], high[i], high[i + 1]);
+    out[i] = DifferenceOnPedestalAt(a[i], m, p);
+  }
 }
 
 // A gain of the chromatic rule in fixed point, in units of 1/256.
