@@ -10,6 +10,7 @@
 #include "monosl/io/overlay.h"
 #include "monosl/io/status_names.h"
 #include "monosl/io/stripes_output.h"
+#include "monosl/stripe/exposure_fusion.h"
 #include "monosl/stripe/extractor.h"
 
 namespace monosl::cli {
@@ -19,6 +20,8 @@ struct StripesOptions {
   std::vector<std::string> images;
   std::string sensor;
   std::string background;
+  std::string short_exposure, short_background;  // a short exposure of the same view, fused with the image
+  double exposure_ratio = 0;                      // the image's exposure time over the short one's
   std::string overlay;
   std::string estimator = "steger";
   std::string laser_colour = "auto";
@@ -36,9 +39,28 @@ std::string Summary(const stripe::StripeResult& r) {
   return text;
 }
 
+// The image (and its laser-off frame) fused with the short exposure (and
+// its own), when one is given.
+void FuseWithShortExposure(const StripesOptions& o, cv::Mat* image, cv::Mat* background) {
+  if (o.short_exposure.empty()) {
+    if (o.exposure_ratio != 0 || !o.short_background.empty()) {
+      throw Error("--exposure-ratio and --short-background go with --short, the short exposure of the same view");
+    }
+    return;
+  }
+  if (o.exposure_ratio == 0) throw Error("--short needs --exposure-ratio: the image's exposure time over the short one's, above 1");
+  if (o.background.empty() != o.short_background.empty()) {
+    throw Error("with --short, give a laser-off frame for both exposures (--background and --short-background) or for neither");
+  }
+  *image = stripe::FuseExposures(ReadImage(o.short_exposure), *image, o.exposure_ratio);
+  if (!background->empty()) *background = stripe::FuseExposures(ReadImage(o.short_background), *background, o.exposure_ratio);
+}
+
 void Run(const StripesOptions& o) {
   std::vector<std::string> inputs = o.images;
   if (!o.background.empty()) inputs.push_back(o.background);
+  if (!o.short_exposure.empty()) inputs.push_back(o.short_exposure);
+  if (!o.short_background.empty()) inputs.push_back(o.short_background);
   if (!o.overlay.empty()) RequireOutputPath(o.overlay, inputs, "--overlay");
   std::optional<Sensor> sensor;
   if (!o.sensor.empty()) sensor = LoadSensorArgument(o.sensor);
@@ -53,6 +75,7 @@ void Run(const StripesOptions& o) {
   const stripe::StripeExtractor extractor(options, sensor ? &*sensor : nullptr);
   if (IsStream(o.images, o.images.size() > 1)) {
     if (!o.overlay.empty()) throw Error("--overlay is for one image; leave it out when measuring several");
+    if (!o.short_exposure.empty()) throw Error("--short is for one image; leave it out when measuring several");
     const std::vector<std::string> backgrounds = o.background.empty() ? std::vector<std::string>{} : std::vector<std::string>{o.background};
     MeasureStream({o.images, backgrounds, o.threads, o.json, {}, 0, 0}, [&](const StreamFrame& frame) {
       const stripe::StripeResult r = extractor.Extract(frame.image, frame.background);
@@ -60,8 +83,9 @@ void Run(const StripesOptions& o) {
     });
     return;
   }
-  const cv::Mat image = ReadImage(o.images[0]);
-  const cv::Mat background = o.background.empty() ? cv::Mat() : ReadImage(o.background);
+  cv::Mat image = ReadImage(o.images[0]);
+  cv::Mat background = o.background.empty() ? cv::Mat() : ReadImage(o.background);
+  FuseWithShortExposure(o, &image, &background);
   const stripe::StripeResult result = extractor.Extract(image, background);
   if (!o.overlay.empty()) {
     cv::Mat canvas = io::OverlayCanvas(image);
@@ -90,6 +114,10 @@ void AddStripesCommand(CLI::App& app) {
       ->required();
   command->add_option("--sensor", o->sensor, "sensor.yaml or a built-in sensor: gives the stripe direction and the laser line of each piece");
   command->add_option("--background", o->background, "laser-off image to subtract (from every frame)");
+  command->add_option("--short", o->short_exposure,
+                      "a shorter exposure of the same view: each pixel from the image where it does not clip, else from this one");
+  command->add_option("--short-background", o->short_background, "the short exposure's laser-off image (with --background)");
+  command->add_option("--exposure-ratio", o->exposure_ratio, "the image's exposure time over the short exposure's, above 1");
   AddThreadsOption(command, &o->threads);
   command->add_option("--overlay", o->overlay, "write a PNG with the stripes drawn on the image");
   command->add_option("--estimator", o->estimator, "centre estimator: steger, com (centre of mass) or gauss3")->capture_default_str();

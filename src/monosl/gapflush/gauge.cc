@@ -44,7 +44,7 @@ std::string SaturationReason(const stripe::StripeResult& stripes, double limit) 
   const double share = points > 0 ? saturated / points : 0.0;
   if (share <= limit) return "";
   char text[160];
-  std::snprintf(text, sizeof text, "%.0f%% of the stripe points are saturated; lower the gain or the exposure", 100.0 * share);
+  std::snprintf(text, sizeof text, "%.0f %% of stripe pixels clipped: shorten the exposure or add a short one", 100.0 * share);
   return text;
 }
 

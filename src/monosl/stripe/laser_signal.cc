@@ -24,11 +24,6 @@ constexpr int kMaxPedestalDivisor = 8;   // … at most this share of full scale
 constexpr double kCloseLevel = 0.1;    // a chunk holds a stripe when its largest value stands this share of the way
                                        // from the chunks' median to their top
 
-std::string Describe(const cv::Mat& m) {
-  return std::to_string(m.cols) + "×" + std::to_string(m.rows) + ", " + std::to_string(m.channels()) + " channel(s), " +
-         (m.depth() == CV_8U ? "8-bit" : m.depth() == CV_16U ? "16-bit" : "other depth");
-}
-
 // How a value of the work image is made from a cell's colours.
 enum class Rule {
   kDifference,  // the laser colour's value minus its laser-off value
@@ -410,6 +405,11 @@ std::vector<LaserColour> LaserColourCandidates(const cv::Mat& image, const cv::M
   return CandidateColours<uint16_t>(f);
 }
 
+std::string DescribeFrame(const cv::Mat& m) {
+  return std::to_string(m.cols) + "×" + std::to_string(m.rows) + ", " + std::to_string(m.channels()) + " channel(s), " +
+         (m.depth() == CV_8U ? "8-bit" : m.depth() == CV_16U ? "16-bit" : "other depth");
+}
+
 Eigen::Vector2d LaserSignal::ToImage(double work_x, double work_y) const {
   const Eigen::Vector2d cell = transposed ? Eigen::Vector2d(work_y, work_x) : Eigen::Vector2d(work_x, work_y);
   return site + scale * cell;
@@ -419,21 +419,21 @@ LaserSignal PrepareLaserSignal(const cv::Mat& image, const cv::Mat& background, 
                                bool transpose, BackgroundKind kind) {
   if (image.empty()) throw Error("stripes: the image is empty");
   if (image.depth() != CV_8U && image.depth() != CV_16U) {
-    throw Error("stripes: images must be 8- or 16-bit, got " + Describe(image));
+    throw Error("stripes: images must be 8- or 16-bit, got " + DescribeFrame(image));
   }
   if (image.channels() != 1 && image.channels() != 3 && image.channels() != 4) {
-    throw Error("stripes: images must have 1, 3 or 4 channels, got " + Describe(image));
+    throw Error("stripes: images must have 1, 3 or 4 channels, got " + DescribeFrame(image));
   }
   if (!background.empty() && (background.size() != image.size() || background.type() != image.type())) {
-    throw Error("stripes: the laser-off image (" + Describe(background) + ") does not match the image (" + Describe(image) +
+    throw Error("stripes: the laser-off image (" + DescribeFrame(background) + ") does not match the image (" + DescribeFrame(image) +
                 "); both must come from the same camera settings");
   }
   if (bayer != BayerPattern::kNone) {
     if (image.channels() != 1) {
-      throw Error("stripes: a Bayer (raw) frame has one channel, got " + Describe(image) + "; leave out the Bayer layout for colour frames");
+      throw Error("stripes: a Bayer (raw) frame has one channel, got " + DescribeFrame(image) + "; leave out the Bayer layout for colour frames");
     }
     if (image.cols < 4 || image.rows < 4 || image.cols % 2 || image.rows % 2) {
-      throw Error("stripes: a Bayer (raw) frame needs an even width and height, got " + Describe(image));
+      throw Error("stripes: a Bayer (raw) frame needs an even width and height, got " + DescribeFrame(image));
     }
   }
   const Frame frame{image, background, bayer, {}, kind};

@@ -2,6 +2,7 @@
 
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
+#include <string>
 #include <vector>
 
 #include "monosl/core/bayer.h"
@@ -43,6 +44,9 @@ struct LaserSignal {
 // the same light it takes white.
 LaserSignal PrepareLaserSignal(const cv::Mat& image, const cv::Mat& background, LaserColour colour, BayerPattern bayer,
                                bool transpose, BackgroundKind kind = BackgroundKind::kLaserOffFrame);
+
+// "W×H, C channel(s), 8-bit": a frame's shape, for messages.
+std::string DescribeFrame(const cv::Mat& m);
 
 // The colours a frame's laser may be, the likeliest first (white for mono
 // frames): the colours whose light stands out; PrepareLaserSignal's kAuto
