@@ -270,7 +270,7 @@ StripeResult StripeExtractor::Extract(const cv::Mat& image, const cv::Mat& backg
   // out (a hand or a red part stands out too), each direction; the result
   // with the longer stripes is kept.
   const std::vector<LaserColour> colours =
-      colour == LaserColour::kAuto ? LaserColourCandidates(image, background, options_.bayer) : std::vector<LaserColour>{colour};
+      colour == LaserColour::kAuto ? LaserColourCandidates(image, background, options_.bayer, options_.background) : std::vector<LaserColour>{colour};
   const std::vector<StripeDirection> directions =
       direction ? std::vector<StripeDirection>{*direction} : std::vector<StripeDirection>{StripeDirection::kAcross, StripeDirection::kDown};
   StripeResult result;
@@ -294,7 +294,8 @@ StripeResult StripeExtractor::ExtractAlong(const cv::Mat& image, const cv::Mat& 
                                            StripeDirection direction) const {
   StripeResult result;
   result.direction = direction;
-  const LaserSignal laser = PrepareLaserSignal(image, background, colour, options_.bayer, direction == StripeDirection::kDown);
+  const LaserSignal laser = PrepareLaserSignal(image, background, colour, options_.bayer, direction == StripeDirection::kDown,
+                                                 options_.background);
   result.laser_colour = laser.colour;
   const cv::Mat& signal = laser.signal;
 
@@ -318,6 +319,12 @@ StripeResult StripeExtractor::ExtractAlong(const cv::Mat& image, const cv::Mat& 
     chain.scatter_px *= laser.scale;
   }
   PiecesToImage(laser, &result.pieces);
+  size_t points = 0, saturated = 0;
+  for (const StripePiece& p : result.pieces) {
+    points += p.points.size();
+    for (const StripePoint& q : p.points) saturated += q.saturated;
+  }
+  result.saturated_fraction = points > 0 ? static_cast<double>(saturated) / static_cast<double>(points) : 0.0;
 
   const double min_chain_px = MinimumChainLength(result.direction == StripeDirection::kAcross ? image.cols : image.rows, options_);
   if (sensor_ && !result.pieces.empty()) DecideLaserLines(*sensor_, options_, &result);

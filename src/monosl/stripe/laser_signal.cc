@@ -3,6 +3,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <optional>
 #include <string>
 #include <vector>
@@ -18,13 +19,10 @@ constexpr double kColourNoise = 6.0;  // a colour's light stands out when it is 
 constexpr double kRivalColour = 0.2;  // … and a rival colour when also this share of the brightest colour's
 constexpr int kMinCoreClosePx = 5, kCoreCloseDivisor = 100;  // dips this wide (px, or share of the image) in a profile are closed
 constexpr int kCloseChunk = 128;       // work columns per chunk whose stripe profiles are closed or left
+constexpr double kPedestalNoise = 4.0;  // a laser-off difference's pedestal: this many noise σ of the difference …
+constexpr int kMaxPedestalDivisor = 8;   // … at most this share of full scale
 constexpr double kCloseLevel = 0.1;    // a chunk holds a stripe when its largest value stands this share of the way
                                        // from the chunks' median to their top
-
-std::string Describe(const cv::Mat& m) {
-  return std::to_string(m.cols) + "×" + std::to_string(m.rows) + ", " + std::to_string(m.channels()) + " channel(s), " +
-         (m.depth() == CV_8U ? "8-bit" : m.depth() == CV_16U ? "16-bit" : "other depth");
-}
 
 // How a value of the work image is made from a cell's colours.
 enum class Rule {
@@ -46,20 +44,22 @@ struct Frame {
   const cv::Mat& background;
   BayerPattern bayer;
   Balance balance;
+  BackgroundKind kind = BackgroundKind::kLaserOffFrame;
+  int pedestal = 0;  // added to the laser-on minus laser-off difference, so its noise is not cut off at 0
   int work_width() const { return bayer != BayerPattern::kNone ? image.cols / 2 : image.cols; }
   int work_height() const { return bayer != BayerPattern::kNone ? image.rows / 2 : image.rows; }
   bool colour() const { return image.channels() > 1 || bayer != BayerPattern::kNone; }
   int max_value() const { return image.depth() == CV_8U ? 255 : 65535; }
 };
 
-// The rows of a frame behind work row y: one row, or a Bayer frame's two.
+// The rows of an image behind work row y: one row, or a Bayer frame's two.
 template <typename T>
-rows::SourceRows<T> FrameRows(const Frame& f, int y) {
+rows::SourceRows<T> FrameRows(const cv::Mat& image, BayerPattern bayer, int y) {
   rows::SourceRows<T> s;
-  s.channels = f.image.channels();
-  s.bayer = f.bayer;
-  const int count = f.bayer != BayerPattern::kNone ? 2 : 1;
-  for (int k = 0; k < count; ++k) s.rows[k] = f.image.ptr<T>(count * y + k);
+  s.channels = image.channels();
+  s.bayer = bayer;
+  const int count = bayer != BayerPattern::kNone ? 2 : 1;
+  for (int k = 0; k < count; ++k) s.rows[k] = image.ptr<T>(count * y + k);
   return s;
 }
 
@@ -70,9 +70,23 @@ std::pair<LaserColour, LaserColour> Others(LaserColour c) {
   return {LaserColour::kRed, LaserColour::kGreen};
 }
 
-// Work rows of a frame under a rule and colour. A laser-off frame is
-// subtracted from the raw rows first (stride 1, every channel or site),
-// then the rule picks or combines the colours.
+// Work rows of a frame under a rule and colour. With a background, the rule
+// picks (or averages, for white) the colour from the frame and from the
+// background alike, and the background's work row is subtracted.
+//
+// A camera's laser-off frame is quietened as it is subtracted: what it holds
+// that matters (the room's light on the scene) is the same in the laser-on
+// frame and changes over more than a few pixels, but subtracted as it is its
+// noise adds to the laser-on frame's, doubling the variance beside a faint
+// stripe (a dark panel at high gain, the far side of a rounded edge), and
+// fainter stripes than without it would be lost. Each of its work values is
+// replaced by the 3×3 median of the work image (the same channel or Bayer
+// site), which keeps the steps of the room's light (a panel's edge) and
+// takes out the noise (variance ×0.17 for white noise). The median is made
+// per row as the rows are subtracted, from three work rows sorted column by
+// column (SortRows, DifferenceOverMedianOnPedestal): some twenty vectorised
+// min/max operations per work value, no copy of the frame, only the laser's
+// colour quietened, and only the sampled rows when a contrast is measured.
 template <typename T>
 class RowMaker {
  public:
@@ -81,25 +95,25 @@ class RowMaker {
         rule_(rule),
         colour_(colour),
         width_(f.work_width()),
-        raw_width_(f.image.cols * f.image.channels()),
+        quiet_(!f.background.empty() && f.kind == BackgroundKind::kLaserOffFrame),
         planes_(3 * static_cast<size_t>(width_)),
-        raw_(f.background.empty() ? 0 : 2 * static_cast<size_t>(raw_width_)) {}
+        laser_(f.background.empty() ? 0 : static_cast<size_t>(width_)),
+        background_rows_(f.background.empty() ? 0 : 3 * static_cast<size_t>(width_)),
+        sorted_(quiet_ ? 3 * static_cast<size_t>(width_) : 0) {}
 
   // Work row y into `out`; `chunk_maxima`, when given, gets the largest
   // value of each kCloseChunk work columns of it.
   void Make(int y, T* out, T* chunk_maxima = nullptr) {
-    if (!f_.colour()) {
-      if (f_.background.empty()) std::copy_n(f_.image.ptr<T>(y), width_, out);
-      else rows::Difference(f_.image.ptr<T>(y), f_.background.ptr<T>(y), width_, out);
+    if (!f_.background.empty()) {
+      Subtract(y, out);
       return;
     }
-    const rows::SourceRows<T> source = Source(y);
-    if (rule_ == Rule::kDifference) {
-      rows::GatherColour(source, colour_, width_, out);
+    if (!f_.colour()) {
+      std::copy_n(f_.image.ptr<T>(y), width_, out);
       return;
     }
     T* planes[3] = {Plane(0), Plane(1), Plane(2)};  // B, G, R
-    rows::GatherColours(source, width_, planes[0], planes[1], planes[2]);
+    rows::GatherColours(FrameRows<T>(f_.image, f_.bayer, y), width_, planes[0], planes[1], planes[2]);
     if (rule_ == Rule::kWhite) {
       rows::WhiteMean(planes[0], planes[1], planes[2], width_, out);
       return;
@@ -115,24 +129,58 @@ class RowMaker {
  private:
   T* Plane(int k) { return planes_.data() + static_cast<size_t>(k) * width_; }
 
-  // The frame rows behind work row y, less the laser-off rows when there are any.
-  rows::SourceRows<T> Source(int y) {
-    rows::SourceRows<T> s = FrameRows<T>(f_, y);
-    if (f_.background.empty()) return s;
-    const int count = f_.bayer != BayerPattern::kNone ? 2 : 1;
-    for (int k = 0; k < count; ++k) {
-      T* difference = raw_.data() + static_cast<size_t>(k) * raw_width_;
-      rows::Difference(s.rows[k], f_.background.ptr<T>(count * y + k), raw_width_, difference);
-      s.rows[k] = difference;
+  // Work row y of `image` (the frame or its background) under the rule, at
+  // `buffer` or, for a mono frame, in place.
+  const T* Picked(const cv::Mat& image, int y, T* buffer) {
+    if (!f_.colour()) return image.ptr<T>(y);
+    const rows::SourceRows<T> source = FrameRows<T>(image, f_.bayer, y);
+    if (rule_ == Rule::kWhite) {
+      rows::GatherColours(source, width_, Plane(0), Plane(1), Plane(2));
+      rows::WhiteMean(Plane(0), Plane(1), Plane(2), width_, buffer);
+    } else {
+      rows::GatherColour(source, colour_, width_, buffer);
     }
-    return s;
+    return buffer;
+  }
+
+  // The background's work row y, picked once for the three rows about it
+  // that quieten the background: each row in a slot of its own (y mod 3).
+  const T* BackgroundRow(int y) {
+    const int slot = y % 3;
+    T* buffer = background_rows_.data() + static_cast<size_t>(slot) * width_;
+    if (!f_.colour()) return f_.background.ptr<T>(y);
+    if (slot_rows_[slot] != y) {
+      Picked(f_.background, y, buffer);
+      slot_rows_[slot] = y;
+    }
+    return buffer;
+  }
+
+  // Work row y of the frame less the background's: a laser-off frame's
+  // quietened and on the pedestal, a model's as it is.
+  void Subtract(int y, T* out) {
+    const T* laser = Picked(f_.image, y, laser_.data());
+    if (!quiet_) {
+      rows::DifferenceOnPedestal(laser, BackgroundRow(y), width_, 0, out);
+      return;
+    }
+    const int above = y > 0 ? y - 1 : y, below = y + 1 < f_.work_height() ? y + 1 : y;
+    T* low = sorted_.data();
+    T* middle = low + width_;
+    T* high = middle + width_;
+    rows::SortRows(BackgroundRow(above), BackgroundRow(y), BackgroundRow(below), width_, low, middle, high);
+    rows::DifferenceOverMedianOnPedestal(laser, low, middle, high, width_, f_.pedestal, out);
   }
 
   const Frame& f_;
   Rule rule_;
   LaserColour colour_;
-  int width_, raw_width_;
-  std::vector<T> planes_, raw_;
+  int width_;
+  bool quiet_;
+  // planes_: the three colours of a work row; laser_: the frame's work row; background_rows_: three of the
+  // background's (their rows in slot_rows_); sorted_: the three about the one subtracted, sorted (SortRows).
+  std::vector<T> planes_, laser_, background_rows_, sorted_;
+  int slot_rows_[3] = {-1, -1, -1};
 };
 
 struct Contrast {
@@ -162,6 +210,42 @@ Contrast MeasureContrast(const Frame& f, Rule rule, LaserColour colour) {
   return c;
 }
 
+// The pedestal the laser-off frame is subtracted on: four times the noise
+// of the difference, which is the laser-on frame's (the laser-off frame is
+// quietened as it is subtracted, RowMaker), from neighbouring values of its noisiest
+// channel; at most an 8th of full scale. A difference clipped at 0 keeps
+// only the positive half of the noise beside a faint stripe, which raises
+// the noise measured from it, so the threshold, and biases the stripe's
+// local background and its centre; a larger pedestal would show more of
+// where the laser-off frame holds light the laser-on one does not (a lamp, a
+// person moving between the exposures) as a slope under the stripes.
+template <typename T>
+int MeasurePedestal(const Frame& f) {
+  const bool mosaic = f.bayer != BayerPattern::kNone;
+  const int channels = f.image.channels();
+  std::vector<ValueHistogram> differences(mosaic ? 4 : channels, ValueHistogram(f.max_value()));  // per channel or site
+  const int step = std::max(1, f.image.rows / 64);
+  const int neighbour = mosaic ? 2 : channels;  // the next value of the same channel or site
+  const int stride = mosaic ? 7 : 3 * channels;  // odd in a mosaic, so both sites of a row are sampled
+  const int values_per_row = f.image.cols * channels;
+  for (int y = step / 2; y < f.image.rows; y += step) {
+    const T* row = f.image.ptr<T>(y);
+    for (int x = 0; x + neighbour + channels <= values_per_row; x += stride) {
+      for (int c = 0; c < channels; ++c) {
+        const int which = mosaic ? 2 * (y % 2) + x % 2 : c;
+        differences[which].Add(std::abs(static_cast<int>(row[x + c + neighbour]) - static_cast<int>(row[x + c])));
+      }
+    }
+  }
+  // The noisiest channel's: |a − b| of two pixels with noise σ has median 0.954 σ.
+  // In steps of a 256th of full scale, so an 8-bit frame and its 16-bit copy get the same pedestal.
+  const int unit = (f.max_value() + 1) / 256;
+  double noise = 0.5 * unit;
+  for (const ValueHistogram& d : differences) noise = std::max(noise, d.Quantile(0.5) / 0.954);
+  const int steps = static_cast<int>(std::ceil(kPedestalNoise * noise / unit));
+  return std::min(steps * unit, (f.max_value() + 1) / kMaxPedestalDivisor);
+}
+
 // The room light's balance: gains that bring each channel's upper quartile
 // (the lit surfaces, not the shadows) to the brightest channel's.
 template <typename T>
@@ -172,7 +256,7 @@ Balance MeasureBalance(const Frame& f) {
   std::vector<T> planes(3 * static_cast<size_t>(width));
   T* bgr[3] = {planes.data(), planes.data() + width, planes.data() + 2 * width};
   for (int y = step / 2; y < height; y += step) {
-    rows::GatherColours(FrameRows<T>(f, y), width, bgr[0], bgr[1], bgr[2]);
+    rows::GatherColours(FrameRows<T>(f.image, f.bayer, y), width, bgr[0], bgr[1], bgr[2]);
     for (int k = 0; k < 3; ++k) {
       for (int x = 0; x < width; x += 3) values[k].Add(bgr[k][x]);
     }
@@ -258,6 +342,8 @@ template <typename T>
 LaserSignal Prepare(Frame f, LaserColour requested, bool transpose) {
   LaserSignal out;
   if (f.colour() && f.background.empty()) f.balance = MeasureBalance<T>(f);
+  const bool laser_off = !f.background.empty() && f.kind == BackgroundKind::kLaserOffFrame;
+  if (laser_off) f.pedestal = MeasurePedestal<T>(f);
   out.max_value = f.max_value();
   Rule rule = f.background.empty() ? Rule::kChromatic : Rule::kDifference;
   LaserColour colour = requested;
@@ -268,7 +354,8 @@ LaserSignal Prepare(Frame f, LaserColour requested, bool transpose) {
   }
   if (colour == LaserColour::kWhite) rule = Rule::kWhite;
   out.colour = colour;
-  out.clipped = !f.background.empty() || rule == Rule::kChromatic;
+  // A frame minus a model of it (never above it) is one-sided, as a difference clipped at 0 is.
+  out.clipped = rule == Rule::kChromatic || (!f.background.empty() && !laser_off);
 
   const int width = f.work_width(), height = f.work_height();
   cv::Mat signal;
@@ -304,15 +391,23 @@ LaserSignal Prepare(Frame f, LaserColour requested, bool transpose) {
 
 }  // namespace
 
-std::vector<LaserColour> LaserColourCandidates(const cv::Mat& image, const cv::Mat& background, BayerPattern bayer) {
+std::vector<LaserColour> LaserColourCandidates(const cv::Mat& image, const cv::Mat& background, BayerPattern bayer, BackgroundKind kind) {
   if (image.empty() || (image.channels() == 1 && bayer == BayerPattern::kNone)) return {LaserColour::kWhite};
-  Frame f{image, background, bayer, {}};
+  const bool laser_off = !background.empty() && kind == BackgroundKind::kLaserOffFrame;
+  Frame f{image, background, bayer, {}, kind};
   if (image.depth() == CV_8U) {
     if (background.empty()) f.balance = MeasureBalance<uint8_t>(f);
+    else if (laser_off) f.pedestal = MeasurePedestal<uint8_t>(f);
     return CandidateColours<uint8_t>(f);
   }
   if (background.empty()) f.balance = MeasureBalance<uint16_t>(f);
+  else if (laser_off) f.pedestal = MeasurePedestal<uint16_t>(f);
   return CandidateColours<uint16_t>(f);
+}
+
+std::string DescribeFrame(const cv::Mat& m) {
+  return std::to_string(m.cols) + "×" + std::to_string(m.rows) + ", " + std::to_string(m.channels()) + " channel(s), " +
+         (m.depth() == CV_8U ? "8-bit" : m.depth() == CV_16U ? "16-bit" : "other depth");
 }
 
 Eigen::Vector2d LaserSignal::ToImage(double work_x, double work_y) const {
@@ -321,27 +416,27 @@ Eigen::Vector2d LaserSignal::ToImage(double work_x, double work_y) const {
 }
 
 LaserSignal PrepareLaserSignal(const cv::Mat& image, const cv::Mat& background, LaserColour colour, BayerPattern bayer,
-                               bool transpose) {
+                               bool transpose, BackgroundKind kind) {
   if (image.empty()) throw Error("stripes: the image is empty");
   if (image.depth() != CV_8U && image.depth() != CV_16U) {
-    throw Error("stripes: images must be 8- or 16-bit, got " + Describe(image));
+    throw Error("stripes: images must be 8- or 16-bit, got " + DescribeFrame(image));
   }
   if (image.channels() != 1 && image.channels() != 3 && image.channels() != 4) {
-    throw Error("stripes: images must have 1, 3 or 4 channels, got " + Describe(image));
+    throw Error("stripes: images must have 1, 3 or 4 channels, got " + DescribeFrame(image));
   }
   if (!background.empty() && (background.size() != image.size() || background.type() != image.type())) {
-    throw Error("stripes: the laser-off image (" + Describe(background) + ") does not match the image (" + Describe(image) +
+    throw Error("stripes: the laser-off image (" + DescribeFrame(background) + ") does not match the image (" + DescribeFrame(image) +
                 "); both must come from the same camera settings");
   }
   if (bayer != BayerPattern::kNone) {
     if (image.channels() != 1) {
-      throw Error("stripes: a Bayer (raw) frame has one channel, got " + Describe(image) + "; leave out the Bayer layout for colour frames");
+      throw Error("stripes: a Bayer (raw) frame has one channel, got " + DescribeFrame(image) + "; leave out the Bayer layout for colour frames");
     }
     if (image.cols < 4 || image.rows < 4 || image.cols % 2 || image.rows % 2) {
-      throw Error("stripes: a Bayer (raw) frame needs an even width and height, got " + Describe(image));
+      throw Error("stripes: a Bayer (raw) frame needs an even width and height, got " + DescribeFrame(image));
     }
   }
-  const Frame frame{image, background, bayer, {}};
+  const Frame frame{image, background, bayer, {}, kind};
   return image.depth() == CV_8U ? Prepare<uint8_t>(frame, colour, transpose) : Prepare<uint16_t>(frame, colour, transpose);
 }
 

@@ -157,5 +157,70 @@ TEST(LaserSignal, SaturatedCoreOfAColourLine) {
   EXPECT_LT(std::sqrt(sum2 / n), 0.3);
 }
 
+// A background that is a model of the scene made from the frame (an opening,
+// nowhere above it) has no noise to take out and no negative half of a
+// difference to keep: it is subtracted as it is, and the signal says it is
+// one-sided. A camera's laser-off frame of the same noise is subtracted
+// quietened and on a pedestal, its difference two-sided.
+TEST(LaserSignal, AModelBackgroundIsSubtractedAsItIs) {
+  cv::Mat frame(96, 128, CV_8UC1), laser_off(96, 128, CV_8UC1);
+  cv::randn(frame, 40, 4);
+  cv::randn(laser_off, 40, 4);
+  frame.rowRange(47, 50).setTo(200);  // a stripe across
+  cv::Mat model;
+  cv::morphologyEx(frame, model, cv::MORPH_OPEN, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(1, 15)));
+
+  const LaserSignal over_model = PrepareLaserSignal(frame, model, LaserColour::kAuto, BayerPattern::kNone, false, BackgroundKind::kModel);
+  cv::Mat expected;
+  cv::subtract(frame, model, expected);
+  EXPECT_EQ(cv::norm(over_model.signal, expected, cv::NORM_INF), 0.0);
+  EXPECT_TRUE(over_model.clipped);
+
+  const LaserSignal over_laser_off = PrepareLaserSignal(frame, laser_off, LaserColour::kAuto, BayerPattern::kNone, false);
+  EXPECT_FALSE(over_laser_off.clipped);
+  // Away from the stripe the difference sits on its pedestal (4 σ of the noise), its noise whole below it.
+  cv::Mat away = over_laser_off.signal.rowRange(0, 40).clone().reshape(1, 1);
+  cv::sort(away, away, cv::SORT_EVERY_ROW | cv::SORT_ASCENDING);
+  const double median = away.at<uint8_t>(0, away.cols / 2), low = away.at<uint8_t>(0, away.cols / 50);
+  EXPECT_NEAR(median, 16.0, 3.0);
+  EXPECT_GT(low, 0.0) << "the difference's noise is not cut off at 0";
+  EXPECT_LT(low, median - 4.0);
+}
+
+// The laser-off frame is quietened by its 3×3 median (of each Bayer site's
+// own values) as it is subtracted: the signal is the frame minus the
+// median-filtered laser-off frame (OpenCV's, border replicated) plus one
+// pedestal, to the value, for 8- and 16-bit mono frames and the red sites
+// of a mosaic.
+TEST(LaserSignal, TheLaserOffFrameIsQuietenedByItsMedian) {
+  cv::Mat frame(90, 122, CV_8UC1), laser_off(90, 122, CV_8UC1);
+  cv::randn(frame, 120, 12);
+  cv::randn(laser_off, 70, 12);
+  for (const bool wide : {false, true}) {
+    for (const BayerPattern bayer : {BayerPattern::kNone, BayerPattern::kRGGB}) {
+      SCOPED_TRACE(std::string(wide ? "16-bit" : "8-bit") + (bayer == BayerPattern::kNone ? " mono" : " RGGB"));
+      const cv::Mat on = wide ? Wide(frame) : frame, off = wide ? Wide(laser_off) : laser_off;
+      const LaserSignal laser = PrepareLaserSignal(on, off, LaserColour::kRed, bayer, false);
+      cv::Mat on_sites = on, off_sites = off;
+      if (bayer != BayerPattern::kNone) {  // RGGB: red at even rows and columns
+        cv::resize(on, on_sites, on.size() / 2, 0, 0, cv::INTER_NEAREST);
+        cv::resize(off, off_sites, off.size() / 2, 0, 0, cv::INTER_NEAREST);
+      }
+      cv::Mat quiet;
+      cv::medianBlur(off_sites, quiet, 3);
+      cv::Mat pedestal;  // signal − (frame − quietened laser-off): one value everywhere
+      cv::Mat signal32, on32, quiet32;
+      laser.signal.convertTo(signal32, CV_32S);
+      on_sites.convertTo(on32, CV_32S);
+      quiet.convertTo(quiet32, CV_32S);
+      pedestal = signal32 - on32 + quiet32;
+      double lowest = 0, highest = 0;
+      cv::minMaxLoc(pedestal, &lowest, &highest);
+      EXPECT_EQ(lowest, highest);
+      EXPECT_GT(lowest, 0.0);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace monosl::stripe
