@@ -179,12 +179,16 @@ function tableRow(r) {
     element("td", {}, r.overlay ? element("a", { href: r.overlay, text: r.frame_name }) : r.frame_name));
 }
 
+let tableRequests = 0;
 async function renderTable() {
   const q = filterQuery();
-  $("#export-csv").href = `/api/results.csv?${q}`;  // every result the filters select, not only the rows shown
+  const exportAll = `/api/results.csv?${q}`;  // every result the filters select, not only the rows shown
   q.set("limit", String(rowLimit()));
+  const request = ++tableRequests;
   const { results } = await getJson(`/api/results?${q}`);
+  if (request !== tableRequests) return;  // the rows of a newer choice of filters are on their way
   $("#results-table tbody").replaceChildren(...results.map(tableRow));
+  $("#export-csv").href = exportAll;  // with the rows: the link exports what the table shows
 }
 
 function addToTable(r) {

@@ -82,7 +82,7 @@ def test_measure_from_the_page(demo, browser):
     assert "door" in row and "gap_mm" in row
     wait.until(lambda d: points(d) == points_before + 1)
 
-    # The filter, then the CSV export of what it shows.
+    # The filter, then the CSV export of what it shows (the page changes the link with the rows).
     browser.execute_script("const s = document.getElementById('filter-module'); s.value = 'door'; s.dispatchEvent(new Event('change'))")
     wait.until(lambda d: "module=door" in d.find_element(By.ID, "export-csv").get_attribute("href"))
     rows = browser.execute_script("return [...document.querySelectorAll('#results-table tbody tr')].map(r => r.textContent)")
