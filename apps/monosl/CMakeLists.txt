@@ -71,7 +71,7 @@ endif()
 
 if(MONOSL_TESTS)
   # The scripts' time limits, longer under the sanitizers.
-  set_tests_properties(cli_slip_sequence cli_circles cli_track cli_measure cli_calibrate cli_reliability cli_inputs cli_stream cli_parts
+  set_tests_properties(cli_slip_sequence cli_circles cli_track cli_measure cli_calibrate cli_reliability cli_inputs cli_stream cli_parts cli_exposures
     PROPERTIES ENVIRONMENT "MONOSL_TEST_TIME_SCALE=${MONOSL_TEST_TIME_SCALE}")
   # The longest tests start first, so that the cores finish together: ctest
   # orders by COST (seconds under the sanitizers) until it has timings of its own.
