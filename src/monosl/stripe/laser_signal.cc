@@ -49,6 +49,7 @@ struct Frame {
   int work_width() const { return bayer != BayerPattern::kNone ? image.cols / 2 : image.cols; }
   int work_height() const { return bayer != BayerPattern::kNone ? image.rows / 2 : image.rows; }
   bool colour() const { return image.channels() > 1 || bayer != BayerPattern::kNone; }
+  bool laser_off() const { return !background.empty() && kind == BackgroundKind::kLaserOffFrame; }
   int max_value() const { return image.depth() == CV_8U ? 255 : 65535; }
 };
 
@@ -95,7 +96,7 @@ class RowMaker {
         rule_(rule),
         colour_(colour),
         width_(f.work_width()),
-        quiet_(!f.background.empty() && f.kind == BackgroundKind::kLaserOffFrame),
+        quiet_(f.laser_off()),
         planes_(3 * static_cast<size_t>(width_)),
         laser_(f.background.empty() ? 0 : static_cast<size_t>(width_)),
         background_rows_(f.background.empty() ? 0 : 3 * static_cast<size_t>(width_)),
@@ -338,12 +339,18 @@ void CloseStripeProfiles(const std::vector<T>& maxima, int chunks, int max_value
   }
 }
 
+// What the rows of a frame are made with: the room light's balance of a colour frame without a
+// background, the pedestal of a frame with its laser-off frame.
+template <typename T>
+void MeasureFrame(Frame* f) {
+  if (f->colour() && f->background.empty()) f->balance = MeasureBalance<T>(*f);
+  if (f->laser_off()) f->pedestal = MeasurePedestal<T>(*f);
+}
+
 template <typename T>
 LaserSignal Prepare(Frame f, LaserColour requested, bool transpose) {
   LaserSignal out;
-  if (f.colour() && f.background.empty()) f.balance = MeasureBalance<T>(f);
-  const bool laser_off = !f.background.empty() && f.kind == BackgroundKind::kLaserOffFrame;
-  if (laser_off) f.pedestal = MeasurePedestal<T>(f);
+  MeasureFrame<T>(&f);
   out.max_value = f.max_value();
   Rule rule = f.background.empty() ? Rule::kChromatic : Rule::kDifference;
   LaserColour colour = requested;
@@ -355,7 +362,7 @@ LaserSignal Prepare(Frame f, LaserColour requested, bool transpose) {
   if (colour == LaserColour::kWhite) rule = Rule::kWhite;
   out.colour = colour;
   // A frame minus a model of it (never above it) is one-sided, as a difference clipped at 0 is.
-  out.clipped = rule == Rule::kChromatic || (!f.background.empty() && !laser_off);
+  out.clipped = rule == Rule::kChromatic || (!f.background.empty() && !f.laser_off());
 
   const int width = f.work_width(), height = f.work_height();
   cv::Mat signal;
@@ -393,15 +400,12 @@ LaserSignal Prepare(Frame f, LaserColour requested, bool transpose) {
 
 std::vector<LaserColour> LaserColourCandidates(const cv::Mat& image, const cv::Mat& background, BayerPattern bayer, BackgroundKind kind) {
   if (image.empty() || (image.channels() == 1 && bayer == BayerPattern::kNone)) return {LaserColour::kWhite};
-  const bool laser_off = !background.empty() && kind == BackgroundKind::kLaserOffFrame;
   Frame f{image, background, bayer, {}, kind};
   if (image.depth() == CV_8U) {
-    if (background.empty()) f.balance = MeasureBalance<uint8_t>(f);
-    else if (laser_off) f.pedestal = MeasurePedestal<uint8_t>(f);
+    MeasureFrame<uint8_t>(&f);
     return CandidateColours<uint8_t>(f);
   }
-  if (background.empty()) f.balance = MeasureBalance<uint16_t>(f);
-  else if (laser_off) f.pedestal = MeasurePedestal<uint16_t>(f);
+  MeasureFrame<uint16_t>(&f);
   return CandidateColours<uint16_t>(f);
 }
 
