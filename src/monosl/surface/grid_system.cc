@@ -45,6 +45,29 @@ void Bilinear(double fx, double fy, double mu[4]) {
   mu[3] = fx * fy;
 }
 
+// The grid of twice the cell over the same area, and the bilinear
+// interpolation of its heights zc onto the grid g.
+GridGeometry CoarserGrid(const GridGeometry& g) {
+  GridGeometry coarse = g;
+  coarse.cell = 2 * g.cell;
+  coarse.nx = (g.nx + 2) / 2;
+  coarse.ny = (g.ny + 2) / 2;
+  return coarse;
+}
+
+Eigen::VectorXd Prolong(const Eigen::VectorXd& zc, const GridGeometry& coarse, const GridGeometry& g) {
+  Eigen::VectorXd z(g.Nodes());
+  for (int j = 0; j < g.ny; ++j) {
+    for (int i = 0; i < g.nx; ++i) {
+      const int ic = std::min(i / 2, coarse.nx - 2), jc = std::min(j / 2, coarse.ny - 2);
+      const double fx = 0.5 * i - ic, fy = 0.5 * j - jc;
+      z[g.Node(i, j)] = (1 - fy) * ((1 - fx) * zc[coarse.Node(ic, jc)] + fx * zc[coarse.Node(ic + 1, jc)]) +
+                        fy * ((1 - fx) * zc[coarse.Node(ic, jc + 1)] + fx * zc[coarse.Node(ic + 1, jc + 1)]);
+    }
+  }
+  return z;
+}
+
 // Grids up to this many nodes are solved directly.
 constexpr int kDirectNodes = 64 * 64;
 
@@ -61,20 +84,8 @@ Eigen::VectorXd Cascade(const std::vector<Eigen::Vector3d>& points, const GridPo
   if (lambda_used) *lambda_used = system.lambda;
   const int n = g.Nodes();
   if (direct || n <= kDirectNodes || g.nx < 8 || g.ny < 8) return Factorised(system);
-  GridGeometry coarse = g;
-  coarse.cell = 2 * g.cell;
-  coarse.nx = (g.nx + 2) / 2;
-  coarse.ny = (g.ny + 2) / 2;
-  const Eigen::VectorXd zc = Cascade(points, LocatePoints(points, coarse), coarse, stiffness, 0.5 * system.lambda, false, nullptr);
-  Eigen::VectorXd z(n);
-  for (int j = 0; j < g.ny; ++j) {
-    for (int i = 0; i < g.nx; ++i) {
-      const int ic = std::min(i / 2, coarse.nx - 2), jc = std::min(j / 2, coarse.ny - 2);
-      const double fx = 0.5 * i - ic, fy = 0.5 * j - jc;
-      z[g.Node(i, j)] = (1 - fy) * ((1 - fx) * zc[coarse.Node(ic, jc)] + fx * zc[coarse.Node(ic + 1, jc)]) +
-                        fy * ((1 - fx) * zc[coarse.Node(ic, jc + 1)] + fx * zc[coarse.Node(ic + 1, jc + 1)]);
-    }
-  }
+  const GridGeometry coarse = CoarserGrid(g);
+  Eigen::VectorXd z = Prolong(Cascade(points, LocatePoints(points, coarse), coarse, stiffness, 0.5 * system.lambda, false, nullptr), coarse, g);
   // Rare (large holes make the system stiff): the exact factorisation.
   return ConjugateGradients(system, 1e-10, g.nx + g.ny, &z) ? z : Factorised(system);
 }
@@ -105,8 +116,9 @@ GridPoints LocatePoints(const std::vector<Eigen::Vector3d>& points, const GridGe
   return out;
 }
 
-std::vector<double> InterpolatePoints(const GridPoints& points, const GridGeometry& g, const Eigen::VectorXd& z) {
-  std::vector<double> heights(points.size());
+void InterpolatePoints(const GridPoints& points, const GridGeometry& g, const Eigen::VectorXd& z, std::vector<double>* out) {
+  out->resize(points.size());
+  double* heights = out->data();
   ForEachCell(points, g, [&](int, int n, int begin, int end) {
     const double z00 = z[n], z10 = z[n + 1], z01 = z[n + g.nx], z11 = z[n + g.nx + 1];
     for (int k = begin; k < end; ++k) {
@@ -114,28 +126,52 @@ std::vector<double> InterpolatePoints(const GridPoints& points, const GridGeomet
       heights[k] = (1 - b) * ((1 - a) * z00 + a * z10) + b * ((1 - a) * z01 + a * z11);
     }
   });
-  return heights;
 }
 
 GridOperator::GridOperator(const GridGeometry& g) : g_(g) {
   for (Eigen::VectorXd& c : c_) c = Eigen::VectorXd::Zero(g.Nodes());
 }
 
+void GridOperator::SetZero() {
+  for (Eigen::VectorXd& c : c_) c.setZero();
+}
+
+// Row by row in gather form: each node's output is summed once from its
+// 13 neighbours, the six before it through their forward coefficients. A
+// coefficient to a neighbour off the grid is 0, so away from the first and
+// last two rows the sum needs no bounds: that part runs unchecked.
 void GridOperator::Apply(const Eigen::VectorXd& x, Eigen::VectorXd* y) const {
-  *y = c_[0].cwiseProduct(x);
+  const int nodes = g_.Nodes();
+  y->resize(nodes);
   double* out = y->data();
   const double* in = x.data();
-  for (int f = 1; f < kForward; ++f) {
-    const int di = kOffset[f][0], dj = kOffset[f][1], step = dj * g_.nx + di;
-    const int i0 = std::max(0, -di), i1 = g_.nx - std::max(0, di);
-    const double* c = c_[f].data();
-    for (int j = 0; j + dj < g_.ny; ++j) {
-      for (int n = j * g_.nx + i0, end = j * g_.nx + i1; n < end; ++n) {
-        out[n] += c[n] * in[n + step];
-        out[n + step] += c[n] * in[n];
-      }
-    }
+  int step[kForward];
+  const double* c[kForward];
+  for (int f = 0; f < kForward; ++f) {
+    step[f] = kOffset[f][1] * g_.nx + kOffset[f][0];
+    c[f] = c_[f].data();
   }
+  auto checked = [&](int n) {
+    double sum = c[0][n] * in[n];
+    for (int f = 1; f < kForward; ++f) {
+      if (n + step[f] < nodes) sum += c[f][n] * in[n + step[f]];
+      if (n - step[f] >= 0) sum += c[f][n - step[f]] * in[n - step[f]];
+    }
+    out[n] = sum;
+  };
+  const int guard = std::min(nodes, 2 * g_.nx + 1);
+  for (int n = 0; n < guard; ++n) checked(n);
+  const int s1 = step[1], s2 = step[2], s3 = step[3], s4 = step[4], s5 = step[5], s6 = step[6];
+  const double *__restrict c0 = c[0], *__restrict c1 = c[1], *__restrict c2 = c[2], *__restrict c3 = c[3], *__restrict c4 = c[4],
+                           *__restrict c5 = c[5], *__restrict c6 = c[6], *__restrict x_in = in;
+  double* __restrict y_out = out;
+#pragma GCC ivdep
+  for (int n = guard; n < nodes - guard; ++n) {
+    y_out[n] = c0[n] * x_in[n] + c1[n] * x_in[n + s1] + c1[n - s1] * x_in[n - s1] + c2[n] * x_in[n + s2] + c2[n - s2] * x_in[n - s2] +
+               c3[n] * x_in[n + s3] + c3[n - s3] * x_in[n - s3] + c4[n] * x_in[n + s4] + c4[n - s4] * x_in[n - s4] +
+               c5[n] * x_in[n + s5] + c5[n - s5] * x_in[n - s5] + c6[n] * x_in[n + s6] + c6[n - s6] * x_in[n - s6];
+  }
+  for (int n = std::max(guard, nodes - guard); n < nodes; ++n) checked(n);
 }
 
 Eigen::SparseMatrix<double> GridOperator::LowerTriangle() const {
@@ -156,7 +192,17 @@ Eigen::SparseMatrix<double> GridOperator::LowerTriangle() const {
 }
 
 NormalEquations AssembleGrid(const GridPoints& points, const GridGeometry& g, double stiffness, double lambda, const RowWeights& weights) {
-  NormalEquations out{GridOperator(g), Eigen::VectorXd::Zero(g.Nodes()), lambda};
+  NormalEquations system{GridOperator(g), Eigen::VectorXd::Zero(g.Nodes()), lambda};
+  AssembleGrid(points, g, stiffness, lambda, weights, &system);
+  return system;
+}
+
+void AssembleGrid(const GridPoints& points, const GridGeometry& g, double stiffness, double lambda, const RowWeights& weights,
+                  NormalEquations* system) {
+  NormalEquations& out = *system;
+  out.matrix.SetZero();
+  out.rhs.setZero();
+  out.lambda = lambda;
   // The data rows, cell by cell: each cell's points couple its four corners.
   Eigen::VectorXd column_sum = Eigen::VectorXd::Zero(lambda < 0 ? g.Nodes() : 0);
   ForEachCell(points, g, [&](int, int corner, int begin, int end) {
@@ -205,33 +251,48 @@ NormalEquations AssembleGrid(const GridPoints& points, const GridGeometry& g, do
       }
     }
   }
-  return out;
 }
 
-bool ConjugateGradients(const NormalEquations& system, double tolerance, int max_iterations, Eigen::VectorXd* x) {
+bool ConjugateGradients(const NormalEquations& system, double tolerance, int max_iterations, Eigen::VectorXd* x,
+                        ConjugateGradientStorage* storage, double start_share) {
   const double rhs_norm = system.rhs.norm();
   if (rhs_norm == 0) {
     x->setZero();
     return true;
   }
-  const Eigen::VectorXd inverse_diagonal = system.matrix.diagonal().cwiseInverse();
-  Eigen::VectorXd r(x->size()), q(x->size());
+  const Eigen::Index n = x->size();
+  ConjugateGradientStorage local;
+  ConjugateGradientStorage& work = storage ? *storage : local;
+  Eigen::VectorXd &r = work.residual, &q = work.product, &p = work.direction, &inverse_diagonal = work.inverse_diagonal;
+  inverse_diagonal = system.matrix.diagonal().cwiseInverse();
   system.matrix.Apply(*x, &q);
   r = system.rhs - q;
-  Eigen::VectorXd p = inverse_diagonal.cwiseProduct(r), z(x->size());
-  double rz = r.dot(p);
+  p = inverse_diagonal.cwiseProduct(r);
+  double rz = r.dot(p), rr = r.squaredNorm();
+  const double limit = std::max(tolerance * tolerance * rhs_norm * rhs_norm, start_share * start_share * rr);
+  double* xs = x->data();
+  double* rs = r.data();
+  double* ps = p.data();
+  const double* qs = q.data();
+  const double* d = inverse_diagonal.data();
   for (int k = 0; k < max_iterations; ++k) {
-    if (r.norm() <= tolerance * rhs_norm) return true;
+    if (rr <= limit) return true;
     system.matrix.Apply(p, &q);
     const double alpha = rz / p.dot(q);
-    *x += alpha * p;
-    r -= alpha * q;
-    z = inverse_diagonal.cwiseProduct(r);
-    const double rz_next = r.dot(z);
-    p = z + (rz_next / rz) * p;
+    // One pass updates x and r and sums r·D⁻¹r and r·r; a second turns p.
+    double rz_next = 0;
+    rr = 0;
+    for (Eigen::Index i = 0; i < n; ++i) {
+      xs[i] += alpha * ps[i];
+      rs[i] -= alpha * qs[i];
+      rz_next += rs[i] * d[i] * rs[i];
+      rr += rs[i] * rs[i];
+    }
+    const double beta = rz_next / rz;
+    for (Eigen::Index i = 0; i < n; ++i) ps[i] = d[i] * rs[i] + beta * ps[i];
     rz = rz_next;
   }
-  return r.norm() <= tolerance * rhs_norm;
+  return rr <= limit;
 }
 
 Eigen::VectorXd Factorised(const NormalEquations& system) {

@@ -5,8 +5,9 @@
 // points cell by cell, and its solvers. Used by height_grid.cc only.
 //
 // Every array here holds one value per node or per point, so a grid of a
-// million nodes allocates nothing larger than a few MB at a time: large
-// fresh allocations cost their page faults on every fit.
+// million nodes allocates nothing larger than a few MB at a time. Large
+// fresh allocations cost their page faults on every use, so the solvers that
+// run many times in one fit take their storage from the caller.
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
 #include <array>
@@ -46,7 +47,7 @@ void ForEachCell(const GridPoints& points, const GridGeometry& g, F f) {
 }
 
 // The interpolated heights of the surface z at every point, in GridPoints' order.
-std::vector<double> InterpolatePoints(const GridPoints& points, const GridGeometry& g, const Eigen::VectorXd& z);
+void InterpolatePoints(const GridPoints& points, const GridGeometry& g, const Eigen::VectorXd& z, std::vector<double>* heights);
 
 // Weights of the rows of the least-squares problem (1: plain least squares):
 // one per data point (in GridPoints' order), and one per second-difference
@@ -68,6 +69,7 @@ class GridOperator {
   const GridGeometry& geometry() const { return g_; }
   Eigen::VectorXd& coefficients(int offset) { return c_[offset]; }
   const Eigen::VectorXd& diagonal() const { return c_[0]; }
+  void SetZero();
   // y = A·x.
   void Apply(const Eigen::VectorXd& x, Eigen::VectorXd* y) const;
   // The lower triangle as a sparse matrix, for a factorisation.
@@ -87,11 +89,22 @@ struct NormalEquations {
 
 // λ is given, or (when negative) τ·‖A‖₁/‖L‖₁ of the unweighted operators, as in gridfit.
 NormalEquations AssembleGrid(const GridPoints& points, const GridGeometry& g, double stiffness, double lambda, const RowWeights& weights = {});
+// The same into *system, whose storage (made for the grid g) is reused.
+void AssembleGrid(const GridPoints& points, const GridGeometry& g, double stiffness, double lambda, const RowWeights& weights,
+                  NormalEquations* system);
+
+// The vectors conjugate gradients work in, kept by a caller that solves many times.
+struct ConjugateGradientStorage {
+  Eigen::VectorXd residual, product, direction, inverse_diagonal;
+};
 
 // Preconditioned (Jacobi) conjugate gradients from *x until the residual is
-// `tolerance` of the right-hand side's norm; false if `max_iterations` do
-// not reach it.
-bool ConjugateGradients(const NormalEquations& system, double tolerance, int max_iterations, Eigen::VectorXd* x);
+// `tolerance` of the right-hand side's norm, or `start_share` of the
+// residual it started from if that is larger (a solve from a nearby answer
+// need only remove most of what is left); false if `max_iterations` do not
+// reach it.
+bool ConjugateGradients(const NormalEquations& system, double tolerance, int max_iterations, Eigen::VectorXd* x,
+                        ConjugateGradientStorage* storage = nullptr, double start_share = 0);
 
 // The exact solution by a sparse Cholesky (LDLᵀ) factorisation; throws monosl::Error if it fails.
 Eigen::VectorXd Factorised(const NormalEquations& system);

@@ -74,28 +74,52 @@ constexpr int kEdgeReachCells = 2;
 // a gap at its foot) are interpolated across the step, not measured.
 constexpr int kUnmeasuredReachCells = 4;
 
+// A robust σ is taken from at most this many values, spread evenly over
+// them (points are in cell order, so over the grid): a median of millions of
+// values costs as much as a solve, and its own error at this size, about
+// 0.3 %, changes no height measured (with 20 000 values one node of a
+// 5-cell box flipped across its step).
+constexpr size_t kSigmaSample = 200000;
+
 double HuberWeight(double residual, double threshold) {
   const double a = std::abs(residual);
   return a <= threshold ? 1.0 : threshold / a;
 }
 
+// Storage reused by every reweighting of one fit (see grid_system.h).
+struct ReweightStorage {
+  std::vector<double> residuals, along_x, along_y, sampled, sample;
+  RowWeights weights;
+  ConjugateGradientStorage solver;
+};
+
+// `values`, or at most kSigmaSample of them taken evenly, in *sample.
+const std::vector<double>& EvenSample(const std::vector<double>& values, std::vector<double>* sample) {
+  if (values.size() <= kSigmaSample) return values;
+  const size_t stride = (values.size() + kSigmaSample - 1) / kSigmaSample;
+  sample->clear();
+  for (size_t k = 0; k < values.size(); k += stride) sample->push_back(values[k]);
+  return *sample;
+}
+
 // Each point's height on the surface z less its measured height, in GridPoints' order.
-std::vector<double> PointResiduals(const GridPoints& points, const GridGeometry& g, const Eigen::VectorXd& z) {
-  std::vector<double> residuals = InterpolatePoints(points, g, z);
-  for (size_t k = 0; k < points.size(); ++k) residuals[k] -= points.z[k];
-  return residuals;
+void PointResiduals(const GridPoints& points, const GridGeometry& g, const Eigen::VectorXd& z, std::vector<double>* residuals) {
+  InterpolatePoints(points, g, z, residuals);
+  for (size_t k = 0; k < points.size(); ++k) (*residuals)[k] -= points.z[k];
 }
 
 // Huber weights for the data rows and the smoothness rows of the surface z,
 // each family scaled by its own robust σ, re-estimated from z (the
 // smoothness rows' over the nodes with data, so empty margins do not shrink it).
-RowWeights RobustWeights(const GridPoints& points, const GridGeometry& g, const cv::Mat& support, const Eigen::VectorXd& z) {
-  RowWeights w;
-  const std::vector<double> residuals = PointResiduals(points, g, z);
-  const double data_threshold = kDataHuber * std::max(kSigmaFloorMm, RobustSigma(residuals));
+void RobustWeights(const GridPoints& points, const GridGeometry& g, const cv::Mat& support, const Eigen::VectorXd& z, ReweightStorage* storage) {
+  RowWeights& w = storage->weights;
+  std::vector<double>& residuals = storage->residuals;
+  PointResiduals(points, g, z, &residuals);
+  const double data_threshold = kDataHuber * std::max(kSigmaFloorMm, RobustSigma(EvenSample(residuals, &storage->sample)));
   w.points.resize(points.size());
   for (size_t k = 0; k < points.size(); ++k) w.points[k] = HuberWeight(residuals[k], data_threshold);
-  std::vector<double> along_x, along_y, sampled;
+  std::vector<double>&along_x = storage->along_x, &along_y = storage->along_y, &sampled = storage->sampled;
+  sampled.clear();
   SecondDifferences(z, g, &along_x, &along_y);
   for (int j = 1; j + 1 < g.ny; ++j) {
     const uint8_t* s = support.ptr<uint8_t>(j);
@@ -110,7 +134,8 @@ RowWeights RobustWeights(const GridPoints& points, const GridGeometry& g, const 
   // median is the curvature, and rows that only carry it keep their weight.
   double smooth_scale = 0;
   if (!sampled.empty()) {
-    smooth_scale = std::max(RobustSigma(sampled), RobustSigmaAboutZero(sampled));
+    const std::vector<double>& sample = EvenSample(sampled, &storage->sample);
+    smooth_scale = std::max(RobustSigma(sample), RobustSigmaAboutZero(sample));
   }
   const double smooth_threshold = kSmoothHuber * std::max(kSigmaFloorMm, smooth_scale);
   w.along_x.resize(along_x.size());
@@ -119,28 +144,30 @@ RowWeights RobustWeights(const GridPoints& points, const GridGeometry& g, const 
     w.along_x[n] = HuberWeight(along_x[n], smooth_threshold);
     w.along_y[n] = HuberWeight(along_y[n], smooth_threshold);
   }
-  return w;
 }
 
-// The relative residual a reweighted solve is taken to: the next
-// reweighting corrects what it leaves, so it need not be exact.
+// The relative residual a reweighted solve is taken to, or this share of
+// the residual it starts from if larger: the next reweighting corrects what
+// it leaves, so it need not be exact, and the last ones start close to the
+// answer, so they end close to it.
 constexpr double kReweightTolerance = 1e-6;
+constexpr double kReweightStartShare = 1e-3;
 
 // Solves reweighted systems, each from the last answer: conjugate gradients,
 // which need few iterations for the local change a reweighting makes; the
 // factorisation (its pattern analysed once) where they do not converge.
 class Resolver {
  public:
-  Eigen::VectorXd Solve(const NormalEquations& system, const Eigen::VectorXd& start) {
-    Eigen::VectorXd z = start;
-    if (!factorise_ && ConjugateGradients(system, kReweightTolerance, 1000, &z)) return z;
+  // Solves `system` from the heights in *z, into *z.
+  void Solve(const NormalEquations& system, ConjugateGradientStorage* storage, Eigen::VectorXd* z) {
+    if (!factorise_ && ConjugateGradients(system, kReweightTolerance, 1000, z, storage, kReweightStartShare)) return;
     factorise_ = true;  // a stiff system: factorise from now on
     const Eigen::SparseMatrix<double> lower = system.matrix.LowerTriangle();
     if (!analysed_) ldlt_.analyzePattern(lower);
     analysed_ = true;
     ldlt_.factorize(lower);
     if (ldlt_.info() != Eigen::Success) throw Error("height grid: the least-squares system could not be factorised");
-    return ldlt_.solve(system.rhs);
+    *z = ldlt_.solve(system.rhs);
   }
 
  private:
@@ -149,21 +176,13 @@ class Resolver {
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower> ldlt_;
 };
 
-// The edge nodes: the corners of cells whose points' RMS distance from the
-// surface exceeds kEdgeSigmas·σ (σ the robust spread of all the points
-// about it), and, within kUnmeasuredReachCells of those, the nodes whose height
-// the points hardly touch (their bilinear weights sum to less than half a
-// point): those are interpolated across the step, not measured.
-cv::Mat EdgeNodes(const GridPoints& points, const GridGeometry& g, const Eigen::VectorXd& z, double* noise) {
-  const std::vector<double> residuals = PointResiduals(points, g, z);
-  *noise = residuals.empty() ? 0.0 : RobustSigma(residuals);
-  const double limit = kEdgeSigmas * std::max(kSigmaFloorMm, *noise);
-  cv::Mat edges = cv::Mat::zeros(g.ny, g.nx, CV_8U);
+// CV_8U, 255 on the nodes the points hardly touch: their bilinear weights
+// sum to more than 0 and less than half a point.
+cv::Mat BarelyTouchedNodes(const GridPoints& points, const GridGeometry& g) {
   cv::Mat weight = cv::Mat::zeros(g.ny, g.nx, CV_64F);
   ForEachCell(points, g, [&](int, int corner, int begin, int end) {
-    double sum2 = 0, w[4] = {0};
+    double w[4] = {0};
     for (int k = begin; k < end; ++k) {
-      sum2 += residuals[k] * residuals[k];
       const double fx = points.fx[k], fy = points.fy[k];
       w[0] += (1 - fx) * (1 - fy);
       w[1] += fx * (1 - fy);
@@ -175,13 +194,32 @@ cv::Mat EdgeNodes(const GridPoints& points, const GridGeometry& g, const Eigen::
     nodes[1] += w[1];
     nodes[g.nx] += w[2];
     nodes[g.nx + 1] += w[3];
+  });
+  return (weight < 0.5) & (weight > 0);
+}
+
+// The edge nodes: the corners of cells whose points' RMS distance from the
+// surface exceeds kEdgeSigmas·σ (σ the robust spread of all the points
+// about it), and, within kUnmeasuredReachCells of those, the nodes the points
+// barely touch (BarelyTouchedNodes): those are interpolated across the step,
+// not measured.
+cv::Mat EdgeNodes(const GridPoints& points, const GridGeometry& g, const Eigen::VectorXd& z, const cv::Mat& barely_touched,
+                  ReweightStorage* storage, double* noise) {
+  std::vector<double>& residuals = storage->residuals;
+  PointResiduals(points, g, z, &residuals);
+  *noise = residuals.empty() ? 0.0 : RobustSigma(EvenSample(residuals, &storage->sample));
+  const double limit = kEdgeSigmas * std::max(kSigmaFloorMm, *noise);
+  cv::Mat edges = cv::Mat::zeros(g.ny, g.nx, CV_8U);
+  ForEachCell(points, g, [&](int, int corner, int begin, int end) {
+    double sum2 = 0;
+    for (int k = begin; k < end; ++k) sum2 += residuals[k] * residuals[k];
     if (sum2 <= limit * limit * (end - begin)) return;
     uint8_t* e = edges.data + corner;
     e[0] = e[1] = e[g.nx] = e[g.nx + 1] = 255;
   });
   cv::Mat near_edges;
   cv::dilate(edges, near_edges, cv::Mat::ones(2 * kUnmeasuredReachCells + 1, 2 * kUnmeasuredReachCells + 1, CV_8U));
-  edges.setTo(255, near_edges & (weight < 0.5) & (weight > 0));
+  edges.setTo(255, near_edges & barely_touched);
   return edges;
 }
 
@@ -215,26 +253,32 @@ void MeasuredRange(const GridPoints& points, const GridGeometry& g, std::vector<
 // smoothness rows give way); it is held within the heights measured around
 // it instead. Edge nodes may flip between the levels they straddle and are
 // not waited for. Returns the number of solves.
-int Reweight(const GridPoints& points, const GridGeometry& g, double stiffness, double lambda, const cv::Mat& support, Eigen::VectorXd* z) {
+int Reweight(const GridPoints& points, const GridGeometry& g, double stiffness, double lambda, const cv::Mat& support,
+             const cv::Mat& barely_touched, ReweightStorage* storage, Eigen::VectorXd* z) {
   std::vector<double> lo, hi;
   MeasuredRange(points, g, &lo, &hi);
   Resolver resolver;
+  NormalEquations system{GridOperator(g), Eigen::VectorXd::Zero(g.Nodes()), lambda};
+  Eigen::VectorXd next;
   int solves = 1;
   double relaxation = kOverRelaxation, last_moved = 1e300;
   std::vector<double> moves;
   while (solves < kMaxSolves) {
-    const NormalEquations system = AssembleGrid(points, g, stiffness, lambda, RobustWeights(points, g, support, *z));
-    Eigen::VectorXd next = *z + relaxation * (resolver.Solve(system, *z) - *z);
+    RobustWeights(points, g, support, *z, storage);
+    AssembleGrid(points, g, stiffness, lambda, storage->weights, &system);
+    next = *z;
+    resolver.Solve(system, &storage->solver, &next);
+    next = *z + relaxation * (next - *z);
     ++solves;
     double noise = 0;
-    const cv::Mat edges = EdgeNodes(points, g, next, &noise);
+    const cv::Mat edges = EdgeNodes(points, g, next, barely_touched, storage, &noise);
     const double margin = kEdgeSigmas * std::max(kSigmaFloorMm, noise);
     moves.clear();
     for (int n = 0; n < next.size(); ++n) {
       if (edges.data[n] && lo[n] <= hi[n]) next[n] = std::clamp(next[n], lo[n] - margin, hi[n] + margin);
       if (support.data[n] && !edges.data[n]) moves.push_back(std::abs(next[n] - (*z)[n]));
     }
-    *z = std::move(next);
+    z->swap(next);
     const double moved = moves.empty() ? 0.0 : Percentile(moves, kSettledShare);
     if (moved <= std::max(kConvergedMm, kConvergedNoiseShare * noise)) break;
     // Over-relaxation that overshoots makes the weights oscillate: plain steps from then on.
@@ -283,10 +327,14 @@ HeightGrid FitHeightGrid(const std::vector<Eigen::Vector3d>& points, const Heigh
   const bool direct = options.always_factorise || cv::countNonZero(grid.support) < kCoveredShare * grid.support.total();
   double lambda = 0;
   Eigen::VectorXd z = SolveGrid(points, located, geometry, options.stiffness, direct, &lambda);
-  grid.solves = options.smoothing == GridSmoothing::kRobust ? Reweight(located, geometry, options.stiffness, lambda, grid.support, &z) : 1;
+  const cv::Mat barely_touched = BarelyTouchedNodes(located, geometry);
+  ReweightStorage storage;
+  grid.solves = options.smoothing == GridSmoothing::kRobust
+                    ? Reweight(located, geometry, options.stiffness, lambda, grid.support, barely_touched, &storage, &z)
+                    : 1;
   grid.heights = cv::Mat(ny, nx, CV_32F);
   for (int n = 0; n < geometry.Nodes(); ++n) grid.heights.at<float>(n / nx, n % nx) = static_cast<float>(z[n]);
-  grid.edges = EdgeNodes(located, geometry, z, &grid.noise_mm);
+  grid.edges = EdgeNodes(located, geometry, z, barely_touched, &storage, &grid.noise_mm);
   return grid;
 }
 
