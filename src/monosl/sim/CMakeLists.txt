@@ -1,5 +1,5 @@
 monosl_module(sim
-  SOURCES ray_grid.cc scene.cc tracer.cc renderer.cc stripe_truth.cc scene_parameters.cc specimen.cc
+  SOURCES ray_grid.cc scene.cc tracer.cc clear_coat.cc renderer.cc stripe_truth.cc scene_parameters.cc specimen.cc
           builtin_scenes.cc scenes_panels.cc scenes_surfaces.cc scenes_calibration.cc scenes_slip.cc
           flat_image.cc flat_scenes.cc
           scene_file.cc simulation_output.cc
@@ -13,6 +13,6 @@ if(MONOSL_SANITIZE)
   # the sanitizers; the scene file reader (fuzzed), the scene parameters and
   # all of the measuring code keep every check. The release suite still runs
   # the renderer's own tests.
-  set_source_files_properties(ray_grid.cc scene.cc tracer.cc renderer.cc stripe_truth.cc specimen.cc flat_image.cc
+  set_source_files_properties(ray_grid.cc scene.cc tracer.cc clear_coat.cc renderer.cc stripe_truth.cc specimen.cc flat_image.cc
                               PROPERTIES COMPILE_OPTIONS "-fno-sanitize=all;-O2;-Wno-unused-command-line-argument")
 endif()

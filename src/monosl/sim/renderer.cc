@@ -9,6 +9,7 @@
 #include "monosl/core/error.h"
 #include "monosl/core/option_check.h"
 #include "monosl/core/units.h"
+#include "monosl/sim/clear_coat.h"
 #include "monosl/sim/random.h"
 #include "monosl/sim/ray_grid.h"
 #include "monosl/sim/tracer.h"
@@ -33,6 +34,7 @@ struct LaserInWorld {
   double half_fan = 0.0, edge = 0.0;
   double sigma_nominal = 0.05, divergence = 0.0;
   double max_reach = 0.0;  // |distance to plane| beyond which a line adds nothing
+  std::vector<LaserMirror> mirrors;  // the sheets mirrored once by clear coats
 };
 
 LaserInWorld PrepareLaser(const Sensor& sensor, const Scene& scene, const Eigen::Isometry3d& world_from_camera,
@@ -57,6 +59,7 @@ LaserInWorld PrepareLaser(const Sensor& sensor, const Scene& scene, const Eigen:
   w.divergence = laser.divergence_mrad * 1e-3;
   // The sheet is never thicker than at the far end of a generous range.
   w.max_reach = 6.0 * (laser.sheet_sigma_mm + w.divergence * 10.0 * w.nominal_range);
+  w.mirrors = LaserMirrors(scene, w.emitter, w.x_axis, w.planes);
   return w;
 }
 
@@ -74,51 +77,87 @@ class Shader {
   Radiance Shade(const Hit& hit, const Eigen::Vector3d& view_direction) const {
     Radiance out;
     const Primitive& primitive = scene_.primitives[hit.primitive];
+    const Material& m = primitive.material;
     Eigen::Vector3d n = hit.normal;
     if (n.dot(view_direction) > 0) n = -n;  // two-sided: the side facing the camera
-    const Eigen::Vector3d albedo = AlbedoAt(primitive.material, hit.uv);
+    const Eigen::Vector3d albedo = AlbedoAt(m, hit.uv);
+    const Eigen::Vector3d v = -view_direction;
     out.ambient = (scene_.ambient * scene_.ambient_colour.cwiseProduct(albedo)).cast<float>();
+    out.ambient += Eigen::Vector3f::Constant(static_cast<float>(MirroredRoomLights(scene_, tracer_, m, hit.point, n, view_direction)));
     if (!options_.on) return out;
 
-    const Eigen::Vector3d to_emitter = laser_.emitter - hit.point;
-    const double range = to_emitter.norm();
-    const Eigen::Vector3d l = to_emitter / range;
-    const double cos_incidence = n.dot(l);
-    if (cos_incidence <= 0.0) return out;
-    // Position along the fan and its soft ends.
-    const double along = std::asin(std::clamp(-l.dot(laser_.x_axis), -1.0, 1.0));
-    const double beyond = std::abs(along) - (laser_.half_fan - laser_.edge);
-    double fan_factor = 1.0;
-    if (beyond > 0.0) {
-      if (beyond >= laser_.edge) return out;
-      const double s = 1.0 - beyond / laser_.edge;
-      fan_factor = s * s * (3 - 2 * s);
+    const double direct = SheetIrradiance(laser_.emitter, laser_.x_axis, laser_.planes, hit.point, n, true);
+    if (direct > 0.0) {
+      const Eigen::Vector3d l = (laser_.emitter - hit.point).normalized();
+      const double cos_incidence = n.dot(l);
+      const Eigen::Vector3d diffuse =
+          (direct * cos_incidence * CoatTransmission(m, cos_incidence, n.dot(v))) * albedo.cwiseProduct(options_.colour);
+      out.laser = diffuse.cast<float>();
+      if (m.specular > 0.0) {
+        const Eigen::Vector3d reflected = 2.0 * cos_incidence * n - l;
+        const double c = reflected.dot((camera_centre_ - hit.point).normalized());
+        if (c > 0.0) out.laser += (m.specular * direct * std::pow(c, m.shininess) * options_.colour).cast<float>();
+      }
+      out.laser += ((direct * CoatHighlight(m, n, l, v)) * options_.colour).cast<float>();
     }
-    const double sigma = std::max(0.3 * laser_.sigma_nominal,
-                                  laser_.sigma_nominal + laser_.divergence * (range - laser_.nominal_range));
-    double irradiance = 0.0;  // facing the emitter, before the cosine
-    for (size_t i = 0; i < laser_.planes.size(); ++i) {
-      const double d = laser_.planes[i].SignedDistance(hit.point);
-      if (std::abs(d) > 6.0 * sigma) continue;
-      irradiance += laser_.power[i] * std::exp(-0.5 * d * d / (sigma * sigma)) * (laser_.sigma_nominal / sigma);
-    }
-    if (irradiance < 1e-7) return out;
-    irradiance *= fan_factor * laser_.nominal_range / range;
-    // Shadow: is the emitter hidden from this point?
-    if (tracer_.Occluded(hit.point, l, 1e-6, range - 1e-6)) return out;
-    const Eigen::Vector3d diffuse = (irradiance * cos_incidence) * albedo.cwiseProduct(options_.colour);
-    out.laser = diffuse.cast<float>();
-    const Material& m = primitive.material;
-    if (m.specular > 0.0) {
-      const Eigen::Vector3d reflected = 2.0 * cos_incidence * n - l;
-      const Eigen::Vector3d v = (camera_centre_ - hit.point).normalized();
-      const double c = reflected.dot(v);
-      if (c > 0.0) out.laser += (m.specular * irradiance * std::pow(c, m.shininess) * options_.colour).cast<float>();
+    // The sheets mirrored once by a coat: a faint ghost line where they land.
+    for (const LaserMirror& mirror : laser_.mirrors) {
+      if (mirror.primitive == hit.primitive) continue;
+      Eigen::Vector3d on_mirror;
+      if (!MirrorPoint(scene_, mirror, hit.point, &on_mirror)) continue;
+      const double mirrored = SheetIrradiance(mirror.emitter, mirror.x_axis, mirror.sheets, hit.point, n, false);
+      if (mirrored <= 0.0) continue;
+      const Eigen::Vector3d l = (mirror.emitter - hit.point).normalized();
+      const Eigen::Vector3d to_emitter = laser_.emitter - on_mirror;
+      if (tracer_.Occluded(hit.point, l, 1e-6, (on_mirror - hit.point).norm() - 1e-6) ||
+          tracer_.Occluded(on_mirror, to_emitter.normalized(), 1e-6, to_emitter.norm() - 1e-6)) {
+        continue;
+      }
+      const Material& coat = scene_.primitives[mirror.primitive].material;
+      const double reflectance = SchlickReflectance(coat.coat, std::abs(mirror.plane.normal.dot(l)));
+      const double cos_incidence = n.dot(l);
+      out.laser += ((mirrored * reflectance * cos_incidence * CoatTransmission(m, cos_incidence, n.dot(v))) *
+                    albedo.cwiseProduct(options_.colour))
+                       .cast<float>();
     }
     return out;
   }
 
  private:
+  // The laser's irradiance at `point` (facing the emitter, before the
+  // cosine) from sheets fanned out from `emitter` along `x_axis`: 0 beyond
+  // the fan, on the far side of the surface (normal n), or, if `shadows`,
+  // where the emitter is hidden (a mirrored emitter's path is checked by the
+  // caller, which knows where it meets the mirror).
+  double SheetIrradiance(const Eigen::Vector3d& emitter, const Eigen::Vector3d& x_axis, const std::vector<Plane>& planes,
+                         const Eigen::Vector3d& point, const Eigen::Vector3d& n, bool shadows) const {
+    const Eigen::Vector3d to_emitter = emitter - point;
+    const double range = to_emitter.norm();
+    const Eigen::Vector3d l = to_emitter / range;
+    if (n.dot(l) <= 0.0) return 0.0;
+    // Position along the fan and its soft ends.
+    const double along = std::asin(std::clamp(-l.dot(x_axis), -1.0, 1.0));
+    const double beyond = std::abs(along) - (laser_.half_fan - laser_.edge);
+    double fan_factor = 1.0;
+    if (beyond > 0.0) {
+      if (beyond >= laser_.edge) return 0.0;
+      const double s = 1.0 - beyond / laser_.edge;
+      fan_factor = s * s * (3 - 2 * s);
+    }
+    const double sigma = std::max(0.3 * laser_.sigma_nominal,
+                                  laser_.sigma_nominal + laser_.divergence * (range - laser_.nominal_range));
+    double irradiance = 0.0;
+    for (size_t i = 0; i < planes.size(); ++i) {
+      const double d = planes[i].SignedDistance(point);
+      if (std::abs(d) > 6.0 * sigma) continue;
+      irradiance += laser_.power[i] * std::exp(-0.5 * d * d / (sigma * sigma)) * (laser_.sigma_nominal / sigma);
+    }
+    if (irradiance < 1e-7) return 0.0;
+    irradiance *= fan_factor * laser_.nominal_range / range;
+    if (shadows && tracer_.Occluded(point, l, 1e-6, range - 1e-6)) return 0.0;
+    return irradiance;
+  }
+
   const Tracer& tracer_;
   const Scene& scene_;
   const LaserInWorld& laser_;

@@ -28,6 +28,11 @@ struct Material {
   Texture texture;
   double specular = 0.0;     // strength of the laser glint lobe (0 = matte)
   double shininess = 200.0;  // Phong exponent of the glint
+  // A clear coat over the diffuse base (see clear_coat.h): its reflectance
+  // at normal incidence (0 = none; car paint 0.04–0.08) and the Blinn-Phong
+  // exponent of its highlight (150–800 for a polished coat).
+  double coat = 0.0;
+  double coat_exponent = 400.0;
 };
 
 // A surface hit: distance along the ray, position, outward normal, (u, v).
@@ -75,6 +80,17 @@ struct StraySpot {
   bool in_laser_off = false;  // also present in the laser-off image
 };
 
+// A long lamp (a fluorescent tube, an LED bar) over the scene: it lights
+// nothing measurably, but a clear coat mirrors it as a bright band, the same
+// in the laser-on and the laser-off image. In the world frame; `radiance`
+// relative to full scale at gain 1, so a coat of reflectance F shows F times
+// it (a tube of 20 saturates in paint of 0.05).
+struct RoomLight {
+  Eigen::Vector3d from{0, 0, 0}, to{0, 0, 0};
+  double radius_mm = 5.0;
+  double radiance = 20.0;
+};
+
 // Faint light in the shape of a laser sheet that is not one of the sensor's
 // planes: a reflection of the fan off a glossy surface, lighting the scene
 // from the laser's emitter. In the world frame; `power` as LaserOptions::power.
@@ -94,6 +110,7 @@ struct Scene {
   Eigen::Vector3d ambient_colour{1, 1, 1};
   std::vector<StraySpot> stray_spots;
   std::vector<GhostSheet> ghost_sheets;
+  std::vector<RoomLight> room_lights;
 
   const Primitive* Find(const std::string& name) const;
 };

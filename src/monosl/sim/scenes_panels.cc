@@ -83,6 +83,31 @@ void AddReflections(Scene* scene, const Sensor& sensor, double power) {
   }
 }
 
+// Long lamps above the joint, placed where a panel's clear coat mirrors them
+// into the camera: each band runs along the joint, across every stripe, on
+// the reference panel `offset` mm from its edge or on the measured one.
+// `band_mm` is the band's width on the panel.
+void AddRoomLights(Scene* scene, const Sensor& sensor, const Eigen::Isometry3d& laser_from_specimen, int count, double gap,
+                   double flush, double band_mm, double radiance) {
+  const Eigen::Vector3d camera = sensor.camera_from_laser().inverse().translation();
+  const Eigen::Vector3d up = laser_from_specimen.linear().col(2), along = laser_from_specimen.linear().col(1);
+  constexpr double kBeyondMm = 400.0;  // from the panel to the lamp, along the mirrored view ray
+  constexpr double kOffsetsMm[] = {-7.0, 9.0, -18.0, 20.0};
+  for (int k = 0; k < count; ++k) {
+    const double u = kOffsetsMm[k % 4] < 0 ? kOffsetsMm[k % 4] - 25.0 * (k / 4) : gap + kOffsetsMm[k % 4] + 25.0 * (k / 4);
+    const Eigen::Vector3d on_panel = laser_from_specimen * Eigen::Vector3d(u, 0.0, u < 0 ? 0.0 : flush);
+    const Eigen::Vector3d mirrored_camera = camera - 2.0 * (camera - on_panel).dot(up) * up;
+    const double seen_from = (on_panel - mirrored_camera).norm();
+    const Eigen::Vector3d centre = on_panel + kBeyondMm * (on_panel - mirrored_camera) / seen_from;
+    RoomLight light;
+    light.from = centre - 1000.0 * along;
+    light.to = centre + 1000.0 * along;
+    light.radius_mm = 0.5 * band_mm * (seen_from + kBeyondMm) / seen_from;
+    light.radiance = radiance;
+    scene->room_lights.push_back(light);
+  }
+}
+
 SimulationCase BuildGapFlush(const Sensor& sensor, const ParameterValues& p) {
   const double gap = p.Number("gap"), flush = p.Number("flush");
   const double radius = p.Number("radius");
@@ -92,9 +117,15 @@ SimulationCase BuildGapFlush(const Sensor& sensor, const ParameterValues& p) {
   if (radius < 0.0 || radius >= thickness || radius_measured >= thickness) {
     throw Error("scene gapflush: --radius must be 0 (sharp) or positive and below --thickness");
   }
+  const double coat = p.Number("coat"), coat_exponent = p.Number("coat_exponent");
+  if (!(coat >= 0.0 && coat < 1.0)) throw Error("scene gapflush: --coat must be in [0, 1) (car paint 0.04–0.08; 0 = no clear coat)");
+  if (!(coat_exponent >= 1.0)) throw Error("scene gapflush: --coat_exponent must be at least 1 (a polished coat 150–800)");
+  if (!(p.Number("room_light_width") > 0.0)) throw Error("scene gapflush: --room_light_width must be positive (mm)");
   const SpecimenPlacement placement = PlacementFrom(p);
   const Eigen::Isometry3d pose = placement.LaserFromSpecimen();
-  const Material paint = Paint(p.Number("albedo"), p.Number("specular"), p.Number("texture"));
+  Material paint = Paint(p.Number("albedo"), p.Number("specular"), p.Number("texture"));
+  paint.coat = coat;
+  paint.coat_exponent = coat_exponent;
 
   SimView view;
   view.laser_off_image = p.Flag("laser_off");
@@ -111,6 +142,7 @@ SimulationCase BuildGapFlush(const Sensor& sensor, const ParameterValues& p) {
   AddSpecimenRectangle(&scene, pose, "floor", -width, gap + width, -0.5 * length, 0.5 * length, floor_w, floor);
   AddStraySpots(&scene, sensor, p.Integer("stray_spots"), 7);
   AddReflections(&scene, sensor, p.Number("reflections"));
+  AddRoomLights(&scene, sensor, pose, p.Integer("room_lights"), gap, flush, p.Number("room_light_width"), p.Number("room_light"));
 
   SimulationCase result;
   result.views.push_back(view);
@@ -211,6 +243,11 @@ std::vector<BuiltinScene> PanelScenes() {
                       {"texture", "0", "relative albedo variation of a noise texture on the panels (0 = plain)"},
                       {"stray_spots", "0", "number of stray light spots in the image"},
                       {"reflections", "0", "power of faint reflected laser lines between the true ones (0 = none)"},
+                      {"coat", "0", "clear coat reflectance at normal incidence: highlights, mirrored lamps, a mirror bounce of the laser (0 = none; car paint 0.04–0.08)"},
+                      {"coat_exponent", "400", "Blinn-Phong exponent of the clear coat's highlight (150–800)"},
+                      {"room_lights", "0", "number of lamps mirrored in the clear coat as bands along the joint, across the stripes"},
+                      {"room_light_width", "3", "width of each mirrored lamp's band on the panel (mm)"},
+                      {"room_light", "30", "lamp radiance relative to full scale at gain 1 (the coat shows its reflectance times this)"},
                       {"laser_off", "on", "also render a laser-off image"}},
                      "220"),
        BuildGapFlush},
