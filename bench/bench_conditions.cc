@@ -7,9 +7,11 @@
 // simulator's own renderer, and the photo model (photo_model.h: the
 // simulator's laser light on real photographs, with saturating stray lights
 // per exposure, colour leakage, dark paint at high gain and bright rooms).
+// Both have a class of glossy clear-coat joints (condition_sweep.h).
 //   build/bench/bench_conditions [--model simulator|photographs|both] [--frames DIR] [--photo-frames DIR]
 //                                [--photos DIR] [--cli PROGRAM] [--sensors N] [--gapflush N] [--planes N] [--identity N]
-//                                [--photo-sensors N] [--photo-gapflush N] [--photo-planes N] [--verbose]
+//                                [--glossy N] [--photo-sensors N] [--photo-gapflush N] [--photo-planes N]
+//                                [--photo-glossy N] [--verbose]
 // --cli measures the same frames with another monosl program's command line
 // (an older build, say) instead of this library, so the two can be compared.
 #include <chrono>
@@ -53,8 +55,8 @@ struct Arguments {
   std::string photo_frames = "build/conditions_photo";
   std::string photos = "/usr/share/doc/opencv-doc/examples/data";
   std::string cli;
-  int sensors = 25, gapflush = 12, planes = 4, identity = 12;
-  int photo_sensors = 25, photo_gapflush = 10, photo_planes = 6;
+  int sensors = 25, gapflush = 12, planes = 4, identity = 12, glossy = 2;
+  int photo_sensors = 25, photo_gapflush = 10, photo_planes = 6, photo_glossy = 2;
   bool verbose = false;
 };
 
@@ -72,6 +74,8 @@ Arguments Parse(int argc, char** argv) {
     else if (k == "--gapflush") a.gapflush = std::stoi(value());
     else if (k == "--planes") a.planes = std::stoi(value());
     else if (k == "--identity") a.identity = std::stoi(value());
+    else if (k == "--glossy") a.glossy = std::stoi(value());
+    else if (k == "--photo-glossy") a.photo_glossy = std::stoi(value());
     else if (k == "--photo-sensors") a.photo_sensors = std::stoi(value());
     else if (k == "--photo-gapflush") a.photo_gapflush = std::stoi(value());
     else if (k == "--photo-planes") a.photo_planes = std::stoi(value());
@@ -84,13 +88,23 @@ Arguments Parse(int argc, char** argv) {
   return a;
 }
 
+// The panels' edge radius, as their user would tell the gauge (0: sharp edges).
+double EdgeRadius(const json& truth) {
+  return truth.contains("edge_radius_mm") ? truth["edge_radius_mm"][0].get<double>() : 0.0;
+}
+
 // The frame measured by this library, as the command line would print it.
-json MeasureHere(const std::string& folder, const std::string& kind) {
+json MeasureHere(const std::string& folder, const std::string& kind, const json& truth) {
   const Sensor sensor = LoadSensor(folder + "/sensor.yaml");
   const cv::Mat image = ReadImage(folder + "/image.png");
   const cv::Mat background = std::filesystem::exists(folder + "/image_off.png") ? ReadImage(folder + "/image_off.png") : cv::Mat();
   if (kind == "gapflush") {
-    const gapflush::GapFlushGauge gauge(sensor, {});
+    gapflush::GapFlushOptions options;
+    if (EdgeRadius(truth) > 0.0) {
+      options.edge = gapflush::EdgeModel::kRadius;
+      options.edge_radius_mm = EdgeRadius(truth);
+    }
+    const gapflush::GapFlushGauge gauge(sensor, options);
     return io::GapFlushToJson(gauge.Measure(image, background));
   }
   const surface::SurfaceMeasurement m =
@@ -99,8 +113,9 @@ json MeasureHere(const std::string& folder, const std::string& kind) {
 }
 
 // The frame measured by another monosl program's command line.
-json MeasureWithCli(const std::string& program, const std::string& folder, const std::string& kind) {
+json MeasureWithCli(const std::string& program, const std::string& folder, const std::string& kind, const json& truth) {
   std::string command = program + (kind == "gapflush" ? " gapflush" : " surface") + " --json --sensor '" + folder + "/sensor.yaml'";
+  if (kind == "gapflush" && EdgeRadius(truth) > 0.0) command += " --edge radius=" + std::to_string(EdgeRadius(truth));
   if (std::filesystem::exists(folder + "/image_off.png")) command += " --background '" + folder + "/image_off.png'";
   command += " '" + folder + "/image.png'";
   const json out = json::parse(CommandOutput(command), nullptr, false);
@@ -369,7 +384,7 @@ void RunModel(const Arguments& a, bench::ImageModel model, const std::vector<ben
     const json truth = json::parse(Slurp(folder + "/truth.json"));
     json result;
     try {
-      result = a.cli.empty() ? MeasureHere(folder, frames[k].kind) : MeasureWithCli(a.cli, folder, frames[k].kind);
+      result = a.cli.empty() ? MeasureHere(folder, frames[k].kind, truth) : MeasureWithCli(a.cli, folder, frames[k].kind, truth);
     } catch (const std::exception& e) {
       result = {{"status", "error"}, {"reason", e.what()}};
     }
@@ -400,14 +415,17 @@ int main(int argc, char** argv) {
     const Arguments a = Parse(argc, argv);
     if (a.model != "photographs") {
       const auto sensors = bench::DrawSensors(a.sensors, 2026);
-      RunModel(a, bench::ImageModel::kSimulator, sensors, bench::DrawFrames(sensors, a.gapflush, a.planes, 2026), a.frames);
+      // The glossy frames come after the others, so the others' cached folders keep their numbers.
+      std::vector<bench::DrawnFrame> frames = bench::DrawFrames(sensors, a.gapflush, a.planes, 2026);
+      for (const bench::DrawnFrame& f : bench::DrawGlossyFrames(sensors, a.glossy, 2026)) frames.push_back(f);
+      RunModel(a, bench::ImageModel::kSimulator, sensors, frames, a.frames);
     }
     if (a.model != "simulator") {
       // Sensors of their own: the photo model is not tried on the designs the simulator's frames were.
       const auto sensors = bench::DrawSensors(a.photo_sensors, 3031);
       const auto photographs = bench::Photographs(a.photos);
       RunModel(a, bench::ImageModel::kPhotographs, sensors,
-               bench::DrawPhotoFrames(sensors, a.photo_gapflush, a.photo_planes, 3031, photographs), a.photo_frames);
+               bench::DrawPhotoFrames(sensors, a.photo_gapflush, a.photo_planes, a.photo_glossy, 3031, photographs), a.photo_frames);
     }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bench_conditions: %s\n", e.what());

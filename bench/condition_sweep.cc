@@ -137,6 +137,37 @@ DrawnFrame DrawPlane(const DrawnSensor& s, uint64_t seed, uint64_t stream) {
   return f;
 }
 
+// A gap & flush frame on glossy paint: a clear coat of reflectance 0.04–0.08
+// at normal incidence (Blinn-Phong exponent 150–800), half of them held
+// near the bisector of laser and camera (about laser X, by half the
+// triangulation angle ± 25 %, either way: one way lights the highlight),
+// 0–2 lamps mirrored in the coat as bands 30–90 px wide near the joint,
+// rounded edges on a third, the paint from black to white; a laser-off
+// frame on 70 % of them.
+DrawnFrame DrawGlossyGapFlush(const DrawnSensor& s, uint64_t seed, uint64_t stream) {
+  DrawnFrame f = DrawGapFlush(s, seed, stream);
+  Draw d(seed, stream + 4242);
+  f.scene["coat"] = Number(d.Uniform(0.04, 0.08));
+  f.scene["coat_exponent"] = Number(d.Uniform(150.0, 800.0));
+  const double triangulation_deg = std::atan(s.design.baseline_mm / s.design.working_distance_mm) * kDegPerRad;
+  if (d.Chance(0.5)) f.scene["tilt_x"] = Number((d.Chance(0.5) ? 1 : -1) * 0.5 * triangulation_deg * d.Uniform(0.75, 1.25));
+  const double mm_per_px = FieldWidth(s, std::stod(f.scene["distance"])) / s.design.image_width;
+  f.scene["room_lights"] = std::to_string(d.Integer(0, 2));
+  f.scene["room_light_width"] = Number(d.Uniform(30.0, 90.0) * mm_per_px);
+  f.scene["room_light"] = Number(d.Uniform(15.0, 40.0));
+  if (d.Chance(0.33)) f.scene["radius"] = Number(d.Uniform(0.5, 2.0));
+  const double albedo = d.Chance(0.4) ? d.Uniform(0.04, 0.12) : d.Uniform(0.15, 0.7);
+  f.scene["albedo"] = Number(albedo);
+  f.scene["texture"] = "0";
+  DrawRendering(s, d, &f, albedo);
+  if (albedo < 0.12) f.render.camera.gain = d.Uniform(3.0, 7.0);
+  f.laser_off = d.Chance(0.7);
+  f.scene["laser_off"] = f.laser_off ? "on" : "off";
+  f.condition_class = "glossy clear coat";
+  f.conditions += " coat " + f.scene["coat"] + " lamps " + f.scene["room_lights"];
+  return f;
+}
+
 // A frame of the photo model from a simulator frame's scene.
 void MakePhotoFrame(const DrawnSensor& s, const std::vector<std::string>& photographs, DrawnFrame* f) {
   f->model = ImageModel::kPhotographs;
@@ -148,8 +179,11 @@ void MakePhotoFrame(const DrawnSensor& s, const std::vector<std::string>& photog
   if (f->kind == "gapflush") f->scene["stray_spots"] = "0";
   f->laser_off = f->photo.laser_off;
   f->scene["laser_off"] = f->laser_off ? "on" : "off";
-  f->condition_class = ToString(f->photo.condition);
-  f->conditions = f->photo.Describe() + (f->laser_off ? " +off" : "");
+  const bool glossy = f->condition_class == "glossy clear coat";
+  // The photograph stands for everything but the laser's light, lamps mirrored in the coat too.
+  if (glossy) f->scene["room_lights"] = "0";
+  f->condition_class = glossy ? f->condition_class : ToString(f->photo.condition);
+  f->conditions = f->photo.Describe() + (glossy ? " glossy coat " + f->scene["coat"] : "") + (f->laser_off ? " +off" : "");
 }
 
 DrawnFrame DrawIdentityPlane(const DrawnSensor& s, uint64_t seed, uint64_t stream) {
@@ -254,9 +288,18 @@ std::vector<DrawnFrame> DrawFrames(const std::vector<DrawnSensor>& sensors, int 
   return frames;
 }
 
+std::vector<DrawnFrame> DrawGlossyFrames(const std::vector<DrawnSensor>& sensors, int per_sensor, uint64_t seed) {
+  std::vector<DrawnFrame> frames;
+  for (const DrawnSensor& s : sensors) {
+    for (int k = 0; k < per_sensor; ++k) frames.push_back(DrawGlossyGapFlush(s, seed, 100000 * s.index + 80000 + k));
+  }
+  return frames;
+}
+
 std::vector<DrawnFrame> DrawPhotoFrames(const std::vector<DrawnSensor>& sensors, int gapflush_per_sensor, int planes_per_sensor,
-                                        uint64_t seed, const std::vector<std::string>& photographs) {
+                                        int glossy_per_sensor, uint64_t seed, const std::vector<std::string>& photographs) {
   std::vector<DrawnFrame> frames = DrawFrames(sensors, gapflush_per_sensor, planes_per_sensor, seed);
+  for (DrawnFrame& f : DrawGlossyFrames(sensors, glossy_per_sensor, seed)) frames.push_back(f);
   for (DrawnFrame& f : frames) MakePhotoFrame(sensors[f.sensor], photographs, &f);
   return frames;
 }

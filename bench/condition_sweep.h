@@ -59,11 +59,17 @@ std::vector<DrawnSensor> DrawSensors(int count, uint64_t seed);
 std::vector<DrawnFrame> DrawFrames(const std::vector<DrawnSensor>& sensors, int gapflush_per_sensor, int planes_per_sensor,
                                    uint64_t seed);
 
+// Gap & flush frames on glossy clear-coat paint (class "glossy clear coat"):
+// highlights, lamps mirrored in the coat, a mirror bounce of the laser.
+std::vector<DrawnFrame> DrawGlossyFrames(const std::vector<DrawnSensor>& sensors, int per_sensor, uint64_t seed);
+
 // The photo model's frames: the same kinds of scene, planes tilted up to
 // 45°, each with its photo conditions (the paint's albedo and the laser-off
-// frame drawn with them); the simulator's own stray spots and texture are off.
+// frame drawn with them); the simulator's own stray spots and texture are
+// off. The glossy frames keep their coat's highlights and mirror bounce;
+// the photograph stands for the rest of the light, mirrored lamps too.
 std::vector<DrawnFrame> DrawPhotoFrames(const std::vector<DrawnSensor>& sensors, int gapflush_per_sensor, int planes_per_sensor,
-                                        uint64_t seed, const std::vector<std::string>& photographs);
+                                        int glossy_per_sensor, uint64_t seed, const std::vector<std::string>& photographs);
 
 // Planes just beyond either end of the working range, where the outer lines
 // leave the frame and shifted assignments fit too: for how well geometry
