@@ -132,12 +132,12 @@ int GapFlushGauge::StripesNeeded() const { return std::min(options_.min_stripes,
 GapFlushResult GapFlushGauge::Measure(const cv::Mat& image, const cv::Mat& background) const {
   const auto start = std::chrono::steady_clock::now();
   const stripe::StripeExtractor extractor(options_.stripes, &sensor_);
-  GapFlushResult result = MeasureStripes(extractor.Extract(image, background));
+  GapFlushResult result = MeasureStripes(extractor.Extract(image, background), ClippedPixels(image));
   result.milliseconds = Milliseconds(start);
   return result;
 }
 
-GapFlushResult GapFlushGauge::MeasureStripes(const stripe::StripeResult& stripes) const {
+GapFlushResult GapFlushGauge::MeasureStripes(const stripe::StripeResult& stripes, const cv::Mat& clipped) const {
   GapFlushResult result;
   result.stripe_result = stripes;
   // Saturated stripes lose their profile: that is the reason for anything they spoil.
@@ -151,7 +151,7 @@ GapFlushResult GapFlushGauge::MeasureStripes(const stripe::StripeResult& stripes
   const bool ambiguous = stripes.status == stripe::StripeStatus::kAmbiguous;
 
   std::string reason;
-  const std::vector<JointCrossing> crossings = FindJointCrossings(sensor_, stripes, options_, &reason);
+  const std::vector<JointCrossing> crossings = FindJointCrossings(sensor_, stripes, options_, clipped, &reason);
   if (crossings.empty()) return fail(ambiguous ? GapFlushStatus::kAmbiguous : GapFlushStatus::kNoJoint, ambiguous ? stripes.reason : reason);
   const JointGeometry geometry = FitJointGeometry(sensor_, crossings, options_);
   if (!geometry.ok) return fail(GapFlushStatus::kNoJoint, geometry.reason);

@@ -36,8 +36,9 @@ class GapFlushGauge {
   // them agree (two that disagree say so rather than one being picked).
   GapFlushResult Combine(const std::vector<GapFlushResult>& results) const;
 
-  // From stripes already extracted.
-  GapFlushResult MeasureStripes(const stripe::StripeResult& stripes) const;
+  // From stripes already extracted; `clipped` (CV_8U, the image's size, or
+  // empty) marks the pixels clipped in their frame (ClippedPixels).
+  GapFlushResult MeasureStripes(const stripe::StripeResult& stripes, const cv::Mat& clipped = cv::Mat()) const;
 
   const GapFlushOptions& options() const { return options_; }
   // Stripes that must agree on the joint: options.min_stripes, one with a one-line sensor.

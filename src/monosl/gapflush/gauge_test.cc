@@ -140,6 +140,24 @@ TEST(GapFlushGauge, SaturatedBandAcrossTheStripesIsNotAnEdge) {
   EXPECT_NEAR(result.flush_mm, clean.flush_mm, 0.005);
 }
 
+// Lamps mirrored in a clear coat: saturated bands across every stripe,
+// wider than the gap, the same in the laser-off frame. The stripes break
+// there; a break under clipped pixels is not the joint.
+TEST(GapFlushGauge, LampsMirroredInGlossyPaintAreNotTheJoint) {
+  const Sensor sensor = testing::SmallTestSensor();
+  const GapFlushGauge gauge(sensor, {});
+  const Rendered r = Render(sensor, "gapflush",
+                            {{"gap", "2"}, {"flush", "0.5"}, {"albedo", "0.3"}, {"coat", "0.06"}, {"room_lights", "2"}, {"room_light_width", "5"}});
+  const GapFlushResult with_off = gauge.Measure(r.frame.image, r.frame.laser_off);
+  ExpectTruth(with_off, r);
+  ExpectTruth(gauge.Measure(r.frame.image), r);
+  // What was hidden is said when nothing else breaks: the same bands over panels without a gap.
+  const Rendered closed = Render(sensor, "gapflush",
+                                 {{"gap", "0.05"}, {"flush", "0"}, {"albedo", "0.3"}, {"coat", "0.06"}, {"room_lights", "2"}, {"room_light_width", "5"}});
+  const GapFlushResult none = gauge.Measure(closed.frame.image, closed.frame.laser_off);
+  EXPECT_NE(none.status, GapFlushStatus::kOk) << none.gap_mm;
+}
+
 TEST(GapFlushGauge, RotatedJointAndTiltedPanels) {
   const Sensor sensor = testing::SmallTestSensor();
   const GapFlushGauge gauge(sensor, {});

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <optional>
 
+#include <opencv2/imgproc.hpp>
+
 #include "monosl/core/statistics.h"
 #include "monosl/triangulate/triangulate.h"
 
@@ -13,6 +15,8 @@ namespace {
 constexpr double kMergeGapMm = 0.6;   // pieces closer than this along the stripe …
 constexpr double kMergeStepMm = 0.3;  // … and at the same depth within this, are one run
 constexpr double kBehindGapMm = 1.0;  // a run this much deeper than the panels either side is seen through the gap
+constexpr double kHiddenShare = 0.5;  // a break is hidden when this share of its image path is clipped
+constexpr int kClippedMinPixels = 50;  // the frame's top value held by fewer pixels is not clipping
 
 struct Run {
   std::vector<ProfilePoint> points;
@@ -43,18 +47,40 @@ std::vector<Run> PieceRuns(const Triangulator& triangulator, const stripe::Strip
   return pieces;
 }
 
-// Runs joined across small breaks at one depth; of those, the ones long
-// enough to be a panel, without what is seen through the gap (deeper than
-// the panels on both sides of it).
-std::vector<Run> PanelRuns(std::vector<Run> pieces, double min_panel_length_mm) {
+// True when most of the image path from `from` to `to` (its ends left out)
+// runs over clipped pixels (`near_clipped`: the clipped mask grown by a pixel,
+// for a band's soft rim).
+bool HiddenByClipping(const cv::Mat& near_clipped, const Eigen::Vector2d& from, const Eigen::Vector2d& to) {
+  if (near_clipped.empty()) return false;
+  const int samples = static_cast<int>(std::ceil((to - from).norm()));
+  if (samples < 2) return false;
+  int clipped = 0, inside = 0;
+  for (int k = 1; k < samples; ++k) {
+    const Eigen::Vector2d p = from + (to - from) * (static_cast<double>(k) / samples);
+    const int x = static_cast<int>(std::lround(p.x())), y = static_cast<int>(std::lround(p.y()));
+    if (x < 0 || y < 0 || x >= near_clipped.cols || y >= near_clipped.rows) continue;
+    ++inside;
+    clipped += near_clipped.at<uint8_t>(y, x) != 0;
+  }
+  return inside > 0 && clipped >= kHiddenShare * inside;
+}
+
+// Runs joined across small breaks at one depth, and across breaks hidden by
+// clipped pixels; of those, the ones long enough to be a panel, without what
+// is seen through the gap (deeper than the panels on both sides of it).
+// `hidden` counts the hidden breaks bridged.
+std::vector<Run> PanelRuns(std::vector<Run> pieces, double min_panel_length_mm, const cv::Mat& near_clipped, int* hidden) {
   std::vector<Run> merged;
   for (Run& piece : pieces) {
     if (!merged.empty()) {
       Run& last = merged.back();
       const ProfilePoint& a = last.points.back();
       const ProfilePoint& b = piece.points.front();
-      if (b.laser.x() - a.laser.x() < kMergeGapMm && b.laser.x() > a.laser.x() - kMergeGapMm &&
-          std::abs(b.laser.z() - a.laser.z()) < kMergeStepMm) {
+      const bool dropout = b.laser.x() - a.laser.x() < kMergeGapMm && b.laser.x() > a.laser.x() - kMergeGapMm &&
+                           std::abs(b.laser.z() - a.laser.z()) < kMergeStepMm;
+      const bool covered = !dropout && b.laser.x() > a.laser.x() && HiddenByClipping(near_clipped, last.last_end_px, piece.first_end_px);
+      if (covered) ++*hidden;
+      if (dropout || covered) {
         last.points.insert(last.points.end(), piece.points.begin(), piece.points.end());
         last.last_end_px = piece.last_end_px;
         continue;
@@ -119,16 +145,31 @@ std::optional<JointCrossing> CrossingNear(const std::vector<Run>& plane_runs, in
 
 }  // namespace
 
+cv::Mat ClippedPixels(const cv::Mat& image) {
+  if (image.empty()) return {};
+  const cv::Mat whole = image.isContinuous() ? image : image.clone();
+  cv::Mat top = whole.reshape(1, whole.rows * whole.cols);  // one row per pixel, one column per channel
+  cv::reduce(top, top, 1, cv::REDUCE_MAX);
+  top = top.reshape(1, image.rows);
+  double peak = 0;
+  cv::minMaxLoc(top, nullptr, &peak);
+  cv::Mat clipped = top >= peak;
+  if (peak <= 0 || cv::countNonZero(clipped) < kClippedMinPixels) return {};
+  return clipped;
+}
+
 std::vector<JointCrossing> FindJointCrossings(const Sensor& sensor, const stripe::StripeResult& stripes,
-                                              const GapFlushOptions& options, std::string* reason) {
+                                              const GapFlushOptions& options, const cv::Mat& clipped, std::string* reason) {
   const Triangulator triangulator(sensor);
+  cv::Mat near_clipped;
+  if (!clipped.empty()) cv::dilate(clipped, near_clipped, cv::Mat::ones(3, 3, CV_8U));
   // Long runs per plane, in stripe order.
   std::vector<std::vector<Run>> runs(sensor.plane_count());
-  int planes_with_stripes = 0;
+  int planes_with_stripes = 0, hidden = 0;
   for (int plane = 0; plane < sensor.plane_count(); ++plane) {
     std::vector<Run> pieces = PieceRuns(triangulator, stripes, plane);
     if (!pieces.empty()) ++planes_with_stripes;
-    runs[plane] = PanelRuns(std::move(pieces), options.min_panel_length_mm);
+    runs[plane] = PanelRuns(std::move(pieces), options.min_panel_length_mm, near_clipped, &hidden);
   }
   if (planes_with_stripes == 0) {
     *reason = stripes.reason.empty() ? "no laser stripe on any plane" : stripes.reason;
@@ -141,6 +182,9 @@ std::vector<JointCrossing> FindJointCrossings(const Sensor& sensor, const stripe
   if (widest_centres.empty()) {
     *reason = "no joint found: no laser stripe breaks between two panels at least " +
               std::to_string(options.min_panel_length_mm).substr(0, 4) + " mm long";
+    if (hidden > 0) {
+      *reason += " (" + std::to_string(hidden) + " break(s) lie under clipped pixels, a lamp or a glint in the paint: not a joint)";
+    }
     return {};
   }
   const double joint_x = Median(widest_centres);

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <opencv2/core.hpp>
 #include <string>
 #include <vector>
 
@@ -36,8 +37,16 @@ struct JointCrossing {
 // deeper than the panels on both sides of it (the floor seen through the
 // gap); the joint is the break between two panels nearest the joints of the
 // other stripes. What lies in the break (floor, side walls) is left out.
-// `reason` says why nothing was found.
+// A break that runs mostly over pixels clipped in the frame (`clipped`,
+// CV_8U, image size; empty: none known) is hidden, not seen: a lamp mirrored
+// in glossy paint, a saturating glint. It is bridged like a dropout, so it
+// is never taken for the joint. `reason` says why nothing was found.
 std::vector<JointCrossing> FindJointCrossings(const Sensor& sensor, const stripe::StripeResult& stripes,
-                                              const GapFlushOptions& options, std::string* reason);
+                                              const GapFlushOptions& options, const cv::Mat& clipped, std::string* reason);
+
+// The pixels of `image` at its top value in any channel, when at least a
+// few dozen hold it: clipped. (A camera's top value is 255 in 8 bits and 4095
+// or 65535 in a 16-bit image; a maximum that a few pixels reach is not clipping.)
+cv::Mat ClippedPixels(const cv::Mat& image);
 
 }  // namespace monosl::gapflush
