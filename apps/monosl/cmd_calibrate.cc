@@ -71,10 +71,7 @@ void RunIntrinsics(const IntrinsicsCli& o) {
   if (!o.overlay.empty()) PrepareOutputFolder(o.overlay, "--overlay");
   calib::IntrinsicsOptions options;
   options.target = o.target.Target();
-  if (o.fix_k3 == "auto") options.fix_k3 = calib::FixK3::kAuto;
-  else if (o.fix_k3 == "yes") options.fix_k3 = calib::FixK3::kYes;
-  else if (o.fix_k3 == "no") options.fix_k3 = calib::FixK3::kNo;
-  else throw Error("--fix-k3 must be auto, yes or no, got '" + o.fix_k3 + "'");
+  options.fix_k3 = calib::FixK3FromString(o.fix_k3);
   std::vector<cv::Mat> images;
   for (const std::string& p : o.images) images.push_back(ReadImage(p));
   if (isatty(STDERR_FILENO)) {
@@ -165,9 +162,7 @@ void RunLaser(const LaserCli& o) {
   RequireOutputPath(o.output, inputs, "-o");
   if (!o.overlay.empty()) PrepareOutputFolder(o.overlay, "--overlay");
   if (o.camera.empty()) throw Error("give the camera calibration with --camera camera.yaml (monosl calibrate intrinsics writes it)");
-  std::vector<std::string> warnings;
-  const PinholeCamera camera = LoadCamera(o.camera, &warnings);
-  PrintWarnings(warnings);
+  const PinholeCamera camera = LoadCamera(o.camera);
   calib::LaserCalibrationOptions options;
   options.lines = o.lines;
   options.line_spacing_deg = o.line_spacing;
@@ -176,9 +171,7 @@ void RunLaser(const LaserCli& o) {
     const auto r = ParseNumberList(o.working_range, "--working-range", 2);
     options.working_range = WorkingRange{r[0], r[1]};
   }
-  if (o.direction == "across") options.stripes.direction = StripeDirection::kAcross;
-  else if (o.direction == "down") options.stripes.direction = StripeDirection::kDown;
-  else if (!o.direction.empty()) throw Error("--direction must be across or down");
+  if (!o.direction.empty()) options.stripes.direction = StripeDirectionFromString(o.direction);
 
   calib::LaserCalibrationResult result;
   std::vector<cv::Mat> shown;  // the image each view's overlay is drawn on

@@ -72,13 +72,7 @@ Grouping RangeTrigger(const gapflush::GapFlushGauge& gauge, int k) {
 
 gapflush::GapFlushOptions ToOptions(const GapFlushCliOptions& o) {
   gapflush::GapFlushOptions g;
-  if (o.reference == "left") {
-    g.reference = gapflush::ReferenceSide::kLeft;
-  } else if (o.reference == "right") {
-    g.reference = gapflush::ReferenceSide::kRight;
-  } else {
-    throw Error("--reference must be left or right, got '" + o.reference + "'");
-  }
+  g.reference = gapflush::ReferenceSideFromString(o.reference);
   if (o.edge == "sharp") {
     g.edge = gapflush::EdgeModel::kSharp;
   } else if (o.edge.rfind("radius=", 0) == 0) {

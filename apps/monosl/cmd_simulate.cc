@@ -165,13 +165,7 @@ void RunSimulate(SimulateOptions& o, const std::vector<std::string>& extras) {
 }
 
 void RunDesign(DesignOptions& o) {
-  if (o.direction == "across") {
-    o.design.direction = StripeDirection::kAcross;
-  } else if (o.direction == "down") {
-    o.design.direction = StripeDirection::kDown;
-  } else {
-    throw Error("--direction must be across or down, got '" + o.direction + "'");
-  }
+  o.design.direction = StripeDirectionFromString(o.direction);
   if (!o.distortion.empty()) o.design.distortion = ParseNumberList(o.distortion, "--distortion");
   if (!o.laser_colour.empty()) o.design.laser_colour = LaserColourFromString(o.laser_colour);
   const Sensor sensor = DesignSensor(o.design);

@@ -69,9 +69,7 @@ void Run(const StripesOptions& o) {
   if (o.laser_colour != "auto") options.laser_colour = LaserColourFromString(o.laser_colour);
   if (!o.bayer.empty()) options.bayer = BayerPatternFromString(o.bayer);
   options.polynomial_degree = o.polynomial;
-  if (o.direction == "across") options.direction = StripeDirection::kAcross;
-  else if (o.direction == "down") options.direction = StripeDirection::kDown;
-  else if (!o.direction.empty()) throw Error("--direction must be across or down, got '" + o.direction + "'");
+  if (!o.direction.empty()) options.direction = StripeDirectionFromString(o.direction);
   const stripe::StripeExtractor extractor(options, sensor ? &*sensor : nullptr);
   if (IsStream(o.images, o.images.size() > 1)) {
     if (!o.overlay.empty()) throw Error("--overlay is for one image; leave it out when measuring several");

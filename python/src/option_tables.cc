@@ -21,10 +21,8 @@ std::optional<gapflush::Tolerance> ToleranceFrom(const py::handle& v) {
 
 std::optional<StripeDirection> DirectionFrom(const py::handle& v, bool optional) {
   if (optional && v.is_none()) return std::nullopt;
-  const std::string s = v.is_none() ? "None" : std::string(py::str(v));
-  if (s == "across") return StripeDirection::kAcross;
-  if (s == "down") return StripeDirection::kDown;
-  throw Error(std::string("direction must be 'across' or 'down'") + (optional ? " or None" : "") + ", got '" + s + "'");
+  if (v.is_none()) throw Error("stripe direction must be across or down, got None");
+  return StripeDirectionFromString(std::string(py::str(v)));
 }
 
 std::optional<LaserColour> LaserColourOrNone(const py::handle& v) {
@@ -75,18 +73,10 @@ const std::vector<Field<gapflush::GapFlushOptions>>& GapFlushFields() {
   using O = gapflush::GapFlushOptions;
   static const std::vector<Field<O>> fields = {
       {"reference", "the reference panel: 'left' or 'right' (of the image)",
-       [](O& o, const py::handle& v) {
-         const std::string s = v.cast<std::string>();
-         if (s != "left" && s != "right") throw Error("reference must be 'left' or 'right', got '" + s + "'");
-         o.reference = s == "left" ? gapflush::ReferenceSide::kLeft : gapflush::ReferenceSide::kRight;
-       },
-       [](const O& o) { return py::object(py::str(o.reference == gapflush::ReferenceSide::kLeft ? "left" : "right")); }},
+       [](O& o, const py::handle& v) { o.reference = gapflush::ReferenceSideFromString(v.cast<std::string>()); },
+       [](const O& o) { return py::object(py::str(ToString(o.reference))); }},
       {"edge", "edge shape: 'sharp', or 'radius' with edge_radius_mm",
-       [](O& o, const py::handle& v) {
-         const std::string s = v.cast<std::string>();
-         if (s != "sharp" && s != "radius") throw Error("edge must be 'sharp' or 'radius', got '" + s + "'");
-         o.edge = s == "sharp" ? gapflush::EdgeModel::kSharp : gapflush::EdgeModel::kRadius;
-       },
+       [](O& o, const py::handle& v) { o.edge = gapflush::EdgeModelFromString(v.cast<std::string>()); },
        [](const O& o) { return py::object(py::str(ToString(o.edge))); }},
       MONOSL_FIELD(O, edge_radius_mm, "rounded edges' radius (mm), > 0 with edge='radius'"),
       MONOSL_FIELD(O, surface_window_mm, "width of each panel's surface window, 1…100 mm"),

@@ -41,7 +41,7 @@ def test_bad_arguments_name_the_problem(thesis_joint):
     small = np.zeros((100, 100), np.uint8)
     with pytest.raises(monosl.Error, match="2590×1942"):
         monosl.gapflush.measure(sensor, small)
-    with pytest.raises(monosl.Error, match="reference must be 'left' or 'right'"):
+    with pytest.raises(monosl.Error, match="reference side must be left or right, got 'top'"):
         monosl.gapflush.measure(sensor, thesis_joint.images[0], reference="top")
     with pytest.raises(monosl.Error, match="no option 'gap_tol'"):
         monosl.gapflush.measure(sensor, thesis_joint.images[0], gap_tol=(4, 0.1))
@@ -51,5 +51,5 @@ def test_bad_arguments_name_the_problem(thesis_joint):
         monosl.triangulate(sensor, np.zeros((3, 3)), 0)
     with pytest.raises(monosl.Error, match="does not exist"):
         monosl.Sensor.load("/nonexistent/sensor.yaml")
-    with pytest.raises(monosl.Error, match="unknown laser colour 'purple'"):
+    with pytest.raises(monosl.Error, match="laser colour must be auto, red, green, blue or white, got 'purple'"):
         monosl.stripes.extract(thesis_joint.images[0], laser_colour="purple")

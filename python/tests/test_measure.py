@@ -79,7 +79,7 @@ def test_surface_grid_smoothing_is_an_option():
     sim = monosl.simulate.render("plane", sensor=sensor, parameters={"angle": 10}, render={"supersampling": 1})
     quadratic = monosl.surface.measure(sensor, sim.images[0], sim.laser_off[0], grid={"cell_mm": 2.0, "smoothing": "quadratic"})
     assert quadratic.grid["smoothing"] == "quadratic" and quadratic.grid["solves"] == 1
-    with pytest.raises(Exception, match="choose quadratic or robust"):
+    with pytest.raises(Exception, match="grid smoothing must be quadratic or robust, got 'tv'"):
         monosl.surface.measure(sensor, sim.images[0], sim.laser_off[0], grid={"smoothing": "tv"})
 
 

@@ -19,6 +19,10 @@ fails "line 2: tx must be within ±1000000 mm, got 1e300" "$monosl" surface --se
 
 # Options that do not go together.
 fails "line_power gives 2 factor(s) for a sensor with 5 laser line(s)" "$monosl" simulate gapflush --line-power 1,1 -o lp
+# An option's names are read by the library's one reader of them, with one message for a wrong one.
+fails "stripe direction must be across or down, got 'sideways'" "$monosl" stripes --direction sideways g1/image.png
+fails "reference side must be left or right, got 'top'" "$monosl" gapflush --sensor g1/sensor.yaml --reference top g1/image.png
+fails "fix k3 must be auto, yes or no, got 'maybe'" "$monosl" calibrate intrinsics --board 9x6 --square 10 --fix-k3 maybe g1/image.png
 fails "--combine goes with --trigger range" "$monosl" gapflush --sensor g1/sensor.yaml --combine 3 --each g1/image.png g1/image.png
 fails "--combine is for a stream with --trigger range" "$monosl" gapflush --sensor g1/sensor.yaml --combine 3 g1/image.png
 fails "--pair takes two images, the laser-on and the laser-off view of one pose: g1/image.png has no laser-off image" \

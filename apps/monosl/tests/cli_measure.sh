@@ -35,7 +35,7 @@ near "$(number range_mm "$dir/plane.json")" 220 0.05
 grep -q '"smoothing":"quadratic"' "$dir/grid.json"
 grep -q '"edge_nodes":0' "$dir/grid.json"
 test -s "$dir/edges.png"
-fails 'choose quadratic or robust' "$monosl" surface --sensor "$dir/plane/sensor.yaml" --smoothing tv --grid "$dir/h.tiff" "$dir/plane/image.png"
+fails "grid smoothing must be quadratic or robust, got 'tv'" "$monosl" surface --sensor "$dir/plane/sensor.yaml" --smoothing tv --grid "$dir/h.tiff" "$dir/plane/image.png"
 
 "$monosl" stripes --sensor "$dir/plane/sensor.yaml" --json --background "$dir/plane/image_off.png" "$dir/plane/image.png" >"$dir/stripes.json"
 test "$(grep -o '"plane":[0-4]' "$dir/stripes.json" | sort -u | wc -l)" -eq 5

@@ -64,7 +64,7 @@ fails "image_width must be an integer 1…1000000" "$monosl" sensor show huge_wi
 fails "appears twice" "$monosl" sensor show twice_sensor.yaml
 fails "distortion coefficients must be finite and within ±1000" "$monosl" sensor show huge_k1.yaml
 fails "fold the image back on itself before pixel" "$monosl" sensor show folding_k1.yaml
-python3 -c "print('a: \"' + 'x' * 5000000 + '\"')" >long_string.yaml
+python3 -c "print('laser_colour: \"' + 'x' * 5000000 + '\"')" >long_string.yaml
 fails "long_string.yaml: missing key image_width" "$monosl" sensor show long_string.yaml
 
 # Numbers out of range, where they are parsed.
@@ -149,7 +149,7 @@ fails "string_truth.json: gap_mm must be a number, got \"four\"" "$monosl" gapfl
 printf '{"gap_mm": null, "flush_mm": 0}' >null_truth.json
 fails "null_truth.json: gap_mm must be a number, got null" "$monosl" gapflush --truth null_truth.json g1/image.png
 printf 'ambient: 0.1\nprimitives:\n  - 5\n' >number_primitive.yaml
-fails "number_primitive.yaml.primitives\[0\] must be a map of keys (type, size, pose, material), got number" "$monosl" simulate number_primitive.yaml -o out
+fails "number_primitive.yaml: primitives\[0\] must be a map of keys (material, name, pose, type), got number" "$monosl" simulate number_primitive.yaml -o out
 printf 'primitives:\n  - {type: box, size: [1, 1, 1], material: 0.5}\n' >number_material.yaml
 fails "primitives\[0\].material must be a map of keys" "$monosl" simulate number_material.yaml -o out
 printf '{"frame": "laser", "frame": "camera", "primitives": []}' >twice.json

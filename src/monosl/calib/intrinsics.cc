@@ -6,6 +6,7 @@
 #include <cmath>
 #include <numeric>
 
+#include "monosl/core/enum_names.h"
 #include "monosl/core/error.h"
 #include "monosl/core/geometry.h"
 #include "monosl/core/option_check.h"
@@ -14,6 +15,8 @@
 
 namespace monosl::calib {
 namespace {
+
+constexpr std::initializer_list<EnumName<FixK3>> kFixK3Names = {{FixK3::kAuto, "auto"}, {FixK3::kYes, "yes"}, {FixK3::kNo, "no"}};
 
 constexpr int kCoverageGrid = 10;
 constexpr double kCornerRegion = 0.25;  // the image's corner regions: this share of width and height
@@ -42,6 +45,9 @@ double ViewRms(const std::vector<cv::Point3f>& object, const std::vector<cv::Poi
 }
 
 }  // namespace
+
+const char* ToString(FixK3 fix) { return NameOf(kFixK3Names, fix); }
+FixK3 FixK3FromString(const std::string& name) { return ValueNamed(kFixK3Names, "fix k3", name); }
 
 void IntrinsicsOptions::Check() const {
   target.Check();

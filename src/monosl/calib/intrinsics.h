@@ -10,7 +10,10 @@
 
 namespace monosl::calib {
 
+// Whether k3 is fixed at 0: "auto", "yes" or "no".
 enum class FixK3 { kAuto, kYes, kNo };
+const char* ToString(FixK3 fix);
+FixK3 FixK3FromString(const std::string& name);  // throws monosl::Error("fix k3 must be auto, yes or no, got 'x'")
 
 struct ViewReport;
 

@@ -3,31 +3,30 @@
 #include <algorithm>
 #include <cctype>
 
-#include "monosl/core/error.h"
+#include "monosl/core/enum_names.h"
 
 namespace monosl {
 
-const char* ToString(BayerPattern pattern) {
-  switch (pattern) {
-    case BayerPattern::kNone: return "none";
-    case BayerPattern::kRGGB: return "RGGB";
-    case BayerPattern::kGRBG: return "GRBG";
-    case BayerPattern::kGBRG: return "GBRG";
-    case BayerPattern::kBGGR: return "BGGR";
-  }
-  return "?";
-}
+namespace {
+
+constexpr std::initializer_list<EnumName<BayerPattern>> kNames = {
+    {BayerPattern::kRGGB, "RGGB"}, {BayerPattern::kGRBG, "GRBG"}, {BayerPattern::kGBRG, "GBRG"},
+    {BayerPattern::kBGGR, "BGGR"}, {BayerPattern::kNone, "none"}};
+
+}  // namespace
+
+const char* ToString(BayerPattern pattern) { return NameOf(kNames, pattern); }
 
 BayerPattern BayerPatternFromString(const std::string& name) {
   std::string upper = name;
   std::transform(upper.begin(), upper.end(), upper.begin(), [](unsigned char c) { return std::toupper(c); });
   if (upper.rfind("BAYER", 0) == 0 && upper.size() >= 7) upper = upper.substr(5, 2);  // GenICam: BayerRG8 → RG
-  if (upper == "NONE") return BayerPattern::kNone;
-  if (upper == "RGGB" || upper == "RG") return BayerPattern::kRGGB;
-  if (upper == "GRBG" || upper == "GR") return BayerPattern::kGRBG;
-  if (upper == "GBRG" || upper == "GB") return BayerPattern::kGBRG;
-  if (upper == "BGGR" || upper == "BG") return BayerPattern::kBGGR;
-  throw Error("unknown Bayer pattern '" + name + "'; choose RGGB, GRBG, GBRG or BGGR (or none)");
+  const std::optional<BayerPattern> pattern =
+      FindValue(kNames, upper,
+                {{BayerPattern::kNone, "NONE"}, {BayerPattern::kRGGB, "RG"}, {BayerPattern::kGRBG, "GR"},
+                 {BayerPattern::kGBRG, "GB"}, {BayerPattern::kBGGR, "BG"}});
+  if (!pattern) ThrowNotOneOf("Bayer pattern", NamesOf(kNames), name);
+  return *pattern;
 }
 
 Eigen::Vector2i BayerSite(BayerPattern pattern, LaserColour colour) {

@@ -13,7 +13,7 @@ enum class BayerPattern { kNone, kRGGB, kGRBG, kGBRG, kBGGR };
 
 const char* ToString(BayerPattern pattern);
 // "none", "RGGB", "GRBG", "GBRG", "BGGR" (any case; GenICam's "BayerRG" … too);
-// throws monosl::Error naming the choices.
+// throws monosl::Error("Bayer pattern must be RGGB, GRBG, GBRG, BGGR or none, got 'x'").
 BayerPattern BayerPatternFromString(const std::string& name);
 
 // Where the sites of a colour lie in the 2×2 cell: (column, row) of the

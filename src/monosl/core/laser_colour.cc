@@ -1,27 +1,22 @@
 #include "monosl/core/laser_colour.h"
 
-#include "monosl/core/error.h"
+#include "monosl/core/enum_names.h"
 
 namespace monosl {
+namespace {
 
-const char* ToString(LaserColour colour) {
-  switch (colour) {
-    case LaserColour::kAuto: return "auto";
-    case LaserColour::kRed: return "red";
-    case LaserColour::kGreen: return "green";
-    case LaserColour::kBlue: return "blue";
-    case LaserColour::kWhite: return "white";
-  }
-  return "?";
-}
+constexpr std::initializer_list<EnumName<LaserColour>> kNames = {
+    {LaserColour::kAuto, "auto"}, {LaserColour::kRed, "red"}, {LaserColour::kGreen, "green"},
+    {LaserColour::kBlue, "blue"}, {LaserColour::kWhite, "white"}};
+
+}  // namespace
+
+const char* ToString(LaserColour colour) { return NameOf(kNames, colour); }
 
 LaserColour LaserColourFromString(const std::string& name) {
-  if (name == "auto") return LaserColour::kAuto;
-  if (name == "red" || name == "r") return LaserColour::kRed;
-  if (name == "green" || name == "g") return LaserColour::kGreen;
-  if (name == "blue" || name == "b") return LaserColour::kBlue;
-  if (name == "white" || name == "mono" || name == "grey" || name == "gray") return LaserColour::kWhite;
-  throw Error("unknown laser colour '" + name + "'; choose auto, red, green, blue or white");
+  return ValueNamed(kNames, "laser colour", name,
+                    {{LaserColour::kRed, "r"}, {LaserColour::kGreen, "g"}, {LaserColour::kBlue, "b"},
+                     {LaserColour::kWhite, "mono"}, {LaserColour::kWhite, "grey"}, {LaserColour::kWhite, "gray"}});
 }
 
 }  // namespace monosl

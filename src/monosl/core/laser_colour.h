@@ -12,7 +12,7 @@ enum class LaserColour { kAuto, kRed, kGreen, kBlue, kWhite };
 
 const char* ToString(LaserColour colour);
 // "auto", "red", "green", "blue", "white" ("mono" and "grey" mean white);
-// throws monosl::Error naming the choices.
+// throws monosl::Error("laser colour must be auto, red, green, blue or white, got 'x'").
 LaserColour LaserColourFromString(const std::string& name);
 
 }  // namespace monosl

@@ -4,13 +4,23 @@
 #include <algorithm>
 #include <cmath>
 
+#include "monosl/core/enum_names.h"
 #include "monosl/core/error.h"
 #include "monosl/core/geometry.h"
 
 namespace monosl {
 
-const char* ToString(StripeDirection direction) {
-  return direction == StripeDirection::kAcross ? "across" : "down";
+namespace {
+
+constexpr std::initializer_list<EnumName<StripeDirection>> kDirectionNames = {{StripeDirection::kAcross, "across"},
+                                                                              {StripeDirection::kDown, "down"}};
+
+}  // namespace
+
+const char* ToString(StripeDirection direction) { return NameOf(kDirectionNames, direction); }
+
+StripeDirection StripeDirectionFromString(const std::string& name) {
+  return ValueNamed(kDirectionNames, "stripe direction", name);
 }
 
 Eigen::Vector3d InPlaneDirectionTowardScene(const Plane& plane, const Eigen::Vector3d& axis) {

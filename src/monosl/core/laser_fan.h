@@ -3,6 +3,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "monosl/core/camera.h"
@@ -16,6 +17,8 @@ enum class StripeDirection {
   kDown,    // roughly along image y: one centre per image row
 };
 const char* ToString(StripeDirection direction);
+// "across" or "down"; throws monosl::Error("stripe direction must be across or down, got 'x'").
+StripeDirection StripeDirectionFromString(const std::string& name);
 
 // How stripes run whose image direction is `along_image` (pixels, either sign):
 // across when it leans more to image x than to y (ties too), else down.

@@ -16,7 +16,7 @@
 namespace monosl {
 namespace {
 
-// Keys the sensor file knows; any other top-level key gets a warning.
+// Keys the sensor file knows; any other key is an error.
 const std::set<std::string> kKnownKeys = {
     "image_width", "image_height", "camera_matrix", "distortion_coefficients", "laser_planes",
     "camera_from_laser", "working_range_mm", "pixel_pitch_um", "laser_fan_angle_deg",
@@ -25,6 +25,8 @@ const std::set<std::string> kKnownKeys = {
     "calibration_time", "nframes", "nr_of_frames", "board_width", "board_height", "square_size",
     "aspectRatio", "fix_aspect_ratio", "flags", "avg_reprojection_error", "per_view_reprojection_errors",
     "extrinsic_parameters", "image_points", "grid_points", "rms", "report"};
+// The keys of an !!opencv-matrix (OpenCV's JSON names the type in type_id).
+const std::set<std::string> kMatrixKeys = {"type_id", "rows", "cols", "dt", "data"};
 
 // No matrix of a sensor file is larger than this on a side.
 constexpr int kMaxMatrixSide = 1000;
@@ -38,10 +40,8 @@ class Reader {
  public:
   Reader(const std::string& path) : where_(std::filesystem::path(path).filename().string()) {
     const std::string text = ReadStructuredFileText(path, "sensor file");
-    const size_t first = text.find_first_not_of(" \t\r\n");
-    const bool is_json = first != std::string::npos && text[first] == '{';
     try {
-      root_ = ParseStructuredText(text, where_, is_json);
+      root_ = ParseStructuredText(text, where_);
     } catch (const Error& e) {
       std::string problem = e.what();
       if (problem.rfind(where_ + ": ", 0) == 0) problem.erase(0, where_.size() + 2);
@@ -51,16 +51,10 @@ class Reader {
       throw Error(where_ + ": not a valid OpenCV YAML or JSON file (" + problem + "); see docs/formats.md for the layout");
     }
     if (!root_.is_object() || root_.empty()) throw Error(where_ + ": the file holds no keys; see docs/formats.md for the layout");
+    RequireKnownKeys(root_, where_, kKnownKeys, "see docs/formats.md");
   }
 
   const std::string& where() const { return where_; }
-
-  void WarnUnknownKeys(std::vector<std::string>* warnings) const {
-    if (!warnings) return;
-    for (const auto& item : root_.items()) {
-      if (!kKnownKeys.count(item.key())) warnings->push_back(where_ + ": unknown key '" + item.key() + "' ignored");
-    }
-  }
 
   bool Has(const std::string& key) const { return root_.contains(key) && !root_[key].is_null(); }
 
@@ -126,6 +120,7 @@ class Reader {
 
   // OpenCV's matrix map; its shape is checked against the data.
   cv::Mat FromOpenCvMatrix(const std::string& key, const json& node) const {
+    RequireKnownKeys(node, where_ + ": " + key, kMatrixKeys, "an !!opencv-matrix has rows, cols, dt and data");
     const auto side = [&](const char* name) {
       const double v = node.contains(name) && node[name].is_number() ? node[name].get<double>() : 0.0;
       return std::floor(v) == v && v >= 1 && v <= kMaxMatrixSide ? static_cast<int>(v) : 0;
@@ -273,15 +268,13 @@ void WriteCameraKeys(cv::FileStorage& fs, const PinholeCamera& camera) {
 
 }  // namespace
 
-PinholeCamera LoadCamera(const std::string& path, std::vector<std::string>* warnings) {
+PinholeCamera LoadCamera(const std::string& path) {
   const Reader reader(path);
-  reader.WarnUnknownKeys(warnings);
   return ReadCamera(reader);
 }
 
 Sensor LoadSensor(const std::string& path, std::vector<std::string>* warnings) {
   const Reader reader(path);
-  reader.WarnUnknownKeys(warnings);
   SensorParts parts;
   parts.camera = ReadCamera(reader);
   const cv::Mat planes = reader.Matrix("laser_planes", -1, 4);
@@ -314,13 +307,6 @@ Sensor LoadSensor(const std::string& path, std::vector<std::string>* warnings) {
     }
   }
   return Sensor::FromParts(std::move(parts), warnings, reader.where());
-}
-
-void SaveCamera(const PinholeCamera& camera, const std::string& path,
-                const std::vector<std::pair<std::string, double>>& extra_scalars) {
-  cv::FileStorage fs = OpenForWriting(path);
-  WriteCameraKeys(fs, camera);
-  for (const auto& [key, value] : extra_scalars) fs << key << value;
 }
 
 void SaveSensor(const Sensor& sensor, const std::string& path) {

@@ -109,12 +109,29 @@ TEST(SensorFile, RoundTripIsExact) {
   }
 }
 
+// JSON or YAML is told by the content: a JSON file named .yaml, and a YAML
+// file named .json, read as what they hold.
+TEST(SensorFile, JsonInAYamlFileAndYamlInAJsonFileReadTheSame) {
+  const Sensor sensor = BuiltinSensor("thesis");
+  const std::string json_path = TempPath("written.json"), yaml_path = TempPath("written.yaml");
+  SaveSensor(sensor, json_path);
+  SaveSensor(sensor, yaml_path);
+  const std::string json_as_yaml = TempPath("json_inside.yaml"), yaml_as_json = TempPath("yaml_inside.json");
+  fs::copy_file(json_path, json_as_yaml, fs::copy_options::overwrite_existing);
+  fs::copy_file(yaml_path, yaml_as_json, fs::copy_options::overwrite_existing);
+  for (const std::string& path : {json_as_yaml, yaml_as_json}) {
+    const Sensor loaded = LoadSensor(path);
+    EXPECT_LT((loaded.camera().camera_matrix() - sensor.camera().camera_matrix()).cwiseAbs().maxCoeff(), 1e-12) << path;
+    ASSERT_EQ(loaded.plane_count(), sensor.plane_count()) << path;
+    EXPECT_LT((loaded.laser_planes()[2].Coefficients() - sensor.laser_planes()[2].Coefficients()).cwiseAbs().maxCoeff(), 1e-12) << path;
+  }
+}
+
 TEST(SensorFile, OpenCvCalibrationFileLoadsAsTheCamera) {
   // Written by OpenCV's calibration sample: 5×1 distortion, extra keys.
   const std::string path = std::string(MONOSL_OPENCV_SAMPLES) + "/left_intrinsics.yml";
   ASSERT_TRUE(fs::exists(path)) << "opencv-doc is not installed";
-  std::vector<std::string> warnings;
-  const PinholeCamera camera = LoadCamera(path, &warnings);
+  const PinholeCamera camera = LoadCamera(path);  // every key of OpenCV's sample is one the format knows
   EXPECT_EQ(camera.width(), 640);
   EXPECT_EQ(camera.height(), 480);
   EXPECT_NEAR(camera.fx(), 535.91573396163199, 1e-9);
@@ -122,7 +139,6 @@ TEST(SensorFile, OpenCvCalibrationFileLoadsAsTheCamera) {
   ASSERT_EQ(camera.distortion().size(), 5u);
   EXPECT_NEAR(camera.distortion()[0], -0.26637260909660682, 1e-12);
   EXPECT_NEAR(camera.distortion()[4], 0.23839153080878486, 1e-12);
-  EXPECT_TRUE(warnings.empty()) << warnings.front();
 
   // The same file with laser planes appended is a sensor file.
   std::ifstream in(path);
@@ -213,6 +229,11 @@ TEST(SensorFile, MalformedFilesAreRejectedWithTheKeyAndTheProblem) {
        "working_range_mm must be [min, max] with 0 < min < max"},
       {"range_three_values", [](auto& k) { k["working_range_mm"] = "[ 1, 2, 3 ]"; },
        "working_range_mm has 3 values, must be 1×2"},
+      // A misspelt key is an error, at the top and inside a matrix: its value would otherwise be silently left out.
+      {"unknown_key", [](auto& k) { k["lazer_planes"] = "1"; },
+       "unknown_key.yaml: unknown key 'lazer_planes' (see docs/formats.md)"},
+      {"unknown_matrix_key", [](auto& k) { k["camera_matrix"] = "!!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n   dat: [ 1 ]"; },
+       "unknown_matrix_key.yaml: camera_matrix: unknown key 'dat'"},
       {"negative_pitch", [](auto& k) { k["pixel_pitch_um"] = "-2.2"; }, "pixel_pitch_um must be a positive number"},
       {"matrix_as_text", [](auto& k) { k["camera_matrix"] = "identity"; }, "camera_matrix must be a matrix, got the text"},
   };
@@ -270,14 +291,12 @@ TEST(SensorFile, NearlyUnitNormalsAreNormalisedWithAWarning) {
   for (int c = 0; c < 4; ++c) planes[8 + c] *= 1.0004;
   auto keys = ValidKeys();
   keys["laser_planes"] = MatrixText(5, 4, planes);
-  keys["lazer_planes"] = "1";
   std::vector<std::string> warnings;
   const Sensor sensor = LoadSensor(WriteYaml("near_unit.yaml", keys), &warnings);
   EXPECT_NEAR(sensor.laser_planes()[2].normal.norm(), 1.0, 1e-15);
-  ASSERT_EQ(warnings.size(), 2u);
-  EXPECT_NE(warnings[0].find("unknown key 'lazer_planes'"), std::string::npos) << warnings[0];
-  EXPECT_NE(warnings[1].find("laser_planes row 2: normal length 1.000400000 normalised to 1"), std::string::npos)
-      << warnings[1];
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_NE(warnings[0].find("laser_planes row 2: normal length 1.000400000 normalised to 1"), std::string::npos)
+      << warnings[0];
 }
 
 }  // namespace

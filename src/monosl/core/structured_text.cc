@@ -64,8 +64,13 @@ json YamlToJson(const YAML::Node& node, const std::string& where, size_t* budget
 
 }  // namespace
 
-json ParseStructuredText(const std::string& text, const std::string& where, bool is_json) {
-  if (is_json) return ParseJsonText(text, where);
+bool IsJsonText(const std::string& text) {
+  const size_t first = text.find_first_not_of(" \t\r\n");
+  return first != std::string::npos && (text[first] == '{' || text[first] == '[');
+}
+
+json ParseStructuredText(const std::string& text, const std::string& where) {
+  if (IsJsonText(text)) return ParseJsonText(text, where);
   std::string yaml = text;
   // OpenCV's header is YAML 1.0 syntax ("%YAML:1.0") that yaml-cpp does not know.
   if (yaml.rfind("%YAML:", 0) == 0) yaml.erase(0, std::min(yaml.find('\n'), yaml.size()));
@@ -84,6 +89,17 @@ std::string ReadStructuredFileText(const std::string& path, const std::string& w
   if (!in.good() && !in.eof()) throw Error(path + ": cannot read the " + what);
   RequireShallowText(text, std::filesystem::path(path).filename().string());
   return text;
+}
+
+json LoadStructuredFile(const std::string& path, const std::string& what) {
+  return ParseStructuredText(ReadStructuredFileText(path, what), std::filesystem::path(path).filename().string());
+}
+
+void RequireKnownKeys(const json& value, const std::string& where, const std::set<std::string>& known, const std::string& hint) {
+  if (!value.is_object()) return;
+  for (const auto& item : value.items()) {
+    if (!known.count(item.key())) throw Error(where + ": unknown key '" + item.key() + "'" + (hint.empty() ? "" : " (" + hint + ")"));
+  }
 }
 
 }  // namespace monosl

@@ -2,11 +2,22 @@
 
 #include <cmath>
 
+#include "monosl/core/enum_names.h"
 #include "monosl/core/error.h"
 #include "monosl/core/option_check.h"
 
 namespace monosl::gapflush {
-const char* ToString(EdgeModel edge) { return edge == EdgeModel::kSharp ? "sharp" : "radius"; }
+namespace {
+
+constexpr std::initializer_list<EnumName<ReferenceSide>> kSideNames = {{ReferenceSide::kLeft, "left"}, {ReferenceSide::kRight, "right"}};
+constexpr std::initializer_list<EnumName<EdgeModel>> kEdgeNames = {{EdgeModel::kSharp, "sharp"}, {EdgeModel::kRadius, "radius"}};
+
+}  // namespace
+
+const char* ToString(ReferenceSide side) { return NameOf(kSideNames, side); }
+ReferenceSide ReferenceSideFromString(const std::string& name) { return ValueNamed(kSideNames, "reference side", name); }
+const char* ToString(EdgeModel edge) { return NameOf(kEdgeNames, edge); }
+EdgeModel EdgeModelFromString(const std::string& name) { return ValueNamed(kEdgeNames, "edge model", name); }
 
 void GapFlushOptions::Check() const {
   const OptionCheck check("gap & flush options");

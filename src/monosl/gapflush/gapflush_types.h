@@ -91,7 +91,12 @@ struct GapFlushResult {
   double milliseconds = 0.0;
 };
 
+// "left" or "right"; throws monosl::Error("reference side must be left or right, got 'x'").
+const char* ToString(ReferenceSide side);
+ReferenceSide ReferenceSideFromString(const std::string& name);
+// "sharp" or "radius"; throws monosl::Error("edge model must be sharp or radius, got 'x'").
 const char* ToString(EdgeModel edge);
+EdgeModel EdgeModelFromString(const std::string& name);
 
 // Whether a joint was in front of the sensor at all: a frame without
 // stripes, without a joint or outside the working range is not a

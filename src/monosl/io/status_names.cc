@@ -1,5 +1,7 @@
 #include "monosl/io/status_names.h"
 
+#include "monosl/core/enum_names.h"
+
 namespace monosl::io {
 
 const char* ToString(stripe::StripeStatus status) {
@@ -36,14 +38,15 @@ const char* ToString(gapflush::GapFlushStatus status) {
   return "?";
 }
 
-const char* ToString(gapflush::Verdict verdict) {
-  switch (verdict) {
-    case gapflush::Verdict::kNone: return "none";
-    case gapflush::Verdict::kPass: return "pass";
-    case gapflush::Verdict::kFail: return "fail";
-  }
-  return "?";
-}
+namespace {
+
+constexpr std::initializer_list<EnumName<gapflush::Verdict>> kVerdictNames = {
+    {gapflush::Verdict::kPass, "pass"}, {gapflush::Verdict::kFail, "fail"}, {gapflush::Verdict::kNone, "none"}};
+
+}  // namespace
+
+const char* ToString(gapflush::Verdict verdict) { return NameOf(kVerdictNames, verdict); }
+gapflush::Verdict VerdictFromString(const std::string& name) { return ValueNamed(kVerdictNames, "verdict", name); }
 
 const char* ToString(surface::PlaneStatus status) {
   switch (status) {

@@ -14,6 +14,8 @@ const char* ToString(stripe::StripeStatus status);
 const char* ToString(stripe::IdentityBasis basis);
 const char* ToString(gapflush::GapFlushStatus status);
 const char* ToString(gapflush::Verdict verdict);
+// "pass", "fail" or "none"; throws monosl::Error("verdict must be pass, fail or none, got 'x'").
+gapflush::Verdict VerdictFromString(const std::string& name);
 const char* ToString(surface::PlaneStatus status);
 const char* ToString(surface::LandingVerdict verdict);
 const char* ToString(slip::SlipStatus status);

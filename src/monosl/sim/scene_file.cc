@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <set>
 
 #include "monosl/core/error.h"
 #include "monosl/core/file_checks.h"
@@ -16,14 +17,19 @@ namespace {
 
 using nlohmann::json;
 
+// One value of the file; `where` names the file and the value's path in it
+// ("scene.yaml: primitives[2].material").
 class Entry {
  public:
   Entry(const json& value, std::string where) : value_(value), where_(std::move(where)) {}
+  // The file's root: its keys' paths start after "<file>: ".
+  static Entry Root(const json& value, const std::string& file) { return Entry(value, file, true); }
 
   bool Has(const std::string& key) const { return value_.is_object() && value_.contains(key); }
+  std::string Where(const std::string& key) const { return where_ + (root_ ? ": " : ".") + key; }
   Entry operator[](const std::string& key) const {
     if (!Has(key)) throw Error(where_ + ": missing '" + key + "'");
-    return Entry(value_.at(key), where_ + "." + key);
+    return Entry(value_.at(key), Where(key));
   }
   double Number() const {
     if (!value_.is_number()) throw Error(where_ + " must be a number");
@@ -35,13 +41,13 @@ class Entry {
   std::string Text(const std::string& key, const std::string& fallback) const {
     if (!Has(key)) return fallback;
     const json& v = value_.at(key);
-    if (!v.is_string()) throw Error(where_ + "." + key + " must be text");
+    if (!v.is_string()) throw Error(Where(key) + " must be text");
     return v.get<std::string>();
   }
   bool Flag(const std::string& key, bool fallback) const {
     if (!Has(key)) return fallback;
     const json& v = value_.at(key);
-    if (!v.is_boolean()) throw Error(where_ + "." + key + " must be true or false");
+    if (!v.is_boolean()) throw Error(Where(key) + " must be true or false");
     return v.get<bool>();
   }
   std::vector<double> Numbers(size_t count) const {
@@ -67,32 +73,41 @@ class Entry {
     if (c.minCoeff() < 0.0 || c.maxCoeff() > 1.0) throw Error(where_ + " must lie in 0…1");
     return c;
   }
-  // Refuses an entry that is not a map of keys; `holding` names what the keys are.
-  void RequireMap(const std::string& holding) const {
-    if (!value_.is_object()) throw Error(where_ + " must be a map of keys (" + holding + "), got " + value_.type_name());
+  // Refuses an entry that is not a map of the keys `known`.
+  void RequireMap(const std::set<std::string>& known) const {
+    if (!value_.is_object()) throw Error(where_ + " must be a map of keys (" + Listed(known) + "), got " + value_.type_name());
+    RequireKnownKeys(value_, where_, known, "see docs/formats.md");
   }
   const json& raw() const { return value_; }
   const std::string& where() const { return where_; }
 
  private:
+  Entry(const json& value, std::string where, bool root) : value_(value), where_(std::move(where)), root_(root) {}
+  static std::string Listed(const std::set<std::string>& keys) {
+    std::string text;
+    for (const std::string& k : keys) text += (text.empty() ? "" : ", ") + k;
+    return text;
+  }
+
   const json& value_;
   std::string where_;
+  bool root_ = false;
 };
 
 Eigen::Isometry3d ReadPose(const Entry& e) {
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
   if (!e.Has("pose")) return pose;
   const Entry p = e["pose"];
-  p.RequireMap("matrix, or translation and rotation_deg");
+  p.RequireMap({"matrix", "translation", "rotation_deg"});
   if (p.Has("matrix")) {
     const json& m = p["matrix"].raw();
-    if (!m.is_array() || m.size() != 4) throw Error(p.where() + ".matrix must be 4 rows of 4 numbers");
+    if (!m.is_array() || m.size() != 4) throw Error(p.Where("matrix") + " must be 4 rows of 4 numbers");
     for (int r = 0; r < 4; ++r) {
-      const auto row = Entry(m[r], p.where() + ".matrix[" + std::to_string(r) + "]").Numbers(4);
+      const auto row = Entry(m[r], p.Where("matrix") + "[" + std::to_string(r) + "]").Numbers(4);
       for (int c = 0; c < 4; ++c) pose.matrix()(r, c) = row[c];
     }
     const Eigen::Matrix3d r = pose.linear();
-    if ((r.transpose() * r - Eigen::Matrix3d::Identity()).norm() > 1e-6) throw Error(p.where() + ".matrix is not a rigid transform");
+    if ((r.transpose() * r - Eigen::Matrix3d::Identity()).norm() > 1e-6) throw Error(p.Where("matrix") + " is not a rigid transform");
     return pose;
   }
   if (p.Has("translation")) pose.translation() = p["translation"].Vector3();
@@ -109,15 +124,22 @@ Material ReadMaterial(const Entry& e) {
   Material m;
   if (!e.Has("material")) return m;
   const Entry me = e["material"];
-  me.RequireMap("albedo, specular, shininess, texture");
+  me.RequireMap({"albedo", "specular", "shininess", "texture"});
   if (me.Has("albedo")) m.albedo = me["albedo"].Colour();
   m.specular = me.Number("specular", 0.0);
   m.shininess = me.Number("shininess", m.shininess);
   if (m.specular < 0 || m.shininess <= 0) throw Error(me.where() + ": specular must be ≥ 0 and shininess > 0");
   if (me.Has("texture")) {
     const Entry t = me["texture"];
-    t.RequireMap("type and its parameters");
     const std::string type = t.Text("type", "none");
+    if (type != "none" && type != "checker" && type != "rectangle" && type != "noise") {
+      throw Error(t.Where("type") + " must be none, checker, rectangle or noise, got '" + type + "'");
+    }
+    std::set<std::string> known = {"type", "albedo2"};
+    if (type == "checker") known.insert({"square", "origin", "size"});
+    if (type == "rectangle") known.insert({"origin", "size"});
+    if (type == "noise") known.insert({"amplitude", "scale", "seed"});
+    t.RequireMap(known);
     Texture& tx = m.texture;
     if (t.Has("albedo2")) tx.albedo2 = t["albedo2"].Colour();
     if (type == "none") {
@@ -128,7 +150,7 @@ Material ReadMaterial(const Entry& e) {
       if (t.Has("origin")) tx.origin = Eigen::Vector2d(t["origin"].Numbers(2)[0], t["origin"].Numbers(2)[1]);
       tx.size = Eigen::Vector2d(0, 0);
       if (t.Has("size")) tx.size = Eigen::Vector2d(t["size"].Numbers(2)[0], t["size"].Numbers(2)[1]);
-      if (!(tx.square_mm > 0)) throw Error(t.where() + ".square must be positive");
+      if (!(tx.square_mm > 0)) throw Error(t.Where("square") + " must be positive");
     } else if (type == "rectangle") {
       tx.kind = Texture::Kind::kRectangle;
       tx.origin = Eigen::Vector2d(t["origin"].Numbers(2)[0], t["origin"].Numbers(2)[1]);
@@ -138,33 +160,57 @@ Material ReadMaterial(const Entry& e) {
       tx.amplitude = t.Number("amplitude", 0.05);
       tx.scale_mm = t.Number("scale", 2.0);
       tx.seed = static_cast<uint64_t>(t.Number("seed", 1));
-      if (!(tx.scale_mm > 0)) throw Error(t.where() + ".scale must be positive");
-    } else {
-      throw Error(t.where() + ".type must be none, checker, rectangle or noise, got '" + type + "'");
+      if (!(tx.scale_mm > 0)) throw Error(t.Where("scale") + " must be positive");
     }
   }
   return m;
 }
 
+cv::Mat ReadHeights(const Entry& e) {
+  const json& rows = e["heights"].raw();
+  if (!rows.is_array() || rows.size() < 2) throw Error(e.Where("heights") + " must be a list of at least 2 rows");
+  const size_t width = rows[0].is_array() ? rows[0].size() : 0;
+  cv::Mat heights(static_cast<int>(rows.size()), static_cast<int>(width), CV_64F);
+  for (size_t r = 0; r < rows.size(); ++r) {
+    const auto row = Entry(rows[r], e.Where("heights") + "[" + std::to_string(r) + "]").Numbers(width);
+    for (size_t c = 0; c < width; ++c) heights.at<double>(static_cast<int>(r), static_cast<int>(c)) = row[c];
+  }
+  return heights;
+}
+
+// The keys of each kind of primitive, beyond type, name, pose and material.
+std::set<std::string> PrimitiveKeys(const std::string& type) {
+  std::set<std::string> known = {"type", "name", "pose", "material"};
+  if (type == "rectangle" || type == "box") known.insert("size");
+  if (type == "cylinder") known.insert({"radius", "length", "angles_deg"});
+  if (type == "sphere") known.insert({"centre", "radius"});
+  if (type == "heightfield") known.insert({"heights", "cell"});
+  return known;
+}
+
 Primitive ReadPrimitive(const Entry& e, int index) {
-  e.RequireMap("type, size, pose, material");
+  if (!e.raw().is_object()) e.RequireMap(PrimitiveKeys(""));  // says what a primitive is
   const std::string type = e.Text("type", "");
+  if (type != "rectangle" && type != "box" && type != "cylinder" && type != "sphere" && type != "heightfield") {
+    throw Error(e.Where("type") + " must be rectangle, box, cylinder, sphere or heightfield, got '" + type + "'");
+  }
+  e.RequireMap(PrimitiveKeys(type));
   const std::string name = e.Text("name", type + "_" + std::to_string(index));
   const Eigen::Isometry3d pose = ReadPose(e);
   const Material material = ReadMaterial(e);
   auto positive = [&](const std::string& key) {
     const double v = e[key].Number();
-    if (!(v > 0)) throw Error(e.where() + "." + key + " must be positive");
+    if (!(v > 0)) throw Error(e.Where(key) + " must be positive");
     return v;
   };
   if (type == "rectangle") {
     const auto size = e["size"].Numbers(2);
-    if (!(size[0] > 0 && size[1] > 0)) throw Error(e.where() + ".size must be positive");
+    if (!(size[0] > 0 && size[1] > 0)) throw Error(e.Where("size") + " must be positive");
     return Primitive::Rectangle(name, pose, size[0], size[1], material);
   }
   if (type == "box") {
     const Eigen::Vector3d size = e["size"].Vector3();
-    if (size.minCoeff() <= 0) throw Error(e.where() + ".size must be positive");
+    if (size.minCoeff() <= 0) throw Error(e.Where("size") + " must be positive");
     return Primitive::Box(name, pose, size, material);
   }
   if (type == "cylinder") {
@@ -173,7 +219,7 @@ Primitive ReadPrimitive(const Entry& e, int index) {
       const auto a = e["angles_deg"].Numbers(2);
       from = a[0];
       to = a[1];
-      if (!(to > from)) throw Error(e.where() + ".angles_deg must be [from, to] with to > from");
+      if (!(to > from)) throw Error(e.Where("angles_deg") + " must be [from, to] with to > from");
     }
     return Primitive::Cylinder(name, pose, positive("radius"), positive("length"), from * kRadPerDeg, to * kRadPerDeg, material);
   }
@@ -181,31 +227,14 @@ Primitive ReadPrimitive(const Entry& e, int index) {
     const Eigen::Vector3d centre = e.Has("centre") ? e["centre"].Vector3() : pose.translation();
     return Primitive::Sphere(name, centre, positive("radius"), material);
   }
-  if (type == "heightfield") {
-    const json& rows = e["heights"].raw();
-    if (!rows.is_array() || rows.size() < 2) throw Error(e.where() + ".heights must be a list of at least 2 rows");
-    const size_t width = rows[0].is_array() ? rows[0].size() : 0;
-    cv::Mat heights(static_cast<int>(rows.size()), static_cast<int>(width), CV_64F);
-    for (size_t r = 0; r < rows.size(); ++r) {
-      const auto row = Entry(rows[r], e.where() + ".heights[" + std::to_string(r) + "]").Numbers(width);
-      for (size_t c = 0; c < width; ++c) heights.at<double>(static_cast<int>(r), static_cast<int>(c)) = row[c];
-    }
-    return Primitive::HeightField(name, pose, heights, positive("cell"), material);
-  }
-  throw Error(e.where() + ".type must be rectangle, box, cylinder, sphere or heightfield, got '" + type + "'");
+  return Primitive::HeightField(name, pose, ReadHeights(e), positive("cell"), material);
 }
-
 }  // namespace
 
-json LoadYamlOrJson(const std::string& path) {
-  const std::string where = std::filesystem::path(path).filename().string();
-  const std::string text = ReadStructuredFileText(path, "scene file");
-  return ParseStructuredText(text, where, std::filesystem::path(path).extension() == ".json");
-}
-
 Scene SceneFromJson(const json& description, const std::string& where) {
-  const Entry root(description, where);
+  const Entry root = Entry::Root(description, where);
   if (!description.is_object()) throw Error(where + ": a scene file must be a map of keys (see docs/formats.md)");
+  RequireKnownKeys(description, where, {"frame", "ambient", "primitives", "stray_spots", "truth"}, "see docs/formats.md");
   Scene scene;
   const std::string frame = root.Text("frame", "laser");
   if (frame == "laser") {
@@ -213,22 +242,22 @@ Scene SceneFromJson(const json& description, const std::string& where) {
   } else if (frame == "camera") {
     scene.frame = Scene::Frame::kCamera;
   } else {
-    throw Error(where + ".frame must be laser or camera, got '" + frame + "'");
+    throw Error(root.Where("frame") + " must be laser or camera, got '" + frame + "'");
   }
   scene.ambient = root.Number("ambient", scene.ambient);
-  if (scene.ambient < 0) throw Error(where + ".ambient must be ≥ 0");
+  if (scene.ambient < 0) throw Error(root.Where("ambient") + " must be ≥ 0");
   const json& primitives = root["primitives"].raw();
-  if (!primitives.is_array() || primitives.empty()) throw Error(where + ".primitives must be a non-empty list");
+  if (!primitives.is_array() || primitives.empty()) throw Error(root.Where("primitives") + " must be a non-empty list");
   for (size_t i = 0; i < primitives.size(); ++i) {
-    scene.primitives.push_back(ReadPrimitive(Entry(primitives[i], where + ".primitives[" + std::to_string(i) + "]"),
+    scene.primitives.push_back(ReadPrimitive(Entry(primitives[i], root.Where("primitives") + "[" + std::to_string(i) + "]"),
                                              static_cast<int>(i)));
   }
   if (root.Has("stray_spots")) {
     const json& spots = root["stray_spots"].raw();
-    if (!spots.is_array()) throw Error(where + ".stray_spots must be a list");
+    if (!spots.is_array()) throw Error(root.Where("stray_spots") + " must be a list");
     for (size_t i = 0; i < spots.size(); ++i) {
-      const Entry s(spots[i], where + ".stray_spots[" + std::to_string(i) + "]");
-      s.RequireMap("pixel, radius, intensity, in_laser_off");
+      const Entry s(spots[i], root.Where("stray_spots") + "[" + std::to_string(i) + "]");
+      s.RequireMap({"pixel", "radius", "intensity", "in_laser_off"});
       StraySpot spot;
       const auto pixel = s["pixel"].Numbers(2);
       spot.pixel = Eigen::Vector2d(pixel[0], pixel[1]);
@@ -242,7 +271,7 @@ Scene SceneFromJson(const json& description, const std::string& where) {
 }
 
 Scene LoadSceneFile(const std::string& path, json* truth) {
-  const json description = LoadYamlOrJson(path);
+  const json description = LoadStructuredFile(path, "scene file");
   const std::string where = std::filesystem::path(path).filename().string();
   Scene scene = SceneFromJson(description, where);
   if (truth) *truth = description.contains("truth") ? description["truth"] : json::object();

@@ -78,5 +78,48 @@ TEST(SceneFile, ErrorsNameTheEntry) {
   EXPECT_NE(message("h.yaml", "primitives: [{type: box\n  - x").find("not valid YAML"), std::string::npos);
 }
 
+// A misspelt key is an error naming the file and where the key is, at every depth.
+TEST(SceneFile, UnknownKeysAreErrorsNamingTheFileAndThePath) {
+  auto message = [](const std::string& name, const std::string& text) {
+    const std::string path = Write(name, text);
+    try {
+      LoadSceneFile(path);
+    } catch (const Error& e) {
+      // The file's name as Write made it, shortened to `name`.
+      const std::string file = std::filesystem::path(path).filename().string();
+      std::string m = e.what();
+      return m.rfind(file, 0) == 0 ? name + m.substr(file.size()) : m;
+    }
+    return std::string("(no error)");
+  };
+  EXPECT_EQ(message("top.yaml", "primitives: [{type: sphere, radius: 1}]\nambiant: 0.2\n"),
+            "top.yaml: unknown key 'ambiant' (see docs/formats.md)");
+  EXPECT_EQ(message("nested.yaml", "primitives:\n  - {type: sphere, radius: 1}\n  - {type: box, size: [1, 1, 1], colr: red}\n"),
+            "nested.yaml: primitives[1]: unknown key 'colr' (see docs/formats.md)");
+  EXPECT_EQ(message("deep.json", R"({"primitives": [{"type": "sphere", "radius": 1, "material": {"albdo": 0.5}}]})"),
+            "deep.json: primitives[0].material: unknown key 'albdo' (see docs/formats.md)");
+  // A key of another kind of primitive or texture is not one of this one's.
+  EXPECT_EQ(message("kind.yaml", "primitives: [{type: box, size: [1, 1, 1], radius: 2}]"),
+            "kind.yaml: primitives[0]: unknown key 'radius' (see docs/formats.md)");
+  EXPECT_EQ(message("texture.yaml", "primitives: [{type: sphere, radius: 1, material: {texture: {type: noise, square: 2}}}]"),
+            "texture.yaml: primitives[0].material.texture: unknown key 'square' (see docs/formats.md)");
+  EXPECT_EQ(message("spot.yaml", "primitives: [{type: sphere, radius: 1}]\nstray_spots: [{pixel: [1, 2], size: 3}]"),
+            "spot.yaml: stray_spots[0]: unknown key 'size' (see docs/formats.md)");
+}
+
+// JSON or YAML is told by the content: a file's name does not change how it reads.
+TEST(SceneFile, JsonAndYamlReadTheSameWhateverTheFilesName) {
+  const std::string json_text = R"({"frame": "camera", "ambient": 0.3, "primitives": [{"type": "box", "size": [1, 2, 3]}]})";
+  const std::string yaml_text = "frame: camera\nambient: 0.3\nprimitives:\n  - {type: box, size: [1, 2, 3]}\n";
+  for (const auto& [name, text] : {std::pair{"json_in.yaml", json_text}, {"yaml_in.json", yaml_text}, {"plain.json", json_text}}) {
+    const Scene scene = LoadSceneFile(Write(name, text));
+    EXPECT_EQ(scene.frame, Scene::Frame::kCamera) << name;
+    EXPECT_DOUBLE_EQ(scene.ambient, 0.3) << name;
+    ASSERT_EQ(scene.primitives.size(), 1u) << name;
+    EXPECT_EQ(scene.primitives[0].kind, Primitive::Kind::kBox) << name;
+    EXPECT_DOUBLE_EQ(scene.primitives[0].size.z(), 3.0) << name;
+  }
+}
+
 }  // namespace
 }  // namespace monosl::sim

@@ -18,11 +18,12 @@ add_custom_command(
   COMMENT "Building the station page into the program")
 
 # What the station reads from outside before anything else sees it (its
-# configuration, request bodies' tolerances, upload headers): on core alone,
-# so that fuzz/fuzz_station builds without the rest.
+# configuration, request bodies' tolerances, upload headers): on core and the
+# gap & flush options it names (the reference side), so that fuzz/fuzz_station
+# builds without the rest.
 add_library(monosl_station_input STATIC station_config.cc config_section.cc inspection_plan.cc base64.cc access.cc iso_time.cc)
 target_include_directories(monosl_station_input PUBLIC ${PROJECT_SOURCE_DIR}/src ${CMAKE_BINARY_DIR}/generated)
-target_link_libraries(monosl_station_input PUBLIC monosl_core PkgConfig::OPENSSL)
+target_link_libraries(monosl_station_input PUBLIC monosl_core monosl_gapflush PkgConfig::OPENSSL)
 
 if(MONOSL_HAS_POSTGRES)
   set(postgres_source postgres_store.cc)

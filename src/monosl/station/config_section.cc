@@ -3,15 +3,14 @@
 #include <cmath>
 
 #include "monosl/core/error.h"
+#include "monosl/core/structured_text.h"
 
 namespace monosl::station {
 
 ConfigSection::ConfigSection(const nlohmann::json& value, std::string where, const std::set<std::string>& known)
     : value_(value), where_(std::move(where)) {
   if (!value_.is_object()) throw Error(where_ + " must be a map of keys to values");
-  for (const auto& [key, unused] : value_.items()) {
-    if (!known.count(key)) throw Error(where_ + ": unknown key '" + key + "' (see docs/station.md)");
-  }
+  RequireKnownKeys(value_, where_, known, "see docs/station.md");
 }
 
 std::string ConfigSection::Text(const std::string& key, const std::string& fallback) const {

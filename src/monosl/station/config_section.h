@@ -4,11 +4,13 @@
 #include <set>
 #include <string>
 
+#include "monosl/core/error.h"
+
 namespace monosl::station {
 
 // One object of a file the station reads (its configuration, a plan), read
-// key by key; keys it does not know are refused, since a misspelt key would
-// otherwise be silently ignored. Messages name `where` and the key.
+// key by key; keys it does not know are refused by core's RequireKnownKeys.
+// Messages name `where` (the file and the object's path in it) and the key.
 class ConfigSection {
  public:
   // Throws monosl::Error when `value` is not an object or has a key outside `known`.
@@ -20,6 +22,17 @@ class ConfigSection {
   std::string Text(const std::string& key, const std::string& fallback) const;
   double Number(const std::string& key, double fallback) const;  // finite
   int Integer(const std::string& key, int fallback) const;       // whole, |v| ≤ 1e9
+  // An option enum's value by its name (the enum's FromString); the message names the key.
+  template <typename Enum>
+  Enum Named(const std::string& key, Enum fallback, Enum (*from_string)(const std::string&)) const {
+    if (!Has(key)) return fallback;
+    const std::string name = Text(key, "");
+    try {
+      return from_string(name);
+    } catch (const std::exception& e) {
+      throw Error(Where(key) + ": " + e.what());
+    }
+  }
 
  private:
   const nlohmann::json& value_;

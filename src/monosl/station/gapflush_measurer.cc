@@ -35,7 +35,7 @@ class GapFlushMeasurer : public Measurer {
       if (band.value == "gap_mm") options.gap_tolerance = tolerance;
       if (band.value == "flush_mm") options.flush_tolerance = tolerance;
     }
-    options.reference = config.reference == "right" ? gapflush::ReferenceSide::kRight : gapflush::ReferenceSide::kLeft;
+    options.reference = config.reference;
     if (config.edge_radius_mm > 0) {
       options.edge = gapflush::EdgeModel::kRadius;
       options.edge_radius_mm = config.edge_radius_mm;

@@ -14,9 +14,10 @@
 #include <strings.h>
 
 #include "monosl/core/image_file.h"
-#include "monosl/core/number_parsing.h"
 #include "monosl/core/json_parsing.h"
+#include "monosl/core/number_parsing.h"
 #include "monosl/core/version.h"
+#include "monosl/io/status_names.h"
 #include "monosl/station/access.h"
 #include "monosl/station/inspection_report.h"
 #include "monosl/station/inspections.h"
@@ -114,9 +115,13 @@ ResultQuery QueryOf(const Request& req, Station& station, int default_limit, int
   if (q.status.find_first_not_of("abcdefghijklmnopqrstuvwxyz_-") != std::string::npos) {
     throw RequestError(400, "status must be ok, not-ok or a status such as no_stripes, got '" + q.status + "'");
   }
-  q.verdict = req.get_param_value("verdict");
-  if (!q.verdict.empty() && q.verdict != "pass" && q.verdict != "fail" && q.verdict != "none") {
-    throw RequestError(400, "verdict must be pass, fail or none, got '" + q.verdict + "'");
+  const std::string verdict = req.get_param_value("verdict");
+  if (!verdict.empty()) {
+    try {
+      q.verdict = io::VerdictFromString(verdict);
+    } catch (const Error& e) {
+      throw RequestError(400, e.what());
+    }
   }
   q.limit = static_cast<int>(IntegerParam(req, "limit", default_limit, 1, max_limit));
   return q;

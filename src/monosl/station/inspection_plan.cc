@@ -69,7 +69,7 @@ PlanFeature ReadFeature(const json& value, const std::string& where) {
   f.edge_radius_mm = s.Number("edge_radius_mm", 0);
   if (edge == "rounded" && !(f.edge_radius_mm > 0)) throw Error(where + ": a rounded edge needs edge_radius_mm > 0");
   if (edge == "sharp" && f.edge_radius_mm != 0) throw Error(where + ": edge_radius_mm is for edge: rounded");
-  f.reference = s.Text("reference", f.reference);
+  f.reference = s.Named("reference", f.reference, gapflush::ReferenceSideFromString);
   f.frames = s.Integer("frames", f.frames);
   if (s.Has("marker")) {
     const json& m = s.Raw("marker");
@@ -93,8 +93,7 @@ const PlanFeature* InspectionPlan::Find(const std::string& feature) const {
 }
 
 InspectionPlan ParsePlan(const std::string& text, const std::string& where, const std::string& folder) {
-  const size_t first = text.find_first_not_of(" \t\r\n");
-  const json root = ParseStructuredText(text, where, first != std::string::npos && text[first] == '{');
+  const json root = ParseStructuredText(text, where);
   const ConfigSection s(root, where, {"plan", "product", "picture", "features"});
   InspectionPlan plan;
   if (!s.Has("plan")) throw Error(where + ": missing 'plan' (the plan's name, a-z 0-9 _ -)");
@@ -150,7 +149,6 @@ void CheckPlan(const InspectionPlan& plan, const std::string& where) {
     check.Range("edge_radius_mm", f.edge_radius_mm, 0, 50, "mm");
     check.Range("marker[0]", f.marker_x, 0, 1);
     check.Range("marker[1]", f.marker_y, 0, 1);
-    check.Rule(f.reference == "left" || f.reference == "right", "reference", "left or right");
     check.Rule(f.description.size() <= 200, "description", "at most 200 characters");
   }
   if (plan.product.size() > 200) throw Error(where + ": product must be at most 200 characters");
@@ -175,7 +173,7 @@ json PlanJson(const InspectionPlan& plan) {
   json features = json::array();
   for (const PlanFeature& f : plan.features) {
     json feature = {{"name", f.name}, {"module", f.module}, {"edge", f.edge_radius_mm > 0 ? "rounded" : "sharp"},
-                    {"reference", f.reference}, {"frames", f.frames}, {"marker", {f.marker_x, f.marker_y}}};
+                    {"reference", gapflush::ToString(f.reference)}, {"frames", f.frames}, {"marker", {f.marker_x, f.marker_y}}};
     if (!f.description.empty()) feature["description"] = f.description;
     if (f.edge_radius_mm > 0) feature["edge_radius_mm"] = f.edge_radius_mm;
     for (const ToleranceBand& band : f.tolerances) feature[band.value] = {{"nominal", band.nominal}, {"tolerance", band.tolerance}};
@@ -218,16 +216,16 @@ InspectionPlan DemoPlan() {
     const char* name;
     const char* description;
     double gap, flush, radius;
-    const char* reference;
+    gapflush::ReferenceSide reference;
     double x, y;
   };
   const Joint joints[] = {
-      {"fender-top", "door to front fender, top", 4.05, 0.10, 0, "left", 0.12, 0.22},
-      {"fender-middle", "door to front fender, middle", 4.00, -0.05, 0, "left", 0.10, 0.52},
-      {"fender-bottom", "door to front fender, bottom", 4.45, 0.20, 0, "left", 0.11, 0.82},
-      {"rear-top", "door to rear door, top", 3.90, -0.20, 0, "right", 0.90, 0.25},
-      {"rear-bottom", "door to rear door, bottom", 4.10, 0.15, 1.5, "right", 0.88, 0.80},
-      {"sill", "door to sill", 5.00, 0.30, 0, "left", 0.50, 0.95},
+      {"fender-top", "door to front fender, top", 4.05, 0.10, 0, gapflush::ReferenceSide::kLeft, 0.12, 0.22},
+      {"fender-middle", "door to front fender, middle", 4.00, -0.05, 0, gapflush::ReferenceSide::kLeft, 0.10, 0.52},
+      {"fender-bottom", "door to front fender, bottom", 4.45, 0.20, 0, gapflush::ReferenceSide::kLeft, 0.11, 0.82},
+      {"rear-top", "door to rear door, top", 3.90, -0.20, 0, gapflush::ReferenceSide::kRight, 0.90, 0.25},
+      {"rear-bottom", "door to rear door, bottom", 4.10, 0.15, 1.5, gapflush::ReferenceSide::kRight, 0.88, 0.80},
+      {"sill", "door to sill", 5.00, 0.30, 0, gapflush::ReferenceSide::kLeft, 0.50, 0.95},
   };
   for (const Joint& j : joints) {
     PlanFeature f;

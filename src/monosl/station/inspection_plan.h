@@ -16,7 +16,7 @@ struct PlanFeature {
   std::string module;        // the station's gap & flush module that measures it
   std::vector<ToleranceBand> tolerances;  // gap_mm and/or flush_mm, nominal ± tolerance
   double edge_radius_mm = 0.0;            // 0: sharp edges; else rounded edges of this radius
-  std::string reference = "left";         // the reference panel: left or right
+  gapflush::ReferenceSide reference = gapflush::ReferenceSide::kLeft;  // the reference panel
   int frames = 1;                         // frames combined into one measurement, 1…100
   double marker_x = 0.5, marker_y = 0.5;  // the marker on the picture: fractions of its width and height from its top left
   std::string source;                     // frames from this source instead of the module's (a simulated joint); empty: the module's

@@ -39,7 +39,7 @@ TEST(InspectionPlan, ReadsTheFeaturesInOrderWithTheirOwnOptions) {
   ASSERT_EQ(plan.features.size(), 2u);
   const PlanFeature& top = plan.features[0];
   EXPECT_EQ(top.name, "fender-top");
-  EXPECT_EQ(top.reference, "right");
+  EXPECT_EQ(top.reference, gapflush::ReferenceSide::kRight);
   EXPECT_EQ(top.frames, 3);
   EXPECT_DOUBLE_EQ(top.marker_x, 0.1);
   ASSERT_EQ(top.tolerances.size(), 2u);
@@ -62,12 +62,14 @@ TEST(InspectionPlan, NamesTheFileAndKeyOfWhatIsWrong) {
   auto error = [&](const std::string& extra) { return ErrorMessageOf([&] { ParsePlan(base + extra + "}\n", "p.yaml", ""); }); };
   EXPECT_EQ(error(""), "");
   EXPECT_NE(error(", colour: red").find("p.yaml: features[0]: unknown key 'colour'"), std::string::npos) << error(", colour: red");
+  EXPECT_EQ(ErrorMessageOf([] { ParsePlan("plan: p\nfeaturs: []\n", "p.yaml", ""); }), "p.yaml: unknown key 'featurs' (see docs/station.md)");
   EXPECT_NE(error(", frames: 0").find("features[0]"), std::string::npos);
   EXPECT_NE(error(", frames: 0").find("frames"), std::string::npos);
   EXPECT_NE(error(", frames: 2.5").find("features[0].frames must be a whole number"), std::string::npos);
   EXPECT_NE(error(", marker: [1.5, 0]").find("marker[0]"), std::string::npos);
   EXPECT_NE(error(", marker: 3").find("features[0].marker must be [x, y]"), std::string::npos);
-  EXPECT_NE(error(", reference: top").find("reference"), std::string::npos);
+  EXPECT_NE(error(", reference: top").find("p.yaml: features[0].reference: reference side must be left or right, got 'top'"), std::string::npos)
+      << error(", reference: top");
   EXPECT_NE(error(", edge: rounded").find("edge_radius_mm > 0"), std::string::npos);
   EXPECT_NE(ErrorMessageOf([] { ParsePlan("plan: p\nfeatures:\n  - {name: A B, module: door, gap_mm: {nominal: 4, tolerance: 0.3}}\n", "p.yaml", ""); })
                 .find("features[0].name must be"),

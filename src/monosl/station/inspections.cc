@@ -6,11 +6,12 @@
 #include <iterator>
 
 #include "monosl/core/version.h"
+#include "monosl/io/status_names.h"
 #include "monosl/station/base64.h"
 #include "monosl/station/control_chart.h"
 #include "monosl/station/inspection_report.h"
-#include "monosl/station/qdas_export.h"
 #include "monosl/station/iso_time.h"
+#include "monosl/station/qdas_export.h"
 #include "monosl/station/station.h"
 
 namespace monosl::station {
@@ -44,7 +45,7 @@ std::string CheckedText(const json& body, const char* key, size_t longest, bool 
 }
 
 json EntryJson(const FeatureEntry& e) {
-  json out = {{"id", e.id},         {"kind", e.kind}, {"status", e.status},         {"verdict", e.verdict},
+  json out = {{"id", e.id},         {"kind", e.kind}, {"status", e.status},         {"verdict", io::ToString(e.verdict)},
               {"values", e.values}, {"reason", e.reason}, {"time", IsoTime(e.time_ms)}, {"superseded_by", e.superseded_by ? json(e.superseded_by) : json()}};
   if (e.result_id) {
     out["result_id"] = e.result_id;
@@ -112,7 +113,7 @@ FeatureState StateOf(const FeatureEntry* e) {
   if (!e) return FeatureState::kToDo;
   if (e->kind == "skipped") return FeatureState::kSkipped;
   if (e->status != "ok") return FeatureState::kNotOk;
-  return e->verdict == "pass" ? FeatureState::kPass : FeatureState::kFail;
+  return e->verdict == gapflush::Verdict::kPass ? FeatureState::kPass : FeatureState::kFail;
 }
 
 bool IsDone(FeatureState s) { return s == FeatureState::kPass || s == FeatureState::kFail || s == FeatureState::kSkipped; }
@@ -354,7 +355,7 @@ json Inspections::Skip(int64_t id, const std::string& name, const std::string& r
   entry.feature = feature->name;
   entry.kind = "skipped";
   entry.status = "skipped";
-  entry.verdict = "none";
+  entry.verdict = gapflush::Verdict::kNone;
   entry.values = json::object();
   entry.reason = reason;
   entry.time_ms = NowMs();

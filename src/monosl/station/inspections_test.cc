@@ -88,7 +88,7 @@ TEST_F(InspectionsTest, MeasuresThePlanInOrderAndIsCompleteWhenEveryFeatureIsDon
   // Its result is a station result too, judged against the feature's own tolerances.
   const std::optional<ResultRecord> stored = station.store().Get(Feature(in, "middle")["current"]["result_id"]);
   ASSERT_TRUE(stored);
-  EXPECT_EQ(stored->verdict, "fail");
+  EXPECT_EQ(stored->verdict, gapflush::Verdict::kFail);
   EXPECT_EQ(stored->tolerances, (nlohmann::json{{"gap_mm", {{"nominal", 4.0}, {"tolerance", 0.2}}}}));
 
   in = inspections.Measure(id, "");
@@ -252,7 +252,7 @@ TEST_F(InspectionsTest, TheSeventhPartInARowAboveTheCentreIsAnSpcEvent) {
     e.feature = "top";
     e.kind = "measured";
     e.status = "ok";
-    e.verdict = "pass";
+    e.verdict = gapflush::Verdict::kPass;
     e.values = {{"gap_mm", gap}, {"flush_mm", 0.1}};
     e.time_ms = 1;
     station.store().RecordFeature(nullptr, e, 0);

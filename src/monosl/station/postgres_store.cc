@@ -6,6 +6,7 @@
 #include <mutex>
 
 #include "monosl/core/error.h"
+#include "monosl/io/status_names.h"
 #include "monosl/station/results_store.h"
 
 namespace monosl::station {
@@ -26,7 +27,7 @@ ResultRecord ReadRecord(const pqxx::row& row) {
   r.module = row[2].as<std::string>();
   r.time_ms = row[3].as<int64_t>();
   r.status = row[4].as<std::string>();
-  r.verdict = row[5].as<std::string>();
+  r.verdict = io::VerdictFromString(row[5].as<std::string>());
   ReadStoredResult(nlohmann::json::parse(row[6].as<std::string>()), &r);
   r.sensor_hash = row[7].as<std::string>();
   r.software_version = row[8].as<std::string>();
@@ -54,7 +55,7 @@ FeatureEntry ReadEntry(const pqxx::row& row) {
   e.kind = row[3].as<std::string>();
   e.result_id = row[4].as<int64_t>();
   e.status = row[5].as<std::string>();
-  e.verdict = row[6].as<std::string>();
+  e.verdict = io::VerdictFromString(row[6].as<std::string>());
   e.values = nlohmann::json::parse(row[7].as<std::string>());
   e.reason = row[8].as<std::string>();
   e.time_ms = row[9].as<int64_t>();
@@ -116,7 +117,7 @@ class PostgresStore : public ResultsStore {
     return w
           .exec_params1("INSERT INTO results (station, module, time_ms, status, verdict, result, sensor_hash, software_version, "
                         "frame_name, frame_file, overlay_file) VALUES ($1, $2, $3, $4, $5, $6::jsonb, $7, $8, $9, $10, $11) RETURNING id",
-                        station_, r.module, r.time_ms, r.status, r.verdict, StoredResultJson(Own(r)).dump(), r.sensor_hash,
+                        station_, r.module, r.time_ms, r.status, std::string(io::ToString(r.verdict)), StoredResultJson(Own(r)).dump(), r.sensor_hash,
                         r.software_version, r.frame_name, r.frame_file, r.overlay_file)[0]
           .as<int64_t>();
   }
@@ -237,7 +238,7 @@ class PostgresStore : public ResultsStore {
       if (result) e.result_id = InsertIn(w, *result);
       e.id = w.exec_params1("INSERT INTO inspection_features (inspection_id, feature, kind, result_id, status, verdict, feature_values, "
                             "reason, time_ms) VALUES ($1, $2, $3, $4, $5, $6, $7::jsonb, $8, $9) RETURNING id",
-                            e.inspection_id, e.feature, e.kind, e.result_id, e.status, e.verdict,
+                            e.inspection_id, e.feature, e.kind, e.result_id, e.status, std::string(io::ToString(e.verdict)),
                             (e.values.is_null() ? nlohmann::json::object() : e.values).dump(), e.reason, e.time_ms)[0]
                  .as<int64_t>();
       w.exec_params("UPDATE inspection_features SET superseded_by = $1 WHERE inspection_id = $2 AND feature = $3 AND superseded_by = 0 "

@@ -2,6 +2,7 @@
 
 #include <cstdio>
 
+#include "monosl/io/status_names.h"
 #include "monosl/station/iso_time.h"
 
 namespace monosl::station {
@@ -34,7 +35,7 @@ std::string ResultsCsvHeader(const std::vector<CsvColumn>& columns) {
 std::string ResultsCsvRows(const std::vector<ResultRecord>& records, const std::vector<CsvColumn>& columns) {
   std::string csv;
   for (const ResultRecord& r : records) {
-    csv += std::to_string(r.id) + "," + IsoTime(r.time_ms) + "," + Field(r.module) + "," + Field(r.status) + "," + Field(r.verdict) + "," +
+    csv += std::to_string(r.id) + "," + IsoTime(r.time_ms) + "," + Field(r.module) + "," + Field(r.status) + "," + Field(io::ToString(r.verdict)) + "," +
            Field(r.frame_name);
     for (const CsvColumn& c : columns) {
       csv += ",";

@@ -11,7 +11,7 @@ TEST(ResultsCsv, OneRowPerRecordWithAColumnPerModuleValue) {
   r.module = "door";
   r.time_ms = 1797400000250;
   r.status = "ok";
-  r.verdict = "pass";
+  r.verdict = gapflush::Verdict::kPass;
   r.frame_name = "upload:a, \"b\".png";
   // The gap & flush result has a distance_mm of its own (the sensor's standoff): not a value of the module.
   r.result = {{"status", "ok"}, {"gap_mm", 4.0125}, {"flush_mm", -0.25}, {"distance_mm", 220}};
@@ -26,7 +26,7 @@ TEST(ResultsCsv, OneRowPerRecordWithAColumnPerModuleValue) {
   EXPECT_EQ(ResultsCsvHeader(columns) + ResultsCsvRows({r, panel}, columns),
             "id,time,module,status,verdict,frame,door.gap_mm,door.flush_mm,panel.distance_mm,sensor_hash,software_version\r\n"
             "7,2026-12-16T05:46:40.250Z,door,ok,pass,\"upload:a, \"\"b\"\".png\",4.0125,-0.25,,ab,1.0\r\n"
-            "8,1970-01-01T00:00:00.000Z,panel,,,,,,231.5,,\r\n");
+            "8,1970-01-01T00:00:00.000Z,panel,,none,,,,231.5,,\r\n");
 }
 
 TEST(ResultsCsv, DefusesTextASpreadsheetWouldRunAsAFormula) {

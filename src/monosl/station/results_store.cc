@@ -1,6 +1,7 @@
 #include "monosl/station/results_store.h"
 
 #include "monosl/core/error.h"
+#include "monosl/io/status_names.h"
 #include "monosl/station/iso_time.h"
 
 namespace monosl::station {
@@ -23,7 +24,7 @@ nlohmann::json StoredResultJson(const ResultRecord& r) {
           {"time", IsoTime(r.time_ms)},
           {"time_ms", r.time_ms},
           {"status", r.status},
-          {"verdict", r.verdict},
+          {"verdict", io::ToString(r.verdict)},
           {"values", r.values.is_null() ? nlohmann::json::object() : r.values},
           {"tolerances", r.tolerances},
           {"frame_name", r.frame_name},
@@ -156,7 +157,7 @@ QuerySqlText QuerySql(const std::string& columns, char placeholder, const std::s
   } else if (!q.status.empty()) {
     add(" AND status = ", q.status, false);
   }
-  if (!q.verdict.empty()) add(" AND verdict = ", q.verdict, false);
+  if (q.verdict) add(" AND verdict = ", io::ToString(*q.verdict), false);
   out.sql += std::string(" ORDER BY id ") + (q.after_id ? "ASC" : "DESC");
   add(" LIMIT ", std::to_string(q.limit), true);
   return out;

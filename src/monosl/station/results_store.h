@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "monosl/gapflush/gapflush_types.h"
+
 namespace monosl::station {
 
 // One stored result (docs/station.md "The results store").
@@ -16,7 +18,7 @@ struct ResultRecord {
   std::string module;
   int64_t time_ms = 0;           // when it was measured, ms since 1970 (UTC)
   std::string status;            // the result's status: ok or why not
-  std::string verdict;           // pass, fail or none (no tolerances, or not ok)
+  gapflush::Verdict verdict = gapflush::Verdict::kNone;  // none: no tolerances, or not ok
   nlohmann::json values;         // {value: number} of the module's values; null for a result stored before they were kept
   nlohmann::json tolerances;     // {value: {nominal, tolerance}} that judged it; null when not known
   nlohmann::json result;         // the measurement's own result (as `monosl gapflush --json` prints it)
@@ -39,7 +41,7 @@ struct ResultQuery {
   std::optional<int64_t> after_id;   // only larger ids, and then the OLDEST `limit` of them, oldest first (for polling)
   std::optional<int64_t> before_id;  // only smaller ids (for paging back)
   std::string status;                // empty: any; "ok"; "not-ok"; or one status
-  std::string verdict;               // empty: any; pass, fail or none
+  std::optional<gapflush::Verdict> verdict;  // none: any
   int limit = 100;                   // 1…10000; without after_id the newest this many, newest first
 };
 
@@ -90,7 +92,7 @@ struct FeatureEntry {
   std::string kind;           // "measured" or "skipped"
   int64_t result_id = 0;      // measured: its row in the results
   std::string status;         // measured: the result's status (ok or why not)
-  std::string verdict;        // measured: pass, fail or none
+  gapflush::Verdict verdict = gapflush::Verdict::kNone;  // measured: pass, fail or none
   nlohmann::json values;      // measured: {gap_mm, flush_mm}
   std::string reason;         // skipped: why; measured and not ok: the result's reason
   int64_t time_ms = 0;

@@ -48,7 +48,7 @@ ResultRecord Sample(const std::string& module, int64_t time_ms, double gap) {
   r.module = module;
   r.time_ms = time_ms;
   r.status = "ok";
-  r.verdict = gap < 4.2 ? "pass" : "fail";
+  r.verdict = gap < 4.2 ? gapflush::Verdict::kPass : gapflush::Verdict::kFail;
   r.result = {{"status", "ok"}, {"gap_mm", gap}, {"stripes", {{{"plane", 0}}}}};
   r.sensor_hash = "ab12";
   r.software_version = "9.9.9";
@@ -130,7 +130,7 @@ TEST_P(StoreTest, KeepsEveryFieldOfARecord) {
   EXPECT_EQ(out->module, "door");
   EXPECT_EQ(out->time_ms, 1700000000123);
   EXPECT_EQ(out->status, "ok");
-  EXPECT_EQ(out->verdict, "pass");
+  EXPECT_EQ(out->verdict, gapflush::Verdict::kPass);
   EXPECT_EQ(out->result, in.result);
   EXPECT_EQ(out->station, "station");
   EXPECT_EQ(out->values, in.values);
@@ -189,7 +189,7 @@ TEST_P(StoreTest, FiltersByStatusAndVerdict) {
   auto store = OpenResultsStore(db_);
   ResultRecord bad = Sample("door", 1, 4.0);
   bad.status = "no_stripes";
-  bad.verdict = "none";
+  bad.verdict = gapflush::Verdict::kNone;
   const int64_t not_ok = store->Insert(bad);
   const int64_t pass = store->Insert(Sample("door", 2, 4.0));
   const int64_t fail = store->Insert(Sample("door", 3, 4.5));
@@ -201,8 +201,8 @@ TEST_P(StoreTest, FiltersByStatusAndVerdict) {
   EXPECT_EQ(ids({.status = "ok"}), (std::vector<int64_t>{fail, pass}));
   EXPECT_EQ(ids({.status = "not-ok"}), (std::vector<int64_t>{not_ok}));
   EXPECT_EQ(ids({.status = "no_stripes"}), (std::vector<int64_t>{not_ok}));
-  EXPECT_EQ(ids({.verdict = "fail"}), (std::vector<int64_t>{fail}));
-  EXPECT_EQ(ids({.status = "ok", .verdict = "pass"}), (std::vector<int64_t>{pass}));
+  EXPECT_EQ(ids({.verdict = gapflush::Verdict::kFail}), (std::vector<int64_t>{fail}));
+  EXPECT_EQ(ids({.status = "ok", .verdict = gapflush::Verdict::kPass}), (std::vector<int64_t>{pass}));
 }
 
 // Stations sharing one database each see their own results only.
@@ -318,7 +318,7 @@ TEST_P(StoreTest, KeepsPlansInspectionsAndFeatureEntries) {
   e.feature = "top";
   e.kind = "measured";
   e.status = "ok";
-  e.verdict = "pass";
+  e.verdict = gapflush::Verdict::kPass;
   e.values = {{"gap_mm", 4.05}};
   e.time_ms = 1100;
   ResultRecord result = Sample("door", 1100, 4.05);

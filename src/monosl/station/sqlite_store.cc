@@ -7,6 +7,7 @@
 
 #include "monosl/core/error.h"
 #include "monosl/core/json_parsing.h"
+#include "monosl/io/status_names.h"
 #include "monosl/station/results_store.h"
 
 namespace monosl::station {
@@ -57,7 +58,7 @@ ResultRecord ReadRecord(const Statement& s, const std::string& where) {
   r.module = s.Text(2);
   r.time_ms = s.Integer(3);
   r.status = s.Text(4);
-  r.verdict = s.Text(5);
+  r.verdict = io::VerdictFromString(s.Text(5));
   ReadStoredResult(ParseJsonText(s.Text(6), where + " result " + std::to_string(r.id)), &r);
   r.sensor_hash = s.Text(7);
   r.software_version = s.Text(8);
@@ -243,7 +244,7 @@ class SqliteStore : public ResultsStore {
       s.Bind(3, e.kind);
       s.Bind(4, e.result_id);
       s.Bind(5, e.status);
-      s.Bind(6, e.verdict);
+      s.Bind(6, std::string(io::ToString(e.verdict)));
       s.Bind(7, (e.values.is_null() ? nlohmann::json::object() : e.values).dump());
       s.Bind(8, e.reason);
       s.Bind(9, e.time_ms);
@@ -328,7 +329,7 @@ class SqliteStore : public ResultsStore {
     s.Bind(2, r.module);
     s.Bind(3, r.time_ms);
     s.Bind(4, r.status);
-    s.Bind(5, r.verdict);
+    s.Bind(5, std::string(io::ToString(r.verdict)));
     s.Bind(6, StoredResultJson(own).dump());
     s.Bind(7, r.sensor_hash);
     s.Bind(8, r.software_version);
@@ -370,7 +371,7 @@ class SqliteStore : public ResultsStore {
     e.kind = s.Text(3);
     e.result_id = s.Integer(4);
     e.status = s.Text(5);
-    e.verdict = s.Text(6);
+    e.verdict = io::VerdictFromString(s.Text(6));
     e.values = ParseJsonText(s.Text(7), where_ + " feature entry " + std::to_string(e.id));
     e.reason = s.Text(8);
     e.time_ms = s.Integer(9);

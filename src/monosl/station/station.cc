@@ -31,14 +31,15 @@ std::string ModuleTopic(const StationConfig& c, const std::string& module, const
 
 }  // namespace
 
-std::string JudgeResult(const nlohmann::json& result, const std::vector<ToleranceBand>& bands) {
-  if (bands.empty() || result.value("status", "") != "ok") return "none";
+gapflush::Verdict JudgeResult(const nlohmann::json& result, const std::vector<ToleranceBand>& bands) {
+  using gapflush::Verdict;
+  if (bands.empty() || result.value("status", "") != "ok") return Verdict::kNone;
   for (const ToleranceBand& band : bands) {
     const auto it = result.find(band.value);
-    if (it == result.end() || !it->is_number()) return "fail";  // an ok result without the value cannot pass
-    if (!(std::abs(it->get<double>() - band.nominal) <= band.tolerance)) return "fail";
+    if (it == result.end() || !it->is_number()) return Verdict::kFail;  // an ok result without the value cannot pass
+    if (!(std::abs(it->get<double>() - band.nominal) <= band.tolerance)) return Verdict::kFail;
   }
-  return "pass";
+  return Verdict::kPass;
 }
 
 Station::Station(StationConfig config) : config_(std::move(config)) {
@@ -156,7 +157,7 @@ ResultRecord Station::Measure(const std::string& name, const cv::Mat& upload, co
     try {
       result = module->MeasureImage(upload, "upload:" + upload_name);
     } catch (const Error& e) {
-      module->SetState("idle");
+      module->SetState(ModuleState::kIdle);
       throw RequestError(422, "module " + name + ": " + e.what());
     }
   }
@@ -177,7 +178,7 @@ void Station::RunContinuously(StationModule* module) {
       result = module->Step();
     } catch (const Error& e) {
       metrics_.CountSourceError(name);
-      if (module->state() == "measuring") module->SetState("idle");  // a frame it could not measure
+      if (module->state() == ModuleState::kMeasuring) module->SetState(ModuleState::kIdle);  // a frame it could not measure
       std::cerr << "monosl serve: " << e.what() << "; trying again in 2 s\n";
       PauseUnlessStopping(std::chrono::seconds(2));
     }
@@ -198,14 +199,13 @@ void Station::PauseUnlessStopping(std::chrono::milliseconds how_long) {
   while (!stopping_ && std::chrono::steady_clock::now() < until) std::this_thread::sleep_for(std::chrono::milliseconds(50));
 }
 
-ResultRecord Station::NewRecord(StationModule& module, ModuleResult& r, const std::vector<ToleranceBand>& bands, const std::string& verdict) {
+ResultRecord Station::NewRecord(StationModule& module, ModuleResult& r, const std::vector<ToleranceBand>& bands) {
   ResultRecord record;
   record.station = config_.name;
   record.module = module.config().name;
   record.time_ms = NowMs();
   record.result = std::move(r.measurement.result);
   record.status = record.result.value("status", "unknown");
-  record.verdict = verdict;
   record.tolerances = TolerancesJson(bands);  // the ones that judged it, stored with it
   record.values = ValuesOf(module, record.result);
   record.sensor_hash = module.sensor_hash();
@@ -229,18 +229,18 @@ void Station::AnnounceResult(StationModule& module, const ResultRecord& record, 
   const nlohmann::json announced = RecordJson(record);
   events_.Publish("result", announced.dump());
   if (mqtt_) mqtt_->Publish(ModuleTopic(config_, record.module, "result"), announced.dump());
-  module.SetState("idle");
+  module.SetState(ModuleState::kIdle);
 }
 
 ResultRecord Station::Record(StationModule& module, ModuleResult&& r) {
   const std::vector<ToleranceBand> bands = module.tolerances();
-  ResultRecord record = NewRecord(module, r, bands, "");
+  ResultRecord record = NewRecord(module, r, bands);
   record.verdict = JudgeResult(record.result, bands);
   try {
     record.id = store_->Insert(record);  // the result is safe from here on
   } catch (const Error&) {
     metrics_.CountStoreError(record.module);
-    module.SetState("idle");
+    module.SetState(ModuleState::kIdle);
     throw;
   }
   AnnounceResult(module, record, r);
@@ -250,7 +250,7 @@ ResultRecord Station::Record(StationModule& module, ModuleResult&& r) {
 FeatureEntry Station::RecordFeature(StationModule& module, ModuleResult&& r, const std::vector<ToleranceBand>& bands, FeatureEntry entry,
                                     int64_t completed_ms) {
   // Judged against the feature's tolerances, as the module's own results are against the module's.
-  ResultRecord record = NewRecord(module, r, bands, "");
+  ResultRecord record = NewRecord(module, r, bands);
   record.verdict = JudgeResult(record.result, bands);
   entry.kind = "measured";
   entry.status = record.status;
@@ -262,7 +262,7 @@ FeatureEntry Station::RecordFeature(StationModule& module, ModuleResult&& r, con
     entry = store_->RecordFeature(&record, entry, completed_ms);  // the measurement is safe from here on
   } catch (const Error&) {
     metrics_.CountStoreError(record.module);
-    module.SetState("idle");
+    module.SetState(ModuleState::kIdle);
     throw;
   }
   record.id = entry.result_id;
@@ -284,7 +284,7 @@ nlohmann::json Station::ValuesOf(const StationModule& module, const nlohmann::js
 }
 
 void Station::PublishStatus(StationModule& module) {
-  const nlohmann::json status = {{"module", module.config().name}, {"state", module.state()}, {"time", IsoTime(NowMs())}};
+  const nlohmann::json status = {{"module", module.config().name}, {"state", module.state_text()}, {"time", IsoTime(NowMs())}};
   events_.Publish("status", status.dump());
   if (mqtt_) mqtt_->Publish(ModuleTopic(config_, module.config().name, "status"), status.dump(), true);
 }
@@ -337,7 +337,7 @@ nlohmann::json Station::ModulesJson() {
         {"trigger", ToString(c.trigger)},
         {"combine", c.combine},
         {"source", c.source},
-        {"state", m->state()},
+        {"state", m->state_text()},
         {"values", m->value_names()},
         {"tolerances", tolerances},
         {"capability", capability},

@@ -91,7 +91,7 @@ class Station {
   // it, and sets the module idle. Throws monosl::Error when the store fails.
   ResultRecord Record(StationModule& module, ModuleResult&& result);
   // The record of a result judged against `bands` (the overlay and frame kept first).
-  ResultRecord NewRecord(StationModule& module, ModuleResult& result, const std::vector<ToleranceBand>& bands, const std::string& verdict);
+  ResultRecord NewRecord(StationModule& module, ModuleResult& result, const std::vector<ToleranceBand>& bands);
   // After a result is stored: metrics, the event stream, MQTT; the module idle again.
   void AnnounceResult(StationModule& module, const ResultRecord& record, const ModuleResult& result);
   void PublishStatus(StationModule& module);
@@ -137,6 +137,6 @@ class Station {
 
 // The verdict of a result against the bands: pass, fail, or none (no bands,
 // or a status other than ok).
-std::string JudgeResult(const nlohmann::json& result, const std::vector<ToleranceBand>& bands);
+gapflush::Verdict JudgeResult(const nlohmann::json& result, const std::vector<ToleranceBand>& bands);
 
 }  // namespace monosl::station

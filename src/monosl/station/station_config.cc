@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "monosl/core/enum_names.h"
 #include "monosl/core/error.h"
 #include "monosl/core/option_check.h"
 #include "monosl/core/sensor_design.h"
@@ -19,19 +20,10 @@ using nlohmann::json;
 
 using Section = ConfigSection;
 
-MeasurementKind KindNamed(const std::string& name, const std::string& where) {
-  if (name == "gapflush") return MeasurementKind::kGapFlush;
-  if (name == "surface") return MeasurementKind::kSurface;
-  if (name == "slip") return MeasurementKind::kSlip;
-  throw Error(where + " must be gapflush, surface or slip, got '" + name + "'");
-}
-
-Trigger TriggerNamed(const std::string& name, const std::string& where) {
-  if (name == "request") return Trigger::kRequest;
-  if (name == "continuous") return Trigger::kContinuous;
-  if (name == "range") return Trigger::kRange;
-  throw Error(where + " must be request, continuous or range, got '" + name + "'");
-}
+constexpr std::initializer_list<EnumName<MeasurementKind>> kKindNames = {
+    {MeasurementKind::kGapFlush, "gapflush"}, {MeasurementKind::kSurface, "surface"}, {MeasurementKind::kSlip, "slip"}};
+constexpr std::initializer_list<EnumName<Trigger>> kTriggerNames = {
+    {Trigger::kRequest, "request"}, {Trigger::kContinuous, "continuous"}, {Trigger::kRange, "range"}};
 
 // A path in the file is relative to the file's folder; a built-in sensor's name stays a name.
 std::string Resolve(const std::string& path, const std::string& folder) {
@@ -45,18 +37,18 @@ ModuleConfig ReadModule(const json& value, const std::string& where, const std::
   ModuleConfig m;
   m.name = s.Text("name", "");
   if (!s.Has("measure")) throw Error(where + ": missing 'measure' (gapflush, surface or slip)");
-  m.kind = KindNamed(s.Text("measure", ""), s.Where("measure"));
+  m.kind = s.Named("measure", MeasurementKind::kGapFlush, MeasurementKindFromString);
   m.sensor = s.Text("sensor", m.kind == MeasurementKind::kSlip ? "slip" : "thesis");
   if (!IsBuiltinSensor(m.sensor)) m.sensor = Resolve(m.sensor, folder);
   if (!s.Has("source")) throw Error(where + ": missing 'source' (a frame-source URI, e.g. dir:frames?watch=1)");
   m.source = s.Text("source", "");
   // A folder in the URI is relative to the configuration file too.
   if (m.source.rfind("dir:", 0) == 0) m.source = "dir:" + Resolve(m.source.substr(4), folder);
-  m.trigger = TriggerNamed(s.Text("trigger", "request"), s.Where("trigger"));
+  m.trigger = s.Named("trigger", Trigger::kRequest, TriggerFromString);
   m.combine = s.Integer("combine", 1);
   m.interval_s = s.Number("interval_s", 0);
   if (s.Has("tolerances")) m.tolerances = ParseTolerances(s.Raw("tolerances"), s.Where("tolerances"));
-  m.reference = s.Text("reference", m.reference);
+  m.reference = s.Named("reference", m.reference, gapflush::ReferenceSideFromString);
   m.edge_radius_mm = s.Number("edge_radius_mm", 0);
   m.slip_threshold_mm = s.Number("slip_threshold_mm", m.slip_threshold_mm);
   return m;
@@ -69,7 +61,6 @@ void CheckModule(const ModuleConfig& m, const std::string& where) {
   check.Range("interval_s", m.interval_s, 0, 3600, "s");
   check.Range("edge_radius_mm", m.edge_radius_mm, 0, 50, "mm");
   check.Range("slip_threshold_mm", m.slip_threshold_mm, 0.001, 100, "mm");
-  check.Rule(m.reference == "left" || m.reference == "right", "reference", "left or right");
   check.Rule(m.kind != MeasurementKind::kSlip || m.combine == 1, "combine", m.combine,
              "1 for slip (each frame is a reading of its own)");
   check.Rule(m.kind != MeasurementKind::kSlip || m.trigger != Trigger::kRange, "trigger",
@@ -118,8 +109,7 @@ void CheckStationConfig(const StationConfig& c, const std::string& where) {
 }
 
 StationConfig ParseStationConfig(const std::string& text, const std::string& where, const std::string& folder) {
-  const size_t first = text.find_first_not_of(" \t\r\n");
-  const json root = ParseStructuredText(text, where, first != std::string::npos && text[first] == '{');
+  const json root = ParseStructuredText(text, where);
   const Section s(root, where, {"station", "listen", "port", "data", "db", "mqtt", "token_file", "keep_frames_mb", "keep_overlays",
                                 "capability_window", "max_upload_mb", "modules", "plans"});
   StationConfig c;
@@ -188,22 +178,9 @@ StationConfig DemoStationConfig() {
   return c;
 }
 
-const char* ToString(MeasurementKind kind) {
-  switch (kind) {
-    case MeasurementKind::kGapFlush: return "gapflush";
-    case MeasurementKind::kSurface: return "surface";
-    case MeasurementKind::kSlip: return "slip";
-  }
-  return "?";
-}
-
-const char* ToString(Trigger trigger) {
-  switch (trigger) {
-    case Trigger::kRequest: return "request";
-    case Trigger::kContinuous: return "continuous";
-    case Trigger::kRange: return "range";
-  }
-  return "?";
-}
+const char* ToString(MeasurementKind kind) { return NameOf(kKindNames, kind); }
+MeasurementKind MeasurementKindFromString(const std::string& name) { return ValueNamed(kKindNames, "module kind", name); }
+const char* ToString(Trigger trigger) { return NameOf(kTriggerNames, trigger); }
+Trigger TriggerFromString(const std::string& name) { return ValueNamed(kTriggerNames, "trigger", name); }
 
 }  // namespace monosl::station

@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "monosl/gapflush/gapflush_types.h"
+
 namespace monosl::station {
 
 // What a module measures.
@@ -30,7 +32,7 @@ struct ModuleConfig {
   int combine = 1;               // frames combined into one result, 1…100 (gap & flush, surface)
   double interval_s = 0.0;       // continuous and range: at least this long between frames, 0…3600 s
   std::vector<ToleranceBand> tolerances;
-  std::string reference = "left";  // gap & flush: the reference panel
+  gapflush::ReferenceSide reference = gapflush::ReferenceSide::kLeft;  // gap & flush: the reference panel
   double edge_radius_mm = 0.0;     // gap & flush: 0 for sharp edges
   double slip_threshold_mm = 0.5;  // slip: an increment above this is an event
 };
@@ -72,7 +74,11 @@ std::vector<ToleranceBand> ParseTolerances(const nlohmann::json& value, const st
 // The bands as {value: {nominal, tolerance}, …}, the form ParseTolerances reads.
 nlohmann::json TolerancesJson(const std::vector<ToleranceBand>& bands);
 
+// "gapflush", "surface", "slip"; "request", "continuous", "range". FromString
+// throws monosl::Error("module kind must be gapflush, surface or slip, got 'x'").
 const char* ToString(MeasurementKind kind);
+MeasurementKind MeasurementKindFromString(const std::string& name);
 const char* ToString(Trigger trigger);
+Trigger TriggerFromString(const std::string& name);
 
 }  // namespace monosl::station

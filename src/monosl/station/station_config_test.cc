@@ -79,7 +79,13 @@ TEST(StationConfig, NamesWhatIsWrong) {
       {"modules:\n  - {name: a, source: 'sim:plane'}\n", "missing 'measure'"},
       {"modules:\n  - {name: a, measure: height, source: 'sim:plane'}\n", "must be gapflush, surface or slip, got 'height'"},
       {"modules:\n  - {name: A B, measure: surface, source: 'sim:plane'}\n", "name must be 1…32 of a-z"},
-      {"modules:\n  - {name: a, measure: surface, source: 'sim:plane', colour: red}\n", "unknown key 'colour'"},
+      {"modules:\n  - {name: a, measure: surface, source: 'sim:plane', colour: red}\n",
+       "station.yaml: modules[0]: unknown key 'colour' (see docs/station.md)"},
+      {"stations: x\nmodules:\n  - {name: a, measure: surface, source: 'sim:plane'}\n", "station.yaml: unknown key 'stations' (see docs/station.md)"},
+      {"modules:\n  - {name: a, measure: surface, source: 'sim:plane', trigger: always}\n",
+       "station.yaml: modules[0].trigger: trigger must be request, continuous or range, got 'always'"},
+      {"modules:\n  - {name: a, measure: gapflush, source: 'sim:gapflush', reference: up}\n",
+       "station.yaml: modules[0].reference: reference side must be left or right, got 'up'"},
       {"modules:\n  - {name: a, measure: surface, source: 'sim:plane'}\n  - {name: a, measure: surface, source: 'sim:plane'}\n",
        "'a' is used twice"},
       {"modules:\n  - {name: a, measure: surface, source: 'sim:plane', combine: 0}\n", "combine must be 1…100, got 0"},
@@ -106,6 +112,21 @@ TEST(StationConfig, ReadsToleranceBandsOfARequest) {
   EXPECT_EQ(bands[0].value, "gap_mm");
   EXPECT_DOUBLE_EQ(bands[0].tolerance, 0.1);
   EXPECT_NE(ErrorMessageOf([] { ParseTolerances(nlohmann::json::array(), "tolerances"); }).find("must map each value"), std::string::npos);
+}
+
+// JSON or YAML is told by the content, not by the file's name.
+TEST(StationConfig, JsonAndYamlTextReadTheSame) {
+  const std::string yaml = "station: line-3\nport: 9000\nmodules:\n  - {name: door, measure: gapflush, source: 'sim:gapflush', reference: right}\n";
+  const std::string json =
+      R"({"station": "line-3", "port": 9000, "modules": [{"name": "door", "measure": "gapflush", "source": "sim:gapflush", "reference": "right"}]})";
+  for (const auto& [text, where] : {std::pair{yaml, "a.json"}, {json, "b.yaml"}, {json, "c.json"}}) {
+    const StationConfig c = ParseStationConfig(text, where, "");
+    EXPECT_EQ(c.name, "line-3") << where;
+    EXPECT_EQ(c.port, 9000) << where;
+    ASSERT_EQ(c.modules.size(), 1u) << where;
+    EXPECT_EQ(c.modules[0].kind, MeasurementKind::kGapFlush) << where;
+    EXPECT_EQ(c.modules[0].reference, gapflush::ReferenceSide::kRight) << where;
+  }
 }
 
 }  // namespace

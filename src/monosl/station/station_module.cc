@@ -112,10 +112,10 @@ acquire::Frame StationModule::NextFrameOf(std::unique_ptr<acquire::FrameSource>&
     }
   } catch (const Error& e) {
     source.reset();
-    SetState(std::string("source error: ") + e.what());
+    SetState(ModuleState::kSourceError, e.what());
     throw Error("module " + config_.name + ": " + e.what());
   }
-  SetState("source error: no frames");
+  SetState(ModuleState::kSourceError, "no frames");
   throw Error("module " + config_.name + ": the source " + uri + " delivered no frames");
 }
 
@@ -132,7 +132,7 @@ ModuleResult StationModule::Finish(std::vector<acquire::Frame> frames, std::vect
 
 ModuleResult StationModule::MeasureFromSource() {
   std::lock_guard<std::mutex> lock(measuring_);
-  SetState("measuring");  // from the first frame asked for: a simulated or triggered frame takes its time too
+  SetState(ModuleState::kMeasuring);  // from the first frame asked for: a simulated or triggered frame takes its time too
   std::vector<acquire::Frame> frames;
   std::vector<Measurement> parts;
   for (int i = 0; i < config_.combine; ++i) {
@@ -144,7 +144,7 @@ ModuleResult StationModule::MeasureFromSource() {
 
 ModuleResult StationModule::MeasureFeature(FeatureGauge& gauge) {
   std::lock_guard<std::mutex> lock(measuring_);
-  SetState("measuring");
+  SetState(ModuleState::kMeasuring);
   std::vector<acquire::Frame> frames;
   std::vector<Measurement> parts;
   for (int i = 0; i < gauge.frames; ++i) {
@@ -160,7 +160,7 @@ std::unique_ptr<Measurer> StationModule::FeatureMeasurer(const ModuleConfig& fea
 
 ModuleResult StationModule::MeasureImage(const cv::Mat& image, const std::string& name) {
   std::lock_guard<std::mutex> lock(measuring_);
-  SetState("measuring");
+  SetState(ModuleState::kMeasuring);
   acquire::Frame frame;
   frame.image = image;
   frame.name = name;
@@ -172,12 +172,12 @@ ModuleResult StationModule::MeasureImage(const cv::Mat& image, const std::string
 std::optional<ModuleResult> StationModule::Step() {
   std::lock_guard<std::mutex> lock(measuring_);
   acquire::Frame frame = NextFrame();  // waiting for a frame is not measuring
-  SetState("measuring");
+  SetState(ModuleState::kMeasuring);
   Measurement m = measurer_->Measure(frame);
   const bool in_range = m.target_in_range;
   std::optional<std::vector<MeasuredFrame>> group = trigger_.Add({std::move(frame), std::move(m)}, in_range);
   if (!group) {
-    SetState("idle");
+    SetState(ModuleState::kIdle);
     return std::nullopt;
   }
   std::vector<acquire::Frame> frames;
@@ -200,17 +200,32 @@ void StationModule::SetTolerances(std::vector<ToleranceBand> bands) {
   config_.tolerances = std::move(bands);
 }
 
-std::string StationModule::state() const {
+std::string StateText(ModuleState state, const std::string& reason) {
+  switch (state) {
+    case ModuleState::kIdle: return "idle";
+    case ModuleState::kMeasuring: return "measuring";
+    case ModuleState::kSourceError: return "source error: " + reason;
+  }
+  return "?";
+}
+
+ModuleState StationModule::state() const {
   std::lock_guard<std::mutex> lock(state_mutex_);
   return state_;
 }
 
-void StationModule::SetState(const std::string& state) {
+std::string StationModule::state_text() const {
+  std::lock_guard<std::mutex> lock(state_mutex_);
+  return StateText(state_, state_reason_);
+}
+
+void StationModule::SetState(ModuleState state, const std::string& reason) {
   std::function<void()> listener;
   {
     std::lock_guard<std::mutex> lock(state_mutex_);
-    if (state_ == state) return;
+    if (state_ == state && state_reason_ == reason) return;
     state_ = state;
+    state_reason_ = reason;
     listener = state_listener_;
   }
   if (listener) listener();

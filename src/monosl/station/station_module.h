@@ -17,6 +17,11 @@
 
 namespace monosl::station {
 
+// What a module is doing.
+enum class ModuleState { kIdle, kMeasuring, kSourceError };
+// "idle", "measuring" or "source error: <reason>".
+std::string StateText(ModuleState state, const std::string& reason);
+
 // A measurement ready to be recorded, with the frame it ends on.
 struct ModuleResult {
   Measurement measurement;
@@ -73,10 +78,12 @@ class StationModule {
   std::vector<ToleranceBand> tolerances() const;
   void SetTolerances(std::vector<ToleranceBand> bands);
 
-  // "idle", "measuring" (from the first frame asked for until the result
-  // is recorded: the station sets it back), or "source error: …".
-  std::string state() const;
-  void SetState(const std::string& state);
+  // Idle, measuring (from the first frame asked for until the result is
+  // recorded: the station sets it back), or a source error with its reason.
+  ModuleState state() const;
+  // The state as the API, the event stream and MQTT show it (StateText).
+  std::string state_text() const;
+  void SetState(ModuleState state, const std::string& reason = "");
   // Called (outside any lock of the module) after each change of state.
   void OnStateChange(std::function<void()> listener);
 
@@ -99,7 +106,8 @@ class StationModule {
   };
   acquire::RangeTrigger<MeasuredFrame> trigger_;
   mutable std::mutex state_mutex_;  // state_ and the tolerances
-  std::string state_ = "idle";
+  ModuleState state_ = ModuleState::kIdle;
+  std::string state_reason_;  // a source error's
   std::function<void()> state_listener_;
 };
 

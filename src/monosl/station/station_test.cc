@@ -54,7 +54,7 @@ TEST_F(StationTest, MeasuresFromTheSourceJudgesAndStoresTheResult) {
   EXPECT_EQ(r.status, "ok");
   EXPECT_NEAR(r.result["gap_mm"].get<double>(), 4.1, 0.05);
   EXPECT_NEAR(r.result["flush_mm"].get<double>(), 0.3, 0.05);
-  EXPECT_EQ(r.verdict, "pass");
+  EXPECT_EQ(r.verdict, gapflush::Verdict::kPass);
   EXPECT_EQ(r.frame_name, "sim:gapflush#0");
   EXPECT_EQ(r.sensor_hash.size(), 64u);
   const std::optional<ResultRecord> stored = station.store().Get(r.id);
@@ -88,7 +88,7 @@ TEST_F(StationTest, EachModuleKeepsItsOwnOverlaysAndNoLinkPointsAtOneThatIsGone)
 TEST_F(StationTest, AChangedToleranceChangesTheVerdictOfTheNextResult) {
   Station station(Config({Door()}));
   station.FindModule("door")->SetTolerances({{"gap_mm", 3.0, 0.2}});
-  EXPECT_EQ(station.Measure("door").verdict, "fail");
+  EXPECT_EQ(station.Measure("door").verdict, gapflush::Verdict::kFail);
   EXPECT_NE(testing::ErrorMessageOf([&] { station.FindModule("door")->SetTolerances({{"angle_deg", 3.0, 0.2}}); })
                 .find("not a value of this measurement (gap_mm, flush_mm)"),
             std::string::npos);
@@ -109,7 +109,7 @@ TEST_F(StationTest, TolerancesSetWhileRunningSurviveARestartUntilTheFileChanges)
     ASSERT_EQ(station.FindModule("door")->tolerances().size(), 1u);
     EXPECT_EQ(station.FindModule("door")->tolerances()[0].nominal, 3.0);
     const ResultRecord r = station.Measure("door");
-    EXPECT_EQ(r.verdict, "fail");
+    EXPECT_EQ(r.verdict, gapflush::Verdict::kFail);
     // The result records the tolerances that judged it.
     EXPECT_EQ(r.tolerances, (nlohmann::json{{"gap_mm", {{"nominal", 3.0}, {"tolerance", 0.2}}}}));
     EXPECT_EQ(station.store().Get(r.id)->tolerances, r.tolerances);
@@ -137,7 +137,7 @@ TEST_F(StationTest, TheStoredResultIsTheJudgedOne) {
   sqlite3_finalize(select);
   sqlite3_close(db);
   EXPECT_EQ(verdict, "fail");
-  EXPECT_EQ(stored["verdict"], verdict) << "the row and its result disagree";
+  EXPECT_EQ(stored["verdict"].get<std::string>(), verdict) << "the row and its result disagree";
   EXPECT_EQ(stored["station"], "test");
   EXPECT_EQ(stored["module"], "door");
   EXPECT_EQ(stored["values"]["gap_mm"], r.result["gap_mm"]);
@@ -161,7 +161,7 @@ TEST_F(StationTest, TheStateIsMeasuringWhileAResultIsMadeAndEachChangeIsAnnounce
     seen.push_back(e.type == "status" ? data["state"].get<std::string>() : e.type);
   }
   EXPECT_EQ(seen, (std::vector<std::string>{"measuring", "result", "idle"}));
-  EXPECT_EQ(station.FindModule("door")->state(), "idle");
+  EXPECT_EQ(station.FindModule("door")->state(), ModuleState::kIdle);
 }
 
 TEST_F(StationTest, OneDataFolderServesOneStation) {
@@ -220,7 +220,8 @@ TEST_F(StationTest, UnknownModulesAndFailingSourcesAreRequestErrors) {
     EXPECT_EQ(e.status(), 503);
     EXPECT_NE(std::string(e.what()).find("no-such-folder"), std::string::npos) << e.what();
   }
-  EXPECT_EQ(station.FindModule("broken")->state().rfind("source error", 0), 0u);
+  EXPECT_EQ(station.FindModule("broken")->state(), ModuleState::kSourceError);
+  EXPECT_EQ(station.FindModule("broken")->state_text().rfind("source error: ", 0), 0u);
   EXPECT_EQ(station.store().Count(), 0);
 }
 
@@ -272,7 +273,7 @@ TEST_F(StationTest, TheDemoGripperFailsOnlyWhereItsSceneSlips) {
     if (frame["event"].get<bool>()) events.push_back(frame["frame"].get<int>());
     const nlohmann::json truth = {{"status", "ok"}, {"slip_mm", frame["slip_mm"]}, {"increment_mm", frame["increment_mm"]},
                                   {"rotation_deg", frame["rotation_deg"]}};
-    if (JudgeResult(truth, gripper.tolerances) == "fail") failed.push_back(frame["frame"].get<int>());
+    if (JudgeResult(truth, gripper.tolerances) == gapflush::Verdict::kFail) failed.push_back(frame["frame"].get<int>());
   }
   EXPECT_EQ(events, (std::vector<int>{20, 40}));
   EXPECT_EQ(failed, events);
@@ -283,8 +284,8 @@ TEST_F(StationTest, TheDemoGripperFailsOnlyWhereItsSceneSlips) {
   config.plans.clear();  // the demo's plan is measured on its door module
   config.modules[0].trigger = Trigger::kRequest;
   Station station(config);
-  EXPECT_EQ(station.Measure("gripper").verdict, "pass");
-  EXPECT_EQ(station.Measure("gripper").verdict, "pass");
+  EXPECT_EQ(station.Measure("gripper").verdict, gapflush::Verdict::kPass);
+  EXPECT_EQ(station.Measure("gripper").verdict, gapflush::Verdict::kPass);
 }
 
 TEST_F(StationTest, RefusesASensorThatCannotMeasureTheModule) {
@@ -298,11 +299,11 @@ TEST_F(StationTest, RefusesASensorThatCannotMeasureTheModule) {
 
 TEST(JudgeResult, PassesWithinEveryBandOnly) {
   const nlohmann::json ok = {{"status", "ok"}, {"gap_mm", 4.1}, {"flush_mm", -0.2}};
-  EXPECT_EQ(JudgeResult(ok, {{"gap_mm", 4.0, 0.2}}), "pass");
-  EXPECT_EQ(JudgeResult(ok, {{"gap_mm", 4.0, 0.2}, {"flush_mm", 0.0, 0.1}}), "fail");
-  EXPECT_EQ(JudgeResult(ok, {}), "none");
-  EXPECT_EQ(JudgeResult({{"status", "inconsistent"}, {"gap_mm", 4.0}}, {{"gap_mm", 4.0, 0.2}}), "none");
-  EXPECT_EQ(JudgeResult({{"status", "ok"}}, {{"gap_mm", 4.0, 0.2}}), "fail");
+  EXPECT_EQ(JudgeResult(ok, {{"gap_mm", 4.0, 0.2}}), gapflush::Verdict::kPass);
+  EXPECT_EQ(JudgeResult(ok, {{"gap_mm", 4.0, 0.2}, {"flush_mm", 0.0, 0.1}}), gapflush::Verdict::kFail);
+  EXPECT_EQ(JudgeResult(ok, {}), gapflush::Verdict::kNone);
+  EXPECT_EQ(JudgeResult({{"status", "inconsistent"}, {"gap_mm", 4.0}}, {{"gap_mm", 4.0, 0.2}}), gapflush::Verdict::kNone);
+  EXPECT_EQ(JudgeResult({{"status", "ok"}}, {{"gap_mm", 4.0, 0.2}}), gapflush::Verdict::kFail);
 }
 
 }  // namespace

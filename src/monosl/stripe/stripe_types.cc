@@ -2,29 +2,24 @@
 
 #include <cmath>
 
+#include "monosl/core/enum_names.h"
 #include "monosl/core/error.h"
 #include "monosl/core/option_check.h"
 
 namespace monosl::stripe {
-const char* ToString(Estimator estimator) {
-  switch (estimator) {
-    case Estimator::kCentreOfMass:
-      return "com";
-    case Estimator::kGaussian3:
-      return "gauss3";
-    case Estimator::kSteger:
-      return "steger";
-  }
-  return "?";
-}
+namespace {
+
+constexpr std::initializer_list<EnumName<Estimator>> kEstimatorNames = {
+    {Estimator::kCentreOfMass, "com"}, {Estimator::kGaussian3, "gauss3"}, {Estimator::kSteger, "steger"}};
+
+}  // namespace
+
+const char* ToString(Estimator estimator) { return NameOf(kEstimatorNames, estimator); }
 
 Estimator EstimatorFromString(const std::string& name) {
-  if (name == "com" || name == "centre-of-mass") return Estimator::kCentreOfMass;
-  if (name == "gauss3" || name == "gaussian") return Estimator::kGaussian3;
-  if (name == "steger") return Estimator::kSteger;
-  throw Error("unknown stripe estimator '" + name + "'; choose com, gauss3 or steger");
+  return ValueNamed(kEstimatorNames, "stripe estimator", name,
+                    {{Estimator::kCentreOfMass, "centre-of-mass"}, {Estimator::kGaussian3, "gaussian"}});
 }
-
 
 void StripeOptions::Check() const {
   const OptionCheck check("stripe options");

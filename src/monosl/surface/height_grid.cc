@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "monosl/core/enum_names.h"
 #include "monosl/core/error.h"
 #include "monosl/core/option_check.h"
 #include "monosl/core/statistics.h"
@@ -17,9 +18,7 @@ namespace monosl::surface {
 const char* ToString(GridSmoothing smoothing) { return smoothing == GridSmoothing::kQuadratic ? "quadratic" : "robust"; }
 
 GridSmoothing GridSmoothingFromString(const std::string& name) {
-  if (name == "quadratic") return GridSmoothing::kQuadratic;
-  if (name == "robust") return GridSmoothing::kRobust;
-  throw Error("unknown grid smoothing '" + name + "'; choose quadratic or robust");
+  return ValueNamed<GridSmoothing>({{GridSmoothing::kQuadratic, "quadratic"}, {GridSmoothing::kRobust, "robust"}}, "grid smoothing", name);
 }
 
 void HeightGridOptions::Check() const {

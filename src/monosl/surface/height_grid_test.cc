@@ -248,7 +248,7 @@ TEST(HeightGrid, SmoothingIsAnOptionByName) {
     GridSmoothingFromString("tv");
     FAIL();
   } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("choose quadratic or robust"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("grid smoothing must be quadratic or robust, got 'tv'"), std::string::npos) << e.what();
   }
   HeightGridOptions options;
   options.smoothing = static_cast<GridSmoothing>(7);

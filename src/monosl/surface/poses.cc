@@ -73,16 +73,4 @@ std::vector<FramePose> ReadPoses(const std::string& path) {
   return poses;
 }
 
-void WritePoses(const std::string& path, const std::vector<FramePose>& poses) {
-  std::ofstream out(path);
-  if (!out) throw Error(path + ": cannot write the poses file");
-  out.precision(12);
-  out << "image,tx,ty,tz,qw,qx,qy,qz\n";
-  for (const FramePose& p : poses) {
-    const Eigen::Quaterniond q(p.world_from_laser.linear());
-    const Eigen::Vector3d t = p.world_from_laser.translation();
-    out << p.image << "," << t.x() << "," << t.y() << "," << t.z() << "," << q.w() << "," << q.x() << "," << q.y() << "," << q.z() << "\n";
-  }
-}
-
 }  // namespace monosl::surface

@@ -16,6 +16,5 @@ struct FramePose {
 // rx,ry,rz (a rotation vector in degrees); millimetres; the pose of the laser
 // frame in the common frame. Throws monosl::Error naming the line.
 std::vector<FramePose> ReadPoses(const std::string& path);
-void WritePoses(const std::string& path, const std::vector<FramePose>& poses);
 
 }  // namespace monosl::surface
