@@ -1,3 +1,4 @@
+// circles: the overlay drawing of the results.
 #include "monosl/io/circles_output.h"
 
 #include <opencv2/imgproc.hpp>
@@ -7,16 +8,6 @@
 #include "monosl/core/json_values.h"
 
 namespace monosl::io {
-
-nlohmann::json CirclesToJson(const std::vector<circles::Circle>& found) {
-  nlohmann::json list = nlohmann::json::array();
-  for (const circles::Circle& c : found) {
-    list.push_back({{"x", Rounded(c.centre.x(), 3)}, {"y", Rounded(c.centre.y(), 3)}, {"r", Rounded(c.radius, 3)},
-                    {"score", Rounded(c.score, 3)}, {"axis_ratio", Rounded(c.axis_ratio, 3)},
-                    {"complete", c.complete}});
-  }
-  return {{"circles", list}};
-}
 
 void DrawCircles(cv::Mat* canvas, const std::vector<circles::Circle>& found, const cv::Scalar& colour) {
   constexpr int kShift = 4;  // sub-pixel drawing

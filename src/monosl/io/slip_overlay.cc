@@ -1,3 +1,4 @@
+// slip: the overlay drawing of the results.
 #include "monosl/io/slip_output.h"
 
 #include <opencv2/imgproc.hpp>
@@ -8,42 +9,12 @@
 #include "monosl/io/status_names.h"
 
 namespace monosl::io {
+
 namespace {
 
 cv::Point2f At(const Eigen::Vector2d& p) { return cv::Point2f(static_cast<float>(p.x()), static_cast<float>(p.y())); }
 
 }  // namespace
-
-nlohmann::json SlipReadingToJson(const slip::SlipReading& r, const slip::FacePose& pose) {
-  nlohmann::json j = {{"frame", r.frame}, {"status", ToString(r.status)}};
-  if (!r.measured) {
-    j["reason"] = r.reason;
-    return j;
-  }
-  j["slip_mm"] = Rounded(r.slip_mm, 4);
-  j["increment_mm"] = Rounded(r.increment_mm, 4);
-  j["rotation_deg"] = Rounded(r.rotation_deg, 4);
-  j["event"] = r.event;
-  j["displacement_mm"] = Rounded(r.displacement_mm, 4);
-  j["normal_mm"] = Rounded(r.normal_mm, 4);
-  j["edge_length_mm"] = Rounded(r.edge_length_mm, 3);
-  const Eigen::Vector3d c = pose.reference();
-  j["reference_mm"] = {Rounded(c.x(), 4), Rounded(c.y(), 4), Rounded(c.z(), 4)};
-  const Eigen::Vector3d& n = pose.face.normal;
-  j["face_normal"] = {Rounded(n.x(), 6), Rounded(n.y(), 6), Rounded(n.z(), 6)};
-  return j;
-}
-
-std::string SlipReadingSummary(const slip::SlipReading& r) {
-  char line[256];
-  if (!r.measured) {
-    std::snprintf(line, sizeof line, "frame %4d  %s: %s", r.frame, ToString(r.status), r.reason.c_str());
-  } else {
-    std::snprintf(line, sizeof line, "frame %4d  slip %7.3f mm  increment %6.3f mm  rotation %+6.2f°  normal %+6.3f mm%s", r.frame,
-                  r.slip_mm, r.increment_mm, r.rotation_deg, r.normal_mm, r.event ? "  SLIP EVENT" : "");
-  }
-  return line;
-}
 
 void DrawSlipFeatures(cv::Mat* canvas, const slip::SlipFeatures& f, const slip::SlipReading& r) {
   const cv::Scalar edge_colour(255, 200, 0), laser_colour(0, 0, 255), corner_colour(0, 255, 0);

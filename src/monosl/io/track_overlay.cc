@@ -1,3 +1,4 @@
+// track: the overlay drawing of the results.
 #include "monosl/io/track_output.h"
 
 #include <opencv2/imgproc.hpp>
@@ -7,43 +8,12 @@
 #include "monosl/core/json_values.h"
 
 namespace monosl::io {
+
 namespace {
 
 cv::Point Pixel(const Eigen::Vector2d& p) { return cv::Point(static_cast<int>(std::lround(p.x())), static_cast<int>(std::lround(p.y()))); }
 
 }  // namespace
-
-nlohmann::json TrackStateToJson(const track::TrackState& s) {
-  nlohmann::json j = {{"frame", s.frame}, {"mode", track::ToString(s.mode)}, {"found", s.found}, {"lost", s.lost}};
-  if (s.found) {
-    j["x"] = Rounded(s.centre.x(), 3);
-    j["y"] = Rounded(s.centre.y(), 3);
-    j["r"] = Rounded(s.radius, 3);
-    j["axis_ratio"] = Rounded(s.axis_ratio, 3);
-    j["angle_deg"] = Rounded(s.angle_deg, 2);
-    j["pan_deg"] = Rounded(s.pan_deg, 4);
-    j["tilt_deg"] = Rounded(s.tilt_deg, 4);
-  }
-  else {
-    j["reason"] = s.reason;
-  }
-  j["rho_colour"] = Rounded(s.rho_colour, 4);
-  j["rho_shape"] = Rounded(s.rho_shape, 4);
-  return j;
-}
-
-std::string TrackStateSummary(const track::TrackState& s) {
-  char text[320];
-  if (s.found) {
-    std::snprintf(text, sizeof text, "frame %4d  %-6s  (%8.2f, %8.2f) r %6.2f px  axis ratio %.2f  rho colour %.2f shape %.2f  pan %+6.2f° tilt %+6.2f°",
-                  s.frame, track::ToString(s.mode), s.centre.x(), s.centre.y(), s.radius, s.axis_ratio, s.rho_colour, s.rho_shape, s.pan_deg,
-                  s.tilt_deg);
-  } else {
-    std::snprintf(text, sizeof text, "frame %4d  %-6s  %s: %s", s.frame, track::ToString(s.mode), s.lost ? "target lost" : "no target",
-                  s.reason.c_str());
-  }
-  return text;
-}
 
 void DrawTrackState(cv::Mat* canvas, const track::TrackState& s) {
   const cv::Scalar target(0, 0, 255), colour_cue(0, 200, 255), shape_cue(255, 160, 0), window(0, 255, 0);
