@@ -3,7 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <algorithm>
 #include <chrono>
+#include <condition_variable>
+#include <mutex>
 #include <stdexcept>
 #include <thread>
 #include <vector>
@@ -39,22 +42,26 @@ TEST(OrderedPipeline, DeliversEveryResultInInputOrder) {
   }
 }
 
+// The first two items wait for each other: on two threads they meet at
+// once, whatever the machine's load; a pipeline that ran one item at a time
+// would leave the first waiting until the (generous) limit and fail.
 TEST(OrderedPipeline, MeasuresOnSeveralThreadsAtOnce) {
   Stream stream{16};
-  std::atomic<int> running{0}, most{0};
+  std::mutex mutex;
+  std::condition_variable changed;
+  int running = 0, most = 0;
   RunOrdered<int, int>(
       2, [&](int* item) { return stream.Next(item); },
       [&](const int& item) {
-        const int now = ++running;
-        int seen = most.load();
-        while (now > seen && !most.compare_exchange_weak(seen, now)) {
-        }
-        std::this_thread::sleep_for(std::chrono::milliseconds(5));
+        std::unique_lock<std::mutex> lock(mutex);
+        most = std::max(most, ++running);
+        changed.notify_all();
+        if (item < 2) changed.wait_for(lock, std::chrono::seconds(60), [&] { return most >= 2; });
         --running;
         return item;
       },
       [](int&&) {});
-  EXPECT_EQ(most.load(), 2);
+  EXPECT_EQ(most, 2);
 }
 
 TEST(OrderedPipeline, AFailingItemStopsTheStreamAfterTheOnesBeforeIt) {
