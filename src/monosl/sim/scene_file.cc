@@ -124,11 +124,16 @@ Material ReadMaterial(const Entry& e) {
   Material m;
   if (!e.Has("material")) return m;
   const Entry me = e["material"];
-  me.RequireMap({"albedo", "specular", "shininess", "texture"});
+  me.RequireMap({"albedo", "specular", "shininess", "coat", "coat_exponent", "texture"});
   if (me.Has("albedo")) m.albedo = me["albedo"].Colour();
   m.specular = me.Number("specular", 0.0);
   m.shininess = me.Number("shininess", m.shininess);
   if (m.specular < 0 || m.shininess <= 0) throw Error(me.where() + ": specular must be ≥ 0 and shininess > 0");
+  m.coat = me.Number("coat", 0.0);
+  m.coat_exponent = me.Number("coat_exponent", m.coat_exponent);
+  if (!(m.coat >= 0 && m.coat < 1) || !(m.coat_exponent >= 1)) {
+    throw Error(me.where() + ": coat must be in [0, 1) (car paint 0.04–0.08) and coat_exponent at least 1");
+  }
   if (me.Has("texture")) {
     const Entry t = me["texture"];
     const std::string type = t.Text("type", "none");
@@ -234,7 +239,7 @@ Primitive ReadPrimitive(const Entry& e, int index) {
 Scene SceneFromJson(const json& description, const std::string& where) {
   const Entry root = Entry::Root(description, where);
   if (!description.is_object()) throw Error(where + ": a scene file must be a map of keys (see docs/formats.md)");
-  RequireKnownKeys(description, where, {"frame", "ambient", "primitives", "stray_spots", "truth"}, "see docs/formats.md");
+  RequireKnownKeys(description, where, {"frame", "ambient", "primitives", "stray_spots", "room_lights", "truth"}, "see docs/formats.md");
   Scene scene;
   const std::string frame = root.Text("frame", "laser");
   if (frame == "laser") {
@@ -265,6 +270,21 @@ Scene SceneFromJson(const json& description, const std::string& where) {
       spot.intensity = s.Number("intensity", spot.intensity);
       spot.in_laser_off = s.Flag("in_laser_off", false);
       scene.stray_spots.push_back(spot);
+    }
+  }
+  if (root.Has("room_lights")) {
+    const json& lights = root["room_lights"].raw();
+    if (!lights.is_array()) throw Error(root.Where("room_lights") + " must be a list");
+    for (size_t i = 0; i < lights.size(); ++i) {
+      const Entry l(lights[i], root.Where("room_lights") + "[" + std::to_string(i) + "]");
+      l.RequireMap({"from", "to", "radius", "radiance"});
+      RoomLight light;
+      light.from = l["from"].Vector3();
+      light.to = l["to"].Vector3();
+      light.radius_mm = l.Number("radius", light.radius_mm);
+      light.radiance = l.Number("radiance", light.radiance);
+      if (!(light.radius_mm > 0) || !(light.radiance >= 0)) throw Error(l.where() + ": radius must be positive and radiance ≥ 0");
+      scene.room_lights.push_back(light);
     }
   }
   return scene;

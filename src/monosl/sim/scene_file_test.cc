@@ -28,11 +28,12 @@ primitives:
     material: {albedo: [0.7, 0.6, 0.5], texture: {type: checker, square: 5, albedo2: 0.1}}
   - {type: box, size: [10, 10, 5], pose: {translation: [0, 0, 230]}}
   - {type: cylinder, radius: 2, length: 40, angles_deg: [-90, 0], material: {albedo: 0.3, specular: 0.5}}
-  - {type: sphere, centre: [5, 5, 200], radius: 3}
+  - {type: sphere, centre: [5, 5, 200], radius: 3, material: {albedo: 0.1, coat: 0.05, coat_exponent: 300}}
   - type: heightfield
     cell: 2
     heights: [[0, 1, 0], [1, 2, 1]]
 stray_spots: [{pixel: [100, 50], radius: 8, intensity: 0.7}]
+room_lights: [{from: [-500, 0, -300], to: [500, 0, -300], radius: 6, radiance: 25}]
 truth: {answer: 42}
 )");
   nlohmann::json truth;
@@ -47,6 +48,12 @@ truth: {answer: 42}
   EXPECT_EQ(scene.primitives[4].heights.rows, 2);
   EXPECT_DOUBLE_EQ(scene.ambient, 0.2);
   ASSERT_EQ(scene.stray_spots.size(), 1u);
+  EXPECT_DOUBLE_EQ(scene.primitives[3].material.coat, 0.05);
+  EXPECT_DOUBLE_EQ(scene.primitives[3].material.coat_exponent, 300.0);
+  ASSERT_EQ(scene.room_lights.size(), 1u);
+  EXPECT_DOUBLE_EQ(scene.room_lights[0].to.x(), 500.0);
+  EXPECT_DOUBLE_EQ(scene.room_lights[0].radius_mm, 6.0);
+  EXPECT_DOUBLE_EQ(scene.room_lights[0].radiance, 25.0);
   EXPECT_EQ(truth["answer"], 42);
 }
 
@@ -71,6 +78,11 @@ TEST(SceneFile, ErrorsNameTheEntry) {
   EXPECT_NE(message("c.yaml", "frame: world\nprimitives: [{type: sphere, radius: 1}]").find("frame must be laser or camera"),
             std::string::npos);
   EXPECT_NE(message("d.yaml", "primitives: []").find("primitives must be a non-empty list"), std::string::npos);
+  EXPECT_NE(message("g.yaml", "primitives: [{type: sphere, radius: 1, material: {coat: 1.2}}]").find("coat must be in [0, 1)"),
+            std::string::npos);
+  EXPECT_NE(message("h.yaml", "primitives: [{type: sphere, radius: 1}]\nroom_lights: [{from: [0, 0, 0], to: [1, 0, 0], radius: 0}]")
+                .find("room_lights[0]: radius must be positive"),
+            std::string::npos);
   EXPECT_NE(message("e.yaml", "primitives: [{type: sphere, radius: -1}]").find("radius must be positive"), std::string::npos);
   EXPECT_NE(message("f.yaml", "primitives: [{type: rectangle, size: [1, 1], material: {albedo: 2}}]").find("albedo must lie in 0…1"),
             std::string::npos);
