@@ -48,6 +48,22 @@ std::string SaturationReason(const stripe::StripeResult& stripes, double limit) 
   return text;
 }
 
+// When every decided group of stripes lies beyond the working range, why; else nothing.
+std::string BeyondRangeReason(const Sensor& sensor, const stripe::StripeResult& stripes) {
+  if (!sensor.working_range()) return "";
+  std::vector<double> depths;
+  for (const stripe::IdentityGroup& g : stripes.groups) {
+    if (g.basis == stripe::IdentityBasis::kUndecided || g.alternatives.empty()) continue;
+    if (g.alternatives.front().in_range) return "";
+    depths.push_back(g.alternatives.front().depth_mm);
+  }
+  if (depths.empty()) return "";
+  char text[200];
+  std::snprintf(text, sizeof text, "the stripes are %.1f mm from the sensor, outside its working range %.0f–%.0f mm; no joint found on them",
+                Median(depths), sensor.working_range()->min_mm, sensor.working_range()->max_mm);
+  return text;
+}
+
 // Gap and flush on each stripe (thesis eq. 5-10, 5-11 before averaging).
 std::vector<StripeGapFlush> PerStripe(const Sensor& sensor, const std::vector<JointCrossing>& crossings, const JointGeometry& g) {
   std::vector<StripeGapFlush> stripes;
@@ -110,6 +126,10 @@ void Judge(const Sensor& sensor, const GapFlushOptions& o, const Limits& limits,
     std::snprintf(text, sizeof text, "only %d stripe(s) cross the joint with a known laser line, %d needed", measured, needed);
     r->status = ambiguous ? GapFlushStatus::kAmbiguous : GapFlushStatus::kTooFewStripes;
     r->reason = ambiguous ? stripes.reason : text;
+  } else if (ambiguous) {
+    // Stripes whose laser lines are undecided may be what the gauge measured: no value is trusted over them.
+    r->status = GapFlushStatus::kAmbiguous;
+    r->reason = stripes.reason;
   } else if (c.agreeing < needed || c.agreeing < (measured + 1) / 2) {
     std::snprintf(text, sizeof text, "the stripes disagree: only %d of %d agree within %.3f mm", c.agreeing, measured, limits.agree_mm);
     r->status = GapFlushStatus::kInconsistent;
@@ -151,35 +171,67 @@ GapFlushResult GapFlushGauge::MeasureStripes(const stripe::StripeResult& stripes
   const bool ambiguous = stripes.status == stripe::StripeStatus::kAmbiguous;
 
   std::string reason;
-  const std::vector<JointCrossing> crossings = FindJointCrossings(sensor_, stripes, options_, &reason);
-  if (crossings.empty()) return fail(ambiguous ? GapFlushStatus::kAmbiguous : GapFlushStatus::kNoJoint, ambiguous ? stripes.reason : reason);
-  const JointGeometry geometry = FitJointGeometry(sensor_, crossings, options_);
-  if (!geometry.ok) return fail(GapFlushStatus::kNoJoint, geometry.reason);
+  std::vector<JointCrossing> crossings = FindJointCrossings(sensor_, stripes, options_, &reason);
+  if (crossings.empty()) {
+    if (ambiguous) return fail(GapFlushStatus::kAmbiguous, stripes.reason);
+    // No joint, but stripes beyond the working range: moving the sensor is what the user can do.
+    const std::string beyond = options_.check_working_range ? BeyondRangeReason(sensor_, stripes) : "";
+    return beyond.empty() ? fail(GapFlushStatus::kNoJoint, reason) : fail(GapFlushStatus::kOutOfRange, beyond);
+  }
+  // One joint has one gap: the stripes that disagree with the others must not
+  // steer the joint's direction or the surfaces either, so the geometry is
+  // fitted again without them.
+  std::vector<StripeGapFlush> set_aside;
+  JointGeometry geometry;
+  Consensus c;
+  Limits limits{};
+  std::vector<double> gaps, flushes;
+  for (int pass = 0; pass < 2; ++pass) {
+    geometry = FitJointGeometry(sensor_, crossings, options_);
+    if (!geometry.ok) return fail(GapFlushStatus::kNoJoint, geometry.reason);
+    result.stripes = PerStripe(sensor_, crossings, geometry);
+    gaps.clear();
+    flushes.clear();
+    std::vector<size_t> measured;
+    for (size_t k = 0; k < result.stripes.size(); ++k) {
+      if (!std::isfinite(result.stripes[k].gap_mm)) continue;
+      gaps.push_back(result.stripes[k].gap_mm);
+      flushes.push_back(result.stripes[k].flush_mm);
+      measured.push_back(k);
+    }
+    if (gaps.empty()) return fail(GapFlushStatus::kNoJoint, "no stripe gives an edge on both panels");
+    // The stripes that agree give the totals (thesis eq. 5-10, 5-11).
+    limits = LimitsFor(sensor_, geometry, options_);
+    c = Agree(gaps, flushes, limits.agree_mm);
+    for (size_t i = 0; i < measured.size(); ++i) {
+      StripeGapFlush& s = result.stripes[measured[i]];
+      s.used = c.used[i] && c.agreeing > 0;
+      if (!s.used) s.note = "differs from the other stripes";
+    }
+    const int agreeing = c.agreeing;
+    const bool refit = pass == 0 && agreeing >= StripesNeeded() && agreeing >= (static_cast<int>(gaps.size()) + 1) / 2 &&
+                       agreeing < static_cast<int>(result.stripes.size());
+    if (!refit) break;
+    std::vector<JointCrossing> kept;
+    for (size_t k = 0; k < crossings.size(); ++k) {
+      if (result.stripes[k].used) {
+        kept.push_back(crossings[k]);
+      } else {
+        set_aside.push_back(result.stripes[k]);
+      }
+    }
+    crossings = std::move(kept);
+  }
   result.reference_surface = geometry.reference_surface;
   result.measured_surface = geometry.measured_surface;
   result.joint_direction = geometry.joint_direction;
   result.across_joint = geometry.across_joint;
   result.joint_direction_assumed = geometry.joint_direction_assumed;
-  result.stripes = PerStripe(sensor_, crossings, geometry);
-
-  std::vector<double> gaps, flushes;
-  std::vector<size_t> measured;
-  for (size_t k = 0; k < result.stripes.size(); ++k) {
-    if (!std::isfinite(result.stripes[k].gap_mm)) continue;
-    gaps.push_back(result.stripes[k].gap_mm);
-    flushes.push_back(result.stripes[k].flush_mm);
-    measured.push_back(k);
-  }
-  if (gaps.empty()) return fail(GapFlushStatus::kNoJoint, "no stripe gives an edge on both panels");
-
-  // The stripes that agree give the totals (thesis eq. 5-10, 5-11).
-  const Limits limits = LimitsFor(sensor_, geometry, options_);
-  const Consensus c = Agree(gaps, flushes, limits.agree_mm);
-  for (size_t i = 0; i < measured.size(); ++i) {
-    StripeGapFlush& s = result.stripes[measured[i]];
-    s.used = c.used[i] && c.agreeing > 0;
-    if (!s.used) s.note = "differs from the other stripes";
-  }
+  // The agreement is judged over every stripe that gave values.
+  int measured_count = static_cast<int>(gaps.size());
+  for (const StripeGapFlush& s : set_aside) measured_count += std::isfinite(s.gap_mm);
+  result.stripes.insert(result.stripes.end(), set_aside.begin(), set_aside.end());
+  std::sort(result.stripes.begin(), result.stripes.end(), [](const StripeGapFlush& a, const StripeGapFlush& b) { return a.plane < b.plane; });
   double edge_z = 0;
   for (const Eigen::Vector3d& e : geometry.reference_edge) edge_z += e.z();
   result.distance_mm = edge_z / geometry.reference_edge.size();
@@ -189,7 +241,7 @@ GapFlushResult GapFlushGauge::MeasureStripes(const stripe::StripeResult& stripes
     result.gap_spread_mm = c.gap_spread_mm;
     result.flush_spread_mm = c.flush_spread_mm;
   }
-  Judge(sensor_, options_, limits, StripesNeeded(), stripes, c, static_cast<int>(gaps.size()), &result);
+  Judge(sensor_, options_, limits, StripesNeeded(), stripes, c, measured_count, &result);
   // Beyond the working range is said first: saturation there is one more reason to move the sensor.
   if (!saturation.empty() && result.status != GapFlushStatus::kOutOfRange) {
     result.status = GapFlushStatus::kSaturated;

@@ -140,6 +140,100 @@ TEST(GapFlushGauge, SaturatedBandAcrossTheStripesIsNotAnEdge) {
   EXPECT_NEAR(result.flush_mm, clean.flush_mm, 0.005);
 }
 
+// Where the tracing lost a stripe whose light goes on (a strong edge or a
+// stray light of the scene crossed it), the stripe extractor says how far the
+// light runs on past the pieces' ends (StripePiece::light_runs_on_px). These
+// cut the stripes as such a loss would, from a frame's own stripes.
+struct Cut {
+  stripe::StripeResult stripes;
+  GapFlushResult clean;
+};
+
+// The reference panel's piece of a plane's stripe: the one ending at its edge.
+stripe::StripePiece* ReferencePiece(stripe::StripeResult* stripes, const StripeGapFlush& s) {
+  stripe::StripePiece* best = nullptr;
+  for (stripe::StripePiece& p : stripes->pieces) {
+    if (p.plane != s.plane) continue;
+    if (!best || std::abs(p.points.back().pixel.x() - s.reference_edge_px.x()) < std::abs(best->points.back().pixel.x() - s.reference_edge_px.x()))
+      best = &p;
+  }
+  return best;
+}
+
+// Takes `count` points out of a piece from index `from`: two pieces whose facing ends' light runs on over the cut.
+void CutPiece(stripe::StripeResult* stripes, stripe::StripePiece* piece, size_t from, size_t count) {
+  stripe::StripePiece after = *piece;
+  after.points.assign(piece->points.begin() + from + count, piece->points.end());
+  piece->points.resize(from);
+  const float lost = static_cast<float>(after.points.front().pixel.x() - piece->points.back().pixel.x());
+  piece->ends[1] = piece->points.back().pixel;
+  piece->light_runs_on_px[1] = lost;
+  after.ends[0] = after.points.front().pixel;
+  after.light_runs_on_px[0] = lost;
+  stripes->pieces.push_back(after);
+}
+
+Cut Frame(const Sensor& sensor, const Rendered& r) {
+  Cut c;
+  c.stripes = stripe::StripeExtractor({}, &sensor).Extract(r.frame.image);
+  c.clean = GapFlushGauge(sensor, {}).MeasureStripes(c.stripes);
+  return c;
+}
+
+TEST(GapFlushGauge, ABreakTheStripesLightRunsOverIsNotTheJoint) {
+  const Sensor sensor = testing::SmallTestSensor();
+  const Rendered r = Render(sensor, "gapflush", {{"gap", "2"}, {"flush", "0.5"}});
+  Cut c = Frame(sensor, r);
+  ExpectTruth(c.clean, r);
+  // Every stripe loses 60 px (7 mm, wider than the gap) in the middle of the reference panel.
+  for (const StripeGapFlush& s : c.clean.stripes) {
+    stripe::StripePiece* piece = ReferencePiece(&c.stripes, s);
+    ASSERT_NE(piece, nullptr);
+    ASSERT_GT(piece->points.size(), 160u);
+    CutPiece(&c.stripes, piece, piece->points.size() - 130, 60);
+  }
+  const GapFlushResult result = GapFlushGauge(sensor, {}).MeasureStripes(c.stripes);
+  ExpectTruth(result, r);
+  EXPECT_NEAR(result.gap_mm, c.clean.gap_mm, 0.005);
+}
+
+TEST(GapFlushGauge, AStripeLostBeforeItsEdgeGivesNoGap) {
+  const Sensor sensor = testing::SmallTestSensor();
+  const Rendered r = Render(sensor, "gapflush", {{"gap", "2"}, {"flush", "0.5"}});
+  Cut c = Frame(sensor, r);
+  // Every stripe loses its last 30 px before the reference panel's edge: the
+  // break is wider than the gap, and where it begins is not the edge.
+  for (const StripeGapFlush& s : c.clean.stripes) {
+    stripe::StripePiece* piece = ReferencePiece(&c.stripes, s);
+    ASSERT_NE(piece, nullptr);
+    piece->points.resize(piece->points.size() - 30);
+    piece->ends[1] = piece->points.back().pixel;
+    piece->light_runs_on_px[1] = 30;
+  }
+  const GapFlushResult result = GapFlushGauge(sensor, {}).MeasureStripes(c.stripes);
+  EXPECT_EQ(result.status, GapFlushStatus::kNoJoint) << result.reason;
+  EXPECT_NE(result.reason.find("light runs on"), std::string::npos) << result.reason;
+}
+
+// One joint, one gap: a stripe that breaks elsewhere than at the joint (its
+// measured panel lost near the edge, where its light does end: a dark patch)
+// does not steer the joint's direction, and the others measure the joint.
+TEST(GapFlushGauge, AStripeBrokenOffTheJointDoesNotSteerIt) {
+  const Sensor sensor = testing::SmallTestSensor();
+  const Rendered r = Render(sensor, "gapflush", {{"gap", "2"}, {"flush", "0.5"}, {"spin", "5"}});
+  Cut c = Frame(sensor, r);
+  ExpectTruth(c.clean, r);
+  const StripeGapFlush& first = c.clean.stripes.front();
+  for (stripe::StripePiece& p : c.stripes.pieces) {
+    if (p.plane != first.plane || p.points.front().pixel.x() < first.measured_edge_px.x() - 2) continue;
+    p.points.erase(p.points.begin(), p.points.begin() + 40);  // 40 px (5 mm) of the measured panel dark
+    p.ends[0] = p.points.front().pixel;
+  }
+  const GapFlushResult result = GapFlushGauge(sensor, {}).MeasureStripes(c.stripes);
+  ExpectTruth(result, r);
+  for (const StripeGapFlush& s : result.stripes) EXPECT_TRUE(s.plane != first.plane || !s.used) << "plane " << s.plane;
+}
+
 TEST(GapFlushGauge, RotatedJointAndTiltedPanels) {
   const Sensor sensor = testing::SmallTestSensor();
   const GapFlushGauge gauge(sensor, {});

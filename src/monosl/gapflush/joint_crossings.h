@@ -31,12 +31,16 @@ struct JointCrossing {
 };
 
 // Finds the joint on every laser stripe. Pieces of one plane that continue
-// each other (a dropout, a glint) are merged into runs; runs at least
+// each other (a dropout, a glint, or a break the stripe's light runs over
+// from both sides) are merged into runs; runs at least
 // `min_panel_length_mm` long are panels, except a run lying more than 1 mm
 // deeper than the panels on both sides of it (the floor seen through the
-// gap); the joint is the break between two panels nearest the joints of the
-// other stripes. What lies in the break (floor, side walls) is left out.
-// `reason` says why nothing was found.
+// gap). The joint is a break between two panels where the stripe's light
+// ends on both sides (not one where it runs on past a piece's end: there the
+// tracing lost the stripe, the panel goes on); with three stripes or more,
+// the breaks that lie on one straight line across the most stripes, and a
+// stripe whose breaks all lie off it gives no crossing. What lies in the
+// break (floor, side walls) is left out. `reason` says why nothing was found.
 std::vector<JointCrossing> FindJointCrossings(const Sensor& sensor, const stripe::StripeResult& stripes,
                                               const GapFlushOptions& options, std::string* reason);
 

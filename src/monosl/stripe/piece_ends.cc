@@ -13,6 +13,8 @@ constexpr int kFitPoints = 12;     // points of the piece's course fitted near a
 constexpr int kPlateauFrom = 3;    // the plateau is taken this many columns inside …
 constexpr int kPlateauTo = 18;     // … to this many
 constexpr int kSearchOutside = 8;  // columns searched beyond the last point
+constexpr int kRunOnColumns = 9;    // the light past an end is taken as the median over this many columns …
+constexpr int kMaxRunOnPx = 256;   // … followed at most this far
 // A corner: at most kMaxWallPoints centres at the end fall away from the course fitted over the
 // kCourseFitPoints before them, the first by kOnsetSigma σ, the last by kDepartPx and kDepartSigma σ,
 // turning off by kMinBend in slope at least, with the light on the course gone within kLightGone columns.
@@ -140,8 +142,10 @@ std::optional<Eigen::Vector2d> Corner(const cv::Mat& m, double sigma, const std:
 }
 
 // One end; `direction` is +1 for the end at increasing x, −1 for the other.
+// `runs_on_px` gets how far the light goes on past it (LocateEnds).
 template <typename T>
-Eigen::Vector2d End(const cv::Mat& m, double sigma, std::vector<Centre>* track, int direction) {
+Eigen::Vector2d End(const cv::Mat& m, double sigma, std::vector<Centre>* track, int direction, float* runs_on_px) {
+  *runs_on_px = 0;
   size_t wall = 0;
   if (const auto corner = Corner<T>(m, sigma, *track, direction, &wall)) {
     if (direction > 0) {
@@ -170,9 +174,28 @@ Eigen::Vector2d End(const cv::Mat& m, double sigma, std::vector<Centre>* track, 
     plateau.push_back(Amplitude<T>(m, x, a + b * x, half));
   }
   const Eigen::Vector2d fallback(last.x, last.y);
+  // A piece shorter than the plateau cannot show its own level: where its light ends is not known.
+  if (std::abs(points.back().x - points.front().x) < kPlateauTo) *runs_on_px = kMaxRunOnPx;
   if (plateau.size() < 3) return fallback;
   const double level = 0.5 * Median(std::move(plateau));
   if (!(level > 0)) return fallback;
+
+  // How far the light runs on past the last centre along the course: to the
+  // middle of the last window of kRunOnColumns columns whose median (against
+  // speckle) stands at half the plateau or more, followed to the image border.
+  if (*runs_on_px == 0) {
+    std::vector<double> light;  // per column past the last centre
+    for (int k = 1; k <= kMaxRunOnPx; ++k) {
+      while (static_cast<int>(light.size()) < k - 1 + kRunOnColumns) {
+        const int x = last_column + direction * (static_cast<int>(light.size()) + 1);
+        if (x < 0 || x >= m.cols) break;
+        light.push_back(Amplitude<T>(m, x, a + b * x, half));
+      }
+      if (static_cast<int>(light.size()) < k - 1 + kRunOnColumns) break;
+      if (Median(std::vector<double>(light.begin() + (k - 1), light.begin() + (k - 1 + kRunOnColumns))) < level) break;
+      *runs_on_px = static_cast<float>(k + kRunOnColumns / 2);
+    }
+  }
 
   int previous_x = last_column - direction * kPlateauFrom;
   double previous = Amplitude<T>(m, previous_x, a + b * previous_x, half);
@@ -196,15 +219,17 @@ Eigen::Vector2d End(const cv::Mat& m, double sigma, std::vector<Centre>* track, 
 
 }  // namespace
 
-void LocateEnds(const cv::Mat& signal, double sigma, std::vector<Centre>* points, Eigen::Vector2d ends[2]) {
+void LocateEnds(const cv::Mat& signal, double sigma, std::vector<Centre>* points, Eigen::Vector2d ends[2], float runs_on_px[2]) {
   if (points->empty()) return;
+  float open[2];
   if (signal.depth() == CV_8U) {
-    ends[0] = End<uint8_t>(signal, sigma, points, -1);
-    ends[1] = End<uint8_t>(signal, sigma, points, +1);
+    ends[0] = End<uint8_t>(signal, sigma, points, -1, &open[0]);
+    ends[1] = End<uint8_t>(signal, sigma, points, +1, &open[1]);
   } else {
-    ends[0] = End<uint16_t>(signal, sigma, points, -1);
-    ends[1] = End<uint16_t>(signal, sigma, points, +1);
+    ends[0] = End<uint16_t>(signal, sigma, points, -1, &open[0]);
+    ends[1] = End<uint16_t>(signal, sigma, points, +1, &open[1]);
   }
+  if (runs_on_px) std::copy(open, open + 2, runs_on_px);
 }
 
 }  // namespace monosl::stripe

@@ -19,6 +19,14 @@ namespace monosl::stripe {
 // away from the course, further and further at a steep angle, and the light
 // on the course itself ends with them, the end is the corner and the
 // centres beyond it are dropped from `points`.
-void LocateEnds(const cv::Mat& signal, double sigma, std::vector<Centre>* points, Eigen::Vector2d ends[2]);
+//
+// `runs_on_px`, when given, gets per end how far (px along the stripe) its
+// light runs on past the last centre along the piece's course at half its
+// level inside the piece or more (the median over a few columns, against
+// speckle). A sharp edge's light ends within a pixel or two; a rounded
+// edge's goes on over the rounding; where the tracing lost the stripe (a
+// strong edge or a stray light of the scene crossed it, or it grew faint
+// for a stretch) it goes on over the surface.
+void LocateEnds(const cv::Mat& signal, double sigma, std::vector<Centre>* points, Eigen::Vector2d ends[2], float runs_on_px[2] = nullptr);
 
 }  // namespace monosl::stripe

@@ -70,7 +70,7 @@ std::vector<StripePiece> BuildPieces(const cv::Mat& signal, std::vector<std::vec
     piece.mean_width = MeanWidth(track);
     piece.saturated_fraction = saturated / track.size();
     if (piece.mean_width > kWidePiece * median_width + 0.5) continue;
-    LocateEnds(signal, sigma, &track, piece.ends);
+    LocateEnds(signal, sigma, &track, piece.ends, piece.light_runs_on_px);
     if (options.estimator == Estimator::kSteger) TrimNearEnds(&track, piece.ends, sigma, signal.cols);
     if (track.size() < 2) continue;
     if (options.polynomial_degree > 0) SmoothPiece(&track, options.polynomial_degree);
@@ -100,6 +100,7 @@ void PiecesToImage(const LaserSignal& signal, std::vector<StripePiece>* pieces) 
       p.width *= static_cast<float>(signal.scale);
     }
     for (Eigen::Vector2d& e : piece.ends) e = signal.ToImage(e.x(), e.y());
+    for (float& run_on : piece.light_runs_on_px) run_on *= static_cast<float>(signal.scale);
     piece.mean_width *= signal.scale;
   }
 }

@@ -93,6 +93,11 @@ struct StripePoint {
 struct StripePiece {
   std::vector<StripePoint> points;  // ordered along the stripe (increasing x, or y for stripes down the image)
   Eigen::Vector2d ends[2] = {{0, 0}, {0, 0}};  // sub-pixel ends along the stripe: where its light falls to half
+  // Per end: how far (px) the stripe's light runs on past it along its course at half its level or
+  // more: a pixel or two at a sharp edge, the rounding at a rounded one, further where the tracing lost
+  // the stripe (a strong edge or a stray light of the scene crossed it, a faint stretch). A piece too
+  // short to show its own level gets 256 (not known).
+  float light_runs_on_px[2] = {0, 0};
   int plane = -1;                   // laser plane index, or -1 when unassigned or ambiguous
   double confidence = 0.0;          // 0…1 that `plane` is right
   int chain = -1;                   // the chain it belongs to (StripeResult::chains)
