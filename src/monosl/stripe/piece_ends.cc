@@ -14,7 +14,8 @@ constexpr int kPlateauFrom = 3;    // the plateau is taken this many columns ins
 constexpr int kPlateauTo = 18;     // … to this many
 constexpr int kSearchOutside = 8;  // columns searched beyond the last point
 constexpr int kRunOnColumns = 9;    // the light past an end is taken as the median over this many columns …
-constexpr int kMaxRunOnPx = 256;   // … followed at most this far
+constexpr int kMaxRunOnPx = 256;   // … followed at most this far, a window every kRunOnStep columns
+constexpr int kRunOnStep = 3;
 // A corner: at most kMaxWallPoints centres at the end fall away from the course fitted over the
 // kCourseFitPoints before them, the first by kOnsetSigma σ, the last by kDepartPx and kDepartSigma σ,
 // turning off by kMinBend in slope at least, with the light on the course gone within kLightGone columns.
@@ -185,7 +186,7 @@ Eigen::Vector2d End(const cv::Mat& m, double sigma, std::vector<Centre>* track, 
   // speckle) stands at half the plateau or more, followed to the image border.
   if (*runs_on_px == 0) {
     std::vector<double> light;  // per column past the last centre
-    for (int k = 1; k <= kMaxRunOnPx; ++k) {
+    for (int k = 1; k <= kMaxRunOnPx; k += kRunOnStep) {
       while (static_cast<int>(light.size()) < k - 1 + kRunOnColumns) {
         const int x = last_column + direction * (static_cast<int>(light.size()) + 1);
         if (x < 0 || x >= m.cols) break;
