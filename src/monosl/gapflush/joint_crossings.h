@@ -32,15 +32,20 @@ struct JointCrossing {
 };
 
 // Finds the joint on every laser stripe. Pieces of one plane that continue
-// each other (a dropout, a glint) are merged into runs; runs at least
+// each other (a dropout, a glint, or a break the stripe's light runs over
+// from both sides) are merged into runs; runs at least
 // `min_panel_length_mm` long are panels, except a run lying more than 1 mm
 // deeper than the panels on both sides of it (the floor seen through the
-// gap); the joint is the break between two panels nearest the joints of the
-// other stripes. What lies in the break (floor, side walls) is left out.
-// A break that runs mostly over pixels clipped in the frame (`clipped`,
-// CV_8U, image size; empty: none known) is hidden, not seen: a lamp mirrored
-// in glossy paint, a saturating glint. It is bridged like a dropout, so it
-// is never taken for the joint. `reason` says why nothing was found.
+// gap). The joint is a break between two panels where the stripe's light
+// ends on both sides (not one where it runs on past a piece's end: there the
+// tracing lost the stripe, the panel goes on); with three stripes or more,
+// the breaks that lie on one straight line across the most stripes, and a
+// stripe whose breaks all lie off it gives no crossing. What lies in the
+// break (floor, side walls) is left out. A break that runs mostly over
+// pixels clipped in the frame (`clipped`, CV_8U, image size; empty: none
+// known) is hidden, not seen: a lamp mirrored in glossy paint, a saturating
+// glint. It is bridged like a dropout, so it is never taken for the joint.
+// `reason` says why nothing was found.
 std::vector<JointCrossing> FindJointCrossings(const Sensor& sensor, const stripe::StripeResult& stripes,
                                               const GapFlushOptions& options, const cv::Mat& clipped, std::string* reason);
 
