@@ -152,12 +152,12 @@ int GapFlushGauge::StripesNeeded() const { return std::min(options_.min_stripes,
 GapFlushResult GapFlushGauge::Measure(const cv::Mat& image, const cv::Mat& background) const {
   const auto start = std::chrono::steady_clock::now();
   const stripe::StripeExtractor extractor(options_.stripes, &sensor_);
-  GapFlushResult result = MeasureStripes(extractor.Extract(image, background), ClippedPixels(image));
+  GapFlushResult result = MeasureStripes(extractor.Extract(image, background), image);
   result.milliseconds = Milliseconds(start);
   return result;
 }
 
-GapFlushResult GapFlushGauge::MeasureStripes(const stripe::StripeResult& stripes, const cv::Mat& clipped) const {
+GapFlushResult GapFlushGauge::MeasureStripes(const stripe::StripeResult& stripes, const cv::Mat& frame) const {
   GapFlushResult result;
   result.stripe_result = stripes;
   // Saturated stripes lose their profile: that is the reason for anything they spoil.
@@ -171,7 +171,7 @@ GapFlushResult GapFlushGauge::MeasureStripes(const stripe::StripeResult& stripes
   const bool ambiguous = stripes.status == stripe::StripeStatus::kAmbiguous;
 
   std::string reason;
-  std::vector<JointCrossing> crossings = FindJointCrossings(sensor_, stripes, options_, clipped, &reason);
+  std::vector<JointCrossing> crossings = FindJointCrossings(sensor_, stripes, options_, frame, &reason);
   if (crossings.empty()) {
     if (ambiguous) return fail(GapFlushStatus::kAmbiguous, stripes.reason);
     // No joint, but stripes beyond the working range: moving the sensor is what the user can do.

@@ -36,9 +36,9 @@ class GapFlushGauge {
   // them agree (two that disagree say so rather than one being picked).
   GapFlushResult Combine(const std::vector<GapFlushResult>& results) const;
 
-  // From stripes already extracted; `clipped` (CV_8U, the image's size, or
-  // empty) marks the pixels clipped in their frame (ClippedPixels).
-  GapFlushResult MeasureStripes(const stripe::StripeResult& stripes, const cv::Mat& clipped = cv::Mat()) const;
+  // From stripes already extracted; `frame` (or empty) is the laser-on image
+  // they came from, whose clipped pixels hide what lies under them.
+  GapFlushResult MeasureStripes(const stripe::StripeResult& stripes, const cv::Mat& frame = cv::Mat()) const;
 
   const GapFlushOptions& options() const { return options_; }
   // Stripes that must agree on the joint: options.min_stripes, one with a one-line sensor.

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include <opencv2/imgproc.hpp>
+#include <opencv2/core.hpp>
 
 #include "monosl/core/statistics.h"
 #include "monosl/triangulate/triangulate.h"
@@ -15,7 +15,6 @@ constexpr double kMergeGapMm = 0.6;   // pieces closer than this along the strip
 constexpr double kMergeStepMm = 0.3;  // … and at the same depth within this, are one run
 constexpr double kBehindGapMm = 1.0;  // a run this much deeper than the panels either side is seen through the gap
 constexpr double kHiddenShare = 0.5;  // a break is hidden when this share of its image path is clipped
-constexpr int kClippedMinPixels = 50;  // the frame's top value held by fewer pixels is not clipping
 constexpr double kEdgeRunOnMm = 0.5;  // a sharp edge's light runs on at most this far past the stripe's traced end
 constexpr size_t kSpanPoints = 10;    // points near a run's end that measure what a pixel spans there
 // A piece wider than this × its line's width (+ slack) is not its light: the stripe extractor's
@@ -73,30 +72,60 @@ std::vector<Run> PieceRuns(const Triangulator& triangulator, const stripe::Strip
   return pieces;
 }
 
-// True when most of the image path from `from` to `to` (its ends left out)
-// runs over clipped pixels (`near_clipped`: the clipped mask grown by a pixel,
-// for a band's soft rim).
-bool HiddenByClipping(const cv::Mat& near_clipped, const Eigen::Vector2d& from, const Eigen::Vector2d& to) {
-  if (near_clipped.empty()) return false;
-  const int samples = static_cast<int>(std::ceil((to - from).norm()));
-  if (samples < 2) return false;
-  int clipped = 0, inside = 0;
-  for (int k = 1; k < samples; ++k) {
-    const Eigen::Vector2d p = from + (to - from) * (static_cast<double>(k) / samples);
-    const int x = static_cast<int>(std::lround(p.x())), y = static_cast<int>(std::lround(p.y()));
-    if (x < 0 || y < 0 || x >= near_clipped.cols || y >= near_clipped.rows) continue;
-    ++inside;
-    clipped += near_clipped.at<uint8_t>(y, x) != 0;
+// The frame's clipped pixels, looked up only where a break runs (a whole-frame
+// mask would cost every measurement a pass over the image). The level is
+// found on first use.
+class ClippedPixels {
+ public:
+  explicit ClippedPixels(const cv::Mat& frame) : frame_(frame) {}
+
+  // True when most of the image path from `from` to `to` (its ends left out)
+  // runs over clipped pixels or beside them (a band's soft rim).
+  bool Hide(const Eigen::Vector2d& from, const Eigen::Vector2d& to) {
+    if (frame_.empty() || (frame_.depth() != CV_8U && frame_.depth() != CV_16U)) return false;
+    const int samples = static_cast<int>(std::ceil((to - from).norm()));
+    if (samples < 2) return false;
+    int clipped = 0, inside = 0;
+    for (int k = 1; k < samples; ++k) {
+      const Eigen::Vector2d p = from + (to - from) * (static_cast<double>(k) / samples);
+      const int x = static_cast<int>(std::lround(p.x())), y = static_cast<int>(std::lround(p.y()));
+      if (x < 0 || y < 0 || x >= frame_.cols || y >= frame_.rows) continue;
+      ++inside;
+      clipped += NearClipped(x, y);
+    }
+    return inside > 0 && clipped >= kHiddenShare * inside;
   }
-  return inside > 0 && clipped >= kHiddenShare * inside;
-}
+
+ private:
+  bool NearClipped(int x, int y) {
+    const double level = Level();
+    const int channels = frame_.channels();
+    for (int j = std::max(0, y - 1); j <= std::min(frame_.rows - 1, y + 1); ++j) {
+      for (int i = std::max(0, x - 1) * channels; i < (std::min(frame_.cols - 1, x + 1) + 1) * channels; ++i) {
+        const double v = frame_.depth() == CV_8U ? frame_.ptr<uint8_t>(j)[i] : frame_.ptr<uint16_t>(j)[i];
+        if (v >= level) return true;
+      }
+    }
+    return false;
+  }
+  double Level() {
+    if (level_ < 0) {
+      level_ = 255;
+      if (frame_.depth() == CV_16U) cv::minMaxLoc(frame_.reshape(1), nullptr, &level_);
+    }
+    return level_;
+  }
+
+  const cv::Mat& frame_;
+  double level_ = -1;
+};
 
 // Runs joined across small breaks at one depth, across breaks hidden by
 // clipped pixels, and across breaks the stripe's light runs into from both
 // sides (the tracing lost it, the surface goes on); of those, the ones long
 // enough to be a panel, without what is seen through the gap (deeper than
 // the panels on both sides of it). `hidden` counts the hidden breaks bridged.
-std::vector<Run> PanelRuns(std::vector<Run> pieces, double min_panel_length_mm, double edge_run_on_mm, const cv::Mat& near_clipped,
+std::vector<Run> PanelRuns(std::vector<Run> pieces, double min_panel_length_mm, double edge_run_on_mm, ClippedPixels* clipped,
                            int* hidden) {
   std::vector<Run> merged;
   for (Run& piece : pieces) {
@@ -109,7 +138,7 @@ std::vector<Run> PanelRuns(std::vector<Run> pieces, double min_panel_length_mm, 
       const bool lit_across = last.last_run_on_mm > edge_run_on_mm && piece.first_run_on_mm > edge_run_on_mm &&
                               b.laser.x() > a.laser.x() - kMergeGapMm;
       const bool covered = !small_step && !lit_across && b.laser.x() > a.laser.x() &&
-                           HiddenByClipping(near_clipped, last.last_end_px, piece.first_end_px);
+                           clipped->Hide(last.last_end_px, piece.first_end_px);
       if (covered) ++*hidden;
       if (small_step || lit_across || covered) {
         last.points.insert(last.points.end(), piece.points.begin(), piece.points.end());
@@ -255,10 +284,9 @@ JointCrossing CrossingAt(const std::vector<Run>& plane_runs, int plane, const Br
 }  // namespace
 
 std::vector<JointCrossing> FindJointCrossings(const Sensor& sensor, const stripe::StripeResult& stripes,
-                                              const GapFlushOptions& options, const cv::Mat& clipped, std::string* reason) {
+                                              const GapFlushOptions& options, const cv::Mat& frame, std::string* reason) {
   const Triangulator triangulator(sensor);
-  cv::Mat near_clipped;
-  if (!clipped.empty()) cv::dilate(clipped, near_clipped, cv::Mat::ones(3, 3, CV_8U));
+  ClippedPixels clipped(frame);
   // How far a panel edge's light may run on past the stripe's traced end: over the rounding of a rounded edge.
   const double edge_run_on_mm = kEdgeRunOnMm + (options.edge == EdgeModel::kRadius ? options.edge_radius_mm : 0.0);
   // Long runs per plane, in stripe order.
@@ -267,7 +295,7 @@ std::vector<JointCrossing> FindJointCrossings(const Sensor& sensor, const stripe
   for (int plane = 0; plane < sensor.plane_count(); ++plane) {
     std::vector<Run> pieces = PieceRuns(triangulator, stripes, plane);
     if (!pieces.empty()) ++planes_with_stripes;
-    runs[plane] = PanelRuns(std::move(pieces), options.min_panel_length_mm, edge_run_on_mm, near_clipped, &hidden);
+    runs[plane] = PanelRuns(std::move(pieces), options.min_panel_length_mm, edge_run_on_mm, &clipped, &hidden);
   }
   if (planes_with_stripes == 0) {
     *reason = stripes.reason.empty() ? "no laser stripe on any plane" : stripes.reason;
@@ -298,19 +326,6 @@ std::vector<JointCrossing> FindJointCrossings(const Sensor& sensor, const stripe
   }
   if (crossings.empty()) *reason = "no joint found on any laser stripe";
   return crossings;
-}
-
-cv::Mat ClippedPixels(const cv::Mat& image) {
-  if (image.empty()) return {};
-  const cv::Mat whole = image.isContinuous() ? image : image.clone();
-  cv::Mat top = whole.reshape(1, whole.rows * whole.cols);  // one row per pixel, one column per channel
-  cv::reduce(top, top, 1, cv::REDUCE_MAX);
-  top = top.reshape(1, image.rows);
-  double peak = 0;
-  cv::minMaxLoc(top, nullptr, &peak);
-  cv::Mat clipped = top >= peak;
-  if (peak <= 0 || cv::countNonZero(clipped) < kClippedMinPixels) return {};
-  return clipped;
 }
 
 }  // namespace monosl::gapflush

@@ -42,16 +42,13 @@ struct JointCrossing {
 // the breaks that lie on one straight line across the most stripes, and a
 // stripe whose breaks all lie off it gives no crossing. What lies in the
 // break (floor, side walls) is left out. A break that runs mostly over
-// pixels clipped in the frame (`clipped`, CV_8U, image size; empty: none
-// known) is hidden, not seen: a lamp mirrored in glossy paint, a saturating
-// glint. It is bridged like a dropout, so it is never taken for the joint.
-// `reason` says why nothing was found.
+// pixels clipped in `frame` (the laser-on image the stripes came from;
+// empty: none known) is hidden, not seen: a lamp mirrored in glossy paint, a
+// saturating glint. It is bridged like a dropout, so it is never taken for
+// the joint. A pixel is clipped at the frame's top value in any channel: 255
+// in 8 bits, a 16-bit frame's own maximum (4095 or 65535 as the camera has
+// it). `reason` says why nothing was found.
 std::vector<JointCrossing> FindJointCrossings(const Sensor& sensor, const stripe::StripeResult& stripes,
-                                              const GapFlushOptions& options, const cv::Mat& clipped, std::string* reason);
-
-// The pixels of `image` at its top value in any channel, when at least a
-// few dozen hold it: clipped. (A camera's top value is 255 in 8 bits and 4095
-// or 65535 in a 16-bit image; a maximum that a few pixels reach is not clipping.)
-cv::Mat ClippedPixels(const cv::Mat& image);
+                                              const GapFlushOptions& options, const cv::Mat& frame, std::string* reason);
 
 }  // namespace monosl::gapflush

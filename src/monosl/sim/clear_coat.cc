@@ -82,20 +82,21 @@ std::vector<LaserMirror> LaserMirrors(const Scene& scene, const Eigen::Vector3d&
       const Eigen::Vector3d n = MirroredDirection(m.plane, sheet.normal);
       m.sheets.push_back(Plane{n, -n.dot(MirroredPoint(m.plane, sheet.PointNearestOrigin()))});
     }
+    m.local_from_world = p.world_from_local.inverse();
+    m.half_size = 0.5 * p.size.head<2>();
     mirrors.push_back(std::move(m));
   }
   return mirrors;
 }
 
-bool MirrorPoint(const Scene& scene, const LaserMirror& mirror, const Eigen::Vector3d& point, Eigen::Vector3d* on_mirror) {
+bool MirrorPoint(const LaserMirror& mirror, const Eigen::Vector3d& point, Eigen::Vector3d* on_mirror) {
   const double s_point = mirror.plane.SignedDistance(point), s_emitter = mirror.plane.SignedDistance(mirror.emitter);
   // In front of the mirror: on the real emitter's side, which is the mirrored one's other side.
   if (s_point * s_emitter >= 0.0) return false;
   const double t = s_point / (s_point - s_emitter);
   *on_mirror = point + t * (mirror.emitter - point);
-  const Primitive& p = scene.primitives[mirror.primitive];
-  const Eigen::Vector3d local = p.world_from_local.inverse() * *on_mirror;
-  return std::abs(local.x()) <= 0.5 * p.size.x() && std::abs(local.y()) <= 0.5 * p.size.y();
+  const Eigen::Vector3d local = mirror.local_from_world * *on_mirror;
+  return std::abs(local.x()) <= mirror.half_size.x() && std::abs(local.y()) <= mirror.half_size.y();
 }
 
 }  // namespace monosl::sim

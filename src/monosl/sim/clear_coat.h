@@ -12,6 +12,7 @@
 // Radiances are in the renderer's units, where a diffuse surface of albedo
 // a lit by irradiance E shows a·E·cos θᵢ (π times the BRDF).
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <vector>
 
 #include "monosl/core/plane.h"
@@ -48,6 +49,8 @@ struct LaserMirror {
   Eigen::Vector3d emitter{0, 0, 0};
   Eigen::Vector3d x_axis{1, 0, 0};
   std::vector<Plane> sheets;
+  Eigen::Isometry3d local_from_world = Eigen::Isometry3d::Identity();  // the rectangle's own frame …
+  Eigen::Vector2d half_size{0, 0};                                      // … and its half extents there
 };
 
 // The mirrors of every coated rectangle of the scene that faces the emitter.
@@ -56,6 +59,6 @@ std::vector<LaserMirror> LaserMirrors(const Scene& scene, const Eigen::Vector3d&
 
 // Where the light from `mirror`'s emitter to `point` meets the mirror, if it
 // does within the primitive's outline and `point` lies in front of it.
-bool MirrorPoint(const Scene& scene, const LaserMirror& mirror, const Eigen::Vector3d& point, Eigen::Vector3d* on_mirror);
+bool MirrorPoint(const LaserMirror& mirror, const Eigen::Vector3d& point, Eigen::Vector3d* on_mirror);
 
 }  // namespace monosl::sim

@@ -104,7 +104,7 @@ class Shader {
     for (const LaserMirror& mirror : laser_.mirrors) {
       if (mirror.primitive == hit.primitive) continue;
       Eigen::Vector3d on_mirror;
-      if (!MirrorPoint(scene_, mirror, hit.point, &on_mirror)) continue;
+      if (!MirrorPoint(mirror, hit.point, &on_mirror)) continue;
       const double mirrored = SheetIrradiance(mirror.emitter, mirror.x_axis, mirror.sheets, hit.point, n, false);
       if (mirrored <= 0.0) continue;
       const Eigen::Vector3d l = (mirror.emitter - hit.point).normalized();
